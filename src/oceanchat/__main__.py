@@ -1,0 +1,5 @@
+import sys
+
+from oceanchat.cli import main
+
+sys.exit(main())
