@@ -106,4 +106,6 @@ class RayCaster:
                 obj[ray_idx] = self.face_object_index[tri_idx]
                 normal[ray_idx] = self._face_normals[tri_idx]
                 albedo[ray_idx] = self.face_albedo_rgb[tri_idx]
-        return RayHits(distance_m=dist, hit=np.isfinite(dist), normal_ned=normal, albedo_rgb=albedo, object_index=obj)
+        return RayHits(
+            distance_m=dist, hit=np.isfinite(dist), normal_ned=normal, albedo_rgb=albedo, object_index=obj
+        )
