@@ -1,0 +1,215 @@
+"""Shared pieces of the sensors layer: the context a sensor reads, readings, mounts, per-sensor state.
+
+A *sensor* (subclass of :class:`Sensor`) is a static definition built once from its spec: its rate,
+its mount and any precomputed geometry (beam or pixel directions in the body frame). The changing part,
+the sensor's own random generator, its last reading and any bias, lives in a :class:`SensorState`
+that :class:`~oceanchat.sensors.suite.SensorSuite` owns.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import zlib
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+
+from oceanchat.core.frames import FloatArray, rotation_body_to_ned
+from oceanchat.core.state import RigidBodyState
+from oceanchat.world.raycast import RayCaster, RayHits
+
+
+@dataclass(frozen=True)
+class SensorContext:
+    """Everything a sensor may look at, at one physics step.
+
+    ``water_velocity_ned_m_s`` is the current at the vehicle (NED, m/s); ``water_type`` the Jerlov type
+    (``"I"`` ... ``"9C"``); ``sun_elevation_deg`` the solar elevation above the horizon, in air.
+    """
+
+    time_s: float
+    state: RigidBodyState
+    water_velocity_ned_m_s: FloatArray
+    raycaster: RayCaster
+    water_type: str = "II"
+    sun_elevation_deg: float = 60.0
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One sensor's output. ``fresh`` is True only on the step it was measured; ``time_s`` is when it
+    was measured (-1.0 if never). ``values`` is the main fixed-shape array; subclasses add fields.
+    Arrays are read-only."""
+
+    fresh: bool
+    time_s: float
+    values: np.ndarray
+
+    def as_arrays(self) -> dict[str, np.ndarray]:
+        """All fields as numpy arrays (``fresh`` as int8 (1,), ``time_s`` as float64 (1,))."""
+        out: dict[str, np.ndarray] = {
+            "fresh": np.array([1 if self.fresh else 0], dtype=np.int8),
+            "time_s": np.array([self.time_s], dtype=np.float64),
+        }
+        for f in dataclasses.fields(self):
+            if f.name in ("fresh", "time_s"):
+                continue
+            out[f.name] = getattr(self, f.name)
+        return out
+
+    def stale(self) -> Reading:
+        """The same reading, marked not fresh."""
+        return dataclasses.replace(self, fresh=False) if self.fresh else self
+
+
+def frozen(a: np.ndarray) -> np.ndarray:
+    """Mark an array read-only (readings are values) and return it."""
+    a.setflags(write=False)
+    return a
+
+
+def base_space() -> dict[str, spaces.Space[Any]]:
+    return {
+        "fresh": spaces.MultiBinary(1),
+        "time_s": spaces.Box(-1.0, np.inf, shape=(1,), dtype=np.float64),
+    }
+
+
+def box(shape: tuple[int, ...], low: float = -np.inf, high: float = np.inf, dtype: Any = np.float64) -> spaces.Box:
+    return spaces.Box(low, high, shape=shape, dtype=dtype)
+
+
+@dataclass(frozen=True)
+class Mount:
+    """Pose of a sensor frame in the body frame: position (m) and rotation ``sensor_to_body``."""
+
+    position_body_m: FloatArray
+    sensor_to_body: FloatArray
+
+    @classmethod
+    def from_spec(cls, position_body_m: tuple[float, float, float], orientation_deg: tuple[float, float, float]) -> Mount:
+        r, p, y = np.radians(np.asarray(orientation_deg, dtype=float))
+        return cls(np.asarray(position_body_m, dtype=float), rotation_body_to_ned(float(r), float(p), float(y)))
+
+    def origin_ned_m(self, state: RigidBodyState, r_body_to_ned: FloatArray) -> FloatArray:
+        return np.asarray(state.position_ned_m, dtype=float) + r_body_to_ned @ self.position_body_m
+
+
+def unit_direction(azimuth_rad: FloatArray, elevation_rad: FloatArray) -> FloatArray:
+    """Unit vectors (N, 3) from azimuth (to starboard +) and elevation (down +), in the frame they refer to."""
+    az = np.asarray(azimuth_rad, dtype=float)
+    el = np.asarray(elevation_rad, dtype=float)
+    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=-1)
+
+
+@dataclass
+class SensorState:
+    """Changing state of one sensor: its generator, last reading and sensor-specific extras."""
+
+    rng: np.random.Generator
+    last: Reading
+    last_stale: Reading
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def sensor_rng(entropy: int, name: str) -> np.random.Generator:
+    """A generator for sensor ``name``, independent of which other sensors exist."""
+    ss = np.random.SeedSequence(entropy=entropy, spawn_key=(zlib.crc32(name.encode("utf-8")),))
+    return np.random.Generator(np.random.PCG64(ss))
+
+
+@dataclass(frozen=True)
+class RayRequest:
+    """Rays a sensor wants cast at this step: origins (N, 3) or (3,), unit directions (N, 3), NED."""
+
+    origins_ned_m: FloatArray
+    directions_ned: FloatArray
+    max_range_m: float
+    extra: Any = None
+
+    @property
+    def n_rays(self) -> int:
+        return int(self.directions_ned.shape[0])
+
+
+def slice_hits(hits: RayHits, start: int, stop: int, max_range_m: float) -> RayHits:
+    """Rays ``start:stop`` of a batched cast, with hits beyond ``max_range_m`` turned into misses."""
+    dist = hits.distance_m[start:stop]
+    far = dist > max_range_m
+    if not far.any():
+        return RayHits(dist, hits.hit[start:stop], hits.normal_ned[start:stop], hits.albedo_rgb[start:stop],
+                       hits.object_index[start:stop])
+    keep = ~far
+    return RayHits(
+        np.where(far, np.inf, dist),
+        hits.hit[start:stop] & keep,
+        hits.normal_ned[start:stop] * keep[:, None],
+        hits.albedo_rgb[start:stop] * keep[:, None],
+        np.where(far, -2, hits.object_index[start:stop]),
+    )
+
+
+def cast_batched(raycaster: RayCaster, requests: list[RayRequest]) -> list[RayHits]:
+    """Cast several sensors' rays in one call (one Embree query instead of one per sensor)."""
+    if len(requests) == 1:
+        q = requests[0]
+        return [raycaster.cast(q.origins_ned_m, q.directions_ned, q.max_range_m)]
+    origins = np.concatenate(
+        [np.broadcast_to(np.asarray(q.origins_ned_m, dtype=float), q.directions_ned.shape) for q in requests]
+    )
+    dirs = np.concatenate([q.directions_ned for q in requests])
+    hits = raycaster.cast(origins, dirs, max(q.max_range_m for q in requests))
+    out = []
+    start = 0
+    for q in requests:
+        out.append(slice_hits(hits, start, start + q.n_rays, q.max_range_m))
+        start += q.n_rays
+    return out
+
+
+class Sensor(ABC):
+    """Static definition of one sensor. Subclasses implement :meth:`measure`, :meth:`empty`, :meth:`space`."""
+
+    kind: ClassVar[str] = "sensor"
+
+    def __init__(self, name: str, spec: Any, period_steps: int, physics_hz: float) -> None:
+        self.name = name
+        self.spec = spec
+        self.period_steps = int(period_steps)
+        self.period_s = self.period_steps / float(physics_hz)
+        self.mount = Mount.from_spec(spec.position_body_m, spec.orientation_deg)
+
+    def due(self, step_index: int) -> bool:
+        return step_index % self.period_steps == 0
+
+    def init_state(self, rng: np.random.Generator) -> SensorState:
+        empty = self.empty()
+        return SensorState(rng=rng, last=empty, last_stale=empty)
+
+    uses_rays: ClassVar[bool] = False
+    """Ray-casting sensors implement :meth:`ray_request` and :meth:`measure_hits`; the suite casts the
+    rays of all such sensors due at one step together."""
+
+    def measure(self, ctx: SensorContext, st: SensorState) -> Reading:
+        """Compute a reading now. Usually fresh; a sensor with nothing new (GPS without fix) returns a
+        non-fresh one."""
+        req = self.ray_request(ctx)
+        hits = ctx.raycaster.cast(req.origins_ned_m, req.directions_ned, req.max_range_m)
+        return self.measure_hits(ctx, st, req, hits)
+
+    def ray_request(self, ctx: SensorContext) -> RayRequest:
+        raise NotImplementedError(f"{type(self).__name__} casts no rays")
+
+    def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> Reading:
+        raise NotImplementedError(f"{type(self).__name__} casts no rays")
+
+    @abstractmethod
+    def empty(self) -> Reading:
+        """The reading before the first measurement (flags false, time -1)."""
+
+    @abstractmethod
+    def space(self) -> spaces.Dict:
+        """gymnasium space of :meth:`Reading.as_arrays`."""

@@ -1,0 +1,140 @@
+"""The sensor suite: build sensors from config, step them at their own rates, fixed-shape observations."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+import numpy as np
+from gymnasium import spaces
+
+from oceanchat.core.errors import ConfigError, SimulationError
+from oceanchat.sensors.base import Reading, Sensor, SensorContext, SensorState, cast_batched, sensor_rng
+from oceanchat.sensors.cameras import DepthCamera, RGBCamera
+from oceanchat.sensors.config import parse_suite_config
+from oceanchat.sensors.navigation import GPS, IMU, Compass, DepthSensor, Location
+from oceanchat.sensors.ranging import DVL, RangeFinder
+
+SENSOR_CLASSES: dict[str, type[Sensor]] = {
+    cls.kind: cls for cls in (RangeFinder, DepthCamera, RGBCamera, DVL, IMU, DepthSensor, Compass, GPS, Location)
+}
+
+R = TypeVar("R", bound=Reading)
+
+
+@dataclass(frozen=True)
+class Observation:
+    """Readings of every sensor of the suite at one physics step (all keys always present).
+
+    ``obs[name]`` is that sensor's :class:`~oceanchat.sensors.base.Reading`; ``fresh`` says whether it
+    was measured at this step. ``obs.get(name, RangeReading)`` returns it typed.
+    """
+
+    step_index: int
+    time_s: float
+    readings: Mapping[str, Reading]
+
+    def __getitem__(self, name: str) -> Reading:
+        try:
+            return self.readings[name]
+        except KeyError:
+            raise ConfigError("sensor", f"no sensor named {name!r}; sensors: {', '.join(self.readings)}") from None
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.readings
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.readings)
+
+    def get(self, name: str, kind: type[R]) -> R:
+        reading = self[name]
+        if not isinstance(reading, kind):
+            raise ConfigError("sensor", f"{name!r} is a {type(reading).__name__}, not a {kind.__name__}")
+        return reading
+
+    def fresh_names(self) -> list[str]:
+        return [n for n, r in self.readings.items() if r.fresh]
+
+    def as_arrays(self) -> dict[str, dict[str, np.ndarray]]:
+        """Nested dict of arrays matching :meth:`SensorSuite.observation_space`."""
+        return {name: r.as_arrays() for name, r in self.readings.items()}
+
+
+class SensorSuite:
+    """A set of sensors (static definitions) plus their state (generators, last readings, biases).
+
+    Build with :meth:`from_config`; call :meth:`reset` with a generator before :meth:`observe`.
+    """
+
+    def __init__(self, sensors: list[Sensor], physics_hz: int) -> None:
+        self.physics_hz = int(physics_hz)
+        self.sensors: dict[str, Sensor] = {s.name: s for s in sensors}
+        self._states: dict[str, SensorState] | None = None
+
+    @classmethod
+    def from_config(cls, config: Mapping[str, Any] | None, physics_hz: int) -> SensorSuite:
+        """Validate ``config`` (``None`` -> :func:`default_sensor_config`) and build the suite.
+
+        Raises ConfigError naming the field, e.g. ``sensors.rgb.hz: 7 does not divide physics_hz 50``.
+        """
+        if isinstance(physics_hz, bool) or not isinstance(physics_hz, int | np.integer) or physics_hz <= 0:
+            raise ConfigError("physics_hz", f"got {physics_hz!r}; must be a positive integer (Hz)")
+        specs = parse_suite_config(config)
+        sensors: list[Sensor] = []
+        for name, spec in specs.items():
+            ratio = physics_hz / spec.hz
+            period = round(ratio)
+            if period < 1 or abs(period - ratio) > 1e-9 * max(1.0, ratio):
+                raise ConfigError(f"sensors.{name}.hz", f"{spec.hz:g} does not divide physics_hz {physics_hz}")
+            sensors.append(SENSOR_CLASSES[spec.type](name, spec, period, physics_hz))
+        return cls(sensors, int(physics_hz))
+
+    def names(self) -> list[str]:
+        return list(self.sensors)
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Fresh state for every sensor; each gets its own generator derived from ``rng`` and its name,
+        so adding or removing a sensor does not change the others' noise."""
+        if not isinstance(rng, np.random.Generator):
+            raise ConfigError("rng", f"must be a numpy.random.Generator, got {type(rng).__name__}")
+        entropy = int(rng.integers(0, 2**63 - 1))
+        self._states = {name: s.init_state(sensor_rng(entropy, name)) for name, s in self.sensors.items()}
+
+    def observe(self, step_index: int, ctx: SensorContext) -> Observation:
+        """Measure the sensors due at physics step ``step_index`` (``step_index % period == 0``); the
+        others keep their last reading with ``fresh=False``."""
+        states = self._states
+        if states is None:
+            raise SimulationError("SensorSuite.observe called before reset(rng)")
+        readings: dict[str, Reading] = {}
+        ray_sensors: list[Sensor] = []
+        for name, sensor in self.sensors.items():
+            st = states[name]
+            if step_index % sensor.period_steps == 0:
+                if sensor.uses_rays:
+                    ray_sensors.append(sensor)
+                    readings[name] = st.last_stale  # placeholder, keeps the config order
+                    continue
+                reading = sensor.measure(ctx, st)
+                st.last = reading
+                st.last_stale = reading.stale()
+                readings[name] = reading
+            else:
+                readings[name] = st.last_stale
+        if ray_sensors:
+            requests = [s.ray_request(ctx) for s in ray_sensors]
+            for sensor, req, hits in zip(ray_sensors, requests, cast_batched(ctx.raycaster, requests), strict=True):
+                st = states[sensor.name]
+                reading = sensor.measure_hits(ctx, st, req, hits)
+                st.last = reading
+                st.last_stale = reading.stale()
+                readings[sensor.name] = reading
+        return Observation(int(step_index), float(ctx.time_s), readings)
+
+    def observation_space(self) -> spaces.Dict:
+        """gymnasium Dict space of :meth:`Observation.as_arrays`."""
+        return spaces.Dict({name: s.space() for name, s in self.sensors.items()})
+
+    def period_steps(self, name: str) -> int:
+        return self.sensors[name].period_steps
