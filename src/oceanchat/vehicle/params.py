@@ -236,7 +236,8 @@ class VehicleParams:
 
     @property
     def max_fin_deg(self) -> float:
-        return math.degrees(self.max_fin_rad)
+        """Fin limit in degrees, rounded to 1e-9 deg so that e.g. 15 deg round-trips exactly."""
+        return round(math.degrees(self.max_fin_rad), 9)
 
     @property
     def weight_n(self) -> float:
