@@ -1,0 +1,83 @@
+"""Estimate the ocean current from the DVL along the path (the paper's "Lagrangian data stream").
+
+The DVL measures the vehicle's velocity over ground (bottom track) and relative to the water (water
+track), both in the body frame. Their difference is the current at the vehicle, which the heading from
+the compass turns into north/east components. Samples are kept with where they were taken, and the
+field is estimated anywhere by kernel regression (Nadaraya–Watson, Gaussian kernel of
+``length_scale_m``) shrunk toward the mean of all samples where data are sparse, so that the motion
+planner can price a path by the current it will meet.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from oceanchat.core.errors import check_range
+from oceanchat.core.frames import FloatArray
+
+
+def current_from_dvl(
+    bottom_track_body_m_s: np.ndarray, water_track_body_m_s: np.ndarray, yaw_rad: float
+) -> FloatArray:
+    """North/east current (m/s) from one DVL sample: over-ground minus through-water, rotated by yaw."""
+    c_body = np.asarray(bottom_track_body_m_s, float)[:2] - np.asarray(water_track_body_m_s, float)[:2]
+    cy, sy = np.cos(yaw_rad), np.sin(yaw_rad)
+    return np.array([cy * c_body[0] - sy * c_body[1], sy * c_body[0] + cy * c_body[1]])
+
+
+@dataclass
+class CurrentEstimate:
+    """A spatial estimate of the horizontal current from point samples (changing state)."""
+
+    length_scale_m: float = 150.0
+    prior_weight: float = 0.5  # pseudo-samples pulling sparse regions toward the overall mean
+    max_samples: int = 5000
+
+    def __post_init__(self) -> None:
+        check_range("length_scale_m", self.length_scale_m, 1.0, 1e6, "m")
+        check_range("prior_weight", self.prior_weight, 0.0, None)
+        self._pos: list[np.ndarray] = []
+        self._vel: list[np.ndarray] = []
+
+    @property
+    def n_samples(self) -> int:
+        return len(self._pos)
+
+    def add(self, position_ne_m: np.ndarray, current_ne_m_s: np.ndarray) -> None:
+        v = np.asarray(current_ne_m_s, float)[:2]
+        if not np.all(np.isfinite(v)):
+            return
+        self._pos.append(np.asarray(position_ne_m, float)[:2].copy())
+        self._vel.append(v.copy())
+        if len(self._pos) > self.max_samples:  # keep the newest
+            self._pos = self._pos[-self.max_samples :]
+            self._vel = self._vel[-self.max_samples :]
+
+    def add_dvl(
+        self,
+        position_ne_m: np.ndarray,
+        bottom_track_body_m_s: np.ndarray,
+        water_track_body_m_s: np.ndarray,
+        yaw_rad: float,
+    ) -> None:
+        self.add(position_ne_m, current_from_dvl(bottom_track_body_m_s, water_track_body_m_s, yaw_rad))
+
+    def mean_ne_m_s(self) -> FloatArray:
+        if not self._vel:
+            return np.zeros(2)
+        return np.mean(np.asarray(self._vel), axis=0)
+
+    def velocity_ne_m_s(self, points_ne_m: np.ndarray) -> FloatArray:
+        """Estimated current (N, 2) at points (N, 2); zeros before any sample."""
+        p = np.atleast_2d(np.asarray(points_ne_m, float))[:, :2]
+        if not self._pos:
+            return np.zeros((len(p), 2))
+        s = np.asarray(self._pos)
+        v = np.asarray(self._vel)
+        d2 = ((p[:, None, :] - s[None, :, :]) ** 2).sum(axis=2)
+        w = np.exp(-0.5 * d2 / self.length_scale_m**2)
+        wsum = w.sum(axis=1, keepdims=True)
+        mean = v.mean(axis=0)
+        return (w @ v + self.prior_weight * mean) / (wsum + self.prior_weight)
