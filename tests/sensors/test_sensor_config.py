@@ -26,7 +26,7 @@ def test_rate_must_divide_physics_rate():
         SensorSuite.from_config(cfg, physics_hz=50)
     assert str(e.value) == "sensors.rgb.hz: 7 does not divide physics_hz 50"
     assert e.value.field == "sensors.rgb.hz"
-    with pytest.raises(ConfigError, match="sensors.imu.hz: 100 does not divide physics_hz 50"):
+    with pytest.raises(ConfigError, match=r"sensors\.imu\.hz: 100 does not divide physics_hz 50"):
         SensorSuite.from_config({"imu": {"type": "IMUSensor", "hz": 100}}, 50)
     # fractional rates are fine when they divide: 0.5 Hz at 50 Hz is every 100 steps
     assert SensorSuite.from_config({"gps": {"type": "GPSSensor", "hz": 0.5}}, 50).period_steps("gps") == 100
