@@ -1,0 +1,205 @@
+"""Vocabulary of the offline interpreter: number words, units, compass points, verb classes and
+object nouns. All tables are immutable (tuples, frozensets, MappingProxyType)."""
+
+from __future__ import annotations
+
+import math
+from types import MappingProxyType
+from typing import Final
+
+# --- numbers -----------------------------------------------------------------------------------------
+SMALL_NUMBERS: Final = MappingProxyType({
+    "zero": 0, "oh": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7,
+    "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14,
+    "fifteen": 15, "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19,
+})
+TENS: Final = MappingProxyType({
+    "twenty": 20, "thirty": 30, "forty": 40, "fourty": 40, "fifty": 50, "sixty": 60, "seventy": 70,
+    "eighty": 80, "ninety": 90,
+})
+SCALES: Final = MappingProxyType({"hundred": 100, "thousand": 1000, "million": 1_000_000})
+SPECIAL_NUMBERS: Final = MappingProxyType({"dozen": 12, "half": 0.5, "quarter": 0.25})
+REPEAT_WORDS: Final = MappingProxyType({"once": 1, "twice": 2, "thrice": 3})
+ORDINALS: Final = MappingProxyType({
+    "first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "last": -1,
+})
+
+# --- units (value in SI: metres, degrees, metres per second) ------------------------------------
+LENGTH_UNITS: Final = MappingProxyType({
+    "m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1.0, "mtr": 1.0, "mtrs": 1.0,
+    "cm": 0.01, "centimeter": 0.01, "centimeters": 0.01, "centimetre": 0.01, "centimetres": 0.01,
+    "km": 1000.0, "kilometer": 1000.0, "kilometers": 1000.0, "kilometre": 1000.0, "kilometres": 1000.0,
+    "ft": 0.3048, "foot": 0.3048, "feet": 0.3048,
+    "yd": 0.9144, "yard": 0.9144, "yards": 0.9144,
+    "fathom": 1.8288, "fathoms": 1.8288,
+    "nmi": 1852.0, "mile": 1609.344, "miles": 1609.344,
+})
+ANGLE_UNITS: Final = MappingProxyType({
+    "deg": 1.0, "degs": 1.0, "degree": 1.0, "degrees": 1.0,
+    "rad": 180.0 / math.pi, "rads": 180.0 / math.pi, "radian": 180.0 / math.pi, "radians": 180.0 / math.pi,
+})
+# speeds after normalisation ("m/s" -> "mps", "km/h" -> "kmh")
+SPEED_UNITS: Final = MappingProxyType({
+    "mps": 1.0, "kn": 0.514444, "kt": 0.514444, "kts": 0.514444, "knot": 0.514444, "knots": 0.514444,
+    "kmh": 1.0 / 3.6, "kph": 1.0 / 3.6, "mph": 0.44704,
+})
+
+# --- compass (degrees clockwise from north) --------------------------------------------------------
+COMPASS: Final = MappingProxyType({
+    "north": 0.0, "n": 0.0, "northeast": 45.0, "ne": 45.0, "east": 90.0, "e": 90.0,
+    "southeast": 135.0, "se": 135.0, "south": 180.0, "s": 180.0, "southwest": 225.0, "sw": 225.0,
+    "west": 270.0, "w": 270.0, "northwest": 315.0, "nw": 315.0,
+    "nne": 22.5, "ene": 67.5, "ese": 112.5, "sse": 157.5, "ssw": 202.5, "wsw": 247.5, "wnw": 292.5,
+    "nnw": 337.5, "northward": 0.0, "northwards": 0.0, "southward": 180.0, "southwards": 180.0,
+    "eastward": 90.0, "eastwards": 90.0, "westward": 270.0, "westwards": 270.0,
+})
+# single letters are compass points only right after a heading verb or "due"
+AMBIGUOUS_COMPASS: Final = frozenset({"n", "e", "s", "w"})
+# adjectives selecting among landmarks: axis (0 north, 1 east, 2 down) and sign (+1 max, -1 min)
+SPATIAL_ADJECTIVES: Final = MappingProxyType({
+    "northern": (0, 1), "northernmost": (0, 1), "northerly": (0, 1), "north": (0, 1),
+    "southern": (0, -1), "southernmost": (0, -1), "southerly": (0, -1), "south": (0, -1),
+    "eastern": (1, 1), "easternmost": (1, 1), "east": (1, 1),
+    "western": (1, -1), "westernmost": (1, -1), "west": (1, -1),
+    "deep": (2, 1), "deeper": (2, 1), "deepest": (2, 1),
+    "shallow": (2, -1), "shallower": (2, -1), "shallowest": (2, -1),
+})
+DISTANCE_ADJECTIVES: Final = MappingProxyType({
+    "nearest": -1, "closest": -1, "nearer": -1, "closer": -1, "near": -1, "nearby": -1,
+    "farthest": 1, "furthest": 1, "farther": 1, "further": 1, "far": 1, "distant": 1,
+})
+
+LEFT_WORDS: Final = frozenset({"left", "port", "portside", "anticlockwise", "counterclockwise"})
+RIGHT_WORDS: Final = frozenset({"right", "starboard", "clockwise"})
+
+# --- verb classes ----------------------------------------------------------------------------------
+VERBS: Final = MappingProxyType({
+    # turning
+    "turn": "turn", "rotate": "turn", "yaw": "turn", "veer": "turn", "bear": "turn", "steer": "turn",
+    "swing": "turn", "pivot": "turn", "spin": "turn", "bank": "turn", "wheel": "turn",
+    # travelling
+    "move": "go", "go": "go", "head": "go", "swim": "go", "travel": "go", "proceed": "go",
+    "advance": "go", "drive": "go", "cruise": "go", "continue": "go", "navigate": "go", "sail": "go",
+    "transit": "go", "glide": "go", "motor": "go", "progress": "go", "journey": "go", "pilot": "go",
+    "traverse": "go", "cross": "go", "pass": "go", "run": "go", "thread": "go", "get": "go",
+    "make": "go", "keep": "go", "push": "go", "explore": "go", "venture": "go", "steam": "go",
+    "come": "go", "walk": "go", "fly": "fly", "teleport": "fly", "jump": "fly", "climb": "rise",
+    "reach": "reach", "approach": "reach", "visit": "reach", "find": "reach", "locate": "reach",
+    "join": "reach", "rendezvous": "reach", "meet": "reach",
+    # depth
+    "dive": "dive", "descend": "dive", "sink": "dive", "submerge": "dive", "plunge": "dive",
+    "rise": "rise", "ascend": "rise", "surface": "surface", "emerge": "surface", "resurface": "surface",
+    "depth": "depth",
+    # sensing
+    "look": "look", "perceive": "look", "sense": "look", "scan": "look", "observe": "look",
+    "perception": "look", "ping": "look", "listen": "look", "watch": "look", "peek": "look",
+    "check": "check", "verify": "check", "ensure": "check", "confirm": "check", "test": "check",
+    "photograph": "photo", "photo": "photo", "snap": "photo", "shoot": "photo", "capture": "photo",
+    "picture": "photo", "image": "photo", "film": "photo", "record": "photo",
+    "inspect": "inspect", "examine": "inspect", "investigate": "inspect", "study": "inspect",
+    "assess": "inspect", "analyse": "inspect", "analyze": "inspect",
+    "survey": "survey", "map": "survey", "chart": "survey", "cover": "survey", "sweep": "survey",
+    "mow": "survey", "circle": "survey", "orbit": "survey", "encircle": "survey", "lawnmower": "survey",
+    "return": "return", "rtb": "return", "retreat": "return", "recover": "return", "home": "return",
+    "avoid": "avoid", "stay": "stay", "remain": "stay", "maintain": "stay", "hold": "stay",
+    "repeat": "repeat", "do": "do", "perform": "do", "execute": "do", "take": "take", "have": "do",
+    "hang": "turn", "please": "filler", "now": "filler",
+})
+# nouns that name the canyon region
+CANYON_NOUNS: Final = frozenset({
+    "canyon", "gorge", "trench", "ravine", "valley", "gully", "gulley", "chasm", "defile", "passage",
+    "channel", "gulch", "couloir", "crevasse", "fissure", "rift", "corridor", "narrows", "cleft",
+})
+ENTRY_WORDS: Final = frozenset({"entry", "entrance", "mouth", "start", "beginning", "opening", "inlet"})
+EXIT_WORDS: Final = frozenset({"exit", "end", "outlet", "far", "other", "finish", "outflow"})
+HOME_WORDS: Final = frozenset({
+    "home", "start", "base", "origin", "launch", "dock", "ship", "beginning", "deployment", "mothership",
+    "vessel", "boat", "recovery", "initial",
+})
+SURFACE_NOUNS: Final = frozenset({"surface", "top"})
+# nouns for underwater objects -> canonical word matched against landmark kind / id / description
+OBJECT_NOUNS: Final = MappingProxyType({
+    "reef": "reef", "reefs": "reef", "coral": "reef", "corals": "reef",
+    "wreck": "wreck", "wrecks": "wreck", "shipwreck": "wreck", "wreckage": "wreck", "hulk": "wreck",
+    "rock": "rock", "rocks": "rock", "boulder": "rock", "outcrop": "rock", "pinnacle": "rock",
+    "stone": "rock",
+    "pipeline": "pipeline", "pipe": "pipeline", "pipes": "pipeline", "cable": "cable",
+    "buoy": "buoy", "marker": "buoy", "float": "buoy",
+    "mooring": "mooring", "anchor": "anchor",
+    "beacon": "beacon", "transponder": "beacon", "pinger": "beacon",
+    "vent": "vent", "vents": "vent", "seep": "vent", "smoker": "vent",
+    "kelp": "kelp", "seagrass": "seagrass", "seamount": "seamount", "mound": "mound",
+    "sensor": "sensor", "station": "station", "instrument": "sensor", "lander": "lander",
+    "cave": "cave", "arch": "arch", "sponge": "sponge", "sponges": "sponge", "garden": "garden",
+    "object": "*", "objects": "*", "target": "*", "landmark": "*", "thing": "*", "feature": "*",
+    "structure": "*", "site": "*", "poi": "*",
+})
+AREA_NOUNS: Final = frozenset({
+    "area", "region", "zone", "seafloor", "seabed", "bottom", "floor", "patch", "square", "rectangle",
+    "box", "field", "sector", "grid", "vicinity", "surroundings", "neighbourhood", "neighborhood", "lawn",
+})
+PRONOUNS: Final = frozenset({"it", "there", "that", "this", "them", "those", "here", "yonder"})
+# destinations no underwater vehicle can reach
+IMPOSSIBLE_PLACES: Final = frozenset({
+    "moon", "mars", "space", "sky", "sun", "orbit", "jupiter", "venus", "stars", "star", "clouds",
+    "cloud", "heaven", "mountain", "mountains", "everest", "airport", "city", "desert", "volcano",
+    "paris", "london", "tokyo", "york", "kitchen", "shop", "store", "supermarket", "mall", "office",
+    "galaxy", "universe", "planet", "atmosphere", "air", "land", "highway", "road", "forest",
+})
+# well-known places deeper than any small AUV can go (depth in metres)
+DEEP_PLACES: Final = MappingProxyType({
+    "mariana": 10_935.0, "challenger": 10_935.0, "titanic": 3_800.0, "abyss": 4_000.0,
+    "abyssal": 4_000.0, "hadal": 6_000.0, "puerto": 8_400.0, "tonga": 10_800.0, "kermadec": 10_000.0,
+})
+IMPOSSIBLE_VERBS: Final = frozenset({"fly", "teleport", "jump"})
+CAMERA_NOUNS: Final = frozenset({
+    "photo", "photos", "photograph", "photographs", "picture", "pictures", "pic", "pics", "image",
+    "images", "snapshot", "snapshots", "shot", "shots", "snap", "frame", "still", "stills", "selfie",
+})
+LOOK_NOUNS: Final = frozenset({"look", "glance", "scan", "peek", "reading", "readings", "sweep"})
+OBSTACLE_NOUNS: Final = frozenset({
+    "obstacle", "obstacles", "clearance", "path", "way", "collision", "collisions", "walls", "wall",
+    "surroundings", "hazards", "hazard", "clear", "free",
+})
+FORWARD_WORDS: Final = frozenset({"forward", "forwards", "ahead", "straight", "onward", "onwards", "fwd", "on"})
+BACKWARD_WORDS: Final = frozenset({"backward", "backwards", "reverse", "astern", "backwards"})
+NEGATIONS: Final = frozenset({"not", "don't", "dont", "never", "no", "without", "avoid", "nor"})
+SLOW_WORDS: Final = frozenset({"slowly", "slow", "carefully", "gently", "cautiously"})
+FAST_WORDS: Final = frozenset({"fast", "quickly", "full", "max", "maximum", "top", "flank", "rapidly"})
+SEQUENCE_FILLERS: Final = frozenset({
+    "first", "firstly", "next", "finally", "lastly", "afterwards", "afterward", "subsequently", "also",
+    "then", "and", "please", "now", "okay", "ok", "kindly", "just", "immediately", "straightaway",
+})
+# words that show the sentence is about piloting the vehicle
+DOMAIN_HINTS: Final = frozenset(
+    set(VERBS) - {"make", "do", "get", "take", "have", "keep", "come", "please", "now", "find", "run",
+                  "record", "test", "picture", "image", "meet", "join", "sense", "watch", "listen", "film",
+                  "study", "cover", "map"}
+    | CANYON_NOUNS | set(OBJECT_NOUNS) - {"thing", "object", "objects", "target", "site", "float", "stone"}
+    | set(COMPASS) - AMBIGUOUS_COMPASS
+    | LEFT_WORDS | RIGHT_WORDS | FORWARD_WORDS - {"on", "straight"} | set(LENGTH_UNITS) - {"m", "mile"}
+    | {"depth", "deeper", "metres", "meters", "degrees", "auv", "vehicle", "sub", "submarine", "robot",
+       "seafloor", "seabed", "underwater", "ocean", "sea", "water", "dive", "photo", "picture", "heading"}
+    | CAMERA_NOUNS | {"walk", "run", "uturn", "opposite", "around", "twice", "thrice"}
+)
+# ordinary English words: never "corrected" into mission words
+COMMON_WORDS: Final = frozenset("""
+a an the to of in on at by for from with into onto toward towards through across along via over under
+up down out off about around near past behind beyond between among and or but then after before
+once when while until as so if is are be been being am was were it its it's i me my we us our you your
+he she they them their this that these those there here what which who whom whose where why how
+can could would should will shall may might must please let lets let's want wanted like need needs
+some any all each every both few more most much many other another such own same than too very
+just also still again ever even only quite rather really not no yes ok okay hey hi hello thanks
+thank sorry now soon later today tomorrow yesterday time times way bit little lot small big large
+long short high low new old good bad best worst great tiny huge slightly right left exactly roughly
+approximately around about some number back side sure whole make made get go going gone went take
+put set see seen show tell give let try use do does did done have has had having being say said
+me myself yourself itself himself herself ourselves themselves me mine yours hers ours theirs
+degree degrees metre metres meter meters mark point sandwich poem joke story weather pizza coffee
+song music dinner lunch breakfast email letter homework essay bed cake tea order draw paint sing dance
+capital france president stock market price news recipe help thing things stuff something anything
+everything nothing another one two three four five six seven eight nine ten deep deeper shallow
+until unless where's what's who's how's that's there's i'm you're we're they're can't won't don't
+doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
+""".split())

@@ -1,0 +1,1055 @@
+"""The offline interpreter: a deterministic semantic parser from English commands to a :class:`Goal`.
+
+Pipeline: tokenizer (normalisation, spelling correction against the vocabulary and the scene's
+words, number words) -> sequence split (``X and Y``, ``X then Y``, ``X, Y`` keep order; ``X after Y``
+puts Y first; ``after X, Y`` keeps order) -> one clause at a time: repetition suffix (``twice``,
+``thrice``, ``N times``), verb class, quantities with units, direction modifiers, and a reference
+resolver against the scene -> expansion into the ordered task list -> compass headings turned into
+relative turns using the running heading -> end state, start state and action set -> grounding.
+
+Manoeuvre grammar (a SCAN-like composition; "X" is any action):
+
+* ``turn left|right [A]`` (A defaults to 90°); ``turn around`` (no side) is a U-turn (turn right 180°);
+  ``turn opposite left`` = turn left twice; ``turn around left`` = turn left four times;
+* ``X left`` = turn left 90°, then X; ``X opposite left`` = turn left twice, then X;
+  ``X around left`` = four times (turn left, then X);
+* ``X twice`` / ``thrice`` / ``N times`` binds tighter than ``and`` / ``then`` / ``after``.
+
+Depth phrases: ``dive to D`` / ``rise to D`` are absolute depths, ``dive D deeper``, ``descend by D``,
+``rise by D`` are relative to the running depth.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from oceanchat.language import lexicon as lx
+from oceanchat.language.goal import (
+    NAVIGATION_ACTIONS,
+    PRIMITIVE_ACTIONS,
+    ChangeDepth,
+    Check,
+    Constraints,
+    EndState,
+    Goal,
+    GoalKind,
+    GoToLandmark,
+    GoToPosition,
+    InspectObject,
+    MoveForward,
+    Perception,
+    ReturnHome,
+    StartState,
+    Surface,
+    SurveyArea,
+    TakePhoto,
+    TransitCanyon,
+    TurnLeft,
+    TurnRight,
+)
+from oceanchat.language.scene import Landmark, Region, SceneSummary
+from oceanchat.language.tokens import Speller, Tok, base_vocabulary, tokenize
+
+MAX_TASKS = 200
+
+
+class _Clarify(Exception):
+    def __init__(self, question: str) -> None:
+        super().__init__(question)
+        self.question = question
+
+
+class _Refuse(Exception):
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class _Heading:
+    """Placeholder: turn to an absolute heading (degrees clockwise from north)."""
+
+    heading_deg: float
+    label: str
+
+
+@dataclass(frozen=True)
+class _RelDepth:
+    """Placeholder: change depth by ``delta_m`` (positive is deeper)."""
+
+    delta_m: float
+
+
+@dataclass
+class _Ctx:
+    scene: SceneSummary
+    last_landmark: str | None = None
+    prev_verb: str | None = None
+    prev_steps: list[Any] = field(default_factory=list)
+    constraints: dict[str, Any] = field(default_factory=dict)
+    no_go: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class _Target:
+    kind: str  # landmark | canyon | home | surface | area | impossible | deep | none
+    landmark: Landmark | None = None
+    region: Region | None = None
+    part: str | None = None  # canyon: entry | exit | None
+    word: str = ""
+    depth_m: float = 0.0
+
+
+_SEQ_WORDS = {"then", "and", "afterwards", "afterward", "next", "finally", "lastly", "subsequently"}
+_PREPS_TO = {"to", "towards", "toward", "into", "at", "near", "by", "onto", "for", "until", "till"}
+_PREPS_THROUGH = {"through", "thru", "across", "along", "via", "down", "up", "over", "past", "inside", "within"}
+_ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
+           "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
+           "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres"}
+
+
+class OfflineInterpreter:
+    """Deterministic natural-language -> :class:`Goal` parser (no network). Thread-safe: all state of
+    one call lives in a per-call context; the speller built here is read-only."""
+
+    name = "offline"
+
+    def __init__(self) -> None:
+        vocab = base_vocabulary()
+        self._speller = Speller(vocab, keep=lx.COMMON_WORDS)
+
+    # -- public -------------------------------------------------------------------------------------
+    def parse(self, command: str, scene: SceneSummary) -> Goal:
+        """Interpret ``command`` in ``scene``. Input checks are the caller's job (see ``interpret``)."""
+        scene_words = _scene_words(scene)
+        toks = tokenize(command, self._speller, protected=scene_words)
+        toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
+        toks = [t for t in toks if t.text != "please"]
+        ctx = _Ctx(scene=scene)
+        words = [t.text for t in toks]
+        try:
+            if not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
+                raise _Refuse(_offtopic_reason(command))
+            steps: list[Any] = []
+            for clause in _split_sequence(toks):
+                if not clause:
+                    continue
+                steps.extend(self._clause(clause, ctx))
+                if len(steps) > MAX_TASKS:
+                    raise _Refuse(f"the command expands to more than {MAX_TASKS} tasks; split it into shorter missions")
+            if not steps:
+                raise _Clarify("What should the vehicle do? I understood only constraints, not an action. "
+                               + _capabilities())
+            tasks = _resolve_relative(steps, scene)
+        except _Refuse as r:
+            return Goal.refusal(r.reason, reasoning="offline interpreter: " + "; ".join(ctx.notes) if ctx.notes else None)
+        except _Clarify as c:
+            return Goal.clarification(c.question)
+        constraints = Constraints(no_go_ids=sorted(set(ctx.no_go)), **ctx.constraints)
+        return build_goal(tasks, scene, constraints, reasoning="; ".join(ctx.notes) or None)
+
+    # -- clauses ------------------------------------------------------------------------------------
+    def _clause(self, toks: list[Tok], ctx: _Ctx) -> list[Any]:
+        words = [t.text for t in toks]
+        text = " ".join(words)
+        # strip leading fillers and politeness
+        while words and (words[0] in lx.SEQUENCE_FILLERS or words[0] in {"can", "could", "would", "will", "you",
+                                                                          "i", "want", "need", "like", "to",
+                                                                          "we", "let's", "lets", "us", "should",
+                                                                          "must", "i'd", "now", "auv", "vehicle",
+                                                                          "ecomapper", "robot", "hey", "then"}):
+            toks, words = toks[1:], words[1:]
+        if not words:
+            return []
+        reps, toks = _extract_repetition(toks)
+        words = [t.text for t in toks]
+        if not words:
+            if ctx.prev_steps:
+                return list(ctx.prev_steps) * (reps - 1) if reps > 1 else list(ctx.prev_steps)
+            raise _Clarify(f"What should be repeated in '{text}'?")
+        if words[0] in ("repeat", "again") or words[:2] in (["do", "it"], ["do", "that"], ["do", "this"]):
+            if not ctx.prev_steps:
+                raise _Clarify("There is nothing to repeat yet. What should the vehicle do?")
+            count = reps if words[0] == "repeat" and reps > 1 else max(reps, 1)
+            if words[0] == "repeat" and reps > 1:
+                return list(ctx.prev_steps) * (count - 1)
+            return list(ctx.prev_steps) * count
+        self._speed(toks, ctx)
+        negated = any(w in lx.NEGATIONS for w in words) or words[0] in {"avoid", "stay", "keep", "remain"} and (
+            "away" in words or "clear" in words or "out" in words)
+        verb = _verb_class(words)
+        if negated or verb in {"avoid", "stay"}:
+            handled = self._constraint_clause(toks, ctx, negated)
+            if handled is not None:
+                ctx.prev_verb = None
+                return handled
+        if verb is None:
+            if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
+                    t.is_num for t in toks):
+                verb = ctx.prev_verb or ("turn" if _side(words) else "go")
+            elif any(w in lx.CANYON_NOUNS for w in words):
+                verb = "go"
+            elif any(w in lx.CAMERA_NOUNS for w in words):
+                verb = "photo"
+            else:
+                if any(w in lx.DOMAIN_HINTS for w in words):
+                    raise _Clarify(f"I did not understand '{text}'. " + _capabilities())
+                raise _Refuse(f"'{text}' is not something the vehicle can do. " + _capabilities())
+        handler = getattr(self, f"_v_{verb}")
+        steps: list[Any] = handler(toks, words, ctx)
+        ctx.prev_verb = verb
+        ctx.prev_steps = list(steps)
+        out = list(steps) * reps
+        if reps > 1:
+            ctx.notes.append(f"'{text}': repeated {reps} times")
+        return out
+
+    # -- speed and constraints ------------------------------------------------------------------
+    def _speed(self, toks: list[Tok], ctx: _Ctx) -> None:
+        env = ctx.scene.envelope
+        words = [t.text for t in toks]
+        speed: float | None = None
+        for i, t in enumerate(toks):
+            if t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS:
+                speed = float(t.num or 0.0) * lx.SPEED_UNITS[toks[i + 1].text]
+        if speed is None:
+            if any(w in lx.SLOW_WORDS for w in words):
+                speed = round(0.5 * env.cruise_speed_m_s, 3)
+                ctx.notes.append(f"'slowly' taken as {speed:g} m/s")
+            elif "speed" in words and any(w in lx.FAST_WORDS for w in words) or "quickly" in words:
+                speed = env.max_speed_m_s
+            elif "cruise" in words and "speed" in words:
+                speed = env.cruise_speed_m_s
+        if speed is not None:
+            if speed <= 0.0 or speed > env.max_speed_m_s:
+                raise _Refuse(f"a speed of {speed:.2f} m/s is outside the vehicle's envelope "
+                              f"(0, {env.max_speed_m_s:g}] m/s")
+            ctx.constraints["speed_m_s"] = round(speed, 3)
+
+    def _constraint_clause(self, toks: list[Tok], ctx: _Ctx, negated: bool) -> list[Any] | None:
+        words = [t.text for t in toks]
+        env = ctx.scene.envelope
+        qty = _length(toks)
+        if any(w in {"seabed", "seafloor", "bottom", "floor", "altitude", "ground"} for w in words) and qty:
+            ctx.constraints["min_altitude_m"] = qty
+            return []
+        deeper_than = ("deeper" in words or "below" in words or "exceed" in words or "beyond" in words
+                       or "max" in words or "maximum" in words)
+        shallower_than = "shallower" in words or "above" in words
+        if qty is not None and ("depth" in words or deeper_than or shallower_than):
+            if (negated and deeper_than) or (not negated and shallower_than) or "max" in words or "maximum" in words:
+                ctx.constraints["max_depth_m"] = min(qty, env.depth_rating_m)
+                if qty > env.depth_rating_m:
+                    ctx.notes.append(f"depth limit {qty:g} m capped at the {env.depth_rating_m:g} m rating")
+            else:
+                if qty > env.depth_rating_m:
+                    raise _Refuse(f"staying below {qty:g} m is outside the depth rating of {env.depth_rating_m:g} m")
+                ctx.constraints["min_depth_m"] = qty
+            return []
+        if negated or words[0] in {"avoid", "stay", "keep", "remain"}:
+            target = _resolve_target(toks, ctx, required=False)
+            if target.kind == "landmark" and target.landmark is not None:
+                ctx.no_go.append(target.landmark.id)
+                return []
+            if target.kind == "canyon" and target.region is not None:
+                ctx.no_go.append(target.region.id)
+                return []
+            if any(w in lx.OBSTACLE_NOUNS for w in words):
+                ctx.notes.append("obstacle avoidance is always on (check action)")
+                return []
+            if negated:
+                ctx.notes.append(f"ignored negated clause '{' '.join(words)}'")
+                return []
+        return None
+
+    # -- verb handlers --------------------------------------------------------------------------
+    def _v_turn(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        side = _side(words)
+        angle = _angle(toks)
+        if "quarter" in words:
+            angle = 90.0
+        if "half" in words or (0.5 in [t.num for t in toks] and "turn" in words and angle == 0.5):
+            angle = 180.0
+        if any(w in {"full", "complete", "circle", "360"} for w in words) and angle is None:
+            angle = 360.0
+        heading = _compass(toks, words, allow_letters=True)
+        if heading is not None and side is None:
+            return [_Heading(heading[0], heading[1])]
+        target = _resolve_target(toks, ctx, required=False) if ("to" in words or "towards" in words
+                                                                  or "toward" in words or "face" in words) else None
+        if side is None and target is not None and target.kind in {"landmark", "canyon"}:
+            pos = _target_position(target)
+            if pos is not None:
+                b = _bearing_deg(ctx.scene.position_ned_m, pos)
+                return [_Heading(b, target.landmark.id if target.landmark else "canyon")]
+        if side is None:
+            if "around" in words or "about" in words or "uturn" in words or "back" in words or angle == 180.0:
+                return [TurnRight(angle_deg=180.0)]
+            if angle is not None:
+                raise _Clarify(f"Turn {angle:g} degrees to the left (port) or to the right (starboard)?")
+            raise _Clarify("Which way should the vehicle turn: left (port) or right (starboard), and by how much?")
+        turn = TurnLeft if side == "left" else TurnRight
+        if angle is not None and not (0.0 < angle <= 360.0):
+            raise _Refuse(f"a turn of {angle:g} degrees is outside the allowed range (0, 360] degrees")
+        one = turn(angle_deg=round(angle if angle is not None else 90.0, 3))
+        if "opposite" in words:
+            return [one, one]
+        if "around" in words:
+            return [one] * 4
+        return [one]
+
+    def _v_go(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        env = ctx.scene.envelope
+        if any(w in lx.BACKWARD_WORDS for w in words) or ("back" in words and _length(toks) is not None
+                                                          and not _has_home(words)):
+            raise _Refuse("the vehicle cannot move backwards (it has no reverse thrust for manoeuvring); "
+                          "ask it to turn around and move forward instead")
+        if "up" in words and not any(w in lx.CANYON_NOUNS for w in words) and ("surface" in words
+                                                                             or _length(toks) is not None):
+            return self._v_rise(toks, words, ctx)
+        if ("down" in words or "deeper" in words) and not any(w in lx.CANYON_NOUNS for w in words) and _length(
+                toks) is not None:
+            return self._v_dive(toks, words, ctx)
+        if "depth" in words:
+            return self._v_dive(toks, words, ctx)
+        if "surface" in words:
+            return [Surface()]
+        if "back" in words and (_has_home(words) or len([w for w in words if w not in lx.COMMON_WORDS]) <= 1):
+            target = _resolve_target(toks, ctx, required=False)
+            if target.kind == "landmark" and target.landmark is not None:
+                return self._goto_landmark(target.landmark, ctx)
+            return [ReturnHome()]
+        target = _resolve_target(toks, ctx, required=False)
+        dist = _length(toks)
+        if target.kind == "impossible":
+            raise _Refuse(f"the vehicle is an underwater vehicle; it cannot go to the {target.word}")
+        if target.kind == "deep":
+            raise _Refuse(f"the {target.word} lies at about {target.depth_m:g} m, beyond the vehicle's depth rating "
+                          f"of {env.depth_rating_m:g} m")
+        if target.kind == "home":
+            return [ReturnHome()]
+        if target.kind == "canyon" and target.region is not None:
+            region = target.region
+            if target.part == "entry" or ("into" in words or "enter" in words) and target.part is None and not (
+                    set(words) & _PREPS_THROUGH):
+                if region.entry_ned_m is None:
+                    raise _Clarify(f"The entry of '{region.id}' is not known. Where should the vehicle go?")
+                return [GoToPosition(position_ned_m=[round(float(x), 3) for x in region.entry_ned_m])]
+            return [TransitCanyon(region_id=region.id)]
+        if target.kind == "landmark" and target.landmark is not None:
+            if "around" in words and _side(words) is None:
+                return [SurveyArea(target_id=target.landmark.id)]
+            return self._goto_landmark(target.landmark, ctx)
+        if target.kind == "area":
+            return [SurveyArea()]
+        if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here"}:
+            _resolve_target(toks, ctx, required=True)
+        heading = _compass(toks, words, allow_letters=words[0] in {"head", "go", "steer"} or "due" in words)
+        if dist is not None and dist > env.max_range_m:
+            raise _Refuse(f"{dist:g} m is beyond the vehicle's range of about {env.max_range_m / 1000:.0f} km "
+                          f"({env.endurance_h:g} h at {env.cruise_speed_m_s:g} m/s)")
+        if dist is not None and dist <= 0.0:
+            raise _Refuse(f"a distance of {dist:g} m does not move the vehicle; give a positive distance")
+        move = MoveForward(distance_m=dist)
+        if heading is not None:
+            return [_Heading(heading[0], heading[1]), move]
+        return _modified([move], words)
+
+    def _goto_landmark(self, lm: Landmark, ctx: _Ctx) -> list[Any]:
+        ctx.last_landmark = lm.id
+        return [GoToLandmark(landmark_id=lm.id)]
+
+    def _v_reach(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        return self._v_go(toks, words, ctx)
+
+    def _v_fly(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if words[0] == "fly" or "fly" in words and not ({"teleport", "walk", "jump"} & set(words)):
+            target = _resolve_target(toks, ctx, required=False)
+            if target.kind in {"impossible", "none", "deep"} and not any(w in lx.CANYON_NOUNS for w in words):
+                raise _Refuse("the vehicle is an underwater vehicle: it cannot fly"
+                              + (f" to the {target.word}" if target.word else ""))
+            return self._v_go(toks, words, ctx)
+        verb = next(w for w in words if w in lx.IMPOSSIBLE_VERBS)
+        raise _Refuse(f"the vehicle cannot {verb}; it can move forward, turn, change depth, look, check and "
+                      "take photos")
+
+    def _v_dive(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        env = ctx.scene.envelope
+        target = _resolve_target(toks, ctx, required=False)
+        if target.kind == "deep":
+            raise _Refuse(f"the {target.word} lies at about {target.depth_m:g} m, beyond the vehicle's depth rating "
+                          f"of {env.depth_rating_m:g} m")
+        d = _length(toks)
+        if d is None:
+            if target.kind == "landmark" and target.landmark is not None:
+                return [ChangeDepth(depth_m=round(float(target.landmark.position_ned_m[2]), 3))]
+            raise _Clarify(f"To what depth should the vehicle go? Its depth rating is {env.depth_rating_m:g} m.")
+        relative = any(w in {"by", "deeper", "more", "further", "another", "extra", "additional"} for w in words) \
+            and "to" not in words
+        sign = -1.0 if _verb_class(words) == "rise" or "up" in words or "shallower" in words else 1.0
+        if relative:
+            return [_RelDepth(sign * d)]
+        return [_depth_task(d, env.depth_rating_m)]
+
+    def _v_rise(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if "surface" in words or "top" in words:
+            return [Surface()]
+        if _length(toks) is None:
+            raise _Clarify("To what depth should the vehicle rise? Say 'surface' to go to the surface.")
+        return self._v_dive(toks, words, ctx)
+
+    def _v_surface(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        return [Surface()]
+
+    def _v_depth(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        return self._v_dive(toks, words, ctx)
+
+    def _v_look(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        target = _resolve_target(toks, ctx, required=False)
+        if target.kind == "landmark" and target.landmark is not None and not (
+                "around" in words and _side(words)):
+            return self._inspect(target.landmark, ctx)
+        if words[0] == "scan" and target.kind == "area":
+            return [SurveyArea(**_survey_dims(toks))]
+        base: list[Any] = [Perception()]
+        if "around" in words and _side(words) is None:
+            return base
+        return _modified(base, words)
+
+    def _v_check(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if not any(w in lx.OBSTACLE_NOUNS for w in words):
+            target = _resolve_target(toks, ctx, required=False)
+            if target.kind == "landmark" and target.landmark is not None:
+                return self._inspect(target.landmark, ctx)
+        return _modified([Check()], words)
+
+    def _inspect(self, lm: Landmark, ctx: _Ctx) -> list[Any]:
+        ctx.last_landmark = lm.id
+        return [InspectObject(landmark_id=lm.id)]
+
+    def _v_inspect(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        target = _resolve_target(toks, ctx, required=True)
+        if target.kind == "landmark" and target.landmark is not None:
+            return self._inspect(target.landmark, ctx)
+        if target.kind == "canyon" and target.region is not None:
+            return [SurveyArea(target_id=target.region.id, **_survey_dims(toks))]
+        raise _Clarify("Which object should the vehicle inspect? Known objects: " + _object_list(ctx.scene))
+
+    def _v_photo(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if not ctx.scene.envelope.has_camera:
+            raise _Refuse("the vehicle has no camera")
+        count = 1
+        for i, t in enumerate(toks):
+            if t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.CAMERA_NOUNS:
+                count = int(t.num or 1)
+        if count < 1 or count > MAX_TASKS:
+            raise _Refuse(f"{count} photos is outside the allowed range [1, {MAX_TASKS}]")
+        shots: list[Any] = [TakePhoto()] * count
+        if any(w in {"of", "at"} for w in words) or words[0] in {"photograph", "photo", "picture", "image"}:
+            target = _resolve_target(toks, ctx, required=False)
+            if target.kind == "landmark" and target.landmark is not None:
+                if ctx.last_landmark == target.landmark.id and ctx.prev_steps:
+                    return shots
+                return [*self._goto_landmark(target.landmark, ctx), *shots]
+            if target.kind == "canyon" and target.region is not None and target.part == "exit":
+                return [TransitCanyon(region_id=target.region.id), *shots]
+        return _modified(shots, words)
+
+    def _v_survey(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        target = _resolve_target(toks, ctx, required=False)
+        dims = _survey_dims(toks)
+        if target.kind == "landmark" and target.landmark is not None:
+            ctx.last_landmark = target.landmark.id
+            return [SurveyArea(target_id=target.landmark.id, **dims)]
+        if target.kind == "canyon" and target.region is not None:
+            return [SurveyArea(target_id=target.region.id, **dims)]
+        if target.kind in {"impossible", "deep"}:
+            raise _Refuse(f"the vehicle cannot survey the {target.word}")
+        return [SurveyArea(**dims)]
+
+    def _v_return(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if "surface" in words:
+            return [Surface()]
+        target = _resolve_target(toks, ctx, required=False)
+        if target.kind == "landmark" and target.landmark is not None:
+            return self._goto_landmark(target.landmark, ctx)
+        return [ReturnHome()]
+
+    def _v_avoid(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        raise _Clarify(f"What should the vehicle avoid in '{' '.join(words)}'? Known objects: "
+                       + _object_list(ctx.scene))
+
+    def _v_stay(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        d = _length(toks)
+        if d is not None:
+            return [_depth_task(d, ctx.scene.envelope.depth_rating_m)]
+        raise _Clarify(f"I did not understand '{' '.join(words)}'. " + _capabilities())
+
+    def _v_repeat(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        return list(ctx.prev_steps)
+
+
+# --- helpers ---------------------------------------------------------------------------------------
+
+
+def _depth_task(d: float, rating_m: float) -> Any:
+    if d < 0.0:
+        raise _Refuse(f"a depth of {d:g} m is above the surface; depths are in [0, {rating_m:g}] m")
+    if d > rating_m:
+        raise _Refuse(f"a depth of {d:g} m is beyond the vehicle's depth rating of {rating_m:g} m")
+    return Surface() if d == 0.0 else ChangeDepth(depth_m=round(d, 3))
+
+
+def _modified(base: list[Any], words: Sequence[str]) -> list[Any]:
+    """Apply the SCAN-like direction modifiers: X left / X opposite left / X around left."""
+    side = _side(words)
+    if side is None:
+        return base
+    turn: Any = TurnLeft() if side == "left" else TurnRight()
+    if "opposite" in words:
+        return [turn, turn, *base]
+    if "around" in words:
+        return [turn, *base] * 4
+    return [turn, *base]
+
+
+def _side(words: Sequence[str]) -> str | None:
+    for w in words:
+        if w in lx.LEFT_WORDS:
+            return "left"
+        if w in lx.RIGHT_WORDS:
+            return "right"
+    return None
+
+
+def _has_home(words: Sequence[str]) -> bool:
+    return any(w in lx.HOME_WORDS for w in words) or "started" in words
+
+
+_VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go"}
+
+
+def _verb_class(words: Sequence[str]) -> str | None:
+    """The clause's verb class, looking through light verbs ('take a photo', 'do a survey')."""
+    ws = list(words)
+    for i, w in enumerate(ws):
+        if w not in lx.VERBS or lx.VERBS[w] == "filler":
+            continue
+        cls = lx.VERBS[w]
+        rest = ws[i + 1:]
+        if w == "take":
+            if any(x in lx.CAMERA_NOUNS for x in rest[:4]):
+                return "photo"
+            if "look" in rest[:4]:
+                return "inspect" if any(x in {"at", "closer"} for x in rest) else "look"
+            if rest[:1] in (["me"], ["us"]):
+                return "go"
+            continue
+        if w in {"make", "do", "perform", "have", "execute", "hang"}:
+            if any(x in {"turn", "uturn"} or x in lx.LEFT_WORDS or x in lx.RIGHT_WORDS for x in rest[:4]):
+                return "turn"
+            if rest[:2] == ["your", "way"]:
+                return "go"
+            continue
+        if w == "come" and rest[:1] == ["up"]:
+            return "rise"
+        if w in {"come", "go", "head", "turn", "swim", "move", "get"} and rest[:1] == ["back"]:
+            return "turn" if w == "turn" else "go"
+        if w in {"come", "go", "head"} and rest[:1] == ["home"]:
+            return "return"
+        if w == "look" and rest[:1] in (["at"], ["over"]):
+            return "inspect"
+        if w == "check" and rest[:1] == ["out"]:
+            return "inspect"
+        if w == "home" and i > 0:
+            continue
+        if w in {"surface"} and i > 0 and ws[i - 1] in {"the", "to"}:
+            return "go" if i == 1 else _verb_class(ws[:i - 1]) or "surface"
+        if w == "depth" and i > 0:
+            continue
+        if w in _VERB_SKIP:
+            # a light verb: prefer a content verb later in the clause ("get to", "keep going")
+            later = [lx.VERBS[x] for x in rest if x in lx.VERBS and x not in _VERB_SKIP
+                     and lx.VERBS[x] not in {"filler", "return"} and x not in {"depth", "record", "home"}]
+            if w in {"go", "come"} and later and later[0] in {"dive", "rise", "surface", "return", "turn"}:
+                return later[0]
+            if w in {"go", "come", "get", "keep", "make"}:
+                return "go"
+            if later:
+                return later[0]
+            continue
+        return cls
+    return None
+
+
+def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
+    """Find 'twice' / 'thrice' / 'N times' / 'once' in a clause; return the count and the rest."""
+    reps = 1
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        t = toks[i]
+        if t.num is None and t.text in lx.REPEAT_WORDS:
+            reps *= lx.REPEAT_WORDS[t.text]
+            i += 1
+            continue
+        if t.is_num and i + 1 < len(toks) and toks[i + 1].text in {"times", "x"}:
+            n = float(t.num or 0.0)
+            if not n.is_integer() or n < 1:
+                raise _Refuse(f"cannot repeat an action {n:g} times; give a whole number of at least 1")
+            if n > MAX_TASKS:
+                raise _Refuse(f"repeating {n:g} times is more than the {MAX_TASKS} tasks one mission may hold")
+            reps *= int(n)
+            i += 2
+            continue
+        if t.text == "again":
+            i += 1
+            continue
+        out.append(t)
+        i += 1
+    return reps, out
+
+
+def _split_sequence(toks: list[Tok]) -> list[list[Tok]]:
+    """Split on the connectives and order the clauses ('X after Y' -> Y, X; 'after X, Y' -> X, Y)."""
+    if toks and toks[0].text in {"after", "once", "when"}:
+        toks = toks[1:]
+        leading_after = True
+    else:
+        leading_after = False
+    # 'after' with lowest precedence: A after B after C -> C, B, A
+    parts: list[list[Tok]] = [[]]
+    for i, t in enumerate(toks):
+        nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if (t.text == "after" and not leading_after and nxt not in {"that", "this", "which", "it"}
+                and parts[-1]):
+            parts.append([])
+        else:
+            parts[-1].append(t)
+    ordered = list(reversed(parts))
+    out: list[list[Tok]] = []
+    for part in ordered:
+        out.extend(_split_connectives(part))
+    return out
+
+
+def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
+    clauses: list[list[Tok]] = [[]]
+    i = 0
+    while i < len(toks):
+        t = toks[i]
+        w = t.text
+        nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if t.is_punct or w in _SEQ_WORDS or w == "before" or (w == "after" and nxt in {"that", "this", "which",
+                                                                                        "it"}):
+            if w == "after":
+                i += 1  # skip 'that'
+            if clauses[-1]:
+                clauses.append([])
+            i += 1
+            continue
+        clauses[-1].append(t)
+        i += 1
+    return [c for c in clauses if c]
+
+
+def _length(toks: Sequence[Tok]) -> float | None:
+    """First number followed by a length unit (or a bare number not followed by another unit), metres."""
+    for i, t in enumerate(toks):
+        if not t.is_num:
+            continue
+        nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if nxt in lx.LENGTH_UNITS:
+            return round(float(t.num or 0.0) * lx.LENGTH_UNITS[nxt], 3)
+    for i, t in enumerate(toks):
+        if not t.is_num:
+            continue
+        nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        prev = toks[i - 1].text if i > 0 else ""
+        if nxt in lx.ANGLE_UNITS or nxt in lx.SPEED_UNITS or nxt in {"times", "x", "by", "photos", "pictures"} \
+                or nxt in lx.CAMERA_NOUNS or prev in {"heading", "bearing", "reef", "wreck", "rock"}:
+            continue
+        if nxt == "percent":
+            continue
+        return round(float(t.num or 0.0), 3)
+    return None
+
+
+def _angle(toks: Sequence[Tok]) -> float | None:
+    for i, t in enumerate(toks):
+        if t.is_num:
+            nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+            if nxt in lx.ANGLE_UNITS:
+                return float(t.num or 0.0) * lx.ANGLE_UNITS[nxt]
+            if nxt in lx.LENGTH_UNITS or nxt in lx.SPEED_UNITS or nxt in {"times", "x"}:
+                continue
+            return float(t.num or 0.0)
+    return None
+
+
+def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool) -> tuple[float, str] | None:
+    """An absolute heading: 'north', 'NE', 'heading 045', 'bearing 270 degrees'."""
+    for i, w in enumerate(words):
+        if w in {"heading", "bearing"} and i + 1 < len(toks) and toks[i + 1].is_num:
+            return float(toks[i + 1].num or 0.0) % 360.0, f"heading {toks[i + 1].text}"
+    for i, w in enumerate(words):
+        if w in lx.COMPASS and (w not in lx.AMBIGUOUS_COMPASS or allow_letters):
+            nxt = words[i + 1] if i + 1 < len(words) else ""
+            prev = words[i - 1] if i > 0 else ""
+            if nxt in lx.OBJECT_NOUNS or nxt in lx.CANYON_NOUNS or nxt == "of" or prev == "the":
+                continue  # 'the north reef', 'north of the wreck'
+            return float(lx.COMPASS[w]), w
+    return None
+
+
+def _survey_dims(toks: Sequence[Tok]) -> dict[str, float]:
+    words = [t.text for t in toks]
+    nums = [(i, float(t.num or 0.0)) for i, t in enumerate(toks) if t.is_num]
+    dims: dict[str, float] = {}
+    for k, (i, v) in enumerate(nums):
+        nxt = words[i + 1] if i + 1 < len(words) else ""
+        after = words[i + 2] if i + 2 < len(words) else ""
+        if nxt == "by" and k + 1 < len(nums) or nxt in lx.LENGTH_UNITS and after == "by" and k + 1 < len(nums):
+            dims["width_m"] = v
+            dims["length_m"] = nums[k + 1][1]
+            break
+    for i, w in enumerate(words):
+        if w in {"spacing", "apart", "spaced"}:
+            near = [v for j, v in nums if abs(j - i) <= 3]
+            if near:
+                dims["track_spacing_m"] = near[-1] if w != "spacing" else near[0]
+        if w == "radius":
+            near = [v for j, v in nums if abs(j - i) <= 4]
+            if near:
+                dims["width_m"] = dims["length_m"] = 2 * near[0]
+    if "width_m" not in dims:
+        sizes = [v for j, v in nums if "track_spacing_m" not in dims or v != dims["track_spacing_m"]]
+        if sizes:
+            dims["width_m"] = dims["length_m"] = sizes[0]
+    return dims
+
+
+def _scene_words(scene: SceneSummary) -> set[str]:
+    words: set[str] = set()
+    for lm in scene.landmarks:
+        words.add(lm.id.lower())
+        words.update(_words_of(lm.id) | _words_of(lm.kind) | _words_of(lm.description))
+    for r in scene.regions:
+        words.add(r.id.lower())
+        words.update(_words_of(r.id) | _words_of(r.kind))
+    return {w for w in words if len(w) > 2}
+
+
+def _words_of(text: str) -> set[str]:
+    import re
+
+    return set(re.findall(r"[a-z]+", text.lower()))
+
+
+def _canon(word: str) -> str:
+    return lx.OBJECT_NOUNS.get(word, word)
+
+
+def _landmark_words(lm: Landmark) -> set[str]:
+    ws = _words_of(lm.id) | _words_of(lm.kind)
+    return ws | {_canon(w) for w in ws}
+
+
+def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
+    """Find what a clause refers to, against the scene."""
+    scene = ctx.scene
+    words = [t.text for t in toks]
+    wset = set(words)
+    for w in words:
+        if w in lx.DEEP_PLACES:
+            return _Target("deep", word=w if w != "challenger" else "challenger deep", depth_m=lx.DEEP_PLACES[w])
+    for w in words:
+        if w in lx.IMPOSSIBLE_PLACES and not (w == "land" and "on" not in wset and "to" not in wset):
+            return _Target("impossible", word=w)
+    # explicit ids
+    for lm in scene.landmarks:
+        if lm.id.lower() in wset:
+            return _Target("landmark", landmark=lm)
+    for r in scene.regions:
+        if r.id.lower() in wset and r.kind == "canyon":
+            return _Target("canyon", region=r, part=_canyon_part(words))
+    if wset & lx.CANYON_NOUNS:
+        canyons = scene.canyons()
+        if not canyons:
+            raise _Clarify("There is no canyon in the scene summary. Known places: " + _object_list(scene))
+        if len(canyons) > 1:
+            picked = [c for c in canyons if _words_of(c.id) & wset]
+            if len(picked) != 1:
+                raise _Clarify("Which canyon: " + ", ".join(c.id for c in canyons) + "?")
+            canyons = tuple(picked)
+        return _Target("canyon", region=canyons[0], part=_canyon_part(words))
+    if wset & {"home", "base", "origin", "launch", "dock", "mothership"} or (
+            wset & {"start", "beginning", "started", "deployment", "initial"} and not wset & lx.CANYON_NOUNS):
+        return _Target("home")
+    if "surface" in wset:
+        return _Target("surface")
+    # object nouns (and the scene's own words) -> candidates
+    heads = [w for w in words if w in lx.OBJECT_NOUNS]
+    scene_nouns = [w for w in words if w not in lx.COMMON_WORDS and w not in lx.VERBS and w not in lx.COMPASS
+                   and w not in lx.SPATIAL_ADJECTIVES and w not in lx.DISTANCE_ADJECTIVES
+                   and any(w in _landmark_words(lm) for lm in scene.landmarks)]
+    if heads or scene_nouns:
+        head = _canon(heads[-1]) if heads else scene_nouns[-1]
+        if head == "*":
+            cands = list(scene.landmarks)
+        else:
+            cands = [lm for lm in scene.landmarks if head in _landmark_words(lm)
+                     or head in _words_of(lm.description)]
+        if not cands:
+            noun = heads[-1] if heads else head
+            raise _Clarify(f"There is no {noun} in the scene summary. Known objects: {_object_list(scene)}. "
+                           "Which one do you mean?")
+        lm = _disambiguate(cands, toks, ctx)
+        return _Target("landmark", landmark=lm)
+    if wset & lx.AREA_NOUNS:
+        return _Target("area")
+    if wset & lx.PRONOUNS and (wset & _PREPS_TO or words[0] in {"inspect", "photograph", "examine", "survey"}
+                               or required or {"at", "of"} & wset):
+        if ctx.last_landmark is not None:
+            lm2 = scene.landmark(ctx.last_landmark)
+            if lm2 is not None:
+                return _Target("landmark", landmark=lm2)
+        raise _Clarify("Where do you mean by '" + next(w for w in words if w in lx.PRONOUNS) + "'? Known objects: "
+                       + _object_list(scene))
+    if required:
+        raise _Clarify("Which object do you mean? Known objects: " + _object_list(scene))
+    return _Target("none")
+
+
+def _canyon_part(words: Sequence[str]) -> str | None:
+    ws = set(words)
+    if ws & {"exit", "end", "outlet", "finish", "outflow"} or ("other" in ws and "side" in ws) or (
+            "far" in ws and ("end" in ws or "side" in ws)):
+        return "exit"
+    if ws & {"entry", "entrance", "mouth", "beginning", "opening", "inlet"} or "start" in ws:
+        return "entry"
+    return None
+
+
+def _disambiguate(cands: list[Landmark], toks: Sequence[Tok], ctx: _Ctx) -> Landmark:
+    if len(cands) == 1:
+        return cands[0]
+    words = [t.text for t in toks]
+    # 'reef 2' / 'reef two' -> id ending in 2
+    for i, t in enumerate(toks):
+        if t.is_num and i > 0 and toks[i - 1].text in lx.OBJECT_NOUNS:
+            n = str(int(t.num or 0))
+            hit = [lm for lm in cands if lm.id.rstrip().split("_")[-1] == n or lm.id.endswith(n)]
+            if len(hit) == 1:
+                return hit[0]
+    # descriptive words that tell candidates apart
+    desc_hits = None
+    for w0 in words:
+        w = _ADJ_SYNONYMS.get(w0, w0)
+        if w in _FUNCTION_WORDS or w in lx.OBJECT_NOUNS or w in lx.SPATIAL_ADJECTIVES or w in lx.DISTANCE_ADJECTIVES:
+            continue
+        hit = [lm for lm in cands if w in _words_of(lm.description) or w in _words_of(lm.id)]
+        if 0 < len(hit) < len(cands):
+            desc_hits = hit if desc_hits is None else [lm for lm in desc_hits if lm in hit]
+    if desc_hits and len(desc_hits) == 1:
+        return desc_hits[0]
+    pool = desc_hits or cands
+    for w in words:
+        if w in lx.SPATIAL_ADJECTIVES:
+            axis, sign = lx.SPATIAL_ADJECTIVES[w]
+            return max(pool, key=lambda lm: sign * float(lm.position_ned_m[axis]))
+        if w in lx.DISTANCE_ADJECTIVES:
+            sign = lx.DISTANCE_ADJECTIVES[w]
+            pos = ctx.scene.position_ned_m
+            return max(pool, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m - pos)))
+        if w in lx.ORDINALS:
+            ordered = sorted(pool, key=lambda lm: lm.id)
+            k = lx.ORDINALS[w]
+            if k == -1 or k <= len(ordered):
+                return ordered[k - 1] if k > 0 else ordered[-1]
+    if len(pool) == 1:
+        return pool[0]
+    options = "; ".join(f"{lm.id} ({_describe(lm, ctx.scene)})" for lm in pool)
+    noun = next((w for w in words if w in lx.OBJECT_NOUNS), "object")
+    raise _Clarify(f"There are {len(pool)} matches for '{noun}': {options}. Which one do you mean?")
+
+
+_ADJ_SYNONYMS = {"big": "large", "huge": "large", "bigger": "large", "biggest": "large", "largest": "large",
+                 "little": "small", "tiny": "small", "smaller": "small", "smallest": "small", "wooden": "wooden",
+                 "tallest": "tall", "high": "tall"}
+_FUNCTION_WORDS = frozenset({"the", "a", "an", "to", "of", "at", "in", "on", "by", "and", "go", "move", "one",
+                             "that", "this", "with", "for", "near", "towards", "toward", "into", "then", "please"})
+
+
+def _describe(lm: Landmark, scene: SceneSummary) -> str:
+    d = lm.position_ned_m - scene.position_ned_m
+    dist = math.hypot(float(d[0]), float(d[1]))
+    b = _bearing_deg(scene.position_ned_m, lm.position_ned_m)
+    names = ("north", "northeast", "east", "southeast", "south", "southwest", "west", "northwest")
+    where = f"{dist:.0f} m {names[int((b + 22.5) // 45) % 8]}, {float(lm.position_ned_m[2]):.0f} m deep"
+    return f"{lm.description}, {where}" if lm.description else where
+
+
+def _object_list(scene: SceneSummary) -> str:
+    items = [f"{lm.id} ({lm.kind})" for lm in scene.landmarks] + [f"{r.id} ({r.kind})" for r in scene.regions]
+    return ", ".join(items) if items else "none"
+
+
+def _target_position(t: _Target) -> np.ndarray | None:
+    if t.landmark is not None:
+        return t.landmark.position_ned_m
+    if t.region is not None:
+        return t.region.entry_ned_m if t.part != "exit" else t.region.exit_ned_m
+    return None
+
+
+def _bearing_deg(a: np.ndarray, b: np.ndarray) -> float:
+    return math.degrees(math.atan2(float(b[1] - a[1]), float(b[0] - a[0]))) % 360.0
+
+
+def _capabilities() -> str:
+    return ("I can: move forward [distance], turn left/right [angle], dive or rise to a depth, surface, look "
+            "(perception), check for obstacles, take photos, go to or inspect a named object, survey an area, "
+            "navigate through the canyon and return home.")
+
+
+def _offtopic_reason(command: str) -> str:
+    short = command.strip()
+    if len(short) > 60:
+        short = short[:57] + "..."
+    return f"'{short}' is off-topic: I only pilot the underwater vehicle. " + _capabilities()
+
+
+# --- expansion: headings, relative depths, end state ----------------------------------------------
+
+
+def _resolve_relative(steps: list[Any], scene: SceneSummary) -> list[Any]:
+    """Replace heading and relative-depth placeholders using the running heading / depth."""
+    heading = scene.heading_deg
+    depth = float(scene.position_ned_m[2])
+    pos = np.array(scene.position_ned_m, dtype=float)
+    known_heading = True
+    out: list[Any] = []
+    for s in steps:
+        if isinstance(s, _Heading):
+            if not known_heading:
+                raise _Clarify(f"After the previous task the heading is not known; turn left or right instead of "
+                               f"'{s.label}'.")
+            delta = (s.heading_deg - heading + 180.0) % 360.0 - 180.0
+            if abs(delta) >= 0.5:
+                if delta == -180.0:
+                    delta = 180.0
+                out.append(TurnRight(angle_deg=round(delta, 3)) if delta > 0 else TurnLeft(angle_deg=round(-delta, 3)))
+            heading = s.heading_deg % 360.0
+            continue
+        if isinstance(s, _RelDepth):
+            new = depth + s.delta_m
+            rating = scene.envelope.depth_rating_m
+            if new > rating:
+                raise _Refuse(f"going {s.delta_m:g} m deeper from {depth:g} m reaches {new:g} m, beyond the depth "
+                              f"rating of {rating:g} m")
+            s = Surface() if new <= 0.0 else ChangeDepth(depth_m=round(new, 3))
+        out.append(s)
+        if isinstance(s, TurnLeft):
+            heading = (heading - s.angle_deg) % 360.0
+        elif isinstance(s, TurnRight):
+            heading = (heading + s.angle_deg) % 360.0
+        elif isinstance(s, ChangeDepth):
+            depth = s.depth_m
+        elif isinstance(s, Surface):
+            depth = 0.0
+        elif isinstance(s, MoveForward) and s.distance_m is not None and known_heading:
+            rad = math.radians(heading)
+            pos = pos + s.distance_m * np.array([math.cos(rad), math.sin(rad), 0.0])
+        elif isinstance(s, GoToLandmark | InspectObject | TransitCanyon | ReturnHome | GoToPosition):
+            dest = _destination(s, scene)
+            if dest is not None and np.linalg.norm(dest[:2] - pos[:2]) > 1e-6:
+                heading = _bearing_deg(pos, dest)
+                pos = dest
+            else:
+                known_heading = dest is not None
+    return out
+
+
+def _destination(task: Any, scene: SceneSummary) -> np.ndarray | None:
+    if isinstance(task, GoToLandmark | InspectObject):
+        lm = scene.landmark(task.landmark_id)
+        return None if lm is None else np.array(lm.position_ned_m)
+    if isinstance(task, TransitCanyon):
+        r = scene.region(task.region_id)
+        return None if r is None or r.exit_ned_m is None else np.array(r.exit_ned_m)
+    if isinstance(task, ReturnHome):
+        return np.array(scene.position_ned_m)
+    if isinstance(task, GoToPosition):
+        return np.array(task.position_ned_m, dtype=float)
+    return None
+
+
+def derive_end_state(tasks: Sequence[Any], scene: SceneSummary) -> EndState:
+    """Where the tasks leave the vehicle: the last task that fixes a place decides (see EndState)."""
+    end: EndState = EndState(kind="after_tasks")
+    depth: float | None = None
+    for t in tasks:
+        if isinstance(t, GoToLandmark | InspectObject):
+            end, depth = EndState(kind="landmark", landmark_id=t.landmark_id), None
+        elif isinstance(t, SurveyArea) and t.target_id and scene.landmark(t.target_id) is not None:
+            end, depth = EndState(kind="landmark", landmark_id=t.target_id), None
+        elif isinstance(t, SurveyArea):
+            end, depth = EndState(kind="after_tasks"), None
+        elif isinstance(t, TransitCanyon):
+            end, depth = EndState(kind="canyon_exit", region_id=t.region_id), None
+        elif isinstance(t, ReturnHome):
+            end, depth = EndState(kind="start"), None
+        elif isinstance(t, GoToPosition):
+            label = None
+            for r in scene.canyons():
+                if r.entry_ned_m is not None and np.allclose(r.entry_ned_m, t.position_ned_m, atol=1e-3):
+                    label = r.id
+            end = (EndState(kind="canyon_entry", region_id=label, position_ned_m=list(t.position_ned_m))
+                   if label else EndState(kind="position", position_ned_m=list(t.position_ned_m)))
+            depth = None
+        elif isinstance(t, Surface):
+            end, depth = EndState(kind="surface", depth_m=0.0), None
+        elif isinstance(t, ChangeDepth):
+            depth = t.depth_m
+            if end.kind == "surface":
+                end = EndState(kind="after_tasks")
+        elif isinstance(t, MoveForward | TurnLeft | TurnRight):
+            if end.kind != "after_tasks":
+                end = EndState(kind="after_tasks")
+    if depth is not None and end.kind != "surface":
+        end = end.model_copy(update={"depth_m": depth})
+    return end
+
+
+def build_goal(tasks: Sequence[Any], scene: SceneSummary, constraints: Constraints | None = None,
+               reasoning: str | None = None) -> Goal:
+    """Assemble a Goal (start state from the scene, derived end state, the action set)."""
+    used = {t.action for t in tasks}
+    actions: set[str] = {a for a in used if a in PRIMITIVE_ACTIONS}
+    if used - set(PRIMITIVE_ACTIONS):
+        actions |= set(NAVIGATION_ACTIONS)
+    if used & {"inspect_object"}:
+        actions |= {"take_photo"}
+    if used & {"survey_area"}:
+        actions |= {"perception", "move_forward", "turn_left", "turn_right", "check"}
+    start = StartState(
+        position_ned_m=[round(float(x), 3) for x in scene.position_ned_m],
+        heading_deg=round(scene.heading_deg, 3) % 360.0,
+        at=scene.at_label(),
+    )
+    return Goal(
+        kind=GoalKind.GOAL,
+        start_state=start,
+        end_state=derive_end_state(tasks, scene),
+        tasks=list(tasks),
+        available_actions=[a for a in PRIMITIVE_ACTIONS if a in actions],
+        constraints=constraints or Constraints(),
+        reasoning=reasoning,
+    )

@@ -1,0 +1,109 @@
+"""Prompts for LLM backends: a system prompt built from the scene summary (capabilities, limits,
+pose, objects, regions: the paper's "symbolic understanding of the underwater scene"), the Goal
+schema, and few-shot examples produced by the offline interpreter against the same scene (so every
+example is valid for it)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from oceanchat.language.goal import goal_json_schema
+from oceanchat.language.scene import SceneSummary
+
+ACTION_DOCS: tuple[tuple[str, str], ...] = (
+    ("perception", "sense the surroundings (depth map and laser ranges)"),
+    ("turn_left(angle_deg)", "turn to port by angle_deg (0 < angle_deg <= 360), default 90"),
+    ("turn_right(angle_deg)", "turn to starboard by angle_deg, default 90"),
+    ("move_forward(distance_m)", "move ahead distance_m metres (omit distance_m for one default step)"),
+    ("check", "check with the lasers that the way ahead is free"),
+    ("take_photo", "capture one camera image"),
+    ("change_depth(depth_m)", "go to the absolute depth depth_m metres"),
+    ("surface", "rise to the surface"),
+    ("transit_canyon(region_id)", "compound: navigate through the canyon from its entry to its exit"),
+    ("go_to_landmark(landmark_id)", "compound: go to a listed object"),
+    ("go_to_position(position_ned_m)", "compound: go to [north_m, east_m, depth_m]"),
+    ("survey_area(target_id?, width_m, length_m, track_spacing_m)", "compound: lawnmower survey"),
+    ("inspect_object(landmark_id)", "compound: approach, look at and photograph a listed object"),
+    ("return_home", "compound: go back to the start position"),
+)
+
+FEW_SHOT_COMMANDS: tuple[str, ...] = (
+    "navigate through the canyon",
+    "turn left 30 degrees then move forward 20 m twice",
+    "dive to 500 m",
+    "make me a sandwich",
+    "go there",
+)
+
+
+def system_prompt(scene: SceneSummary, schema_in_prompt: bool = True) -> str:
+    env = scene.envelope
+    lines = [
+        "You are the high-level planner of OceanChat. You translate an operator's command for an autonomous "
+        "underwater vehicle into a goal: a starting state, an ending state and an ordered list of tasks.",
+        "Answer with ONE JSON object and nothing else. Fields: kind ('goal', 'clarification' or 'refusal'); "
+        "for a goal: end_state {kind: landmark|canyon_exit|canyon_entry|start|surface|position|after_tasks, "
+        "landmark_id?, region_id?, position_ned_m?, depth_m?}, tasks [{action, ...parameters}], "
+        "available_actions (primitive actions the task planner may use), constraints {max_depth_m?, "
+        "min_altitude_m?, speed_m_s?, no_go_ids[]}; question for a clarification; reason for a refusal; "
+        "reasoning: one short sentence of step-by-step thinking.",
+        "Refuse (kind 'refusal') commands outside the vehicle's limits, impossible ones and off-topic ones. "
+        "Ask (kind 'clarification') when a reference is ambiguous or unknown. Use only the ids listed below. "
+        "Every number carries its unit in its name: angle_deg, distance_m, depth_m.",
+        "",
+        f"Vehicle: {env.name}. Depth rating {env.depth_rating_m:g} m; maximum speed {env.max_speed_m_s:g} m/s; "
+        f"cruise {env.cruise_speed_m_s:g} m/s; minimum turning radius {env.min_turning_radius_m:g} m (it cannot "
+        f"turn on the spot); range about {env.max_range_m / 1000:.0f} km; it cannot move backwards.",
+        f"Pose: position [north, east, depth] = {_v(scene.position_ned_m)} m, heading {scene.heading_deg:.0f} deg "
+        "(clockwise from north).",
+        "Actions:",
+        *[f"- {name}: {doc}" for name, doc in ACTION_DOCS],
+        "Objects:" if scene.landmarks else "Objects: none",
+        *[f"- {lm.id} ({lm.kind}) at {_v(lm.position_ned_m)} m: {lm.description}" for lm in scene.landmarks],
+        "Regions:" if scene.regions else "Regions: none",
+        *[
+            f"- {r.id} ({r.kind})" + (f" entry {_v(r.entry_ned_m)} m" if r.entry_ned_m is not None else "")
+            + (f" exit {_v(r.exit_ned_m)} m" if r.exit_ned_m is not None else "")
+            + (f": {r.description}" if r.description else "")
+            for r in scene.regions
+        ],
+    ]
+    if schema_in_prompt:
+        lines += ["", "JSON Schema of the answer:", json.dumps(goal_json_schema(), separators=(",", ":"))]
+    return "\n".join(lines)
+
+
+def _v(a: Any) -> str:
+    return "[" + ", ".join(f"{float(x):g}" for x in a) + "]"
+
+
+def few_shot_messages(scene: SceneSummary, commands: tuple[str, ...] = FEW_SHOT_COMMANDS) -> list[dict[str, str]]:
+    """User / assistant pairs; the answers come from the offline interpreter on this scene."""
+    from oceanchat.language.offline import OfflineInterpreter
+
+    parser = OfflineInterpreter()
+    msgs: list[dict[str, str]] = []
+    for c in commands:
+        if "canyon" in c and not scene.canyons():
+            continue
+        goal = parser.parse(c, scene)
+        d = goal.to_json_dict()
+        d.pop("start_state", None)  # the model need not repeat the pose
+        msgs.append({"role": "user", "content": c})
+        msgs.append({"role": "assistant", "content": json.dumps(d, separators=(",", ":"))})
+    return msgs
+
+
+def build_messages(scene: SceneSummary, command: str, few_shot: bool = True,
+                   schema_in_prompt: bool = True) -> list[dict[str, str]]:
+    msgs = [{"role": "system", "content": system_prompt(scene, schema_in_prompt)}]
+    if few_shot:
+        msgs += few_shot_messages(scene)
+    msgs.append({"role": "user", "content": command})
+    return msgs
+
+
+def reask_message(error: str) -> dict[str, str]:
+    return {"role": "user", "content": f"Your answer was not valid: {error}. Reply again with only one JSON "
+                                       "object that follows the schema and uses only the listed ids."}

@@ -1,0 +1,260 @@
+"""Tokenizer of the offline interpreter: normalisation, spelling correction, number words.
+
+``tokenize("Turn left twenty-five degrees, then go 1,200 ft")`` gives word tokens and number tokens
+(``Tok(text='25', num=25.0)``); units stay separate words (``ft``), ``°`` becomes ``degrees``,
+``m/s`` becomes ``mps`` and ``km/h`` ``kmh``.
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from oceanchat.language import lexicon as lx
+
+
+@dataclass(frozen=True)
+class Tok:
+    """One token: a word (``num`` None), a number (``num`` set) or punctuation (``,`` ``.`` ``;``)."""
+
+    text: str
+    num: float | None = None
+
+    @property
+    def is_num(self) -> bool:
+        return self.num is not None
+
+    @property
+    def is_punct(self) -> bool:
+        return self.text in {",", ";", ".", "!", "?", ":"}
+
+
+_TOKEN_RE = re.compile(r"\d{1,3}(?:,\d{3})+(?:\.\d+)?|\d+(?:\.\d+)?|\.\d+|[a-z][a-z0-9_']*|[,;.!?:]")
+_SUBS = (
+    (re.compile(r"[\u2018\u2019\u02bc`]"), "'"),
+    (re.compile(r"[\u201c\u201d]"), '"'),
+    (re.compile(r"[°º˚]"), " degrees "),
+    (re.compile(r"\bm\s*/\s*s\b|\bm\s*s\s*-\s*1\b|\bmeters? per second\b|\bmetres? per second\b"), " mps "),
+    (re.compile(r"\bkm\s*/\s*h\b|\bkilomet(?:er|re)s? per hour\b"), " kmh "),
+    (re.compile(r"\bnautical miles?\b|\bnm\b"), " nmi "),
+    (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
+    (re.compile(r"&"), " and "),
+    (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
+    (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # north-east, twenty-five, left-hand
+    (re.compile(r"(?<=\d)(?=[a-z])"), " "),  # 20m, 90deg
+)
+
+
+def normalize(text: str) -> str:
+    """Unicode NFKC, lower case, unit and punctuation rewrites (see module docstring)."""
+    s = unicodedata.normalize("NFKC", text).lower()
+    for pattern, repl in _SUBS:
+        s = pattern.sub(repl, s)
+    return s
+
+
+def _osa_distance(a: str, b: str, limit: int) -> int:
+    """Optimal-string-alignment edit distance (insert, delete, substitute, transpose), early exit."""
+    if abs(len(a) - len(b)) > limit:
+        return limit + 1
+    prev2: list[int] = []
+    prev = list(range(len(b) + 1))
+    for i in range(1, len(a) + 1):
+        cur = [i] + [0] * len(b)
+        for j in range(1, len(b) + 1):
+            cost = 0 if a[i - 1] == b[j - 1] else 1
+            cur[j] = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost)
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                cur[j] = min(cur[j], prev2[j - 2] + 1)
+        if min(cur) > limit:
+            return limit + 1
+        prev2, prev = prev, cur
+    return prev[-1]
+
+
+class Speller:
+    """Corrects a misspelt word to the closest vocabulary word (edit distance 1, or 2 for words of 7+
+    letters). A symmetric-delete index (as in SymSpell) finds distance-1 candidates quickly."""
+
+    def __init__(self, vocabulary: Iterable[str], keep: Iterable[str] = ()) -> None:
+        self.vocabulary: frozenset[str] = frozenset(w for w in vocabulary if len(w) >= 3 and w.isalpha())
+        self.keep: frozenset[str] = frozenset(keep) | self.vocabulary
+        index: dict[str, set[str]] = {}
+        for w in self.vocabulary:
+            for d in self._deletes(w):
+                index.setdefault(d, set()).add(w)
+        self._index = {k: tuple(sorted(v)) for k, v in index.items()}
+        self._by_length: dict[int, tuple[str, ...]] = {}
+        for w in sorted(self.vocabulary):
+            self._by_length.setdefault(len(w), ())
+            self._by_length[len(w)] += (w,)
+
+    @staticmethod
+    def _deletes(w: str) -> set[str]:
+        return {w} | {w[:i] + w[i + 1:] for i in range(len(w))}
+
+    def correct(self, word: str) -> str:
+        if word in self.keep or len(word) < 4 or not word.isalpha():
+            return word
+        best: tuple[int, str] | None = None
+        for d in self._deletes(word):
+            for cand in self._index.get(d, ()):
+                dist = _osa_distance(word, cand, 1)
+                if dist <= 1 and (best is None or (dist, cand) < best):
+                    best = (dist, cand)
+        if best is None and len(word) >= 7:
+            for n in range(len(word) - 2, len(word) + 3):
+                for cand in self._by_length.get(n, ()):
+                    if cand[0] != word[0]:
+                        continue
+                    dist = _osa_distance(word, cand, 2)
+                    if dist <= 2 and (best is None or (dist, cand) < best):
+                        best = (dist, cand)
+        return best[1] if best else word
+
+
+def base_vocabulary() -> set[str]:
+    """Every word the interpreter knows (mission vocabulary, units, numbers)."""
+    words: set[str] = set()
+    for table in (lx.SMALL_NUMBERS, lx.TENS, lx.SCALES, lx.SPECIAL_NUMBERS, lx.REPEAT_WORDS, lx.ORDINALS,
+                  lx.LENGTH_UNITS, lx.ANGLE_UNITS, lx.SPEED_UNITS, lx.COMPASS, lx.SPATIAL_ADJECTIVES,
+                  lx.DISTANCE_ADJECTIVES, lx.VERBS, lx.OBJECT_NOUNS, lx.DEEP_PLACES):
+        words.update(table)
+    for s in (lx.LEFT_WORDS, lx.RIGHT_WORDS, lx.CANYON_NOUNS, lx.ENTRY_WORDS, lx.EXIT_WORDS, lx.HOME_WORDS,
+              lx.SURFACE_NOUNS, lx.AREA_NOUNS, lx.PRONOUNS, lx.IMPOSSIBLE_PLACES, lx.CAMERA_NOUNS,
+              lx.LOOK_NOUNS, lx.OBSTACLE_NOUNS, lx.FORWARD_WORDS, lx.BACKWARD_WORDS, lx.NEGATIONS,
+              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS):
+        words.update(s)
+    words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
+                  "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
+                  "bottom", "above", "below", "deeper", "shallower", "exceed", "clear", "away", "closer",
+                  "face", "towards", "toward", "through", "across", "along", "again", "square", "side"})
+    return words
+
+
+def _small_value(t: Tok) -> float | None:
+    if t.text in lx.SMALL_NUMBERS:
+        return float(lx.SMALL_NUMBERS[t.text])
+    if t.text in lx.TENS:
+        return float(lx.TENS[t.text])
+    return None
+
+
+def _merge_numbers(toks: list[Tok]) -> list[Tok]:
+    """Turn number words into number tokens: 'a hundred and fifty' -> 150, 'twenty five' -> 25,
+    'one point five' -> 1.5, '2 thousand' -> 2000, 'two and a half' -> 2.5, 'a dozen' -> 12.
+    An 'and' is part of a number only right after hundred/thousand and before a number word."""
+    out: list[Tok] = []
+    i = 0
+    n = len(toks)
+    while i < n:
+        t = toks[i]
+        nxt = toks[i + 1].text if i + 1 < n else ""
+        starts = (
+            t.is_num
+            or (_small_value(t) is not None and t.text != "oh")
+            or t.text in lx.SCALES
+            or (t.text in ("a", "an") and nxt in (*lx.SCALES, "dozen"))
+        )
+        if not starts:
+            if t.text == "dozen" or (t.text == "half" and nxt != "of"):
+                v = float(lx.SPECIAL_NUMBERS[t.text])
+                out.append(Tok(_fmt(v), v))
+            else:
+                out.append(t)
+            i += 1
+            continue
+        total = 0.0
+        current = 0.0
+        last = ""  # "", "unit", "teen", "ten", "scale", "digit"
+        j = i
+        while j < n:
+            tj = toks[j]
+            v = _small_value(tj)
+            if j == i and tj.text in ("a", "an"):
+                current, last = 1.0, "unit"
+                j += 1
+                continue
+            if tj.is_num:
+                if j != i:
+                    break
+                current, last = float(tj.num or 0.0), "digit"
+                j += 1
+                continue
+            if v is not None:
+                if last in ("", "scale"):
+                    current += v
+                    last = "unit" if v < 10 else ("teen" if v < 20 else "ten")
+                elif last == "ten" and v < 10:
+                    current += v
+                    last = "unit"
+                else:
+                    break
+                j += 1
+                continue
+            if tj.text in lx.SCALES:
+                scale = lx.SCALES[tj.text]
+                current = (current or 1.0) * scale
+                if scale >= 1000:
+                    total += current
+                    current = 0.0
+                last = "scale"
+                j += 1
+                continue
+            if tj.text == "dozen" and last in ("unit", "digit"):
+                current *= 12
+                last = "scale"
+                j += 1
+                continue
+            if tj.text == "and" and last == "scale" and j + 1 < n and _small_value(toks[j + 1]) is not None:
+                j += 1
+                continue
+            if tj.text == "point" and j + 1 < n and last in ("unit", "teen", "ten", "scale"):
+                digits = ""
+                k = j + 1
+                while k < n and tj.text == "point" and (_small_value(toks[k]) or 10) < 10:
+                    digits += str(int(_small_value(toks[k]) or 0))
+                    k += 1
+                if digits:
+                    current += float("0." + digits)
+                    j = k
+                break
+            break
+        if j + 2 < n and toks[j].text == "and" and toks[j + 1].text == "a" and toks[j + 2].text == "half":
+            current += 0.5
+            j += 3
+        value = total + current
+        out.append(Tok(_fmt(value), value))
+        i = max(j, i + 1)
+    return out
+
+
+def _fmt(v: float) -> str:
+    return str(int(v)) if float(v).is_integer() else repr(v)
+
+
+def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str] = ()) -> list[Tok]:
+    """Normalise, split, correct spelling (words in ``protected`` are never changed) and merge numbers."""
+    s = normalize(text)
+    protected_set = set(protected)
+    raw: list[Tok] = []
+    for m in _TOKEN_RE.finditer(s):
+        piece = m.group(0)
+        if piece[0].isdigit() or piece[0] == ".":
+            if piece in {".", ","}:
+                raw.append(Tok(piece))
+                continue
+            try:
+                raw.append(Tok(piece, float(piece.replace(",", ""))))
+            except ValueError:
+                raw.append(Tok(piece))
+            continue
+        if piece in protected_set or not speller:
+            raw.append(Tok(piece))
+            continue
+        if "'" in piece and piece not in lx.COMMON_WORDS:
+            piece = piece.replace("'s", "").replace("'", "")
+        raw.append(Tok(speller.correct(piece)))
+    return _merge_numbers(raw)
