@@ -76,7 +76,7 @@ def juan_de_fuca(
     check_range("min_width_m", min_width_m, 60.0, 300.0, "m")
     from matplotlib import cbook
 
-    data = cbook.get_sample_data("topobathy.npz")
+    data: Any = cbook.get_sample_data("topobathy.npz")
     lat = np.asarray(data["latitude"], dtype=float)
     lon = np.asarray(data["longitude"], dtype=float)
     lon = np.where(lon > 180.0, lon - 360.0, lon)
@@ -263,11 +263,11 @@ class _Grid:
         if self.north is None or self.east is None:
             if spacing_m is None:
                 raise DEMError(f"{self.where}: no axes in the source; pass spacing_m (grid spacing in metres)")
-            dn, de = (spacing_m, spacing_m) if np.isscalar(spacing_m) else tuple(spacing_m)  # type: ignore[misc]
-            check_range("spacing_m", float(dn), 1e-3, 1e5, "m")
-            check_range("spacing_m", float(de), 1e-3, 1e5, "m")
-            north = np.arange(v.shape[0]) * float(dn)
-            east = np.arange(v.shape[1]) * float(de)
+            sp = np.broadcast_to(np.asarray(spacing_m, dtype=float).reshape(-1), (2,))
+            dn = check_range("spacing_m", float(sp[0]), 1e-3, 1e5, "m")
+            de = check_range("spacing_m", float(sp[1]), 1e-3, 1e5, "m")
+            north = np.arange(v.shape[0]) * dn
+            east = np.arange(v.shape[1]) * de
         else:
             north = np.asarray(self.north, dtype=float)
             east = np.asarray(self.east, dtype=float)

@@ -1,0 +1,285 @@
+"""The ground-truth world of a scenario: seabed, landmarks, currents, water, start pose and route.
+
+Only ``world`` and ``sim`` may read a :class:`World`: planners see observations, plus the entry and
+exit that the operator gives them. Frames: NED metres, yaw clockwise from north in radians.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from oceanchat.core.errors import ConfigError, DEMError, OutOfMapError
+from oceanchat.core.frames import FloatArray
+from oceanchat.world.bathymetry import Bathymetry
+from oceanchat.world.canyon import generate_canyon
+from oceanchat.world.currents import (
+    CurrentComponent,
+    CurrentField,
+    DoubleGyre,
+    GaussMarkovTurbulence,
+    LambOseenVortex,
+    MeanderingJet,
+    StratifiedCurrent,
+    UniformCurrent,
+)
+from oceanchat.world.dem import juan_de_fuca, load_dem
+from oceanchat.world.landmarks import Landmark, make_landmark
+from oceanchat.world.noise import fractal_noise
+from oceanchat.world.raycast import TERRAIN_INDEX, MeshPart, RayCaster
+from oceanchat.world.scenario import (
+    CurrentSpec,
+    DemFileWorld,
+    DoubleGyreSpec,
+    LandmarkSpec,
+    MeanderingJetSpec,
+    OpenWaterWorld,
+    ProceduralCanyonWorld,
+    RealBathymetryWorld,
+    ScenarioSpec,
+    StratifiedSpec,
+    TurbulenceSpec,
+    UniformSpec,
+    VortexSpec,
+)
+
+SAND_RGB = (0.76, 0.70, 0.52)
+ROCK_RGB = (0.36, 0.34, 0.31)
+# Horizontal rays of the neighbourhood search used by hull_clearance_m (radii in metres).
+_CLEARANCE_RADII_M = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0)
+_CLEARANCE_DIRECTIONS = 16
+
+
+def _empty_route() -> FloatArray:
+    return np.zeros((0, 3))
+
+
+@dataclass(frozen=True, eq=False)
+class World:
+    """Immutable static description of a scenario's ground truth (build with :func:`build_world`).
+
+    ``entry_ned_m`` / ``exit_ned_m`` are None in open water, where ``route_ned_m`` is empty (0,3).
+    ``route_ned_m`` is the true centreline at the operating depth: for demos and the oracle only.
+    """
+
+    scenario_id: str
+    seed: int
+    bathymetry: Bathymetry
+    landmarks: tuple[Landmark, ...]
+    current: CurrentField
+    water_type: str
+    entry_ned_m: FloatArray | None
+    exit_ned_m: FloatArray | None
+    operating_depth_m: float
+    start_position_ned_m: FloatArray
+    start_yaw_rad: float
+    route_ned_m: FloatArray = field(default_factory=_empty_route)
+    spec: ScenarioSpec | None = None
+
+    @cached_property
+    def raycaster(self) -> RayCaster:
+        """Ray caster over the terrain (object index -1, albedo from sand when flat to rock when steep)
+        and every landmark (object index i, its albedo). Built on first use, then cached."""
+        terrain = self.bathymetry.to_mesh()
+        up = np.abs(np.asarray(terrain.face_normals)[:, 2])  # 1 flat, 0 vertical
+        rock = np.clip((0.95 - up) / (0.95 - 0.7), 0.0, 1.0)[:, None]  # fully rock beyond ~45 deg
+        albedo = (1.0 - rock) * np.asarray(SAND_RGB) + rock * np.asarray(ROCK_RGB)
+        parts = [MeshPart(terrain, TERRAIN_INDEX, albedo)]
+        parts += [MeshPart(lm.to_mesh(), i, lm.albedo_rgb) for i, lm in enumerate(self.landmarks)]
+        return RayCaster(parts)
+
+    def terrain_clearance_m(self, points_ned_m: ArrayLike) -> FloatArray:
+        """Approximate signed distance (N,) [m] from points to the seabed (negative below it).
+
+        The vertical gap is shortened by the local slope (distance to the tangent plane) and by a
+        search along 16 horizontal directions out to 8 m: where the seabed at horizontal distance h
+        rises to the point's depth or above, a wall lies within h. Points outside the map: +inf.
+        """
+        p = np.atleast_2d(np.asarray(points_ned_m, dtype=float))
+        b = self.bathymetry
+        out = np.full(p.shape[0], np.inf)
+        inside = b.contains(p[:, 0], p[:, 1])
+        if not inside.any():
+            return out
+        q = p[inside]
+        gap = b.seabed_depth_at(q[:, 0], q[:, 1]) - q[:, 2]
+        gn, ge = b.gradient_at(q[:, 0], q[:, 1])
+        best = gap / np.sqrt(1.0 + gn * gn + ge * ge)
+        ang = np.arange(_CLEARANCE_DIRECTIONS) * (2 * math.pi / _CLEARANCE_DIRECTIONS)
+        h = np.repeat(np.asarray(_CLEARANCE_RADII_M), ang.size)
+        a = np.tile(ang, len(_CLEARANCE_RADII_M))
+        sn = q[:, 0:1] + h[None, :] * np.cos(a)[None, :]
+        se = q[:, 1:2] + h[None, :] * np.sin(a)[None, :]
+        z = b.seabed_depth_at(sn, se, outside="nan")
+        dz = z - q[:, 2:3]
+        cand = np.where(dz <= 0.0, h[None, :], np.hypot(h[None, :], dz))
+        cand = np.where(np.isnan(z), np.inf, cand)
+        free = gap > 0
+        best = np.where(free, np.minimum(best, cand.min(axis=1)), best)
+        out[inside] = best
+        return out
+
+    def hull_clearance_m(self, points_ned_m: ArrayLike) -> FloatArray:
+        """Signed distance (N,) [m] from points (N,3 or 3) NED to the nearest solid: the seabed (see
+        :meth:`terrain_clearance_m`) or a landmark (exact). Negative means inside."""
+        p = np.atleast_2d(np.asarray(points_ned_m, dtype=float))
+        d = self.terrain_clearance_m(p)
+        for lm in self.landmarks:
+            near = np.linalg.norm(p - lm.position_ned_m, axis=1) < lm.bounding_radius_m + 20.0
+            if near.any():
+                d[near] = np.minimum(d[near], lm.signed_distance(p[near]))
+        return d
+
+    def landmark(self, landmark_id: str) -> Landmark:
+        for lm in self.landmarks:
+            if lm.id == landmark_id:
+                return lm
+        raise ConfigError("landmark", f"no landmark {landmark_id!r}; known: {', '.join(x.id for x in self.landmarks)}")
+
+
+# -------------------------------------------------------------------------------------- building
+def build_world(spec: ScenarioSpec, seed: int) -> World:
+    """Build the ground truth of ``spec``; the same spec and seed give the same world."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ConfigError("seed", f"must be a non-negative integer (got {seed!r})")
+    terrain_rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
+    w = spec.world
+    entry: FloatArray | None = None
+    exit_: FloatArray | None = None
+    route = _empty_route()
+    if isinstance(w, ProceduralCanyonWorld):
+        parts = generate_canyon(w.canyon_params(), terrain_rng)
+        bathy, route, op = parts.bathymetry, parts.route_ned_m, parts.operating_depth_m
+        entry, exit_ = parts.entry_ned_m, parts.exit_ned_m
+    elif isinstance(w, RealBathymetryWorld):
+        real = juan_de_fuca(
+            terrain_rng, w.extent_east_m, w.resolution_m, w.max_depth_m, w.detail_amplitude_m, w.min_width_m
+        )
+        bathy, route, op = real.bathymetry, real.route_ned_m, real.operating_depth_m
+        entry, exit_ = real.entry_ned_m, real.exit_ned_m
+    elif isinstance(w, OpenWaterWorld):
+        bathy = _open_water(w, terrain_rng)
+        op = w.operating_depth_m
+    elif isinstance(w, DemFileWorld):
+        if not Path(w.path).exists():
+            raise DEMError(f"{w.path}: no such file (world.path of scenario {spec.id})")
+        bathy = load_dem(w.path, w.resolution_m, spacing_m=w.spacing_m, positive=w.positive, variable=w.variable)
+        op = w.operating_depth_m
+        if w.entry_ne_m is not None and w.exit_ne_m is not None:
+            a, c = np.asarray(w.entry_ne_m), np.asarray(w.exit_ne_m)
+            n = max(2, int(np.linalg.norm(c - a) / 5.0) + 1)
+            t = np.linspace(0.0, 1.0, n)[:, None]
+            route = np.column_stack([a + t * (c - a), np.full(n, op)])
+            entry, exit_ = route[0].copy(), route[-1].copy()
+            for name, pt in (("entry_ne_m", a), ("exit_ne_m", c)):
+                if not bathy.contains(pt[0], pt[1]):
+                    raise ConfigError(f"world.{name}", f"{pt.tolist()} is outside the DEM {bathy.bounds}")
+    else:  # pragma: no cover - the schema admits only the kinds above
+        raise ConfigError("world.kind", f"unsupported world kind {w.kind!r}")
+
+    landmarks = tuple(_landmark(ls, bathy) for ls in spec.landmarks)
+    current = CurrentField(tuple(_component(c, route) for c in spec.current))
+
+    v = spec.vehicle
+    if v.start == "entry":
+        assert entry is not None  # the schema checks that this world has an entry
+        start = entry.copy()
+    else:
+        start = np.asarray(v.start, dtype=float)
+        if not bathy.contains(start[0], start[1]):
+            raise OutOfMapError(f"vehicle.start {start.tolist()} is outside the map {bathy.bounds}")
+    yaw = _toward_exit(start, route) if v.heading == "toward_exit" else math.radians(float(v.heading))
+    for a in (start, route):
+        a.setflags(write=False)
+    return World(
+        scenario_id=spec.id,
+        seed=int(seed),
+        bathymetry=bathy,
+        landmarks=landmarks,
+        current=current,
+        water_type=spec.water.jerlov_type,
+        entry_ned_m=entry,
+        exit_ned_m=exit_,
+        operating_depth_m=float(op),
+        start_position_ned_m=start,
+        start_yaw_rad=float(math.atan2(math.sin(yaw), math.cos(yaw))),
+        route_ned_m=route,
+        spec=spec,
+    )
+
+
+def _open_water(w: OpenWaterWorld, rng: np.random.Generator) -> Bathymetry:
+    north = np.arange(-0.5 * w.extent_north_m, 0.5 * w.extent_north_m + 1e-9, w.resolution_m)
+    east = np.arange(-0.5 * w.extent_east_m, 0.5 * w.extent_east_m + 1e-9, w.resolution_m)
+    nn, ee = np.meshgrid(north, east, indexing="ij")
+    depth = np.full(nn.shape, w.seabed_depth_m)
+    if w.roughness_amplitude_m > 0:
+        depth = depth + w.roughness_amplitude_m * fractal_noise(nn, ee, rng, 4, 80.0)
+    return Bathymetry(north, east, depth)
+
+
+def _landmark(ls: LandmarkSpec, bathy: Bathymetry) -> Landmark:
+    proto = make_landmark(ls.kind, ls.id, np.zeros(3), 0.0, ls.size_m, ls.shape, ls.albedo_rgb, ls.description)
+    if ls.position_ned_m is not None:
+        pos = np.asarray(ls.position_ned_m, dtype=float)
+    else:
+        assert ls.position_ne_m is not None
+        n, e = ls.position_ne_m
+        if not bathy.contains(n, e):
+            raise OutOfMapError(f"landmark {ls.id}: position_ne_m {[n, e]} is outside the map {bathy.bounds}")
+        seabed = float(bathy.seabed_depth_at(n, e))
+        pos = np.array([n, e, seabed - ls.altitude_m - 0.5 * float(proto.size_m[2])])
+    return make_landmark(
+        ls.kind, ls.id, pos, math.radians(ls.yaw_deg), ls.size_m, ls.shape, ls.albedo_rgb, ls.description
+    )
+
+
+def _route_point(route: FloatArray, fraction: float) -> FloatArray:
+    seg = np.linalg.norm(np.diff(route[:, :2], axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    target = fraction * s[-1]
+    return np.array([np.interp(target, s, route[:, 0]), np.interp(target, s, route[:, 1])])
+
+
+def _component(c: CurrentSpec, route: FloatArray) -> CurrentComponent:
+    if isinstance(c, UniformSpec):
+        return UniformCurrent(c.velocity_ned_m_s)
+    if isinstance(c, StratifiedSpec):
+        return StratifiedCurrent(tuple(c.depths_m), tuple(c.velocities_ne_m_s))
+    if isinstance(c, VortexSpec):
+        if c.centre_ne_m is not None:
+            centre = (float(c.centre_ne_m[0]), float(c.centre_ne_m[1]))
+        else:
+            assert c.centre_route_fraction is not None
+            pt = _route_point(route, c.centre_route_fraction)
+            centre = (float(pt[0]), float(pt[1]))
+        return LambOseenVortex(centre, c.core_radius_m, c.peak_speed_m_s, c.clockwise)
+    if isinstance(c, DoubleGyreSpec):
+        return DoubleGyre(c.origin_ne_m, c.length_scale_m, c.peak_speed_m_s, c.epsilon, c.period_s)
+    if isinstance(c, MeanderingJetSpec):
+        return MeanderingJet(
+            c.origin_ne_m, math.radians(c.heading_deg), c.peak_speed_m_s, c.half_width_m,
+            c.meander_amplitude_m, c.wavelength_m, c.phase_speed_m_s,
+        )  # fmt: skip
+    if isinstance(c, TurbulenceSpec):
+        return GaussMarkovTurbulence(c.sigma_ned_m_s, c.correlation_time_s)
+    raise ConfigError("current.kind", f"unsupported current kind {c.kind!r}")  # pragma: no cover
+
+
+def _toward_exit(start: FloatArray, route: FloatArray, ahead_m: float = 50.0) -> float:
+    """Yaw [rad] from ``start`` toward the route point ``ahead_m`` further along the route (toward the
+    exit) than the route point nearest to ``start``."""
+    if route.shape[0] < 2:
+        raise ConfigError("vehicle.heading", "toward_exit needs a world with a route")
+    seg = np.linalg.norm(np.diff(route[:, :2], axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    k = int(np.argmin(np.linalg.norm(route[:, :2] - start[:2], axis=1)))
+    target = min(s[k] + ahead_m, s[-1])
+    tn = float(np.interp(target, s, route[:, 0]))
+    te = float(np.interp(target, s, route[:, 1]))
+    return math.atan2(te - float(start[1]), tn - float(start[0]))
