@@ -29,6 +29,7 @@ def _register() -> None:
         "oceanchat.world.commands",
         "oceanchat.vehicle.commands",
         "oceanchat.sim.commands",
+        "oceanchat.tasks.commands",
         "oceanchat.language.commands",
         "oceanchat.bench.commands",
     ):

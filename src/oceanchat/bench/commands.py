@@ -13,6 +13,7 @@ def register(app: typer.Typer) -> None:
         help="Benchmarks: simulator speed (and, later, the paper's experiment).", no_args_is_help=True
     )
     bench.command("sim")(sim)
+    bench.command("htn")(htn)
     app.add_typer(bench, name="bench")
 
 
@@ -54,4 +55,33 @@ def sim(
     )
     t.add_row("  world build (mesh, BVH)", f"{out['with_sensors']['world_build_s']:.2f} s", "")
     t.add_row("RGB frame 160x120", f"{out['rgb_160x120']['ms_per_frame']:.1f} ms", "")
+    Console().print(t)
+
+
+def htn(
+    repeats: Annotated[int, typer.Option(help="Plans per mission.")] = 50,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """HTN planning time for the canyon transit, survey and inspect missions (target well under 10 ms)."""
+    from oceanchat.bench.htn_bench import run_htn_bench
+
+    out = run_htn_bench(repeats)
+    if as_json:
+        typer.echo(json.dumps(out))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title="oceanchat bench htn")
+    for col in ("mission", "status", "actions", "expansions", "median (ms)", "p95 (ms)"):
+        t.add_column(col, justify="right" if col != "mission" else "left")
+    for name, r in out.items():
+        t.add_row(
+            name,
+            r["status"],
+            str(r["actions"]),
+            str(r["expansions"]),
+            f"{r['median_ms']:.2f}",
+            f"{r['p95_ms']:.2f}",
+        )
     Console().print(t)

@@ -116,19 +116,3 @@ class CanyonTransitEnv(gym.Env[np.ndarray, np.ndarray]):
             terminated = True
         info = {"distance_to_exit_m": dist, "events": [e.to_json() for e in result.events]}
         return self._vector(), float(reward), bool(terminated), bool(result.truncated), info
-
-
-def register_envs() -> None:
-    if "oceanchat/CanyonTransit-v0" not in gym.registry:
-        gym.register(
-            id="oceanchat/CanyonTransit-v0",
-            entry_point="oceanchat.sim.gym_env:CanyonTransitEnv",
-            kwargs={"scenario": "canyon-v0"},
-        )
-    # The `module:` form used by gymnasium.make("oceanchat.sim:CanyonTransit-v0") looks up the bare id.
-    if "CanyonTransit-v0" not in gym.registry:
-        gym.register(
-            id="CanyonTransit-v0",
-            entry_point="oceanchat.sim.gym_env:CanyonTransitEnv",
-            kwargs={"scenario": "canyon-v0"},
-        )

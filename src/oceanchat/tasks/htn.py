@@ -23,7 +23,7 @@ import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import Any
+from typing import Any, NamedTuple
 
 from oceanchat.core.errors import ConfigError, OceanChatError
 
@@ -33,9 +33,12 @@ class DomainError(OceanChatError):
 
 
 # --------------------------------------------------------------------------- atoms and conditions
-@dataclass(frozen=True, order=True)
-class Atom:
-    """A predicate applied to arguments: constants, or variables written ``?name``."""
+class Atom(NamedTuple):
+    """A predicate applied to arguments: constants, or variables written ``?name``.
+
+    A named tuple (not a dataclass) because states are sets of atoms and the search hashes and
+    compares them constantly.
+    """
 
     predicate: str
     args: tuple[str, ...] = ()
@@ -409,19 +412,49 @@ def _holds(lits: Sequence[Literal], state: State, binding: Mapping[str, str]) ->
     return None
 
 
-def _index(state: State, cache: dict[State, dict[str, list[Atom]]] | None) -> dict[str, list[Atom]]:
-    """Atoms of ``state`` grouped by predicate, sorted (deterministic search order); memoised per search."""
-    if cache is not None and state in cache:
-        return cache[state]
-    by_pred: dict[str, list[Atom]] = {}
-    for a in state:
-        by_pred.setdefault(a.predicate, []).append(a)
-    for v in by_pred.values():
-        v.sort()
+@dataclass
+class _IndexCache:
+    """Per-search memo: atoms grouped by predicate, sorted so that the search order is deterministic.
+
+    Predicates no operator changes (``connected``, ``landmark_at`` ...) are indexed once; only the
+    fluents are regrouped for each new state.
+    """
+
+    static_predicates: frozenset[str]
+    static: dict[str, list[Atom]]
+    by_state: dict[State, dict[str, list[Atom]]]
+
+    @staticmethod
+    def for_problem(problem: Problem) -> _IndexCache:
+        changed = {a.predicate for op in problem.domain.operators.values() for a in (*op.add, *op.delete)}
+        static_preds = frozenset(problem.domain.predicates) - changed
+        static: dict[str, list[Atom]] = {}
+        for a in problem.init:
+            if a.predicate in static_preds:
+                static.setdefault(a.predicate, []).append(a)
+        for v in static.values():
+            v.sort()
+        return _IndexCache(static_preds, static, {})
+
+
+def _index(state: State, cache: _IndexCache | None) -> dict[str, list[Atom]]:
+    """Atoms of ``state`` grouped by predicate, sorted (deterministic search order)."""
     if cache is not None:
-        if len(cache) > 4096:
-            cache.clear()
-        cache[state] = by_pred
+        hit = cache.by_state.get(state)
+        if hit is not None:
+            return hit
+    by_pred: dict[str, list[Atom]] = dict(cache.static) if cache is not None else {}
+    skip = cache.static_predicates if cache is not None else frozenset()
+    for a in state:
+        if a.predicate not in skip:
+            by_pred.setdefault(a.predicate, []).append(a)
+    for k, v in by_pred.items():
+        if k not in skip:
+            v.sort()
+    if cache is not None:
+        if len(cache.by_state) > 4096:
+            cache.by_state.clear()
+        cache.by_state[state] = by_pred
     return by_pred
 
 
@@ -431,7 +464,7 @@ def _bindings(
     lits: Sequence[Literal],
     state: State,
     binding: dict[str, str],
-    cache: dict[State, dict[str, list[Atom]]] | None = None,
+    cache: _IndexCache | None = None,
 ) -> Iterator[dict[str, str]]:
     """All extensions of ``binding`` to ``params`` under which every literal holds, in a fixed order.
 
@@ -516,7 +549,7 @@ def plan(
         if len(trace) < max_trace:
             trace.append(msg)
 
-    index_cache: dict[State, dict[str, list[Atom]]] = {}
+    index_cache = _IndexCache.for_problem(problem)
     root = _Node(problem.init, tuple((c, None) for c in problem.tasks), (), ())
     stack = [root]
     expansions = 0
