@@ -6,7 +6,7 @@
   of the presets (K ~ 0.3 1/s, T ~ 1-2 s at cruise speed).
 * Depth: successive loop closure as in Fossen (2021, §16.x, REMUS 100 example): an outer PI loop
   turns the depth error into a pitch setpoint ``theta_d = sat(Kp_z (z - z_d) + Ki_z int(z - z_d))``
-  (deeper than wanted -> bow up), an inner PID loop turns the pitch error into the stern-plane angle
+  (deeper than wanted -> bow up; integrating only while neither loop saturates), an inner PID loop turns the pitch error into the stern-plane angle
   ``stern = Kp_th (theta - theta_d) + Ki_th int(theta - theta_d) + Kd_th q`` (positive stern plane
   pitches the bow down).
 * Speed: feed-forward propeller rpm from the model's steady speed map (speed through water, still
@@ -59,8 +59,8 @@ class AutopilotGains:
     heading_ki: float = 0.02
     heading_kd: float = 1.5
     depth_kp_rad_m: float = 0.1
-    depth_ki_rad_m_s: float = 0.002
-    max_pitch_rad: float = math.radians(25.0)
+    depth_ki_rad_m_s: float = 0.001
+    max_pitch_rad: float = math.radians(20.0)
     pitch_kp: float = 3.0
     pitch_ki: float = 0.2
     pitch_kd: float = 1.5
@@ -108,13 +108,14 @@ class Autopilot:
         e_z = z - setpoint.depth_m
         theta_u = g.depth_kp_rad_m * e_z + g.depth_ki_rad_m_s * self._int_z
         theta_d = min(max(theta_u, -g.max_pitch_rad), g.max_pitch_rad)
-        if theta_d == theta_u:
-            self._int_z += e_z * dt_s
         e_th = theta - theta_d
         stern_u = g.pitch_kp * e_th + g.pitch_ki * self._int_theta + g.pitch_kd * q
         stern = min(max(stern_u, -fin), fin)
         if stern == stern_u or (stern_u > fin) != (e_th > 0.0):
             self._int_theta += e_th * dt_s
+        # outer integrator only while neither loop saturates (the vehicle can follow theta_d)
+        if theta_d == theta_u and stern == stern_u:
+            self._int_z += e_z * dt_s
 
         rpm = self.rpm_for_speed(setpoint.speed_m_s)
         return ActuatorCommand(rudder_rad=rudder, stern_rad=stern, rpm=rpm)
