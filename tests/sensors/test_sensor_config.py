@@ -94,3 +94,15 @@ def test_observe_before_reset_and_bad_rng(scenes, wall_and_floor):
         suite.observe(0, scenes.context(wall_and_floor, scenes.state_at()))
     with pytest.raises(ConfigError, match="rng"):
         suite.reset(np.random.RandomState(0))  # type: ignore[arg-type]
+
+
+def test_untyped_entry_overrides_the_default_of_that_name():
+    cfg = {"range": {"hz": 5, "LaserMaxDistance": 30}, "depth_camera": {"width": 32, "height": 24},
+           "rgb": {"enabled": False}}
+    suite = SensorSuite.from_config(cfg, 50)
+    assert suite.names() == ["range", "depth_camera"]
+    assert suite.period_steps("range") == 10 and suite.period_steps("depth_camera") == 25
+    cam = suite.sensors["depth_camera"].geometry  # type: ignore[attr-defined]
+    assert (cam.width_px, cam.height_px) == (32, 24)
+    with pytest.raises(ConfigError, match=r"sensors\.lidar\.type"):
+        SensorSuite.from_config({"lidar": {"hz": 5}}, 50)  # not a default name: type required

@@ -94,3 +94,27 @@ def test_readings_are_read_only(scenes, wall_and_floor):
     o = suite.observe(0, scenes.context(wall_and_floor, scenes.state_at()))
     with pytest.raises(ValueError):
         o["range"].values[0] = 3.0
+
+
+def test_steps_until_due_lands_on_due_steps():
+    suite = SensorSuite.from_config({"range": {"hz": 10}, "dvl": {"hz": 5}, "gps": {"hz": 1}}, 50)
+    periods = [suite.period_steps(n) for n in suite.names()]
+    for k in range(1, 120):
+        n = suite.steps_until_due(k)
+        landing = k + n - 1
+        assert n >= 1 and any(landing % p == 0 for p in periods)
+        assert not any(m % p == 0 for m in range(k, landing) for p in periods)
+
+
+def test_reading_conveniences(scenes, wall_and_floor):
+    from oceanchat.sensors import DVLReading, ScalarReading
+
+    suite = SensorSuite.from_config(None, 50)
+    suite.reset(np.random.default_rng(0))
+    o = suite.observe(0, scenes.context(wall_and_floor, scenes.state_at()))
+    dvl = o.get("dvl", DVLReading)
+    assert dvl.velocity_valid and dvl.altitude_valid and dvl.velocity_body_m_s is dvl.values
+    assert np.all(o.get("range", RangeReading).max_range_m == 50.0)
+    assert o.get("depth", ScalarReading).value == pytest.approx(20.0, abs=0.2)
+    with pytest.raises(Exception, match="no sensor named"):
+        o["sonar"]

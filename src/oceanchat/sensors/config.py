@@ -104,8 +104,8 @@ class RangeFinderSpec(_Spec):
 
 
 class _CameraSpec(_Spec):
-    width_px: int = Field(64, ge=1, le=4096, validation_alias=_alias("width_px", "CaptureWidth"))
-    height_px: int = Field(48, ge=1, le=4096, validation_alias=_alias("height_px", "CaptureHeight"))
+    width_px: int = Field(64, ge=1, le=4096, validation_alias=_alias("width_px", "CaptureWidth", "width"))
+    height_px: int = Field(48, ge=1, le=4096, validation_alias=_alias("height_px", "CaptureHeight", "height"))
     hfov_deg: float = Field(90.0, gt=0.0, lt=180.0, validation_alias=_alias("hfov_deg", "FOV"))
     """Horizontal field of view (pinhole, square pixels; the vertical one follows from the aspect)."""
     max_range_m: float = Field(50.0, gt=0.0, le=10000.0)
@@ -124,8 +124,8 @@ class RGBCameraSpec(_CameraSpec):
 
     type: Literal["RGBCamera"] = "RGBCamera"
     hz: float = Field(1.0, gt=0.0, le=10000.0, validation_alias=_alias("hz", "Hz"))
-    width_px: int = Field(160, ge=1, le=4096, validation_alias=_alias("width_px", "CaptureWidth"))
-    height_px: int = Field(120, ge=1, le=4096, validation_alias=_alias("height_px", "CaptureHeight"))
+    width_px: int = Field(160, ge=1, le=4096, validation_alias=_alias("width_px", "CaptureWidth", "width"))
+    height_px: int = Field(120, ge=1, le=4096, validation_alias=_alias("height_px", "CaptureHeight", "height"))
     max_range_m: float = Field(100.0, gt=0.0, le=10000.0)
     lamp_intensity: float = Field(1.0, ge=0.0, le=1e6)
     """Radiant intensity of the vehicle's lamp, in units of (surface downwelling irradiance) x m^2: the
@@ -310,9 +310,37 @@ def parse_sensor_spec(name: str, raw: Mapping[str, Any]) -> Any:
         raise translate_validation_error(prefix, err) from None
 
 
+_SPEC_CLASSES: dict[str, type[_Spec]] = {
+    cls.model_fields["type"].default: cls
+    for cls in (RangeFinderSpec, DepthCameraSpec, RGBCameraSpec, DVLSpec, IMUSpec, DepthSensorSpec, CompassSpec,
+                GPSSpec, LocationSpec)
+}
+
+
+def _merge_default(default: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """``default`` updated by ``override``, where a key given in ``override`` under any of a field's
+    names (e.g. ``width`` for ``width_px``) replaces the default's key for that field."""
+    merged = dict(default)
+    cls = _SPEC_CLASSES[str(default["type"])]
+    for fname, info in cls.model_fields.items():
+        names = {fname}
+        if isinstance(info.validation_alias, AliasChoices):
+            names |= {c for c in info.validation_alias.choices if isinstance(c, str)}
+        if names & set(override):
+            for n in names:
+                merged.pop(n, None)
+    merged.update(override)
+    return merged
+
+
 def parse_suite_config(config: Mapping[str, Any] | None) -> dict[str, Any]:
     """Validate a whole suite config (``None`` -> the default); returns ``{name: spec}`` of enabled sensors,
-    in the config's order."""
+    in the config's order.
+
+    The config lists *all* sensors of the suite. An entry without ``type`` whose name is one of the
+    default sensors (``range``, ``depth_camera``, ``rgb``, ``dvl``, ``imu``, ``depth``, ``compass``,
+    ``gps``) starts from that default entry: ``{"range": {"hz": 5}}`` is the paper's lasers at 5 Hz.
+    """
     if config is None:
         config = default_sensor_config()
     if not isinstance(config, Mapping):
@@ -323,6 +351,9 @@ def parse_suite_config(config: Mapping[str, Any] | None) -> dict[str, Any]:
     for name, raw in config.items():
         if not isinstance(name, str) or not name.isidentifier():
             raise ConfigError(f"sensors.{name}", "sensor names must be identifiers (letters, digits, _)")
+        if isinstance(raw, Mapping) and "type" not in raw and name in _DEFAULT_CONFIG:
+            # An entry without a type that is named like a default sensor overrides that default.
+            raw = _merge_default(_DEFAULT_CONFIG[name], raw)
         spec = parse_sensor_spec(name, raw)
         if spec.enabled:
             out[name] = spec

@@ -82,6 +82,11 @@ class ScalarReading(Reading):
     """``values`` (1,): depth (m, positive down) for the depth sensor, heading (rad, clockwise from
     north, in [-pi, pi)) for the compass."""
 
+    @property
+    def value(self) -> float:
+        """The one number, as a float."""
+        return float(self.values[0])
+
 
 class DepthSensor(Sensor):
     """Pressure depth of the sensor point with Gaussian noise (m, positive down)."""

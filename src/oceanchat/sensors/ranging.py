@@ -36,6 +36,8 @@ class RangeReading(Reading):
     valid: np.ndarray
     origins_ned_m: np.ndarray
     directions_ned: np.ndarray
+    max_range_m: np.ndarray
+    """(N,) each beam's maximum range (m): a beam that reads -1 without dropout saw free water that far."""
 
 
 class RangeFinder(Sensor):
@@ -53,6 +55,7 @@ class RangeFinder(Sensor):
         self.max_range_m = float(spec.max_range_m)
         self.noise_sigma_m = float(spec.noise_sigma_m)
         self.dropout_probability = float(spec.dropout_probability)
+        self._max_range = frozen(np.full(len(beams), self.max_range_m))
 
     @property
     def n_beams(self) -> int:
@@ -78,6 +81,7 @@ class RangeFinder(Sensor):
             valid=frozen(valid.astype(np.int8)),
             origins_ned_m=frozen(np.repeat(origin[None, :], n, axis=0)),
             directions_ned=frozen(np.ascontiguousarray(dirs)),
+            max_range_m=self._max_range,
         )
 
     def empty(self) -> RangeReading:
@@ -89,6 +93,7 @@ class RangeFinder(Sensor):
             valid=frozen(np.zeros(n, dtype=np.int8)),
             origins_ned_m=frozen(np.zeros((n, 3))),
             directions_ned=frozen(np.zeros((n, 3))),
+            max_range_m=self._max_range,
         )
 
     def space(self) -> spaces.Dict:
@@ -98,6 +103,7 @@ class RangeFinder(Sensor):
         d["valid"] = spaces.MultiBinary(n)
         d["origins_ned_m"] = box((n, 3))
         d["directions_ned"] = box((n, 3), -1.0, 1.0)
+        d["max_range_m"] = box((n,), 0.0, np.inf)
         return spaces.Dict(d)
 
 
@@ -117,6 +123,19 @@ class DVLReading(Reading):
     beam_ranges_m: np.ndarray
     beam_valid: np.ndarray
     water_track_m_s: np.ndarray
+
+    @property
+    def velocity_body_m_s(self) -> np.ndarray:
+        """Bottom-track velocity (same array as ``values``)."""
+        return self.values
+
+    @property
+    def velocity_valid(self) -> bool:
+        return bool(self.bottom_valid[0])
+
+    @property
+    def altitude_valid(self) -> bool:
+        return bool(self.altitude_m[0] >= 0.0)
 
 
 class DVL(Sensor):

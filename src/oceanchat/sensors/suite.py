@@ -136,5 +136,14 @@ class SensorSuite:
         """gymnasium Dict space of :meth:`Observation.as_arrays`."""
         return spaces.Dict({name: s.space() for name, s in self.sensors.items()})
 
+    def steps_until_due(self, step_index: int) -> int:
+        """The n >= 1 such that ``step_index + n - 1`` is the first physics step at or after ``step_index``
+        at which some sensor is due: a simulator whose state is at step ``step_index - 1`` can integrate n
+        steps in one go and then observe. Returns a large number for an empty suite."""
+        if not self.sensors:
+            return 2**31
+        k = int(step_index)
+        return min((-k) % s.period_steps for s in self.sensors.values()) + 1
+
     def period_steps(self, name: str) -> int:
         return self.sensors[name].period_steps
