@@ -53,7 +53,7 @@ def test_passive_vehicle_drifts_with_the_current(dyn: VehicleDynamics, current: 
     s = dyn.initial_state(position_ned_m=np.array([0.0, 0.0, 30.0]), yaw_rad=0.7)
     s = dyn.step(s, ActuatorCommand(), current_ned_m_s=vc, dt_s=0.02, n_steps=50 * 300)
     v_ned = s.rigid_body().velocity_ned_m_s()
-    np.testing.assert_allclose(v_ned, vc, atol=0.01 * np.linalg.norm(vc) + 1e-4)
+    np.testing.assert_allclose(v_ned, vc, atol=0.01 * float(np.linalg.norm(vc)) + 1e-4)
 
 
 def test_vehicle_at_current_speed_stays_drifting(dyn: VehicleDynamics) -> None:
@@ -222,6 +222,11 @@ def test_actuator_command_validation() -> None:
         ActuatorCommand(0.0, 0.0, -1.0).check(REMUS)
     with pytest.raises(ParameterRangeError, match=r"\[0, 1525\]"):
         ActuatorCommand(0.0, 0.0, 1600.0).check(REMUS)
+    # the same name works on an instance: it checks that command's own values
+    cmd = ActuatorCommand(0.1, -0.1, 900.0)
+    assert cmd.validated(REMUS) == cmd
+    with pytest.raises(ParameterRangeError, match="rudder_rad"):
+        ActuatorCommand(0.5, 0.0, 900.0).validated(REMUS)
 
 
 def test_speed_budget_per_physics_step(dyn: VehicleDynamics) -> None:

@@ -28,7 +28,10 @@ Divergence (non-finite state, |u|,|v|,|w| > ``divergence_speed_m_s`` or |pitch| 
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -46,35 +49,60 @@ _STATUS_TEXT = {
 }
 
 
-@dataclass(frozen=True, slots=True)
+class instance_or_class_method:
+    """Descriptor: the wrapped function receives the instance when called on one, else the class.
+
+    ``ActuatorCommand.validated(params, rudder_rad=..)`` builds and checks a command;
+    ``command.validated(params)`` checks an existing one. Both return a validated command.
+    """
+
+    def __init__(self, func: Callable[..., Any]) -> None:
+        self.func = func
+        functools.update_wrapper(self, func)  # type: ignore[arg-type]
+
+    def __get__(self, obj: object, objtype: type | None = None) -> Callable[..., Any]:
+        return functools.partial(self.func, obj if obj is not None else objtype)
+
+
+def _validated_command(
+    target: ActuatorCommand | type[ActuatorCommand],
+    params: VehicleParams,
+    rudder_rad: float | None = None,
+    stern_rad: float | None = None,
+    rpm: float | None = None,
+) -> ActuatorCommand:
+    """Raise ParameterRangeError unless |rudder|, |stern| <= max_fin_rad and 0 <= rpm <= max_rpm.
+
+    Called on an instance, the instance's values are the defaults; on the class, 0."""
+    base = target if isinstance(target, ActuatorCommand) else ActuatorCommand()
+    fin = params.max_fin_rad
+    return ActuatorCommand(
+        rudder_rad=check_range("rudder_rad", base.rudder_rad if rudder_rad is None else rudder_rad, -fin, fin, "rad"),
+        stern_rad=check_range("stern_rad", base.stern_rad if stern_rad is None else stern_rad, -fin, fin, "rad"),
+        rpm=check_range("rpm", base.rpm if rpm is None else rpm, 0.0, params.max_rpm, "rpm"),
+    )
+
+
+@dataclass(frozen=True)
 class ActuatorCommand:
     """Commanded rudder angle (rad, positive turns to starboard), stern-plane angle (rad, positive
     pitches the bow down) and propeller speed (rpm, >= 0).
 
-    The constructor does not validate (the control loop builds many of these); use
-    :meth:`validated` or :meth:`check` at the edges. The dynamics saturate whatever they get.
+    The constructor does not validate (the control loop builds many of these); validate at the
+    edges with ``ActuatorCommand.validated(params, rudder_rad=.., stern_rad=.., rpm=..)`` or
+    ``command.validated(params)`` (same as ``command.check(params)``). The dynamics saturate
+    whatever they get.
     """
 
     rudder_rad: float = 0.0
     stern_rad: float = 0.0
     rpm: float = 0.0
 
-    @classmethod
-    def validated(
-        cls, params: VehicleParams, rudder_rad: float = 0.0, stern_rad: float = 0.0, rpm: float = 0.0
-    ) -> ActuatorCommand:
-        """Build a command, raising ParameterRangeError unless |rudder|, |stern| <= max_fin_rad and
-        0 <= rpm <= max_rpm."""
-        fin = params.max_fin_rad
-        return cls(
-            rudder_rad=check_range("rudder_rad", rudder_rad, -fin, fin, "rad"),
-            stern_rad=check_range("stern_rad", stern_rad, -fin, fin, "rad"),
-            rpm=check_range("rpm", rpm, 0.0, params.max_rpm, "rpm"),
-        )
+    validated: ClassVar[Any] = instance_or_class_method(_validated_command)
 
     def check(self, params: VehicleParams) -> ActuatorCommand:
-        """Return self if within the limits of ``params``, else raise ParameterRangeError."""
-        return ActuatorCommand.validated(params, self.rudder_rad, self.stern_rad, self.rpm)
+        """Return a validated copy if within the limits of ``params``, else raise ParameterRangeError."""
+        return _validated_command(self, params)
 
     def as_array(self) -> FloatArray:
         return np.array([self.rudder_rad, self.stern_rad, self.rpm], dtype=np.float64)
