@@ -268,10 +268,13 @@ def generate_canyon(params: CanyonParams, rng: np.random.Generator) -> CanyonWor
     # Outcrops: rock cones standing against a wall, jutting into the passage at the operating depth
     # but never into the guaranteed corridor.
     corridor = 0.5 * p.min_width_m + 1.5 * res + 0.5
+    # Outcrops and boulders stay 60 m inside the ends, so the water beyond the mouths stays open.
     n_core = core.shape[0]
     off = before.shape[0]
+    end_margin = min(round(60.0 / ds), n_core // 4)
+    lo_i, hi_i = off + end_margin, off + n_core - end_margin
     for _ in range(p.n_outcrops):
-        ic = off + int(rng.integers(0, n_core))
+        ic = int(rng.integers(lo_i, hi_i))
         sd = 1.0 if rng.random() < 0.5 else -1.0
         radius = 0.5 * p.outcrop_size_m * rng.uniform(0.7, 1.3)
         room = half[ic] - corridor - 1.0
@@ -283,7 +286,7 @@ def generate_canyon(params: CanyonParams, rng: np.random.Generator) -> CanyonWor
 
     # Boulders: domes on the floor and lower walls.
     for _ in range(p.n_boulders):
-        ic = off + int(rng.integers(0, n_core))
+        ic = int(rng.integers(lo_i, hi_i))
         lateral = rng.uniform(-1.3, 1.3) * half[ic]
         normal = np.array([-tangent[ic, 1], tangent[ic, 0]])
         centre = line[ic] + normal * lateral
