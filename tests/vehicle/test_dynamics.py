@@ -195,6 +195,8 @@ def test_bad_inputs_raise_typed_errors(dyn: VehicleDynamics) -> None:
     s = dyn.initial_state(position_ned_m=np.array([0.0, 0.0, 10.0]))
     with pytest.raises(ConfigError, match="current_ned_m_s"):
         dyn.step(s, ActuatorCommand(), current_ned_m_s=np.zeros(2))
+    with pytest.raises(ConfigError, match="current_ned_m_s"):
+        dyn.step(s, ActuatorCommand(), current_ned_m_s=np.array([0.1, np.nan, 0.0]))
     with pytest.raises(ConfigError, match="dt_s"):
         dyn.step(s, ActuatorCommand(), dt_s=0.0)
     with pytest.raises(ConfigError, match="dt_s"):

@@ -29,6 +29,7 @@ Divergence (non-finite state, |u|,|v|,|w| > ``divergence_speed_m_s`` or |pitch| 
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -293,6 +294,8 @@ class VehicleDynamics:
             vc = np.asarray(current_ned_m_s, dtype=np.float64)
             if vc.shape != (3,):
                 raise ConfigError("current_ned_m_s", f"must be a 3-vector in NED (m/s), got shape {vc.shape}")
+            if not math.isfinite(vc[0] + vc[1] + vc[2]):
+                raise ConfigError("current_ned_m_s", f"must be finite, got {vc.tolist()}")
         if not 0.0 < dt_s <= 0.5:
             check_range("dt_s", dt_s, 1e-6, 0.5, "s")
         if n_steps < 0:
