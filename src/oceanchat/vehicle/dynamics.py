@@ -22,6 +22,9 @@ runs k substeps with a constant command and current in one compiled call. The mo
 50 Hz (the fastest poles, fin servo 10 1/s and roll ~6 1/s, give |lambda dt| <= 0.2, far inside the
 RK4 region); ``tests/vehicle/test_dynamics.py`` compares 50 Hz with 500 Hz runs.
 
+Not modelled: the free surface (depth < 0 is not prevented; the simulator flags broaching), wave
+forces, fin stall, and propeller-hull interaction beyond the constant thrust deduction and wake.
+
 Divergence (non-finite state, |u|,|v|,|w| > ``divergence_speed_m_s`` or |pitch| >
 ``max_pitch_rad``) raises :class:`~oceanchat.core.errors.PhysicsDivergedError`.
 """
