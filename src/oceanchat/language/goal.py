@@ -17,7 +17,7 @@ converts them to radians. Every number carries its unit in its name.
 from __future__ import annotations
 
 import json
-from enum import Enum
+from enum import StrEnum
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, model_validator
@@ -42,21 +42,21 @@ class TurnLeft(_Strict):
     """Turn to port (anticlockwise seen from above) by ``angle_deg``."""
 
     action: Literal["turn_left"] = "turn_left"
-    angle_deg: float = Field(90.0, gt=0.0, le=360.0)
+    angle_deg: float = Field(default=90.0, gt=0.0, le=360.0)
 
 
 class TurnRight(_Strict):
     """Turn to starboard (clockwise seen from above) by ``angle_deg``."""
 
     action: Literal["turn_right"] = "turn_right"
-    angle_deg: float = Field(90.0, gt=0.0, le=360.0)
+    angle_deg: float = Field(default=90.0, gt=0.0, le=360.0)
 
 
 class MoveForward(_Strict):
     """Move along the body x axis. ``distance_m`` None: one default step chosen by the task planner."""
 
     action: Literal["move_forward"] = "move_forward"
-    distance_m: float | None = Field(None, gt=0.0)
+    distance_m: float | None = Field(default=None, gt=0.0)
 
 
 class Check(_Strict):
@@ -115,9 +115,9 @@ class SurveyArea(_Strict):
     action: Literal["survey_area"] = "survey_area"
     target_id: str | None = None
     center_ned_m: Vec3 | None = None
-    width_m: float = Field(50.0, gt=0.0)
-    length_m: float = Field(50.0, gt=0.0)
-    track_spacing_m: float = Field(10.0, gt=0.0)
+    width_m: float = Field(default=50.0, gt=0.0)
+    length_m: float = Field(default=50.0, gt=0.0)
+    track_spacing_m: float = Field(default=10.0, gt=0.0)
 
 
 class InspectObject(_Strict):
@@ -178,7 +178,7 @@ TASK_ADAPTER: TypeAdapter[Any] = TypeAdapter(Task)
 # --- states, constraints, the goal -----------------------------------------------------------------
 
 
-class GoalKind(str, Enum):
+class GoalKind(StrEnum):
     GOAL = "goal"
     CLARIFICATION = "clarification"
     REFUSAL = "refusal"
@@ -189,7 +189,7 @@ class StartState(_Strict):
 
     position_ned_m: Vec3
     heading_deg: float = Field(ge=0.0, lt=360.0)
-    at: str | None = Field(None, description="a named place the vehicle is at, e.g. 'canyon_entry'")
+    at: str | None = Field(default=None, description="a named place the vehicle is at, e.g. 'canyon_entry'")
 
 
 EndKind = Literal["landmark", "canyon_exit", "canyon_entry", "start", "surface", "position", "after_tasks"]
@@ -207,7 +207,7 @@ class EndState(_Strict):
     landmark_id: str | None = None
     region_id: str | None = None
     position_ned_m: Vec3 | None = None
-    depth_m: float | None = Field(None, ge=0.0)
+    depth_m: float | None = Field(default=None, ge=0.0)
 
     @model_validator(mode="after")
     def _fields_match_kind(self) -> EndState:
@@ -234,10 +234,10 @@ class NoGoArea(_Strict):
 class Constraints(_Strict):
     """Limits the plan must respect (on top of the vehicle's own envelope)."""
 
-    max_depth_m: float | None = Field(None, ge=0.0)
-    min_depth_m: float | None = Field(None, ge=0.0)
-    min_altitude_m: float | None = Field(None, ge=0.0)
-    speed_m_s: float | None = Field(None, gt=0.0)
+    max_depth_m: float | None = Field(default=None, ge=0.0)
+    min_depth_m: float | None = Field(default=None, ge=0.0)
+    min_altitude_m: float | None = Field(default=None, ge=0.0)
+    speed_m_s: float | None = Field(default=None, gt=0.0)
     no_go_ids: list[str] = Field(default_factory=list)
     no_go_areas: list[NoGoArea] = Field(default_factory=list)
 

@@ -75,12 +75,12 @@ RIGHT_WORDS: Final = frozenset({"right", "starboard", "clockwise"})
 # --- verb classes ----------------------------------------------------------------------------------
 VERBS: Final = MappingProxyType({
     # turning
-    "turn": "turn", "rotate": "turn", "yaw": "turn", "veer": "turn", "bear": "turn", "steer": "turn",
+    "turn": "turn", "rotate": "turn", "yaw": "turn", "veer": "turn", "bear": "turn", "steer": "go",
     "swing": "turn", "pivot": "turn", "spin": "turn", "bank": "turn", "wheel": "turn",
     # travelling
     "move": "go", "go": "go", "head": "go", "swim": "go", "travel": "go", "proceed": "go",
     "advance": "go", "drive": "go", "cruise": "go", "continue": "go", "navigate": "go", "sail": "go",
-    "transit": "go", "glide": "go", "motor": "go", "progress": "go", "journey": "go", "pilot": "go",
+    "transit": "go", "glide": "go", "motor": "go", "progress": "go", "journey": "go", "pilot": "go", "enter": "go",
     "traverse": "go", "cross": "go", "pass": "go", "run": "go", "thread": "go", "get": "go",
     "make": "go", "keep": "go", "push": "go", "explore": "go", "venture": "go", "steam": "go",
     "come": "go", "walk": "go", "fly": "fly", "teleport": "fly", "jump": "fly", "climb": "rise",
@@ -144,7 +144,7 @@ IMPOSSIBLE_PLACES: Final = frozenset({
     "moon", "mars", "space", "sky", "sun", "orbit", "jupiter", "venus", "stars", "star", "clouds",
     "cloud", "heaven", "mountain", "mountains", "everest", "airport", "city", "desert", "volcano",
     "paris", "london", "tokyo", "york", "kitchen", "shop", "store", "supermarket", "mall", "office",
-    "galaxy", "universe", "planet", "atmosphere", "air", "land", "highway", "road", "forest",
+    "galaxy", "universe", "planet", "atmosphere", "air", "land", "highway", "road",
 })
 # well-known places deeper than any small AUV can go (depth in metres)
 DEEP_PLACES: Final = MappingProxyType({
@@ -162,7 +162,7 @@ OBSTACLE_NOUNS: Final = frozenset({
     "surroundings", "hazards", "hazard", "clear", "free",
 })
 FORWARD_WORDS: Final = frozenset({"forward", "forwards", "ahead", "straight", "onward", "onwards", "fwd", "on"})
-BACKWARD_WORDS: Final = frozenset({"backward", "backwards", "reverse", "astern", "backwards"})
+BACKWARD_WORDS: Final = frozenset({"backward", "backwards", "reverse", "astern"})
 NEGATIONS: Final = frozenset({"not", "don't", "dont", "never", "no", "without", "avoid", "nor"})
 SLOW_WORDS: Final = frozenset({"slowly", "slow", "carefully", "gently", "cautiously"})
 FAST_WORDS: Final = frozenset({"fast", "quickly", "full", "max", "maximum", "top", "flank", "rapidly"})
@@ -180,7 +180,7 @@ DOMAIN_HINTS: Final = frozenset(
     | LEFT_WORDS | RIGHT_WORDS | FORWARD_WORDS - {"on", "straight"} | set(LENGTH_UNITS) - {"m", "mile"}
     | {"depth", "deeper", "metres", "meters", "degrees", "auv", "vehicle", "sub", "submarine", "robot",
        "seafloor", "seabed", "underwater", "ocean", "sea", "water", "dive", "photo", "picture", "heading"}
-    | CAMERA_NOUNS | {"walk", "run", "uturn", "opposite", "around", "twice", "thrice"}
+    | CAMERA_NOUNS | {"walk", "run", "uturn", "opposite", "around", "twice", "thrice", "back"}
 )
 # ordinary English words: never "corrected" into mission words
 COMMON_WORDS: Final = frozenset("""
@@ -203,3 +203,9 @@ everything nothing another one two three four five six seven eight nine ten deep
 until unless where's what's who's how's that's there's i'm you're we're they're can't won't don't
 doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
 """.split())
+# words that mark a request as off-topic when no vehicle verb is present
+OFFTOPIC_WORDS: Final = frozenset({
+    "poem", "joke", "sandwich", "pizza", "song", "weather", "homework", "recipe", "email", "story", "essay",
+    "coffee", "tea", "dinner", "lunch", "breakfast", "capital", "president", "stock", "news", "movie", "film",
+    "book", "taxi", "flight", "hotel", "password", "code", "program", "game", "football", "cake",
+})

@@ -106,7 +106,7 @@ class _Target:
     depth_m: float = 0.0
 
 
-_SEQ_WORDS = {"then", "and", "afterwards", "afterward", "next", "finally", "lastly", "subsequently"}
+_SEQ_WORDS = {"then", "and", "but", "while", "afterwards", "afterward", "next", "finally", "lastly", "subsequently"}
 _PREPS_TO = {"to", "towards", "toward", "into", "at", "near", "by", "onto", "for", "until", "till"}
 _PREPS_THROUGH = {"through", "thru", "across", "along", "via", "down", "up", "over", "past", "inside", "within"}
 _ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
@@ -181,8 +181,8 @@ class OfflineInterpreter:
                 return list(ctx.prev_steps) * (count - 1)
             return list(ctx.prev_steps) * count
         self._speed(toks, ctx)
-        negated = any(w in lx.NEGATIONS for w in words) or words[0] in {"avoid", "stay", "keep", "remain"} and (
-            "away" in words or "clear" in words or "out" in words)
+        negated = any(w in lx.NEGATIONS for w in words) or (words[0] in {"avoid", "stay", "keep", "remain"} and (
+            "away" in words or "clear" in words or "out" in words))
         verb = _verb_class(words)
         if negated or verb in {"avoid", "stay"}:
             handled = self._constraint_clause(toks, ctx, negated)
@@ -195,6 +195,11 @@ class OfflineInterpreter:
                 verb = ctx.prev_verb or ("turn" if _side(words) else "go")
             elif any(w in lx.CANYON_NOUNS for w in words):
                 verb = "go"
+            elif any(w in lx.OFFTOPIC_WORDS for w in words):
+                raise _Refuse(f"'{text}' is off-topic: I only pilot the underwater vehicle. " + _capabilities())
+            elif ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
+                    w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words):
+                verb = ctx.prev_verb
             elif any(w in lx.CAMERA_NOUNS for w in words):
                 verb = "photo"
             else:
@@ -222,7 +227,7 @@ class OfflineInterpreter:
             if any(w in lx.SLOW_WORDS for w in words):
                 speed = round(0.5 * env.cruise_speed_m_s, 3)
                 ctx.notes.append(f"'slowly' taken as {speed:g} m/s")
-            elif "speed" in words and any(w in lx.FAST_WORDS for w in words) or "quickly" in words:
+            elif ("speed" in words and any(w in lx.FAST_WORDS for w in words)) or "quickly" in words:
                 speed = env.max_speed_m_s
             elif "cruise" in words and "speed" in words:
                 speed = env.cruise_speed_m_s
@@ -336,8 +341,8 @@ class OfflineInterpreter:
             return [ReturnHome()]
         if target.kind == "canyon" and target.region is not None:
             region = target.region
-            if target.part == "entry" or ("into" in words or "enter" in words) and target.part is None and not (
-                    set(words) & _PREPS_THROUGH):
+            if target.part == "entry" or (("into" in words or "enter" in words) and target.part is None and not (
+                    set(words) & _PREPS_THROUGH)):
                 if region.entry_ned_m is None:
                     raise _Clarify(f"The entry of '{region.id}' is not known. Where should the vehicle go?")
                 return [GoToPosition(position_ned_m=[round(float(x), 3) for x in region.entry_ned_m])]
@@ -369,7 +374,7 @@ class OfflineInterpreter:
         return self._v_go(toks, words, ctx)
 
     def _v_fly(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
-        if words[0] == "fly" or "fly" in words and not ({"teleport", "walk", "jump"} & set(words)):
+        if words[0] == "fly" or ("fly" in words and not ({"teleport", "walk", "jump"} & set(words))):
             target = _resolve_target(toks, ctx, required=False)
             if target.kind in {"impossible", "none", "deep"} and not any(w in lx.CANYON_NOUNS for w in words):
                 raise _Refuse("the vehicle is an underwater vehicle: it cannot fly"
@@ -382,6 +387,8 @@ class OfflineInterpreter:
     def _v_dive(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         env = ctx.scene.envelope
         target = _resolve_target(toks, ctx, required=False)
+        if target.kind == "impossible":
+            raise _Refuse(f"the vehicle is an underwater vehicle; it cannot go to the {target.word}")
         if target.kind == "deep":
             raise _Refuse(f"the {target.word} lies at about {target.depth_m:g} m, beyond the vehicle's depth rating "
                           f"of {env.depth_rating_m:g} m")
@@ -398,6 +405,9 @@ class OfflineInterpreter:
         return [_depth_task(d, env.depth_rating_m)]
 
     def _v_rise(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        target = _resolve_target(toks, ctx, required=False)
+        if target.kind == "impossible":
+            raise _Refuse(f"the vehicle is an underwater vehicle; it cannot climb the {target.word}")
         if "surface" in words or "top" in words:
             return [Surface()]
         if _length(toks) is None:
@@ -416,7 +426,7 @@ class OfflineInterpreter:
                 "around" in words and _side(words)):
             return self._inspect(target.landmark, ctx)
         if words[0] == "scan" and target.kind == "area":
-            return [SurveyArea(**_survey_dims(toks))]
+            return [SurveyArea.model_validate(_survey_dims(toks))]
         base: list[Any] = [Perception()]
         if "around" in words and _side(words) is None:
             return base
@@ -438,7 +448,7 @@ class OfflineInterpreter:
         if target.kind == "landmark" and target.landmark is not None:
             return self._inspect(target.landmark, ctx)
         if target.kind == "canyon" and target.region is not None:
-            return [SurveyArea(target_id=target.region.id, **_survey_dims(toks))]
+            return [SurveyArea.model_validate({"target_id": target.region.id, **_survey_dims(toks)})]
         raise _Clarify("Which object should the vehicle inspect? Known objects: " + _object_list(ctx.scene))
 
     def _v_photo(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
@@ -466,12 +476,12 @@ class OfflineInterpreter:
         dims = _survey_dims(toks)
         if target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
-            return [SurveyArea(target_id=target.landmark.id, **dims)]
+            return [SurveyArea.model_validate({"target_id": target.landmark.id, **dims})]
         if target.kind == "canyon" and target.region is not None:
-            return [SurveyArea(target_id=target.region.id, **dims)]
+            return [SurveyArea.model_validate({"target_id": target.region.id, **dims})]
         if target.kind in {"impossible", "deep"}:
             raise _Refuse(f"the vehicle cannot survey the {target.word}")
-        return [SurveyArea(**dims)]
+        return [SurveyArea.model_validate(dims)]
 
     def _v_return(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         if "surface" in words:
@@ -715,7 +725,7 @@ def _survey_dims(toks: Sequence[Tok]) -> dict[str, float]:
     for k, (i, v) in enumerate(nums):
         nxt = words[i + 1] if i + 1 < len(words) else ""
         after = words[i + 2] if i + 2 < len(words) else ""
-        if nxt == "by" and k + 1 < len(nums) or nxt in lx.LENGTH_UNITS and after == "by" and k + 1 < len(nums):
+        if (nxt == "by" and k + 1 < len(nums)) or (nxt in lx.LENGTH_UNITS and after == "by" and k + 1 < len(nums)):
             dims["width_m"] = v
             dims["length_m"] = nums[k + 1][1]
             break

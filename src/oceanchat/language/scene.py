@@ -337,16 +337,17 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
 def scene_from_scenario(scenario_id: str, preset: str = "ecomapper") -> SceneSummary:
     """Build the scene of a registered scenario (needs the world layer; the vehicle preset is
     optional: without the vehicle layer the EcoMapper defaults are used)."""
+    import importlib
+
     try:
-        from oceanchat.world import build_world, get_scenario  # type: ignore[attr-defined]
-    except ImportError as exc:
+        world_mod = importlib.import_module("oceanchat.world")
+        build_world, get_scenario = world_mod.build_world, world_mod.get_scenario
+    except (ImportError, AttributeError) as exc:
         raise ConfigError("--scenario", "the world layer (oceanchat.world) is not available; use --scene FILE") from exc
     world = build_world(get_scenario(scenario_id), seed=0)
     params = None
     try:
-        from oceanchat.vehicle import load_preset  # type: ignore[attr-defined]
-
-        params = load_preset(preset)
-    except ImportError:
+        params = importlib.import_module("oceanchat.vehicle").load_preset(preset)
+    except (ImportError, AttributeError):
         params = None
     return scene_from_world(world, params)

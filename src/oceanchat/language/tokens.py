@@ -31,7 +31,7 @@ class Tok:
         return self.text in {",", ";", ".", "!", "?", ":"}
 
 
-_TOKEN_RE = re.compile(r"\d{1,3}(?:,\d{3})+(?:\.\d+)?|\d+(?:\.\d+)?|\.\d+|[a-z][a-z0-9_']*|[,;.!?:]")
+_TOKEN_RE = re.compile(r"(?<![a-z0-9])-\d+(?:\.\d+)?|\d{1,3}(?:,\d{3})+(?:\.\d+)?|\d+(?:\.\d+)?|\.\d+|[a-z][a-z0-9_']*|[,;.!?:]")
 _SUBS = (
     (re.compile(r"[\u2018\u2019\u02bc`]"), "'"),
     (re.compile(r"[\u201c\u201d]"), '"'),
@@ -99,11 +99,15 @@ class Speller:
         if word in self.keep or len(word) < 4 or not word.isalpha():
             return word
         best: tuple[int, str] | None = None
+        ranked: tuple[int, int, int, str] | None = None
         for d in self._deletes(word):
             for cand in self._index.get(d, ()):
                 dist = _osa_distance(word, cand, 1)
-                if dist <= 1 and (best is None or (dist, cand) < best):
-                    best = (dist, cand)
+                key = (dist, int(cand[0] != word[0]), abs(len(cand) - len(word)), cand)
+                if dist <= 1 and (ranked is None or key < ranked):
+                    ranked = key
+        if ranked is not None:
+            best = (ranked[0], ranked[3])
         if best is None and len(word) >= 7:
             for n in range(len(word) - 2, len(word) + 3):
                 for cand in self._by_length.get(n, ()):
@@ -113,6 +117,15 @@ class Speller:
                     if dist <= 2 and (best is None or (dist, cand) < best):
                         best = (dist, cand)
         return best[1] if best else word
+
+
+def _lemma_ing(word: str, known: frozenset[str]) -> str:
+    """'looking' -> 'look', 'diving' -> 'dive', 'swimming' -> 'swim' (only into known verbs)."""
+    stem = word[:-3]
+    for cand in (stem, stem + "e", stem[:-1] if len(stem) > 2 and stem[-1] == stem[-2] else ""):
+        if cand and cand in lx.VERBS:
+            return cand
+    return word
 
 
 def base_vocabulary() -> set[str]:
@@ -172,7 +185,7 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
         j = i
         while j < n:
             tj = toks[j]
-            v = _small_value(tj)
+            v: float | None = _small_value(tj)
             if j == i and tj.text in ("a", "an"):
                 current, last = 1.0, "unit"
                 j += 1
@@ -180,7 +193,7 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             if tj.is_num:
                 if j != i:
                     break
-                current, last = float(tj.num or 0.0), "digit"
+                current, last = float(tj.num) if tj.num is not None else 0.0, "digit"
                 j += 1
                 continue
             if v is not None:
@@ -242,7 +255,7 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
     raw: list[Tok] = []
     for m in _TOKEN_RE.finditer(s):
         piece = m.group(0)
-        if piece[0].isdigit() or piece[0] == ".":
+        if piece[0].isdigit() or piece[0] == "." or (piece[0] == "-" and len(piece) > 1):
             if piece in {".", ","}:
                 raw.append(Tok(piece))
                 continue
@@ -251,6 +264,8 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
             except ValueError:
                 raw.append(Tok(piece))
             continue
+        if speller and piece.endswith("ing") and piece not in speller.keep and piece not in protected_set:
+            piece = _lemma_ing(piece, speller.keep)
         if piece in protected_set or not speller:
             raw.append(Tok(piece))
             continue
