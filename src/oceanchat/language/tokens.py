@@ -173,8 +173,8 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
         )
         if not starts:
             if t.text == "dozen" or (t.text == "half" and nxt != "of"):
-                v = float(lx.SPECIAL_NUMBERS[t.text])
-                out.append(Tok(_fmt(v), v))
+                special = float(lx.SPECIAL_NUMBERS[t.text])
+                out.append(Tok(_fmt(special), special))
             else:
                 out.append(t)
             i += 1
@@ -185,7 +185,7 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
         j = i
         while j < n:
             tj = toks[j]
-            v: float | None = _small_value(tj)
+            v = _small_value(tj)
             if j == i and tj.text in ("a", "an"):
                 current, last = 1.0, "unit"
                 j += 1
