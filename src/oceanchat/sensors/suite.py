@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any, TypeVar
 
 import numpy as np
@@ -70,7 +71,9 @@ class SensorSuite:
     def __init__(self, sensors: list[Sensor], physics_hz: int) -> None:
         self.physics_hz = int(physics_hz)
         self.sensors: dict[str, Sensor] = {s.name: s for s in sensors}
+        self._sensor_list: list[Sensor] = list(self.sensors.values())
         self._states: dict[str, SensorState] | None = None
+        self._stale_view: Mapping[str, Reading] | None = None
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any] | None, physics_hz: int) -> SensorSuite:
@@ -100,6 +103,7 @@ class SensorSuite:
             raise ConfigError("rng", f"must be a numpy.random.Generator, got {type(rng).__name__}")
         entropy = int(rng.integers(0, 2**63 - 1))
         self._states = {name: s.init_state(sensor_rng(entropy, name)) for name, s in self.sensors.items()}
+        self._stale_view = None
 
     def observe(self, step_index: int, ctx: SensorContext) -> Observation:
         """Measure the sensors due at physics step ``step_index`` (``step_index % period == 0``); the
@@ -107,21 +111,21 @@ class SensorSuite:
         states = self._states
         if states is None:
             raise SimulationError("SensorSuite.observe called before reset(rng)")
-        readings: dict[str, Reading] = {}
+        due = [sensor for sensor in self._sensor_list if step_index % sensor.period_steps == 0]
+        if not due and self._stale_view is not None:
+            # Nothing due: every reading is the last one, marked stale; share one read-only mapping.
+            return Observation(int(step_index), float(ctx.time_s), self._stale_view)
+        readings: dict[str, Reading] = {name: st.last_stale for name, st in states.items()}
         ray_sensors: list[Sensor] = []
-        for name, sensor in self.sensors.items():
-            st = states[name]
-            if step_index % sensor.period_steps == 0:
-                if sensor.uses_rays:
-                    ray_sensors.append(sensor)
-                    readings[name] = st.last_stale  # placeholder, keeps the config order
-                    continue
-                reading = sensor.measure(ctx, st)
-                st.last = reading
-                st.last_stale = reading.stale()
-                readings[name] = reading
-            else:
-                readings[name] = st.last_stale
+        for sensor in due:
+            if sensor.uses_rays:
+                ray_sensors.append(sensor)
+                continue
+            st = states[sensor.name]
+            reading = sensor.measure(ctx, st)
+            st.last = reading
+            st.last_stale = reading.stale()
+            readings[sensor.name] = reading
         if ray_sensors:
             requests = [s.ray_request(ctx) for s in ray_sensors]
             for sensor, req, hits in zip(ray_sensors, requests, cast_batched(ctx.raycaster, requests), strict=True):
@@ -130,6 +134,7 @@ class SensorSuite:
                 st.last = reading
                 st.last_stale = reading.stale()
                 readings[sensor.name] = reading
+        self._stale_view = MappingProxyType({name: st.last_stale for name, st in states.items()})
         return Observation(int(step_index), float(ctx.time_s), readings)
 
     def observation_space(self) -> spaces.Dict:
