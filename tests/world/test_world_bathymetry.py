@@ -99,5 +99,5 @@ def test_mesh_normals_point_up_and_vertical_rays_hit_the_bilinear_depth() -> Non
     np.testing.assert_allclose(hits.distance_m, bathy.seabed_depth_at(pts[:, 0], pts[:, 1]), atol=1e-6)
     assert np.all(hits.normal_ned[:, 2] < 0)
     # Upward rays from below the seabed hit the back faces: their normals point along the ray.
-    up = caster.cast(origins + [0.0, 0.0, 90.0], np.tile([0.0, 0.0, -1.0], (len(pts), 1)), 100.0)
+    up = caster.cast(origins + np.array([0.0, 0.0, 90.0]), np.tile([0.0, 0.0, -1.0], (len(pts), 1)), 100.0)
     assert up.hit.all() and np.all(up.normal_ned[:, 2] < 0)

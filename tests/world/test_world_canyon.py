@@ -39,7 +39,7 @@ def test_params_validation_names_the_field() -> None:
 
 def test_grid_size_limit_is_a_config_error() -> None:
     p = CanyonParams(length_m=5000.0, resolution_m=2.0, max_width_m=300.0)
-    with pytest.raises(ConfigError, match="resolution_m: .* grid cells"):
+    with pytest.raises(ConfigError, match=r"resolution_m: .* grid cells"):
         generate_canyon(p, np.random.default_rng(0))
 
 

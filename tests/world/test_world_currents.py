@@ -124,9 +124,9 @@ def test_fields_compose_and_shapes() -> None:
 
 
 def test_current_parameters_are_range_checked() -> None:
-    with pytest.raises(ParameterRangeError, match="vortex.core_radius_m"):
+    with pytest.raises(ParameterRangeError, match=r"vortex\.core_radius_m"):
         LambOseenVortex((0.0, 0.0), 0.0, 0.3)
-    with pytest.raises(ParameterRangeError, match="turbulence.sigma_ned_m_s.n"):
+    with pytest.raises(ParameterRangeError, match=r"turbulence\.sigma_ned_m_s\.n"):
         GaussMarkovTurbulence((-0.1, 0.0, 0.0))
-    with pytest.raises(ParameterRangeError, match="double_gyre.epsilon"):
+    with pytest.raises(ParameterRangeError, match=r"double_gyre\.epsilon"):
         DoubleGyre((0.0, 0.0), 100.0, 0.2, epsilon=0.9)

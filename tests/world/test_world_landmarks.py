@@ -74,5 +74,5 @@ def test_bad_landmarks_raise_config_errors() -> None:
         make_landmark("rock", "r", [0, 0, 0], size_m=[1.0, 2.0, 1.0])
     with pytest.raises(ConfigError, match="position_ned_m"):
         make_landmark("rock", "r", [0, 0])
-    with pytest.raises(ConfigError, match="albedo_rgb.g"):
+    with pytest.raises(ConfigError, match=r"albedo_rgb\.g"):
         make_landmark("rock", "r", [0, 0, 0], albedo_rgb=[0.1, 2.0, 0.1])

@@ -355,10 +355,11 @@ def _missing_extra(path: Path, what: str) -> DEMError:
 
 
 def _read_netcdf(path: Path) -> dict[str, Any]:
+    """NetCDF through xarray (the optional extra) or, for classic NetCDF-3 files, through scipy."""
     try:
         import xarray as xr
     except ImportError:
-        raise _missing_extra(path, "NetCDF") from None
+        return _read_netcdf3_scipy(path)
     try:
         ds = xr.open_dataset(path)
     except Exception as exc:
@@ -368,6 +369,29 @@ def _read_netcdf(path: Path) -> dict[str, Any]:
         for k in ds.coords:
             out[str(k)] = np.asarray(ds[k].values)
         return out
+
+
+def _read_netcdf3_scipy(path: Path) -> dict[str, Any]:
+    with open(path, "rb") as fh:
+        magic = fh.read(4)
+    if magic[:3] != b"CDF":
+        raise _missing_extra(path, "NetCDF-4/HDF5")
+    from scipy.io import netcdf_file
+
+    try:
+        with netcdf_file(path, "r", mmap=False) as nc:
+            out: dict[str, Any] = {}
+            for name, var in nc.variables.items():
+                data = np.array(var.data, dtype=float)
+                scale = getattr(var, "scale_factor", 1.0)
+                offset = getattr(var, "add_offset", 0.0)
+                fill = getattr(var, "_FillValue", None)
+                if fill is not None:
+                    data = np.where(data == fill, np.nan, data)
+                out[name] = data * scale + offset
+            return out
+    except Exception as exc:
+        raise DEMError(f"{path}: not a readable NetCDF-3 file ({exc})") from None
 
 
 def _read_geotiff(path: Path) -> dict[str, Any]:
