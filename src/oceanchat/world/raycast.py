@@ -66,8 +66,22 @@ class RayCaster:
         self.face_object_index: np.ndarray = np.concatenate(index)
         self._face_normals: FloatArray = np.asarray(self.mesh.face_normals, dtype=float)
         self._face_vertex0: FloatArray = np.asarray(self.mesh.triangles[:, 0, :], dtype=float)
-        # trimesh picks the Embree backend (embreex) when it is installed.
-        self._intersector = self.mesh.ray
+        # Our own Embree scene (embreex): vertices relative to the mesh's minimum corner in float32,
+        # queried without trimesh's per-call overhead. Falls back to trimesh's intersector.
+        self._origin = np.asarray(self.mesh.vertices, dtype=float).min(axis=0)
+        self._scene = None
+        try:
+            from embreex import rtcore_scene
+            from embreex.mesh_construction import TriangleMesh
+
+            self._scene = rtcore_scene.EmbreeScene()
+            TriangleMesh(
+                scene=self._scene,
+                vertices=(np.asarray(self.mesh.vertices, dtype=float) - self._origin).astype(np.float32),
+                indices=np.asarray(self.mesh.faces, dtype=np.int32),
+            )
+        except ImportError:  # pragma: no cover - embreex is a dependency
+            self._intersector = self.mesh.ray
 
     @property
     def n_triangles(self) -> int:
@@ -75,15 +89,24 @@ class RayCaster:
 
     @property
     def uses_embree(self) -> bool:
-        return type(self._intersector).__module__.endswith("ray_pyembree")
+        return self._scene is not None
+
+    def _first_triangle(self, o: FloatArray, d: FloatArray) -> np.ndarray:
+        if self._scene is not None:
+            return np.asarray(
+                self._scene.run((o - self._origin).astype(np.float32), d.astype(np.float32)), dtype=np.int64
+            )
+        return np.asarray(self._intersector.intersects_first(o, d), dtype=np.int64)
 
     def cast(self, origins_ned_m: FloatArray, directions_ned: FloatArray, max_range_m: float) -> RayHits:
         """Cast rays from ``origins_ned_m`` (N,3 or 3) along unit ``directions_ned`` (N,3)."""
         d = np.atleast_2d(np.asarray(directions_ned, dtype=float))
         o = np.broadcast_to(np.asarray(origins_ned_m, dtype=float), d.shape)
         n = d.shape[0]
-        norms = np.linalg.norm(d, axis=1, keepdims=True)
-        d = np.ascontiguousarray(d / np.where(norms > 0, norms, 1.0))
+        norms = np.sqrt(np.einsum("ij,ij->i", d, d))[:, None]
+        if float(np.abs(norms - 1.0).max(initial=0.0)) > 1e-9:
+            d = d / np.where(norms > 0, norms, 1.0)
+        d = np.ascontiguousarray(d)
         o = np.ascontiguousarray(o)
         dist = np.full(n, np.inf)
         obj = np.full(n, -2, dtype=np.int64)
@@ -91,7 +114,7 @@ class RayCaster:
         albedo = np.zeros((n, 3))
         if n:
             # First-hit triangle per ray (Embree), then the exact distance from the hit plane.
-            tri = np.asarray(self._intersector.intersects_first(o, d), dtype=np.int64)
+            tri = self._first_triangle(o, d)
             ray_idx = np.nonzero(tri >= 0)[0]
             if ray_idx.size:
                 tri_idx = tri[ray_idx]
