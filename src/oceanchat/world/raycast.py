@@ -61,7 +61,8 @@ class RayCaster:
             albedo.append(np.broadcast_to(a, (nf, 3)) if a.ndim == 1 else a.reshape(nf, 3))
             index.append(np.full(nf, part.object_index, dtype=np.int64))
             meshes.append(m)
-        self.mesh: trimesh.Trimesh = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
+        merged = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
+        self.mesh: trimesh.Trimesh = merged  # type: ignore[assignment]
         self.face_albedo_rgb: FloatArray = np.ascontiguousarray(np.concatenate(albedo), dtype=float)
         self.face_object_index: np.ndarray = np.concatenate(index)
         self._face_normals: FloatArray = np.asarray(self.mesh.face_normals, dtype=float)
@@ -85,7 +86,7 @@ class RayCaster:
 
     @property
     def n_triangles(self) -> int:
-        return int(len(self.mesh.faces))
+        return len(self.mesh.faces)
 
     @property
     def uses_embree(self) -> bool:
