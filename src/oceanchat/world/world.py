@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike
 
 from oceanchat.core.errors import ConfigError, DEMError, OutOfMapError
 from oceanchat.core.frames import FloatArray
+from oceanchat.world._clearance import terrain_clearance
 from oceanchat.world.bathymetry import Bathymetry
 from oceanchat.world.canyon import generate_canyon
 from oceanchat.world.currents import (
@@ -51,7 +52,7 @@ from oceanchat.world.scenario import (
 SAND_RGB = (0.76, 0.70, 0.52)
 ROCK_RGB = (0.36, 0.34, 0.31)
 # Horizontal rays of the neighbourhood search used by hull_clearance_m (radii in metres).
-_CLEARANCE_RADII_M = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0)
+_CLEARANCE_RADII_M = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0)
 _CLEARANCE_DIRECTIONS = 16
 
 
@@ -97,32 +98,20 @@ class World:
         """Approximate signed distance (N,) [m] from points to the seabed (negative below it).
 
         The vertical gap is shortened by the local slope (distance to the tangent plane) and by a
-        search along 16 horizontal directions out to 8 m: where the seabed at horizontal distance h
-        rises to the point's depth or above, a wall lies within h. Points outside the map: +inf.
+        search on rings of 16 directions out to 32 m: where the seabed at horizontal distance h rises
+        to the point's depth or above, a wall lies within h; elsewhere the seabed point itself bounds
+        the distance. So a point beside a vertical wall reports about its horizontal distance to it
+        (an upper bound within the ring spacing). Points outside the map: +inf. Numba kernel.
         """
-        p = np.atleast_2d(np.asarray(points_ned_m, dtype=float))
+        p = np.ascontiguousarray(np.atleast_2d(np.asarray(points_ned_m, dtype=float)))
         b = self.bathymetry
-        out = np.full(p.shape[0], np.inf)
-        inside = b.contains(p[:, 0], p[:, 1])
-        if not inside.any():
-            return out
-        q = p[inside]
-        gap = b.seabed_depth_at(q[:, 0], q[:, 1]) - q[:, 2]
-        gn, ge = b.gradient_at(q[:, 0], q[:, 1])
-        best = gap / np.sqrt(1.0 + gn * gn + ge * ge)
-        ang = np.arange(_CLEARANCE_DIRECTIONS) * (2 * math.pi / _CLEARANCE_DIRECTIONS)
-        h = np.repeat(np.asarray(_CLEARANCE_RADII_M), ang.size)
-        a = np.tile(ang, len(_CLEARANCE_RADII_M))
-        sn = q[:, 0:1] + h[None, :] * np.cos(a)[None, :]
-        se = q[:, 1:2] + h[None, :] * np.sin(a)[None, :]
-        z = b.seabed_depth_at(sn, se, outside="nan")
-        dz = z - q[:, 2:3]
-        cand = np.where(dz <= 0.0, h[None, :], np.hypot(h[None, :], dz))
-        cand = np.where(np.isnan(z), np.inf, cand)
-        free = gap > 0
-        best = np.where(free, np.minimum(best, cand.min(axis=1)), best)
-        out[inside] = best
-        return out
+        n0, _, e0, _ = b.bounds
+        dn, de = b.spacing_m
+        return np.asarray(
+            terrain_clearance(
+                b.seabed_depth_m, n0, e0, dn, de, p, np.asarray(_CLEARANCE_RADII_M), _CLEARANCE_DIRECTIONS
+            )
+        )
 
     def hull_clearance_m(self, points_ned_m: ArrayLike) -> FloatArray:
         """Signed distance (N,) [m] from points (N,3 or 3) NED to the nearest solid: the seabed (see
