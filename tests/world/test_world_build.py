@@ -40,7 +40,9 @@ def test_every_registered_scenario_builds(scenario_id: str) -> None:
         assert w_min >= 60.0
     else:
         assert w.route_ned_m.shape == (0, 3)
-    v = w.current.velocity_ned_m_s(w.start_position_ned_m, 0.0, w.current.initial_state(np.random.default_rng(0)))
+    v = w.current.velocity_ned_m_s(
+        w.start_position_ned_m, 0.0, w.current.initial_state(np.random.default_rng(0))
+    )
     assert v.shape == (3,) and np.linalg.norm(v) < 1.0
 
 
@@ -141,7 +143,7 @@ def test_terrain_albedo_is_rocky_on_walls(canyon: World) -> None:
 def test_dem_file_world(tmp_path: Path) -> None:
     n = np.arange(0.0, 200.0 + 1e-9, 4.0)
     e = np.arange(0.0, 120.0 + 1e-9, 4.0)
-    nn, ee = np.meshgrid(n, e, indexing="ij")
+    _, ee = np.meshgrid(n, e, indexing="ij")
     depth = 20.0 + 20.0 * np.exp(-(((ee - 60.0) / 30.0) ** 2))  # a channel along north
     np.savez(tmp_path / "channel.npz", depth=depth, north_m=n, east_m=e)
     (tmp_path / "dem.toml").write_text(

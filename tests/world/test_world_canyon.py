@@ -21,7 +21,9 @@ from oceanchat.world.canyon import (
 
 
 def test_params_validation_names_the_field() -> None:
-    with pytest.raises(ParameterRangeError, match=r"min_width_m: got 20 m; must be at least 60|min_width_m.*\[60"):
+    with pytest.raises(
+        ParameterRangeError, match=r"min_width_m: got 20 m; must be at least 60|min_width_m.*\[60"
+    ):
         CanyonParams(min_width_m=20.0)
     with pytest.raises(ParameterRangeError, match="max_width_m"):
         CanyonParams(min_width_m=100.0, max_width_m=80.0)

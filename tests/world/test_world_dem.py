@@ -46,7 +46,12 @@ def test_npy_and_npz_files(tmp_path: Path) -> None:
     b = load_dem(tmp_path / "axes.npz")
     assert b.bounds == (1000.0, north.max(), -50.0, east.max())
     np.testing.assert_allclose(b.seabed_depth_m, -elev)  # depth kept positive down, rows sorted
-    np.savez(tmp_path / "geo.npz", topo=elev, latitude=48.0 + 0.001 * np.arange(20), longitude=-125 + 0.001 * np.arange(30))
+    np.savez(
+        tmp_path / "geo.npz",
+        topo=elev,
+        latitude=48.0 + 0.001 * np.arange(20),
+        longitude=-125 + 0.001 * np.arange(30),
+    )
     g = load_dem(tmp_path / "geo.npz")
     assert g.spacing_m[0] == pytest.approx(111.19, rel=1e-3)  # 0.001 deg of latitude
     assert g.spacing_m[1] == pytest.approx(111.19 * np.cos(np.radians(48.0095)), rel=1e-3)

@@ -32,7 +32,9 @@ def test_every_kind_has_defaults_and_a_closed_outward_mesh() -> None:
 
 
 def test_box_distance_values_and_yaw() -> None:
-    lm = Landmark("b", "shipwreck", np.array([100.0, 50.0, 20.0]), math.pi / 2, "box", np.array([40.0, 8.0, 6.0]))
+    lm = Landmark(
+        "b", "shipwreck", np.array([100.0, 50.0, 20.0]), math.pi / 2, "box", np.array([40.0, 8.0, 6.0])
+    )
     # yaw 90 deg: the box's length lies along east.
     assert lm.signed_distance([[100.0, 50.0 + 25.0, 20.0]])[0] == pytest.approx(5.0)
     assert lm.signed_distance([[100.0 + 9.0, 50.0, 20.0]])[0] == pytest.approx(5.0)

@@ -15,7 +15,14 @@ from oceanchat.world.scenario import (
     load_scenario_file,
 )
 
-REQUIRED = {"canyon-v0", "canyon-easy-v0", "canyon-hard-v0", "canyon-currents-v0", "juan-de-fuca-v0", "reef-survey-v0"}
+REQUIRED = {
+    "canyon-v0",
+    "canyon-easy-v0",
+    "canyon-hard-v0",
+    "canyon-currents-v0",
+    "juan-de-fuca-v0",
+    "reef-survey-v0",
+}
 
 GOOD = """
 id = "my-canyon-v1"
@@ -60,12 +67,18 @@ def test_registry_has_the_required_scenarios() -> None:
     kinds = {c.kind for c in get_scenario("canyon-currents-v0").current}
     assert {"uniform", "vortex", "turbulence"} <= kinds
     reef = get_scenario("reef-survey-v0")
-    assert sorted(lm.kind for lm in reef.landmarks) == ["coral_reef", "coral_reef", "glider", "shipwreck", "warship"]
+    assert sorted(lm.kind for lm in reef.landmarks) == [
+        "coral_reef",
+        "coral_reef",
+        "glider",
+        "shipwreck",
+        "warship",
+    ]
     assert get_scenario("juan-de-fuca-v0").world.kind == "real_bathymetry"
 
 
 def test_unknown_id_lists_known_ones() -> None:
-    with pytest.raises(ScenarioNotFoundError, match="unknown scenario id 'canyon-v9'.*canyon-v0"):
+    with pytest.raises(ScenarioNotFoundError, match=r"unknown scenario id 'canyon-v9'.*canyon-v0"):
         get_scenario("canyon-v9")
 
 
@@ -80,19 +93,39 @@ def test_user_file_loads(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (("length_m = 800.0", "length_m = 800.0\nmin_width_m = 20"), "canyon-v0.toml: world.min_width_m: must be in [60, 400] (got 20)"),
-        (("length_m = 800.0", "length_m = 800.0\nwidht_m = 20"), "canyon-v0.toml: world.widht_m: unknown key"),
+        (
+            ("length_m = 800.0", "length_m = 800.0\nmin_width_m = 20"),
+            "canyon-v0.toml: world.min_width_m: must be in [60, 400] (got 20)",
+        ),
+        (
+            ("length_m = 800.0", "length_m = 800.0\nwidht_m = 20"),
+            "canyon-v0.toml: world.widht_m: unknown key",
+        ),
         (("[water]", "[water]\nturbidity = 3"), "canyon-v0.toml: water.turbidity: unknown key"),
-        (('jerlov_type = "3C"', 'jerlov_type = "XX"'), "canyon-v0.toml: water.jerlov_type: unknown Jerlov water type 'XX'"),
-        (("core_radius_m = 30.0", "core_radius_m = -3.0"), "canyon-v0.toml: current[0].core_radius_m: must be >= 1.0 (got -3.0)"),
-        (("core_radius_m = 30.0", 'core_radius_m = "big"'), "canyon-v0.toml: current[0].core_radius_m: input should be a valid number"),
+        (
+            ('jerlov_type = "3C"', 'jerlov_type = "XX"'),
+            "canyon-v0.toml: water.jerlov_type: unknown Jerlov water type 'XX'",
+        ),
+        (
+            ("core_radius_m = 30.0", "core_radius_m = -3.0"),
+            "canyon-v0.toml: current[0].core_radius_m: must be >= 1.0 (got -3.0)",
+        ),
+        (
+            ("core_radius_m = 30.0", 'core_radius_m = "big"'),
+            "canyon-v0.toml: current[0].core_radius_m: input should be a valid number",
+        ),
         (('preset = "hard"', 'preset = "insane"'), "canyon-v0.toml: world.preset:"),
         (('kind = "procedural_canyon"', 'kind = "moon"'), "canyon-v0.toml: world:"),
         (('id = "my-canyon-v1"', 'id = "My Canyon"'), "canyon-v0.toml: id: string should match pattern"),
-        (("[water]", "[sim]\nphysics_hz = 50\ncontrol_hz = 7\n[water]"), "canyon-v0.toml: sim: control_hz (7) must divide physics_hz (50)"),
+        (
+            ("[water]", "[sim]\nphysics_hz = 50\ncontrol_hz = 7\n[water]"),
+            "canyon-v0.toml: sim: control_hz (7) must divide physics_hz (50)",
+        ),
     ],
 )
-def test_file_errors_are_one_line_and_name_the_field(tmp_path: Path, edit: tuple[str, str], message: str) -> None:
+def test_file_errors_are_one_line_and_name_the_field(
+    tmp_path: Path, edit: tuple[str, str], message: str
+) -> None:
     old, new = edit
     assert old in GOOD
     with pytest.raises(ScenarioFileError) as info:

@@ -17,8 +17,8 @@ def _bilinear(depth: FloatArray, n0: float, e0: float, dn: float, de: float, n: 
     fj = (e - e0) / de
     if fi < 0.0 or fj < 0.0 or fi > nx - 1 or fj > ny - 1:
         return math.nan
-    i = min(int(math.floor(fi)), nx - 2)
-    j = min(int(math.floor(fj)), ny - 2)
+    i = min(math.floor(fi), nx - 2)
+    j = min(math.floor(fj), ny - 2)
     ti = fi - i
     tj = fj - j
     return (

@@ -93,7 +93,11 @@ class CanyonParams:
         check_range("rim_depth_m", self.rim_depth_m, 1.0, self.floor_depth_m - 10.0, "m")
         if self.operating_depth_m is not None:
             check_range(
-                "operating_depth_m", self.operating_depth_m, self.rim_depth_m + 3.0, self.floor_depth_m - 8.0, "m"
+                "operating_depth_m",
+                self.operating_depth_m,
+                self.rim_depth_m + 3.0,
+                self.floor_depth_m - 8.0,
+                "m",
             )
         _check_int("n_boulders", self.n_boulders, 0, 2000)
         check_range("boulder_size_m", self.boulder_size_m, 0.5, 20.0, "m")
@@ -147,7 +151,9 @@ def canyon_preset(name: str) -> CanyonParams:
     try:
         return CANYON_PRESETS[name]
     except KeyError:
-        raise ConfigError("preset", f"unknown canyon preset {name!r}; known: {', '.join(CANYON_PRESETS)}") from None
+        raise ConfigError(
+            "preset", f"unknown canyon preset {name!r}; known: {', '.join(CANYON_PRESETS)}"
+        ) from None
 
 
 @dataclass(frozen=True)
@@ -171,7 +177,9 @@ class CanyonWorldParts:
         return float(seg.sum() / np.linalg.norm(self.exit_ned_m[:2] - self.entry_ned_m[:2]))
 
 
-def _smooth_random(s: FloatArray, rng: np.random.Generator, wl_low: float, wl_high: float, k: int) -> FloatArray:
+def _smooth_random(
+    s: FloatArray, rng: np.random.Generator, wl_low: float, wl_high: float, k: int
+) -> FloatArray:
     """Sum of ``k`` sinusoids with random wavelengths and phases, scaled into [-1, 1]."""
     wl = rng.uniform(wl_low, wl_high, size=k)
     phase = rng.uniform(0.0, 2.0 * np.pi, size=k)
@@ -229,7 +237,9 @@ def generate_canyon(params: CanyonParams, rng: np.random.Generator) -> CanyonWor
     tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
 
     # Width at the operating depth along s, and the horizontal run of a wall from rim to floor.
-    width = p.min_width_m + (p.max_width_m - p.min_width_m) * 0.5 * (1.0 + _smooth_random(s_line, rng, 200, 600, 3))
+    width = p.min_width_m + (p.max_width_m - p.min_width_m) * 0.5 * (
+        1.0 + _smooth_random(s_line, rng, 200, 600, 3)
+    )
     tan_a = math.tan(math.radians(p.wall_slope_deg))
     rough_margin = 2.0 * p.roughness_amplitude_m / tan_a
     half = 0.5 * width + rough_margin  # nominal wall position at the operating depth
@@ -326,7 +336,13 @@ def _window(north: FloatArray, east: FloatArray, centre: FloatArray, r: float) -
 
 
 def _apply_cone(
-    depth: FloatArray, north: FloatArray, east: FloatArray, centre: FloatArray, radius: float, top: float, op: float
+    depth: FloatArray,
+    north: FloatArray,
+    east: FloatArray,
+    centre: FloatArray,
+    radius: float,
+    top: float,
+    op: float,
 ) -> None:
     """Raise the seabed to a cone whose top is at ``top`` and which is ``radius`` wide at depth ``op``."""
     slope = (op - top) / radius  # metres of depth per metre of radius

@@ -52,7 +52,9 @@ def register(app: typer.Typer) -> None:
         world = {k: v for k, v in data["world"].items() if v is not None}
         typer.echo(f"  world:    {', '.join(f'{k}={v}' for k, v in world.items())}")
         typer.echo(f"  water:    Jerlov {spec.water.jerlov_type}")
-        typer.echo(f"  vehicle:  {spec.vehicle.preset}, start {spec.vehicle.start}, heading {spec.vehicle.heading}")
+        typer.echo(
+            f"  vehicle:  {spec.vehicle.preset}, start {spec.vehicle.start}, heading {spec.vehicle.heading}"
+        )
         typer.echo(f"  sim:      physics {spec.sim.physics_hz} Hz, control {spec.sim.control_hz} Hz")
         for lm in spec.landmarks:
             typer.echo(f"  landmark: {lm.id} ({lm.kind})")

@@ -58,7 +58,9 @@ class UniformCurrent:
     def __post_init__(self) -> None:
         v = tuple(float(x) for x in self.velocity_ned_m_s)
         if len(v) != 3:
-            raise ConfigError("uniform.velocity_ned_m_s", f"must be 3 numbers (got {self.velocity_ned_m_s!r})")
+            raise ConfigError(
+                "uniform.velocity_ned_m_s", f"must be 3 numbers (got {self.velocity_ned_m_s!r})"
+            )
         for name, x in zip("ned", v, strict=True):
             check_range(f"uniform.velocity_ned_m_s.{name}", x, -5.0, 5.0, "m/s")
         object.__setattr__(self, "velocity_ned_m_s", v)
@@ -274,7 +276,9 @@ class GaussMarkovTurbulence:
 
     def advance(self, v: FloatArray, dt_s: float, rng: np.random.Generator) -> FloatArray:
         a = math.exp(-dt_s / self.correlation_time_s)
-        return np.asarray(a * v + np.asarray(self.sigma_ned_m_s) * math.sqrt(1 - a * a) * rng.standard_normal(3))
+        return np.asarray(
+            a * v + np.asarray(self.sigma_ned_m_s) * math.sqrt(1 - a * a) * rng.standard_normal(3)
+        )
 
     def velocity(self, points_ned_m: FloatArray, time_s: float, state: FloatArray | None) -> FloatArray:
         if state is None:

@@ -173,7 +173,9 @@ def _deep_path(bathy: Bathymetry, stride_m: float, trim_m: float = 150.0) -> Flo
     s_new = np.arange(trim_m, s[-1] - trim_m, 5.0)
     if s_new.size < 2:
         raise DEMError("the route through the region is too short")
-    out = np.column_stack([np.interp(s_new, s, pts[:, 0]), np.interp(s_new, s, pts[:, 1]), np.zeros(s_new.size)])
+    out = np.column_stack(
+        [np.interp(s_new, s, pts[:, 0]), np.interp(s_new, s, pts[:, 1]), np.zeros(s_new.size)]
+    )
     return out
 
 
@@ -262,7 +264,9 @@ class _Grid:
             raise DEMError(f"{self.where}: {self.name} needs at least 2x2 values (got {v.shape})")
         if self.north is None or self.east is None:
             if spacing_m is None:
-                raise DEMError(f"{self.where}: no axes in the source; pass spacing_m (grid spacing in metres)")
+                raise DEMError(
+                    f"{self.where}: no axes in the source; pass spacing_m (grid spacing in metres)"
+                )
             sp = np.broadcast_to(np.asarray(spacing_m, dtype=float).reshape(-1), (2,))
             dn = check_range("spacing_m", float(sp[0]), 1e-3, 1e5, "m")
             de = check_range("spacing_m", float(sp[1]), 1e-3, 1e5, "m")

@@ -92,7 +92,9 @@ class Landmark:
         size = np.array(self.size_m, dtype=float).reshape(-1)
         albedo = np.array(self.albedo_rgb, dtype=float).reshape(-1)
         if pos.size != 3 or not np.all(np.isfinite(pos)):
-            raise ConfigError(f"{f}.position_ned_m", f"must be 3 finite numbers (got {self.position_ned_m!r})")
+            raise ConfigError(
+                f"{f}.position_ned_m", f"must be 3 finite numbers (got {self.position_ned_m!r})"
+            )
         if size.size != 3:
             raise ConfigError(f"{f}.size_m", f"must be (length, width, height) (got {self.size_m!r})")
         for axis, v in zip(("length", "width", "height"), size, strict=True):

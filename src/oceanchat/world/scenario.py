@@ -289,7 +289,9 @@ class ScenarioSpec(_Model):
         dup = sorted({i for i in ids if ids.count(i) > 1})
         if dup:
             raise ValueError(f"landmarks: duplicate ids {', '.join(dup)}")
-        needs_route = any(isinstance(c, VortexSpec) and c.centre_route_fraction is not None for c in self.current)
+        needs_route = any(
+            isinstance(c, VortexSpec) and c.centre_route_fraction is not None for c in self.current
+        )
         if needs_route and not has_exit:
             raise ValueError("current: centre_route_fraction needs a world with a route")
         return self
@@ -333,7 +335,9 @@ def _one_line(err: dict[str, Any]) -> str:
     if kind == "value_error":
         return str(ctx.get("error", err.get("msg", "")))
     msg = str(err.get("msg", "invalid value"))
-    return f"{msg[0].lower()}{msg[1:]} (got {got!r})" if got is not None and not isinstance(got, dict) else msg
+    return (
+        f"{msg[0].lower()}{msg[1:]} (got {got!r})" if got is not None and not isinstance(got, dict) else msg
+    )
 
 
 def _range_message(exc: ConfigError) -> str:
@@ -357,7 +361,10 @@ def parse_scenario(data: dict[str, Any], source_name: str) -> ScenarioSpec:
         where = _loc(tuple(first.get("loc", ())))
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
         msg = _one_line(dict(first))
-        if first.get("type") == "value_error" and msg.split(":", 1)[0] in ("vehicle.start", "vehicle.heading"):
+        if first.get("type") == "value_error" and msg.split(":", 1)[0] in (
+            "vehicle.start",
+            "vehicle.heading",
+        ):
             where, msg = msg.split(": ", 1)
         raise ScenarioFileError(f"{source_name}: {where or 'scenario'}", msg + more) from None
     if isinstance(spec.world, ProceduralCanyonWorld):
@@ -386,7 +393,11 @@ def _parse_text(text: str, name: str, folder: Path | None) -> ScenarioSpec:
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioFileError(name, f"not valid TOML: {exc}") from None
     spec = parse_scenario(data, name)
-    if isinstance(spec.world, DemFileWorld) and folder is not None and not Path(spec.world.path).is_absolute():
+    if (
+        isinstance(spec.world, DemFileWorld)
+        and folder is not None
+        and not Path(spec.world.path).is_absolute()
+    ):
         world = spec.world.model_copy(update={"path": str((folder / spec.world.path).resolve())})
         spec = spec.model_copy(update={"world": world})
     return spec

@@ -128,7 +128,9 @@ class World:
         for lm in self.landmarks:
             if lm.id == landmark_id:
                 return lm
-        raise ConfigError("landmark", f"no landmark {landmark_id!r}; known: {', '.join(x.id for x in self.landmarks)}")
+        raise ConfigError(
+            "landmark", f"no landmark {landmark_id!r}; known: {', '.join(x.id for x in self.landmarks)}"
+        )
 
 
 # -------------------------------------------------------------------------------------- building
@@ -157,7 +159,9 @@ def build_world(spec: ScenarioSpec, seed: int) -> World:
     elif isinstance(w, DemFileWorld):
         if not Path(w.path).exists():
             raise DEMError(f"{w.path}: no such file (world.path of scenario {spec.id})")
-        bathy = load_dem(w.path, w.resolution_m, spacing_m=w.spacing_m, positive=w.positive, variable=w.variable)
+        bathy = load_dem(
+            w.path, w.resolution_m, spacing_m=w.spacing_m, positive=w.positive, variable=w.variable
+        )
         op = w.operating_depth_m
         if w.entry_ne_m is not None and w.exit_ne_m is not None:
             a, c = np.asarray(w.entry_ne_m), np.asarray(w.exit_ne_m)
@@ -213,7 +217,9 @@ def _open_water(w: OpenWaterWorld, rng: np.random.Generator) -> Bathymetry:
 
 
 def _landmark(ls: LandmarkSpec, bathy: Bathymetry) -> Landmark:
-    proto = make_landmark(ls.kind, ls.id, np.zeros(3), 0.0, ls.size_m, ls.shape, ls.albedo_rgb, ls.description)
+    proto = make_landmark(
+        ls.kind, ls.id, np.zeros(3), 0.0, ls.size_m, ls.shape, ls.albedo_rgb, ls.description
+    )
     if ls.position_ned_m is not None:
         pos = np.asarray(ls.position_ned_m, dtype=float)
     else:
