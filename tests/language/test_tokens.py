@@ -1,0 +1,60 @@
+from __future__ import annotations
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from oceanchat.language.tokens import Speller, base_vocabulary, tokenize
+
+ONES = "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen " \
+       "seventeen eighteen nineteen".split()
+TENS = "_ _ twenty thirty forty fifty sixty seventy eighty ninety".split()
+
+
+def words(n: int) -> str:
+    """Reference spelling of 0 <= n < 1e6 (British 'and')."""
+    if n < 20:
+        return ONES[n]
+    if n < 100:
+        return TENS[n // 10] + ("" if n % 10 == 0 else "-" + ONES[n % 10])
+    if n < 1000:
+        rest = n % 100
+        return ONES[n // 100] + " hundred" + ("" if rest == 0 else " and " + words(rest))
+    rest = n % 1000
+    return words(n // 1000) + " thousand" + ("" if rest == 0 else (" and " if rest < 100 else " ") + words(rest))
+
+
+def nums(text: str) -> list[float]:
+    return [t.num for t in tokenize(text) if t.num is not None]
+
+
+@given(st.integers(min_value=0, max_value=999_999))
+def test_number_words_round_trip(n: int) -> None:
+    assert nums(f"move forward {words(n)} metres") == [float(n)]
+
+
+def test_number_forms() -> None:
+    assert nums("a hundred and fifty") == [150.0]
+    assert nums("one point five") == [1.5]
+    assert nums("two and a half km") == [2.5]
+    assert nums("1,200 ft") == [1200.0]
+    assert nums("2 thousand") == [2000.0]
+    assert nums("a dozen") == [12.0]
+    assert nums("rise to -5 m") == [-5.0]
+    # two separate numbers stay separate, and 'and' between actions is not part of a number
+    assert nums("five twenty") == [5.0, 20.0]
+    toks = [t.text for t in tokenize("move forward twenty and turn left")]
+    assert toks == ["move", "forward", "20", "and", "turn", "left"]
+
+
+def test_units_and_symbols_normalised() -> None:
+    assert [t.text for t in tokenize("turn 90° at 1 m/s for 20m")] == [
+        "turn", "90", "degrees", "at", "1", "mps", "for", "20", "m"]
+
+
+def test_speller_fixes_typos_but_not_ordinary_words() -> None:
+    sp = Speller(base_vocabulary())
+    assert sp.correct("canyn") == "canyon"
+    assert sp.correct("trun") == "turn"  # a transposition beats the deletion 'run'
+    assert sp.correct("navigte") == "navigate"
+    assert sp.correct("sandwich") == "sandwich"
+    assert sp.correct("the") == "the"
