@@ -26,8 +26,13 @@ Termination semantics (A* on the horizon-truncated problem):
 * a generated node whose end point is within ``goal_tolerance_m`` of the goal is a *goal* node;
 * a generated node farther than ``horizon_m`` (straight line) from the start is a *frontier* node; its
   value is g + h (the heuristic standing in for the unknown rest of the way);
-* both are terminal (never expanded). The first terminal node popped from the open list has the least
-  g + h of all: the result is ``FOUND`` with ``reached_goal`` True (goal) or False (frontier).
+* in the pessimistic mode (with ``stop_at_known_edge``), a popped node that has made progress (h at
+  least ``min_progress_m`` below the start's) and from which some primitive is blocked by *unknown*
+  cells only is a *known-edge* node: the plan ends where knowledge ends (the paper's "the observed
+  region is only used in the current horizon"), instead of exhausting the known pocket;
+* all these are terminal (never expanded). The first terminal node popped from the open list has the
+  least g + h of all (consistent heuristic): the result is ``FOUND`` with ``reached_goal`` True (goal)
+  or False (``terminal`` = ``"horizon"`` or ``"known_edge"``).
 * if the open list empties first (the known free space ends inside the horizon: common in the
   pessimistic mode), the result is the generated node with the least g + h among those that reduce h
   by at least ``min_progress_m`` from the start: ``FOUND``, ``reached_goal`` False, ``terminal`` =
@@ -54,6 +59,7 @@ from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy import ndimage
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
@@ -81,6 +87,8 @@ class BeliefMap(Protocol):
 
     def clearance_m(self, unknown_is_obstacle: bool = True) -> np.ndarray: ...
 
+    def states(self) -> np.ndarray: ...
+
 
 CurrentFn = Callable[[FloatArray], FloatArray]
 
@@ -96,7 +104,10 @@ class AStarConfig:
     ``unknown_is_obstacle``: True = pessimistic (paper), False = optimistic (D* Lite style).
     ``turn_penalty_m_per_rad``: extra cost per radian of heading change (>= 0).
     ``current_weight``: weight of the current's extra distance (>= 0).
-    ``position_resolution_m`` / ``heading_resolution_rad``: closed-set lattice.
+    ``position_resolution_m`` / ``heading_resolution_rad``: closed-set lattice (the default 15 deg matches
+    the default turn angles, so headings are exact and only positions are binned).
+    ``stop_at_known_edge``: in the pessimistic mode, a node from which some primitive is blocked only by
+    *unknown* cells (it is clear on the known obstacles) is terminal: the plan ends where knowledge ends.
     ``max_expansions`` / ``time_budget_s``: budgets; the planner never loops forever.
     ``min_progress_m``: least reduction of h for a dead-end fallback to count as progress.
     ``dijkstra_cell_m``: coarse cell of the Dijkstra heuristic.
@@ -110,12 +121,13 @@ class AStarConfig:
     unknown_is_obstacle: bool = True
     turn_penalty_m_per_rad: float = 2.0
     current_weight: float = 1.0
-    position_resolution_m: float = 1.0
-    heading_resolution_rad: float = math.radians(5.0)
+    position_resolution_m: float = 2.0
+    heading_resolution_rad: float = math.radians(15.0)
+    stop_at_known_edge: bool = True
     max_expansions: int = 20_000
     time_budget_s: float = 1.0
     min_progress_m: float = 1.0
-    dijkstra_cell_m: float = 4.0
+    dijkstra_cell_m: float = 8.0
     current_grid_m: float = 10.0
 
     def __post_init__(self) -> None:
@@ -145,7 +157,7 @@ class MotionPlanResult:
     ``cost``: path cost in metres (g of the chosen node); ``value``: g + h of the chosen node;
     ``path_length_m``; ``expansions``; ``generated``; ``time_s``: wall time of the call (heuristic
     build included), ``heuristic_time_s`` its share; ``reached_goal``; ``terminal``: ``"goal"``,
-    ``"horizon"``, ``"best_progress"`` or ``"none"``; ``heuristic``: the name used; ``message``.
+    ``"horizon"``, ``"known_edge"``, ``"best_progress"`` or ``"none"``; ``heuristic``: the name used; ``message``.
     """
 
     status: MotionStatus
@@ -198,11 +210,17 @@ class MotionPlanResult:
 class _ClearanceLookup:
     """Nearest-cell lookup in a clearance array, -inf outside (same rule as OccupancyGrid.clearance_at)."""
 
-    def __init__(self, clearance: np.ndarray, origin_ne_m: tuple[float, float], resolution_m: float) -> None:
+    def __init__(
+        self,
+        clearance: np.ndarray,
+        origin_ne_m: tuple[float, float],
+        resolution_m: float,
+        outside: float = -math.inf,
+    ) -> None:
         self.c = np.asarray(clearance, dtype=np.float64)
         self.nx, self.ny = self.c.shape
-        # pad with -inf on every side so that out-of-map points index the pad after clipping
-        self.padded = np.full((self.nx + 2, self.ny + 2), -np.inf)
+        # pad on every side so that out-of-map points index the pad after clipping
+        self.padded = np.full((self.nx + 2, self.ny + 2), outside)
         self.padded[1:-1, 1:-1] = self.c
         self.n0 = float(origin_ne_m[0])
         self.e0 = float(origin_ne_m[1])
@@ -237,6 +255,35 @@ class _CurrentLattice:
         i = np.clip(np.rint((n - self.n0) * self.inv), 0, self.size - 1).astype(np.int64)
         j = np.clip(np.rint((e - self.e0) * self.inv), 0, self.size - 1).astype(np.int64)
         return self.v[i, j]
+
+
+def _known_obstacle_lookup(grid: BeliefMap, centre_ne: FloatArray, half_width_m: float) -> _ClearanceLookup:
+    """Clearance to *known* obstacles (unknown counted free) in a square window around ``centre_ne``
+    (the map border counts as an obstacle where the window reaches it). Used only to tell whether a
+    blocked primitive was blocked by unknown space, so it need not match the map's own clearance."""
+    spec = grid.spec
+    res = float(spec.resolution_m)
+    n0, e0 = float(spec.origin_ne_m[0]), float(spec.origin_ne_m[1])
+    nx, ny = int(spec.shape[0]), int(spec.shape[1])
+    w = math.ceil(half_width_m / res)
+    ci = math.floor((float(centre_ne[0]) - n0) / res)
+    cj = math.floor((float(centre_ne[1]) - e0) / res)
+    i0, i1 = max(ci - w, 0), min(ci + w + 1, nx)
+    j0, j1 = max(cj - w, 0), min(cj + w + 1, ny)
+    occ = np.asarray(grid.states())[i0:i1, j0:j1] == 1  # CellState.OCCUPIED
+    free = np.pad(~occ, 1, constant_values=True)
+    if i0 == 0:
+        free[0, :] = False
+    if i1 == nx:
+        free[-1, :] = False
+    if j0 == 0:
+        free[:, 0] = False
+    if j1 == ny:
+        free[:, -1] = False
+    dist = ndimage.distance_transform_edt(free)[1:-1, 1:-1]
+    clear = np.maximum(dist - 0.5, 0.0) * res
+    clear[occ] = 0.0
+    return _ClearanceLookup(clear, (n0 + i0 * res, e0 + j0 * res), res, outside=np.inf)
 
 
 def _as_current_fn(current: Any) -> CurrentFn | None:
@@ -301,16 +348,7 @@ class AStarPlanner:
         g = np.asarray(goal_ne_m, dtype=float)
         if cfg.heuristic == "euclidean":
             return EuclideanHeuristic((float(g[0]), float(g[1])), cfg.goal_tolerance_m)
-        spec = grid.spec
-        return DijkstraHeuristic.build(
-            grid.clearance_m(unknown_is_obstacle=False),
-            tuple(spec.origin_ne_m),
-            float(spec.resolution_m),
-            (float(g[0]), float(g[1])),
-            cfg.goal_tolerance_m,
-            cfg.margin_m,
-            cfg.dijkstra_cell_m,
-        )
+        return DijkstraHeuristic.from_grid(grid, (float(g[0]), float(g[1])), cfg.goal_tolerance_m, cfg.dijkstra_cell_m)
 
     def _heading_cache(self, psi: float) -> _HeadingCache:
         c, s = math.cos(psi), math.sin(psi)
@@ -368,6 +406,8 @@ class AStarPlanner:
                 f"(north [{n0:g}, {n1:g}) m, east [{e0:g}, {e1:g}) m)",
             )
         look = _ClearanceLookup(grid.clearance_m(unknown_is_obstacle=cfg.unknown_is_obstacle), origin, res)
+        edge_test = cfg.unknown_is_obstacle and cfg.stop_at_known_edge
+        look_known: _ClearanceLookup | None = None  # built on first need
         c_start = float(look(start[:1], start[1:2])[0])
         if c_start < cfg.margin_m:
             where = "outside the map" if c_start == -math.inf else f"only {c_start:.2f} m from an obstacle"
@@ -401,6 +441,7 @@ class AStarPlanner:
         tol2 = cfg.goal_tolerance_m**2
         hor2 = cfg.horizon_m**2
         margin = cfg.margin_m
+        reach = self.primitives.max_length_m + margin + 2.0 * res
         starts = self._sample_starts
         base_cost = self._base_cost
         n_prim = len(base_cost)
@@ -412,6 +453,7 @@ class AStarPlanner:
         node_e: list[float] = [sy0]
         node_psi: list[float] = [float((start[2] + math.pi) % TWO_PI - math.pi)]
         node_g: list[float] = [0.0]
+        node_h: list[float] = [h_start]
         node_parent: list[int] = [-1]
         node_prim: list[int] = [-1]
 
@@ -460,6 +502,14 @@ class AStarPlanner:
             pe = hc.rot_samples[:, 1] + e
             clear = look(pn, pe)
             ok = np.minimum.reduceat(clear, starts) >= margin
+            if edge_test and idx > 0 and not ok.all() and node_h[idx] <= progress_h:
+                # blocked only by unknown space: this node is at the edge of what is known
+                if look_known is None:
+                    look_known = _known_obstacle_lookup(grid, start[:2], cfg.horizon_m + reach)
+                ok_known = np.minimum.reduceat(look_known(pn, pe), starts) >= margin
+                if (ok_known & ~ok).any():
+                    chosen, terminal, status = idx, "known_edge", MotionStatus.FOUND
+                    break
             if not ok.any():
                 continue
             step_cost = base_cost
@@ -492,6 +542,7 @@ class AStarPlanner:
                 node_e.append(ee)
                 node_psi.append(ep)
                 node_g.append(gn)
+                node_h.append(hp)
                 node_parent.append(idx)
                 node_prim.append(p)
                 fn = gn + hp

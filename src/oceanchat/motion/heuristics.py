@@ -6,8 +6,8 @@
   It is consistent for path-length costs (triangle inequality), so A* with it is optimal.
 * :class:`DijkstraHeuristic` — obstacle aware: an 8-connected Dijkstra from the goal region over a
   coarse copy of the map in which a coarse cell is blocked only when *every* fine cell in it is a
-  known obstacle inflated by the safety margin (unknown cells are passable: an optimistic, hence
-  admissible, estimate of the way round the walls). The grid distance is turned into a lower bound of
+  known obstacle (unknown cells are passable: an optimistic, hence admissible, estimate of the way
+  round the walls; it stays admissible on later maps that only add obstacles, so it may be reused). The grid distance is turned into a lower bound of
   the continuous path length by subtracting a slack of two coarse cells (the offsets of the query point
   and of the goal from their cell centres) and dividing by the worst-case ratio of 8-connected to
   Euclidean length, (1 + (sqrt(2) - 1) tan(pi/8)) / sec(pi/8) ~ 1.0824. The result is
@@ -23,8 +23,9 @@ from __future__ import annotations
 import heapq
 import math
 import time
-from dataclasses import dataclass, field
-from typing import Protocol
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any, Protocol
 
 import numba
 import numpy as np
@@ -115,30 +116,32 @@ class DijkstraHeuristic:
     @classmethod
     def build(
         cls,
-        clearance_m: np.ndarray,
-        origin_ne_m: tuple[float, float],
+        blocked: np.ndarray,
+        origin_ne_m: tuple[float, float] | Sequence[float],
         resolution_m: float,
         goal_ne_m: tuple[float, float] | FloatArray,
         goal_tolerance_m: float,
-        margin_m: float,
-        coarse_cell_m: float = 4.0,
+        coarse_cell_m: float = 8.0,
     ) -> DijkstraHeuristic:
-        """From a clearance map (nx, ny) in metres where *unknown counts as free* (e.g.
-        ``grid.clearance_m(unknown_is_obstacle=False)``), cells of ``resolution_m`` from
-        ``origin_ne_m``. A fine cell is blocked where its clearance is below ``margin_m``; the Dijkstra
-        runs on coarse cells of about ``coarse_cell_m`` (a whole number of fine cells)."""
+        """From a fine mask ``blocked`` (nx, ny) of cells the vehicle may not enter (e.g. known
+        obstacles, or ``clearance < margin``), cells of ``resolution_m`` from ``origin_ne_m``. The
+        Dijkstra runs on coarse cells of about ``coarse_cell_m`` (a whole number of fine cells), a coarse
+        cell being blocked only when all its fine cells are."""
         t0 = time.perf_counter()
         check_range("coarse_cell_m", coarse_cell_m, 0.05, 1000.0, "m")
         check_range("goal_tolerance_m", goal_tolerance_m, 0.0, None, "m")
-        c = np.asarray(clearance_m)
-        if c.ndim != 2:
-            raise ConfigError("clearance_m", f"must be a 2-D array, got shape {c.shape}")
+        fb = np.asarray(blocked, dtype=bool)
+        if fb.ndim != 2:
+            raise ConfigError("blocked", f"must be a 2-D array, got shape {fb.shape}")
         k = max(1, round(coarse_cell_m / resolution_m))
-        nx, ny = c.shape
+        nx, ny = fb.shape
         cx, cy = -(-nx // k), -(-ny // k)
-        fine_blocked = np.ones((cx * k, cy * k), dtype=bool)
-        fine_blocked[:nx, :ny] = c < margin_m
-        blocked = np.asarray(fine_blocked.reshape(cx, k, cy, k).all(axis=(1, 3)), dtype=np.bool_)
+        if k == 1:
+            coarse = np.ascontiguousarray(fb)
+        else:
+            fine_blocked = np.ones((cx * k, cy * k), dtype=bool)
+            fine_blocked[:nx, :ny] = fb
+            coarse = np.asarray(fine_blocked.reshape(cx, k, cy, k).all(axis=(1, 3)), dtype=np.bool_)
         cell = k * resolution_m
         n0, e0 = float(origin_ne_m[0]), float(origin_ne_m[1])
         gn, ge = float(goal_ne_m[0]), float(goal_ne_m[1])
@@ -148,9 +151,22 @@ class DijkstraHeuristic:
         seeds = np.full((cx, cy), np.inf)
         sel = d_goal <= cell  # cells whose centre is within one coarse cell of the goal region
         seeds[sel] = np.maximum(d_goal[sel], 0.0)
-        dist = _dijkstra8(blocked, seeds, cell)
+        dist = _dijkstra8(coarse, seeds, cell)
         dist.setflags(write=False)
         return cls((gn, ge), float(goal_tolerance_m), (n0, e0), float(cell), dist, time.perf_counter() - t0)
+
+    @classmethod
+    def from_grid(
+        cls, grid: Any, goal_ne_m: tuple[float, float] | FloatArray, goal_tolerance_m: float, coarse_cell_m: float = 8.0
+    ) -> DijkstraHeuristic:
+        """On a belief map (``states()`` and ``spec`` as ``OccupancyGrid``): known OCCUPIED cells block,
+        unknown and free cells are passable; the safety margin is not added (weaker, still admissible,
+        and no distance transform needed)."""
+        t0 = time.perf_counter()
+        occupied = np.asarray(grid.states()) == 1  # CellState.OCCUPIED
+        spec = grid.spec
+        h = cls.build(occupied, spec.origin_ne_m, float(spec.resolution_m), goal_ne_m, goal_tolerance_m, coarse_cell_m)
+        return replace(h, build_time_s=time.perf_counter() - t0)
 
     def bound_m(self, points_ne_m: FloatArray) -> FloatArray:
         """The Dijkstra lower bound alone (inf where the goal is unreachable; 0 outside the map)."""
