@@ -149,7 +149,7 @@ def test_astar_is_optimal_against_brute_force_on_tiny_maps(seed: int, horizon: f
     goal = np.array([34.0, 20.0 + rng.uniform(-5, 5)])
     r = planner.plan(grid, start, goal)
     depth = 9
-    best, best_len = _brute_force(planner, grid, start, goal, depth)
+    best, _best_len = _brute_force(planner, grid, start, goal, depth)
     assert r.status is MotionStatus.FOUND
     assert math.isfinite(best)
     assert r.terminal in ("goal", "horizon")
