@@ -16,7 +16,7 @@ from oceanchat.vehicle import ActuatorCommand, AutopilotSetpoint, VehicleDynamic
 # The issue's configuration: eight range finders at 10 Hz and a 64x48 depth camera at 2 Hz.
 PAPER_SENSORS: dict[str, Any] = {
     "range": {"hz": 10},
-    "depth_camera": {"hz": 2, "width": 64, "height": 48},
+    "depth_camera": {"hz": 2, "width_px": 64, "height_px": 48},
     "rgb": {"enabled": False},
 }
 
@@ -89,12 +89,11 @@ def bench_rgb(
     scenario: str = "canyon-v0", frames: int = 10, width: int = 160, height: int = 120, seed: int = 0
 ) -> dict[str, float]:
     """Time per RGB frame rendered from the start pose of ``scenario``."""
-    from oceanchat.sensors import render_rgb
-    from oceanchat.sensors.camera import CameraConfig
+    from oceanchat.sensors import RGBCameraSpec, render_rgb
 
     sim = Simulator(scenario, seed=seed, sensors=PAPER_SENSORS)
     state = sim.vehicle.rigid_body()
-    cfg = CameraConfig(width=width, height=height)
+    cfg = RGBCameraSpec.model_validate({"width_px": width, "height_px": height})
     rng = np.random.default_rng(seed)
     render_rgb(sim.world.raycaster, state, cfg, sim.world.water_type, rng)  # warm-up
     t0 = time.perf_counter()

@@ -14,22 +14,23 @@ operator, as in the paper). Reward: metres of progress toward the exit per step,
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from oceanchat.core.frames import FloatArray, wrap_to_pi
+from oceanchat.sensors import DVLReading, RangeReading, ScalarReading
 from oceanchat.sim.events import SimEventKind
 from oceanchat.sim.simulator import Simulator
 from oceanchat.vehicle import AutopilotSetpoint
 
-OBS_SIZE = 17
+OBS_SIZE = 16
 
 
 class CanyonTransitEnv(gym.Env[np.ndarray, np.ndarray]):
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": [], "render_fps": 10}
+    metadata = {"render_modes": [], "render_fps": 10}  # noqa: RUF012 (Gymnasium declares it this way)
 
     def __init__(self, scenario: str = "canyon-v0", max_time_s: float = 3600.0, goal_radius_m: float = 25.0):
         self.scenario = scenario
@@ -37,7 +38,7 @@ class CanyonTransitEnv(gym.Env[np.ndarray, np.ndarray]):
         self.goal_radius_m = float(goal_radius_m)
         self.sim: Simulator | None = None
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBS_SIZE,), dtype=np.float32)
+        self.observation_space = spaces.Box(-10.0, 10.0, shape=(OBS_SIZE,), dtype=np.float32)
         self._last_dist = 0.0
 
     # -- helpers
@@ -51,15 +52,15 @@ class CanyonTransitEnv(gym.Env[np.ndarray, np.ndarray]):
     def _vector(self) -> np.ndarray:
         assert self.sim is not None
         obs = self.sim.observation
-        rng = obs["range"]
+        rng = obs.get("range", RangeReading)
         ranges = np.asarray(rng.values, dtype=float)
         max_r = np.asarray(rng.max_range_m, dtype=float)
         ranges_n = np.where(ranges >= 0, ranges / max_r, -1.0)
-        dvl = obs["dvl"]
-        altitude = float(dvl.altitude_m) if dvl.altitude_valid else -1.0
+        dvl = obs.get("dvl", DVLReading)
+        altitude = float(dvl.altitude_m[0]) if dvl.altitude_valid else -1.0
         vel = np.asarray(dvl.velocity_body_m_s, dtype=float) if dvl.velocity_valid else np.zeros(3)
-        depth = float(obs["depth"].values)
-        heading = float(obs["compass"].values)
+        depth = obs.get("depth", ScalarReading).value
+        heading = obs.get("compass", ScalarReading).value
         # Position for the goal vector: the navigation estimate the vehicle would have (here the
         # true position: this env is for learning control, not navigation).
         pos = self.sim.vehicle.eta[:3]
@@ -74,7 +75,7 @@ class CanyonTransitEnv(gym.Env[np.ndarray, np.ndarray]):
                 goal_body / 1000.0,
             ]
         )
-        return v.astype(np.float32)
+        return np.clip(v, -10.0, 10.0).astype(np.float32)
 
     def _distance(self) -> float:
         assert self.sim is not None
