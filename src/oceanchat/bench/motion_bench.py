@@ -407,8 +407,9 @@ def run_motion_bench(
         full = OccupancyGrid.from_arrays(cmap.spec, cmap.wall, np.ones_like(cmap.wall))
         if reference:
             cfg_ref = AStarConfig(
-                horizon_m=1e5, margin_m=margin_m, heuristic="dijkstra", position_resolution_m=2.0,
-                heading_resolution_rad=math.radians(15.0), max_expansions=200_000, time_budget_s=60.0,
+                horizon_m=1e5, margin_m=margin_m, heuristic="dijkstra", position_resolution_m=5.0,
+                heading_resolution_rad=math.radians(15.0), dijkstra_cell_m=4.0, max_expansions=200_000,
+                time_budget_s=60.0,
             )
             ref: MotionPlanResult = AStarPlanner(model, prims, cfg_ref).plan(full, cmap.entry_pose, cmap.exit_ne_m)
             entry["astar_full_map"] = {
