@@ -147,6 +147,8 @@ class OfflineInterpreter:
                 raise _Clarify("What should the vehicle do? I understood only constraints, not an action. "
                                + _capabilities())
             tasks = _resolve_relative(steps, scene)
+            if not tasks:
+                raise _Clarify("I could not turn that into any vehicle action. " + _capabilities())
         except _Refuse as r:
             return Goal.refusal(r.reason, reasoning="offline interpreter: " + "; ".join(ctx.notes) if ctx.notes else None)
         except _Clarify as c:
@@ -567,6 +569,8 @@ def _verb_class(words: Sequence[str]) -> str | None:
             if rest[:2] == ["your", "way"]:
                 return "go"
             continue
+        if w == "steer" and rest[:1] and (rest[0] in lx.LEFT_WORDS or rest[0] in lx.RIGHT_WORDS):
+            return "turn"  # "steer left 45 degrees" is a turn, not "X left" (turn then move)
         if w == "come" and rest[:1] == ["up"]:
             return "rise"
         if w in {"come", "go", "head", "turn", "swim", "move", "get"} and rest[:1] == ["back"]:

@@ -175,6 +175,9 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             if t.text == "dozen" or (t.text == "half" and nxt != "of"):
                 special = float(lx.SPECIAL_NUMBERS[t.text])
                 out.append(Tok(_fmt(special), special))
+                # "half a kilometre", "half a mile": the article belongs to the number
+                if t.text == "half" and nxt in ("a", "an"):
+                    i += 1
             else:
                 out.append(t)
             i += 1
