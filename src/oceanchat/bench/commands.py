@@ -14,6 +14,7 @@ def register(app: typer.Typer) -> None:
     )
     bench.command("sim")(sim)
     bench.command("htn")(htn)
+    bench.command("motion")(motion)
     app.add_typer(bench, name="bench")
 
 
@@ -85,3 +86,87 @@ def htn(
             f"{r['p95_ms']:.2f}",
         )
     Console().print(t)
+
+
+def motion(
+    scenario: Annotated[str, typer.Option(help="Canyon scenario whose worlds are the maps.")] = "canyon-v0",
+    seeds: Annotated[str, typer.Option(help="World seeds, e.g. 0-2 or 0,3,5.")] = "0-2",
+    synthetic: Annotated[int, typer.Option(help="Extra seeded synthetic corridors.")] = 0,
+    ompl: Annotated[bool, typer.Option(help="Compare with OMPL's Dubins car (needs the ompl wheel).")] = True,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """A* per-horizon plan time (targets: median <= 20 ms, p95 <= 100 ms), expansions, path length
+    against the optimum on the fully known map, both heuristics, and OMPL side by side."""
+    from oceanchat.bench.motion_bench import run_motion_bench
+
+    out = run_motion_bench(scenario=scenario, seeds=parse_seeds(seeds), synthetic=synthetic, ompl=ompl)
+    if as_json:
+        typer.echo(json.dumps(out))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"oceanchat bench motion ({scenario}, seeds {seeds}): per-horizon planning")
+    for col in ("unknown space / heuristic", "reached exit", "median ms", "p95 ms (worst map)", "expansions"):
+        t.add_column(col, justify="left" if col.startswith("unknown") else "right")
+    for k, r in out["summary"].items():
+        if k == "targets":
+            continue
+        t.add_row(
+            k,
+            f"{r['reached_goal']}/{r['maps']}",
+            f"{r['plan_time_ms_median_of_maps']:.1f}",
+            f"{r['plan_time_ms_p95_worst_map']:.1f}",
+            f"{r['expansions_median_of_maps']:.0f}",
+        )
+    c = Console()
+    c.print(t)
+    p = Table(title="path length (m) on each map")
+    for col in (
+        "map",
+        "lower bound",
+        "A* full map",
+        "OMPL Dubins RRT (first solution)",
+        "flown, receding horizon",
+    ):
+        p.add_column(col, justify="left" if col == "map" else "right")
+    for m in out["maps"]:
+        full = m.get("astar_full_map") or {}
+        om = m.get("ompl_full_map") or {}
+        flown = m["receding_horizon"].get("pessimistic/euclidean", {})
+        om_txt = (
+            f"{om['path_length_m']:.0f} in {1e3 * om['time_s']:.0f} ms"
+            if om.get("solved")
+            else ("not installed" if not om.get("available", False) else "no solution")
+        )
+        p.add_row(
+            m["name"],
+            f"{m['geodesic_lower_bound_m']:.0f}",
+            f"{full.get('path_length_m', float('nan')):.0f}",
+            om_txt,
+            f"{flown.get('travelled_m', float('nan')):.0f}",
+        )
+    c.print(p)
+
+
+def parse_seeds(text: str) -> list[int]:
+    """'0-99' -> [0..99]; '1,4,7' -> [1, 4, 7]. Bad text is a ConfigError."""
+    from oceanchat.core.errors import ConfigError
+
+    seeds: list[int] = []
+    try:
+        for part in text.split(","):
+            part = part.strip()
+            if "-" in part:
+                a, b = part.split("-", 1)
+                lo, hi = int(a), int(b)
+                if hi < lo:
+                    raise ValueError
+                seeds.extend(range(lo, hi + 1))
+            elif part:
+                seeds.append(int(part))
+    except ValueError:
+        raise ConfigError("--seeds", f"{text!r} is not a seed list; write e.g. 0-99 or 1,4,7") from None
+    if not seeds:
+        raise ConfigError("--seeds", "no seeds given")
+    return seeds
