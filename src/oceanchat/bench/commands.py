@@ -15,6 +15,7 @@ def register(app: typer.Typer) -> None:
     bench.command("sim")(sim)
     bench.command("htn")(htn)
     bench.command("motion")(motion)
+    bench.command("depth")(depth)
     app.add_typer(bench, name="bench")
 
 
@@ -170,3 +171,34 @@ def parse_seeds(text: str) -> list[int]:
     if not seeds:
         raise ConfigError("--seeds", "no seeds given")
     return seeds
+
+
+def depth(
+    water: Annotated[str, typer.Option(help="Jerlov water types, comma-separated.")] = "I,II,III,1C,3C,5C",
+    frames: Annotated[int, typer.Option(help="Frames per world (2 calibration and 2 test worlds).")] = 12,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """Depth-from-RGB error by water type against the ground-truth depth camera: absolute relative
+    error, RMSE and delta<1.25 by range band, for ULAP, our backscatter model and a constant baseline."""
+    from oceanchat.bench.depth_bench import run_depth_bench
+
+    out = run_depth_bench(
+        water_types=[w.strip() for w in water.split(",") if w.strip()], frames_per_world=frames
+    )
+    if as_json:
+        typer.echo(json.dumps(out))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title="oceanchat bench depth: abs rel error / delta<1.25 by true range (test worlds)")
+    first = next(iter(out["water_types"].values()))
+    bands = list(first["constant"].keys())
+    t.add_column("water")
+    t.add_column("estimator")
+    for b in bands:
+        t.add_column(b.replace("_m", " m"), justify="right")
+    for wt, row in out["water_types"].items():
+        for name, res in row.items():
+            t.add_row(wt, name, *[f"{res[b]['abs_rel']:.2f} / {res[b]['delta_1_25']:.2f}" for b in bands])
+    Console().print(t)

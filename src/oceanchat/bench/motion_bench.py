@@ -79,7 +79,11 @@ def canyon_map_from_world(scenario_id: str, seed: int, resolution_m: float = 2.0
     wall = ~(depth > w.operating_depth_m + NAVIGABLE_CLEARANCE_M)  # NaN (outside) -> wall
     start = np.array([w.start_position_ned_m[0], w.start_position_ned_m[1], w.start_yaw_rad])
     return CanyonMap(
-        f"{scenario_id}#{seed}", spec, wall, start, np.asarray(w.exit_ned_m[:2], dtype=float),
+        f"{scenario_id}#{seed}",
+        spec,
+        wall,
+        start,
+        np.asarray(w.exit_ned_m[:2], dtype=float),
         np.asarray(w.route_ned_m[:, :2], dtype=float),
     )
 
@@ -109,7 +113,11 @@ def synthetic_corridor(
     wl = rng.uniform(250.0, 500.0, 2)
     s = np.clip(cn / length_m, 0.0, 1.0)
     taper = np.sin(np.pi * s)  # centreline starts and ends at east = 0
-    centre = taper * amp * (0.7 * np.sin(2 * np.pi * cn / wl[0] + ph[0]) + 0.3 * np.sin(2 * np.pi * cn / wl[1] + ph[1]))
+    centre = (
+        taper
+        * amp
+        * (0.7 * np.sin(2 * np.pi * cn / wl[0] + ph[0]) + 0.3 * np.sin(2 * np.pi * cn / wl[1] + ph[1]))
+    )
     centre -= taper * amp * (0.7 * np.sin(ph[0]) + 0.3 * np.sin(ph[1]))
     width = min_width_m + (max_width_m - min_width_m) * 0.5 * (1 + np.sin(2 * np.pi * cn / 300.0 + ph[2]))
     off = ce[None, :] - centre[:, None]
@@ -137,7 +145,9 @@ def _disc(radius_m: float, res: float) -> tuple[np.ndarray, np.ndarray]:
     return ii[keep], jj[keep]
 
 
-def reveal(seen: np.ndarray, spec: GridSpec, points_ne_m: FloatArray, radius_m: float, every_m: float = 4.0) -> None:
+def reveal(
+    seen: np.ndarray, spec: GridSpec, points_ne_m: FloatArray, radius_m: float, every_m: float = 4.0
+) -> None:
     """Mark as known (in place) every cell within ``radius_m`` of the polyline ``points_ne_m``."""
     p = np.atleast_2d(points_ne_m)
     if len(p) > 1:
@@ -164,7 +174,11 @@ def grid_geodesic_m(cmap: CanyonMap, margin_m: float) -> float:
     the fully known map (turning radius ignored; within a factor 1.08 of the continuous shortest path)."""
     g = OccupancyGrid.from_arrays(cmap.spec, cmap.wall, np.ones_like(cmap.wall))
     h = DijkstraHeuristic.build(
-        g.clearance_m(True) < margin_m, cmap.spec.origin_ne_m, cmap.spec.resolution_m, tuple(cmap.exit_ne_m), 0.0,
+        g.clearance_m(True) < margin_m,
+        cmap.spec.origin_ne_m,
+        cmap.spec.resolution_m,
+        tuple(cmap.exit_ne_m),
+        0.0,
         coarse_cell_m=cmap.spec.resolution_m,
     )
     i, j = np.floor((cmap.entry_pose[:2] - np.asarray(cmap.spec.origin_ne_m)) / h.cell_m).astype(int)
@@ -254,7 +268,9 @@ def receding_horizon_run(
         "path_ne_m": np.concatenate(path, axis=0),
     }
     if ompl_model is not None:
-        out["ompl_horizon_first_solution_ms_median"] = 1e3 * statistics.median(ompl_times) if ompl_times else math.nan
+        out["ompl_horizon_first_solution_ms_median"] = (
+            1e3 * statistics.median(ompl_times) if ompl_times else math.nan
+        )
         out["ompl_horizon_first_solution_ms_p95"] = 1e3 * _percentile(ompl_times, 95)
         out["ompl_horizon_failures"] = ompl_fail
     return out
@@ -373,11 +389,18 @@ def run_motion_bench(
         maps.append(synthetic_corridor(np.random.default_rng(s), resolution_m=resolution_m))
     ok_ompl, why = ompl_available() if ompl else (False, "disabled")
     out: dict[str, Any] = {
-        "model": {"preset": preset, "speed_m_s": model.speed_m_s, "min_turn_radius_m": model.min_turn_radius_m},
+        "model": {
+            "preset": preset,
+            "speed_m_s": model.speed_m_s,
+            "min_turn_radius_m": model.min_turn_radius_m,
+        },
         "primitives": [list(p.as_tuple()) for p in prims],
         "settings": {
-            "resolution_m": resolution_m, "horizon_m": horizon_m, "execute_m": execute_m,
-            "sensor_radius_m": sensor_radius_m, "margin_m": margin_m,
+            "resolution_m": resolution_m,
+            "horizon_m": horizon_m,
+            "execute_m": execute_m,
+            "sensor_radius_m": sensor_radius_m,
+            "margin_m": margin_m,
         },
         "ompl": {"available": ok_ompl, "error": why},
         "maps": [],
@@ -392,12 +415,19 @@ def run_motion_bench(
         for mode in modes:
             for h in heuristics:
                 cfg = AStarConfig(
-                    horizon_m=horizon_m, margin_m=margin_m, heuristic=h, unknown_is_obstacle=(mode == "pessimistic")
+                    horizon_m=horizon_m,
+                    margin_m=margin_m,
+                    heuristic=h,
+                    unknown_is_obstacle=(mode == "pessimistic"),
                 )
                 planner = AStarPlanner(model, prims, cfg)
                 use_ompl = ok_ompl and ompl_per_horizon and mode == "pessimistic" and h == heuristics[0]
                 rr = receding_horizon_run(
-                    cmap, planner, sensor_radius_m, execute_m, ompl_model=model if use_ompl else None,
+                    cmap,
+                    planner,
+                    sensor_radius_m,
+                    execute_m,
+                    ompl_model=model if use_ompl else None,
                     ompl_time_s=min(ompl_time_s, 1.0),
                 )
                 rr.pop("path_ne_m")
@@ -407,19 +437,35 @@ def run_motion_bench(
         full = OccupancyGrid.from_arrays(cmap.spec, cmap.wall, np.ones_like(cmap.wall))
         if reference:
             cfg_ref = AStarConfig(
-                horizon_m=1e5, margin_m=margin_m, heuristic="dijkstra", position_resolution_m=5.0,
-                heading_resolution_rad=math.radians(15.0), dijkstra_cell_m=4.0, max_expansions=200_000,
+                horizon_m=1e5,
+                margin_m=margin_m,
+                heuristic="dijkstra",
+                position_resolution_m=5.0,
+                heading_resolution_rad=math.radians(15.0),
+                dijkstra_cell_m=4.0,
+                max_expansions=200_000,
                 time_budget_s=60.0,
             )
-            ref: MotionPlanResult = AStarPlanner(model, prims, cfg_ref).plan(full, cmap.entry_pose, cmap.exit_ne_m)
+            ref: MotionPlanResult = AStarPlanner(model, prims, cfg_ref).plan(
+                full, cmap.entry_pose, cmap.exit_ne_m
+            )
             entry["astar_full_map"] = {
-                "status": ref.status.value, "reached_goal": ref.reached_goal, "path_length_m": ref.path_length_m,
-                "expansions": ref.expansions, "time_s": ref.time_s,
+                "status": ref.status.value,
+                "reached_goal": ref.reached_goal,
+                "path_length_m": ref.path_length_m,
+                "expansions": ref.expansions,
+                "time_s": ref.time_s,
             }
         if ok_ompl:
             exit_pose = np.array([cmap.exit_ne_m[0], cmap.exit_ne_m[1], 0.0])
             res_o = ompl_first_solution(
-                full, AStarConfig(margin_m=margin_m), model, cmap.entry_pose, exit_pose, ompl_time_s, goal_tolerance_m=10.0
+                full,
+                AStarConfig(margin_m=margin_m),
+                model,
+                cmap.entry_pose,
+                exit_pose,
+                ompl_time_s,
+                goal_tolerance_m=10.0,
             )
             entry["ompl_full_map"] = res_o
         out["maps"].append(entry)
