@@ -16,7 +16,10 @@ def register(app: typer.Typer) -> None:
 
 def simulate(
     scenario: Annotated[
-        str, typer.Argument(help="Scenario id, e.g. canyon-v0 (see `oceanchat scenarios`).")
+        str,
+        typer.Argument(
+            help="Scenario id, e.g. canyon-v0 (see `oceanchat scenarios`), or a scenario TOML file."
+        ),
     ] = "canyon-v0",
     seed: Annotated[int, typer.Option(help="Seed for the world, sensor noise and currents.")] = 0,
     max_time: Annotated[float, typer.Option("--max-time", help="Simulated-time limit in seconds.")] = 3600.0,
@@ -74,15 +77,15 @@ def simulate(
 
 
 def plot(
-    scenario: Annotated[str, typer.Argument(help="Scenario id.")] = "canyon-v0",
+    scenario: Annotated[str, typer.Argument(help="Scenario id or scenario TOML file.")] = "canyon-v0",
     seed: Annotated[int, typer.Option(help="World seed.")] = 0,
     out: Annotated[Path, typer.Option(help="PNG file to write.")] = Path("scenario.png"),
     route: Annotated[bool, typer.Option(help="Draw the ground-truth canyon axis.")] = True,
 ) -> None:
     """Draw a scenario from above (bathymetry, walls at the operating depth, landmarks, entry/exit)."""
     from oceanchat.viz.maps import save_world_plot
-    from oceanchat.world import build_world, get_scenario
+    from oceanchat.world import build_world, resolve_scenario
 
-    world = build_world(get_scenario(scenario), seed)
+    world = build_world(resolve_scenario(scenario), seed)
     path = save_world_plot(world, out, show_route=route)
     typer.echo(str(path))

@@ -30,7 +30,7 @@ from oceanchat.vehicle import (
     VehicleState,
     load_preset,
 )
-from oceanchat.world import ScenarioSpec, World, build_world, get_scenario
+from oceanchat.world import ScenarioSpec, World, build_world, resolve_scenario
 
 Command = AutopilotSetpoint | ActuatorCommand
 
@@ -68,7 +68,8 @@ class Simulator:
     Parameters
     ----------
     scenario:
-        A registered scenario id (``"canyon-v0"``) or a :class:`ScenarioSpec`.
+        A registered scenario id (``"canyon-v0"``), the path of a scenario TOML file, or a
+        :class:`ScenarioSpec`.
     seed:
         Seeds the world generator, sensor noise and currents (one seed reproduces a run exactly).
     sensors:
@@ -90,7 +91,7 @@ class Simulator:
         end_on_collision: bool = True,
         max_time_s: float | None = None,
     ) -> None:
-        self.spec: ScenarioSpec = get_scenario(scenario) if isinstance(scenario, str) else scenario
+        self.spec: ScenarioSpec = resolve_scenario(scenario) if isinstance(scenario, str) else scenario
         self.physics_hz = int(physics_hz or self.spec.sim.physics_hz)
         self.control_hz = int(control_hz or self.spec.sim.control_hz)
         check_range("sim.physics_hz", self.physics_hz, 1, 1000, "Hz")

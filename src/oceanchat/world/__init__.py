@@ -29,6 +29,7 @@ from oceanchat.world.scenario import (
     get_scenario,
     list_scenarios,
     load_scenario_file,
+    resolve_scenario,
     scenario_ids,
 )
 from oceanchat.world.world import World, build_world
@@ -58,6 +59,7 @@ __all__ = [
     "list_scenarios",
     "load_dem",
     "load_scenario_file",
+    "resolve_scenario",
     "make_landmark",
     "scenario_ids",
 ]

@@ -434,3 +434,11 @@ def get_scenario(scenario_id: str) -> ScenarioSpec:
     if scenario_id not in specs:
         raise ScenarioNotFoundError(scenario_id, sorted(specs))
     return specs[scenario_id]
+
+
+def resolve_scenario(ref: str | Path) -> ScenarioSpec:
+    """A registered id (``canyon-v0``) or the path of a scenario TOML file (``my-site.toml``)."""
+    text = str(ref)
+    if text.endswith(".toml") or "/" in text or Path(text).is_file():
+        return load_scenario_file(text)
+    return get_scenario(text)
