@@ -59,7 +59,7 @@ __all__ = [
     "list_scenarios",
     "load_dem",
     "load_scenario_file",
-    "resolve_scenario",
     "make_landmark",
+    "resolve_scenario",
     "scenario_ids",
 ]
