@@ -84,7 +84,7 @@ def test_wilson_exact_coverage_is_near_95_percent(p: float, n: int) -> None:
 def test_describe_and_mean_ci_against_numpy_scipy() -> None:
     rng = np.random.default_rng(4)
     x = rng.gamma(2.0, 1.5, size=57)
-    d = describe(list(x) + [None, math.nan, "junk"])
+    d = describe([*list(x), None, math.nan, "junk"])
     assert d["n"] == 57
     assert d["mean"] == pytest.approx(x.mean())
     assert d["median"] == pytest.approx(np.median(x))

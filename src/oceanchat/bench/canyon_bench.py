@@ -323,6 +323,7 @@ def run_canyon_bench(
     margin_m: float = 4.0,
     figure: bool = True,
     progress: bool = True,
+    oracle_fn: Callable[[OracleSpec], OracleResult] = compute_oracle,
 ) -> dict[str, Any]:
     """The whole experiment: sweep, oracle, aggregation; writes ``report.json`` and ``fig6.png`` into
     ``out_dir`` and returns the report dict (``report["pipelines"]`` is the per-pipeline list)."""
@@ -335,7 +336,9 @@ def run_canyon_bench(
     t1 = time.perf_counter()
     oracles: dict[int, OracleResult] = {}
     if oracle:
-        oracles = oracle_lengths(scenario, seeds, out, executor, margin_m, progress=progress)
+        oracles = oracle_lengths(
+            scenario, seeds, out, executor, margin_m, oracle_fn=oracle_fn, progress=progress
+        )
     t2 = time.perf_counter()
     oracle_m = {(scenario, s): r.path_length_m for s, r in oracles.items()}
     entries = aggregate(sweep.records, pipelines, oracle_m)

@@ -78,10 +78,16 @@ class OracleResult:
         return OracleSpec(self.scenario, self.seed, self.margin_m, self.resolution_m, self.preset)
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        """Strict-JSON dict (NaN lengths become None)."""
+        return {
+            k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()
+        }
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> OracleResult:
+        def length(x: Any) -> float:
+            return math.nan if x is None else float(x)
+
         try:
             return cls(
                 scenario=str(d["scenario"]),
@@ -90,9 +96,9 @@ class OracleResult:
                 resolution_m=float(d["resolution_m"]),
                 preset=str(d["preset"]),
                 status=str(d["status"]),
-                path_length_m=float(d["path_length_m"]),
-                astar_path_length_m=float(d["astar_path_length_m"]),
-                grid_geodesic_m=float(d["grid_geodesic_m"]),
+                path_length_m=length(d["path_length_m"]),
+                astar_path_length_m=length(d["astar_path_length_m"]),
+                grid_geodesic_m=length(d["grid_geodesic_m"]),
                 astar_status=str(d["astar_status"]),
                 astar_expansions=int(d["astar_expansions"]),
                 time_s=float(d["time_s"]),
@@ -191,7 +197,7 @@ class OracleCache:
         self._results[res.spec.key] = res
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with self.path.open("a", encoding="utf-8", buffering=1) as f:
-            f.write(json.dumps(res.to_dict()) + "\n")
+            f.write(json.dumps(res.to_dict(), allow_nan=False) + "\n")
 
     def __len__(self) -> int:
         return len(self._results)
