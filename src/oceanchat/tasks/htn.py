@@ -18,6 +18,7 @@ Continuous arguments (a turn angle, a distance) are not symbols: an operator dec
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import time
 from collections.abc import Iterator, Mapping, Sequence
@@ -412,50 +413,29 @@ def _holds(lits: Sequence[Literal], state: State, binding: Mapping[str, str]) ->
     return None
 
 
-@dataclass
-class _IndexCache:
-    """Per-search memo: atoms grouped by predicate, sorted so that the search order is deterministic.
-
-    Predicates no operator changes (``connected``, ``landmark_at`` ...) are indexed once; only the
-    fluents are regrouped for each new state.
-    """
-
-    static_predicates: frozenset[str]
-    static: dict[str, list[Atom]]
-    by_state: dict[State, dict[str, list[Atom]]]
-
-    @staticmethod
-    def for_problem(problem: Problem) -> _IndexCache:
-        changed = {a.predicate for op in problem.domain.operators.values() for a in (*op.add, *op.delete)}
-        static_preds = frozenset(problem.domain.predicates) - changed
-        static: dict[str, list[Atom]] = {}
-        for a in problem.init:
-            if a.predicate in static_preds:
-                static.setdefault(a.predicate, []).append(a)
-        for v in static.values():
-            v.sort()
-        return _IndexCache(static_preds, static, {})
+Index = dict[str, list[Atom]]
 
 
-def _index(state: State, cache: _IndexCache | None) -> dict[str, list[Atom]]:
-    """Atoms of ``state`` grouped by predicate, sorted (deterministic search order)."""
-    if cache is not None:
-        hit = cache.by_state.get(state)
-        if hit is not None:
-            return hit
-    by_pred: dict[str, list[Atom]] = dict(cache.static) if cache is not None else {}
-    skip = cache.static_predicates if cache is not None else frozenset()
+def _build_index(state: State) -> Index:
+    """Atoms of ``state`` grouped by predicate, each group sorted (deterministic search order)."""
+    by_pred: Index = {}
     for a in state:
-        if a.predicate not in skip:
-            by_pred.setdefault(a.predicate, []).append(a)
-    for k, v in by_pred.items():
-        if k not in skip:
-            v.sort()
-    if cache is not None:
-        if len(cache.by_state) > 4096:
-            cache.by_state.clear()
-        cache.by_state[state] = by_pred
+        by_pred.setdefault(a.predicate, []).append(a)
+    for v in by_pred.values():
+        v.sort()
     return by_pred
+
+
+def _update_index(index: Index, removed: set[Atom], added: set[Atom]) -> Index:
+    """The index of the successor state: only the groups an action touched are copied."""
+    out = dict(index)
+    for pred in {a.predicate for a in removed} | {a.predicate for a in added}:
+        group = [a for a in out.get(pred, ()) if a not in removed]
+        for a in added:
+            if a.predicate == pred and a not in group:
+                bisect.insort(group, a)
+        out[pred] = group
+    return out
 
 
 def _bindings(
@@ -464,7 +444,7 @@ def _bindings(
     lits: Sequence[Literal],
     state: State,
     binding: dict[str, str],
-    cache: _IndexCache | None = None,
+    index: Index | None = None,
 ) -> Iterator[dict[str, str]]:
     """All extensions of ``binding`` to ``params`` under which every literal holds, in a fixed order.
 
@@ -473,7 +453,7 @@ def _bindings(
     """
     types = dict(params)
     positives = [x.atom for x in lits if x.positive]
-    by_pred = _index(state, cache)
+    by_pred = index if index is not None else _build_index(state)
 
     def match(i: int, b: dict[str, str]) -> Iterator[dict[str, str]]:
         if i == len(positives):
@@ -511,22 +491,38 @@ def _bindings(
                 yield full
 
 
-def apply(op: Operator, args: tuple[str, ...], state: State) -> State:
+def _effects(op: Operator, args: tuple[str, ...]) -> tuple[set[Atom], set[Atom]]:
     b = {v: a for (v, _), a in zip(op.parameters, args, strict=True)}
-    removed = {d.substitute(b) for d in op.delete}
-    added = {a.substitute(b) for a in op.add}
+    return {d.substitute(b) for d in op.delete}, {a.substitute(b) for a in op.add}
+
+
+def apply(op: Operator, args: tuple[str, ...], state: State) -> State:
+    """The state after ``op(args)`` (STRIPS semantics: delete, then add)."""
+    removed, added = _effects(op, args)
     return frozenset((state - removed) | added)
 
 
 # --------------------------------------------------------------------------- search
+Cons = tuple[Any, Any]  # (item, rest) cells of a persistent list
+
+
+def _unwind(cells: Cons | None) -> tuple[Any, ...]:
+    out = []
+    while cells is not None:
+        out.append(cells[0])
+        cells = cells[1]
+    return tuple(reversed(out))
+
+
 @dataclass
 class _Node:
     state: State
     agenda: tuple[tuple[TaskCall, int | None], ...]  # (task, id of the tree node that asked for it)
-    plan: tuple[GroundAction, ...]
-    tree: tuple[TreeNode, ...]
+    plan: Cons | None  # persistent linked lists (newest first): O(1) to extend, shared by siblings
+    tree: Cons | None
     depth: int = 0
     next_id: int = 0
+    index: Index | None = None  # the state's atoms by predicate, updated incrementally
 
 
 def plan(
@@ -549,8 +545,9 @@ def plan(
         if len(trace) < max_trace:
             trace.append(msg)
 
-    index_cache = _IndexCache.for_problem(problem)
-    root = _Node(problem.init, tuple((c, None) for c in problem.tasks), (), ())
+    root = _Node(
+        problem.init, tuple((c, None) for c in problem.tasks), None, None, index=_build_index(problem.init)
+    )
     stack = [root]
     expansions = 0
     while stack:
@@ -563,7 +560,12 @@ def plan(
         node = stack.pop()
         if not node.agenda:
             return PlanResult(
-                PlanStatus.FOUND, node.plan, node.tree, tuple(trace), expansions, time.perf_counter() - t0
+                PlanStatus.FOUND,
+                _unwind(node.plan),
+                _unwind(node.tree),
+                tuple(trace),
+                expansions,
+                time.perf_counter() - t0,
             )
         expansions += 1
         (task, parent), rest = node.agenda[0], node.agenda[1:]
@@ -577,14 +579,17 @@ def plan(
                 )
                 continue
             nid = node.next_id
+            removed, added = _effects(op, task.args)
+            assert node.index is not None
             stack.append(
                 _Node(
-                    apply(op, task.args, node.state),
+                    frozenset((node.state - removed) | added),
                     rest,
-                    (*node.plan, GroundAction(op.name, task.args, op.continuous)),
-                    (*node.tree, TreeNode(nid, parent, str(task), None, op.doc)),
+                    (GroundAction(op.name, task.args, op.continuous), node.plan),
+                    (TreeNode(nid, parent, str(task), None, op.doc), node.tree),
                     node.depth + 1,
                     nid + 1,
+                    _update_index(node.index, removed, added),
                 )
             )
             continue
@@ -593,7 +598,7 @@ def plan(
         for m in dom.methods_for(task.name):
             start = {v: a for v, a in zip(m.task_args, task.args, strict=True)}
             found_any = False
-            for b in _bindings(problem, m.parameters, m.precondition, node.state, start, index_cache):
+            for b in _bindings(problem, m.parameters, m.precondition, node.state, start, node.index):
                 found_any = True
                 nid = node.next_id
                 sub = tuple((s.substitute(b), nid) for s in m.subtasks)
@@ -602,13 +607,16 @@ def plan(
                         node.state,
                         sub + rest,
                         node.plan,
-                        (*node.tree, TreeNode(nid, parent, str(task), m.name, m.doc)),
+                        (TreeNode(nid, parent, str(task), m.name, m.doc), node.tree),
                         node.depth + 1,
                         nid + 1,
+                        node.index,
                     )
                 )
             if not found_any:
-                reasons.append(f"{m.name} blocked by {_first_blocking(problem, m, node.state, start)}")
+                reasons.append(
+                    f"{m.name} blocked by {_first_blocking(problem, m, node.state, start, node.index)}"
+                )
         if not children:
             note(f"{task}: no applicable method ({'; '.join(reasons) or 'no methods'})")
             continue
@@ -616,12 +624,14 @@ def plan(
     return PlanResult(PlanStatus.NO_PLAN, (), (), tuple(trace), expansions, time.perf_counter() - t0)
 
 
-def _first_blocking(problem: Problem, m: Method, state: State, start: dict[str, str]) -> str:
+def _first_blocking(
+    problem: Problem, m: Method, state: State, start: dict[str, str], index: Index | None = None
+) -> str:
     """Name the first precondition literal of ``m`` that no binding can satisfy, with the variables
     bound by the literals before it (for the trace): e.g. ``connected(p1, ?b)``."""
     partial = start
     for i in range(1, len(m.precondition) + 1):
-        b = next(_bindings(problem, m.parameters, m.precondition[:i], state, start), None)
+        b = next(_bindings(problem, m.parameters, m.precondition[:i], state, start, index), None)
         if b is None:
             x = m.precondition[i - 1]
             a = x.atom.substitute(partial)
