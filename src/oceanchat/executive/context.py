@@ -1,0 +1,207 @@
+"""What a pipeline may use while it flies: the belief, the navigation estimate, the current estimate,
+the event log and a planning clock. Nothing here holds ground truth.
+
+Also the pieces every pipeline shares: :class:`PathTracker` (LOS tracking of a planned path with the
+crab angle that compensates the estimated current), range-finder hit points in the navigation frame,
+and the "is a known obstacle on this path?" test.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from oceanchat.core.frames import FloatArray, wrap_to_pi
+from oceanchat.executive.log import EventLog
+from oceanchat.executive.navigation import DeadReckoning
+from oceanchat.perception.current import CurrentEstimate
+from oceanchat.perception.mapping import BeliefMapper
+from oceanchat.vehicle import LOSGuidance
+
+
+@dataclass
+class SafetyEnvelope:
+    """Limits enforced by the executive (metres): a range-finder hit closer than
+    ``min_clearance_m`` to the vehicle, an altitude below ``min_altitude_m``, a depth outside
+    [``min_depth_m``, ``max_depth_m``] or a position outside the geofence (the mission area) is
+    unrecoverable: abort and surface."""
+
+    min_clearance_m: float = 2.0
+    min_altitude_m: float = 2.0
+    min_depth_m: float = 1.0
+    max_depth_m: float = 95.0
+    geofence_ne_m: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
+
+
+@dataclass
+class MissionContext:
+    """The executive's changing state during one mission (no ground truth in here)."""
+
+    nav: DeadReckoning
+    mapper: BeliefMapper
+    current: CurrentEstimate
+    log: EventLog
+    goal_ne_m: FloatArray | None
+    operating_depth_m: float
+    speed_m_s: float
+    safety: SafetyEnvelope
+    time_s: float = 0.0
+    observation: Any = None
+    planning_time_s: float = 0.0
+    plans: int = 0
+    replans: int = 0
+    task_replans: int = 0
+    task: str = "start"
+    planned_paths: list[FloatArray] = field(default_factory=list)
+    done: bool = False
+    outcome: str | None = None
+    reason: str | None = None
+    question: str | None = None
+
+    @contextmanager
+    def planning(self) -> Iterator[None]:
+        """Time a planner call (perf_counter): the paper's planning-computation metric."""
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.planning_time_s += time.perf_counter() - t0
+
+    def finish(self, outcome: str, reason: str | None = None, question: str | None = None) -> None:
+        self.done = True
+        self.outcome = outcome
+        self.reason = reason
+        self.question = question
+
+    @property
+    def position_ne_m(self) -> FloatArray:
+        return self.nav.position_ned_m[:2].copy()
+
+    def distance_to_go_m(self) -> float:
+        if self.goal_ne_m is None:
+            return math.nan
+        return float(np.hypot(*(self.goal_ne_m - self.nav.position_ned_m[:2])))
+
+    def course_rad(self) -> float:
+        """Course over ground from the DVL (falls back to the compass heading when slow)."""
+        v = self.nav.velocity_ne_m_s
+        if float(np.hypot(v[0], v[1])) > 0.3:
+            return float(math.atan2(v[1], v[0]))
+        return float(self.nav.yaw_rad)
+
+    def planning_pose(self) -> FloatArray:
+        """(n, e, psi) for the motion planner: the path direction is the course over ground."""
+        p = self.nav.position_ned_m
+        return np.array([float(p[0]), float(p[1]), self.course_rad()])
+
+    # ------------------------------------------------------------------ sensing helpers
+    def range_hits_ne(self, max_elevation_rad: float = math.radians(20.0)) -> FloatArray:
+        """Horizontal range-finder hits of the latest reading, in the navigation frame (K, 2)."""
+        obs = self.observation
+        m = self.mapper
+        if obs is None or m.range_sensor not in obs or m._beam_dirs_body is None or m._beam_use is None:
+            return np.zeros((0, 2))
+        r = obs[m.range_sensor]
+        vals = np.asarray(r.values, dtype=float)
+        hit = np.asarray(r.valid, dtype=bool) & (vals >= 0) & m._beam_use
+        if not hit.any():
+            return np.zeros((0, 2))
+        c, s = math.cos(self.nav.yaw_rad), math.sin(self.nav.yaw_rad)
+        d = m._beam_dirs_body[hit]
+        d_ne = np.column_stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]])
+        return self.nav.position_ned_m[None, :2] + d_ne * vals[hit, None]
+
+    def path_blocked(self, path_ne_m: FloatArray, margin_m: float) -> bool:
+        """True when a cell believed occupied lies within ``margin_m`` of any point of ``path_ne_m``."""
+        pts = np.atleast_2d(np.asarray(path_ne_m, dtype=float))
+        if len(pts) == 0:
+            return False
+        g = self.mapper.grid
+        res = g.spec.resolution_m
+        k = int(math.ceil(margin_m / res))
+        a = np.arange(-k, k + 1)
+        di, dj = np.meshgrid(a, a, indexing="ij")
+        disc = (di * di + dj * dj) * res * res <= (margin_m + 0.5 * res) ** 2
+        di, dj = di[disc], dj[disc]
+        cells = g.cell_of(pts)
+        ii = (cells[:, :1] + di[None, :]).ravel()
+        jj = (cells[:, 1:2] + dj[None, :]).ravel()
+        nx, ny = g.spec.shape
+        ok = (ii >= 0) & (ii < nx) & (jj >= 0) & (jj < ny)
+        thr = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
+        return bool(np.any(g.log_odds[ii[ok], jj[ok]] > thr))
+
+    def hits_near_path(self, path_ne_m: FloatArray, margin_m: float) -> int:
+        """How many of the latest range-finder hits lie within ``margin_m`` of ``path_ne_m``."""
+        hits = self.range_hits_ne()
+        pts = np.atleast_2d(np.asarray(path_ne_m, dtype=float))
+        if len(hits) == 0 or len(pts) == 0:
+            return 0
+        d = np.min(np.linalg.norm(hits[:, None, :] - pts[None, :, :], axis=2), axis=1)
+        return int(np.sum(d < margin_m))
+
+    def heading_for_course(self, course_rad: float) -> float:
+        """Heading (rad) that makes good ``course_rad`` over ground in the estimated current: the crab
+        angle psi = chi - asin(c_perp / v) where c_perp is the current across the course."""
+        c = self.current.velocity_ne_m_s(self.nav.position_ned_m[None, :2])[0]
+        c_perp = -c[0] * math.sin(course_rad) + c[1] * math.cos(course_rad)
+        ratio = max(-0.9, min(0.9, c_perp / max(self.speed_m_s, 1e-3)))
+        return float(wrap_to_pi(course_rad - math.asin(ratio)))
+
+
+def resample_path(path_ne_m: FloatArray, spacing_m: float) -> FloatArray:
+    """Points along a polyline every ``spacing_m`` (end point included)."""
+    p = np.atleast_2d(np.asarray(path_ne_m, dtype=float))
+    if len(p) < 2:
+        return p.copy()
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    t = np.append(np.arange(0.0, s[-1], spacing_m), s[-1])
+    return np.column_stack([np.interp(t, s, p[:, 0]), np.interp(t, s, p[:, 1])])
+
+
+class PathTracker:
+    """Track a planned path over ground with LOS guidance and current compensation.
+
+    ``path_ne_m`` is resampled every ``spacing_m``; ``lookahead_m`` is the LOS lookahead (Fossen 2021,
+    ch. 12: a lookahead of 1.5-2.5 hull... here of the order of half the turning radius, which keeps the
+    arcs of the motion primitives within a couple of metres)."""
+
+    def __init__(self, path_ne_m: FloatArray, depth_m: float, lookahead_m: float = 10.0, spacing_m: float = 4.0):
+        pts = resample_path(path_ne_m, spacing_m)
+        self.path_ne_m = pts
+        wp = np.column_stack([pts[1:], np.full(len(pts) - 1, depth_m)]) if len(pts) > 1 else np.array(
+            [[pts[0, 0], pts[0, 1], depth_m]]
+        )
+        self.los = LOSGuidance(wp, lookahead_m=lookahead_m, acceptance_radius_m=2.0)
+        self._cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+
+    @property
+    def length_m(self) -> float:
+        return float(self._cum[-1])
+
+    def progress_m(self, position_ne_m: FloatArray) -> float:
+        """Arc length (m) of the path point nearest ``position_ne_m``."""
+        d = np.linalg.norm(self.path_ne_m - np.asarray(position_ne_m)[None, :2], axis=1)
+        return float(self._cum[int(np.argmin(d))])
+
+    def remaining(self, position_ne_m: FloatArray, ahead_m: float) -> FloatArray:
+        """Path points from the nearest one to ``ahead_m`` further along."""
+        d = np.linalg.norm(self.path_ne_m - np.asarray(position_ne_m)[None, :2], axis=1)
+        i = int(np.argmin(d))
+        j = int(np.searchsorted(self._cum, self._cum[i] + ahead_m, side="right"))
+        return self.path_ne_m[i : max(j, i + 1)]
+
+    def cross_track_m(self, position_ned_m: FloatArray) -> float:
+        return float(self.los.cross_track_error_m(position_ned_m))
+
+    def update(self, ctx: MissionContext) -> tuple[float, float, bool]:
+        """(heading_rad, depth_m, done): LOS course turned into a heading that crabs into the current."""
+        course, depth, done = self.los.update(ctx.nav.position_ned_m)
+        return ctx.heading_for_course(course), depth, done

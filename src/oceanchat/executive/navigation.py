@@ -1,0 +1,88 @@
+"""The vehicle's navigation estimate from its own sensors (dead reckoning), never from ground truth.
+
+* yaw: the compass (10 Hz, 1 degree white noise by default), the last fresh reading held between samples;
+* depth: the pressure depth sensor;
+* north/east: the DVL bottom-track velocity (body frame, over ground) rotated by the compass yaw and
+  integrated over the time since the previous DVL sample (5 Hz). Where bottom track is lost (altitude
+  beyond the DVL's range) the water-track velocity plus the current estimated so far is used instead.
+
+Dead reckoning drifts: the position error grows with distance travelled. The estimate carries a 1-sigma
+bound ``sigma_m = sigma0 + drift_fraction * distance`` (default 0.5 % of the distance flown, a typical
+figure for a DVL-aided AUV without an INS: e.g. Paull et al., "AUV navigation and localization: a
+review", IEEE J. Oceanic Eng. 2014, quote 0.1-1 % of distance travelled for DVL dead reckoning), which
+the mapper uses to widen its wall hits.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from oceanchat.core.errors import check_range
+from oceanchat.core.frames import FloatArray
+from oceanchat.perception.current import CurrentEstimate
+from oceanchat.perception.mapping import NavPose
+
+
+class DeadReckoning:
+    """Dead-reckoning navigation (changing state). Start it from the position the operator gave."""
+
+    def __init__(
+        self,
+        start_position_ned_m: FloatArray,
+        start_yaw_rad: float,
+        *,
+        drift_fraction: float = 0.005,
+        sigma0_m: float = 0.5,
+    ) -> None:
+        self.position_ned_m = np.asarray(start_position_ned_m, dtype=float).copy()
+        self.yaw_rad = float(start_yaw_rad)
+        self.drift_fraction = check_range("drift_fraction", drift_fraction, 0.0, 1.0)
+        self.sigma0_m = check_range("sigma0_m", sigma0_m, 0.0, 1e4, "m")
+        self.distance_m = 0.0
+        self.altitude_m = math.nan
+        self.velocity_ne_m_s = np.zeros(2)
+        self._last_dvl_t: float | None = None
+        self.last_fresh_s: dict[str, float] = {}
+
+    @property
+    def sigma_m(self) -> float:
+        return self.sigma0_m + self.drift_fraction * self.distance_m
+
+    def pose(self) -> NavPose:
+        return NavPose(self.position_ned_m.copy(), self.yaw_rad, self.sigma_m)
+
+    def update(self, observation: Any, current: CurrentEstimate | None = None) -> None:
+        """Take the fresh readings of ``observation``; ``current`` (if given) receives DVL current samples."""
+        for name in observation:
+            if observation[name].fresh:
+                self.last_fresh_s[name] = float(observation[name].time_s)
+        if "compass" in observation and observation["compass"].fresh:
+            self.yaw_rad = float(observation["compass"].values[0])
+        if "depth" in observation and observation["depth"].fresh:
+            self.position_ned_m[2] = float(observation["depth"].values[0])
+        if "dvl" in observation and observation["dvl"].fresh:
+            d = observation["dvl"]
+            t = float(d.time_s)
+            c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+            if bool(np.asarray(d.bottom_valid).reshape(-1)[0]):
+                vb = np.asarray(d.values, dtype=float)
+                v_ne = np.array([c * vb[0] - s * vb[1], s * vb[0] + c * vb[1]])
+                if current is not None:
+                    current.add_dvl(self.position_ned_m[:2], vb, np.asarray(d.water_track_m_s), self.yaw_rad)
+            else:
+                vw = np.asarray(d.water_track_m_s, dtype=float)
+                v_ne = np.array([c * vw[0] - s * vw[1], s * vw[0] + c * vw[1]])
+                if current is not None:
+                    v_ne = v_ne + current.velocity_ne_m_s(self.position_ned_m[None, :2])[0]
+            if self._last_dvl_t is not None:
+                dt = max(0.0, t - self._last_dvl_t)
+                step = v_ne * dt
+                self.position_ned_m[:2] += step
+                self.distance_m += float(np.hypot(step[0], step[1]))
+            self._last_dvl_t = t
+            self.velocity_ne_m_s = v_ne
+            alt = float(np.asarray(d.altitude_m).reshape(-1)[0])
+            self.altitude_m = alt if alt >= 0 else math.nan

@@ -1,0 +1,530 @@
+"""The three planning pipelines of the paper, selectable by name (:data:`PIPELINES`).
+
+All three see the same things: the goal from the language layer, the scene summary (entry, exit,
+landmarks: no bathymetry), the vehicle's own navigation estimate and its belief map. None reads
+ground truth.
+
+``llm`` -- LLM planning (the paper's first baseline). The language planner composes the whole action
+    sequence with concrete parameters from the scene summary alone: for "transit the canyon" it can only
+    turn onto the bearing from the entry to the exit and move forward in legs until it has covered the
+    distance ("directly traversing an unknown canyon in a straight line"). The sequence is executed as
+    given: heading and distance from the compass and dead reckoning, no task logic, no motion
+    optimisation, no replanning, no current compensation. It fails wherever the canyon bends more than
+    its half-width away from the entry-exit line: the expected, explained failure mode.
+``lm`` -- LLM-motion planning (second baseline). The goal (the canyon exit) drives the A* motion planner
+    directly over the long horizon: one search over primitive sequences from the vehicle to the exit on
+    the whole map, with unknown space counted free (nothing is known at the start, so a pessimistic
+    search would have no path), the obstacle-aware Dijkstra heuristic and generous budgets so that it is
+    a fair long-horizon planner. It replans from scratch when a check fails: range finders see an
+    obstacle within the margin of the planned path, a newly mapped obstacle lies on it, or the vehicle
+    drifted off it.
+``ltm`` -- LLM-task-motion planning (ours). Goal -> HTN task sequence (``canyon_transit_problem`` with one
+    leg per horizon: perception, turn_left, turn_right, move_forward, check) -> for each leg a
+    short-horizon A* on the observed region (unknown = obstacle, the plan ends where knowledge ends),
+    whose primitives fill the legs' open slots (turn angles, distance) -> execute the first ``leg_m``
+    metres with LOS tracking and current compensation -> check() with the range finders -> next leg.
+    Events (failed check, obstacle on the path, drift, infeasible motion plan, sensor dropout, leg
+    timeout) trigger replanning at the lowest level that can fix it: the motion plan first (then with a
+    relaxed margin and a longer horizon), then the task level (a new HTN plan from where the vehicle is,
+    beginning with a slow perception manoeuvre to see more), then back to the operator with a question.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from oceanchat.core.frames import FloatArray, wrap_to_pi
+from oceanchat.executive.context import MissionContext, PathTracker
+from oceanchat.motion import AStarConfig, AStarPlanner, MotionPlanResult, PrimitiveSet, UnicycleModel
+from oceanchat.vehicle import AutopilotSetpoint
+
+PIPELINES: tuple[str, ...] = ("ltm", "lm", "llm")
+
+
+@dataclass(frozen=True)
+class OpenLoopAction:
+    """One concrete action of an open-loop sequence: ``turn`` (signed angle, rad, + to starboard),
+    ``forward`` (distance, m), ``depth`` (absolute depth, m)."""
+
+    kind: str
+    value: float
+    label: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {"kind": self.kind, "value": self.value, "label": self.label}
+
+
+def compose_straight_line(
+    start_ne_m: FloatArray, start_heading_rad: float, exit_ne_m: FloatArray, leg_m: float = 100.0
+) -> list[OpenLoopAction]:
+    """What a language planner can compose from the scene summary alone for "transit the canyon":
+    turn onto the bearing to the exit, then move forward in legs of ``leg_m`` until the distance is
+    covered. Angles in radians (positive = to starboard)."""
+    d = np.asarray(exit_ne_m, dtype=float)[:2] - np.asarray(start_ne_m, dtype=float)[:2]
+    bearing = math.atan2(d[1], d[0])
+    turn = float(wrap_to_pi(bearing - start_heading_rad))
+    out: list[OpenLoopAction] = []
+    if abs(turn) > math.radians(1.0):
+        side = "turn_right" if turn > 0 else "turn_left"
+        out.append(OpenLoopAction("turn", turn, f"{side}({abs(math.degrees(turn)):.1f} deg)"))
+    dist = float(np.hypot(d[0], d[1]))
+    while dist > 1e-6:
+        step = min(leg_m, dist)
+        out.append(OpenLoopAction("forward", step, f"move_forward({step:.1f} m)"))
+        dist -= step
+    return out
+
+
+def actions_from_goal_tasks(tasks: list[Any]) -> list[OpenLoopAction] | None:
+    """Explicit primitive tasks of a goal as open-loop actions (None if a task is not primitive)."""
+    out: list[OpenLoopAction] = []
+    for t in tasks:
+        a = t.action
+        if a == "turn_left":
+            out.append(OpenLoopAction("turn", -math.radians(t.angle_deg), f"turn_left({t.angle_deg:g} deg)"))
+        elif a == "turn_right":
+            out.append(OpenLoopAction("turn", math.radians(t.angle_deg), f"turn_right({t.angle_deg:g} deg)"))
+        elif a == "move_forward":
+            d = float(t.distance_m) if t.distance_m is not None else 20.0
+            out.append(OpenLoopAction("forward", d, f"move_forward({d:g} m)"))
+        elif a == "change_depth":
+            out.append(OpenLoopAction("depth", float(t.depth_m), f"change_depth({t.depth_m:g} m)"))
+        elif a in ("perception", "check", "take_photo"):
+            continue  # sensing is continuous; nothing to fly
+        else:
+            return None
+    return out
+
+
+class SequencePilot:
+    """Execute an open-loop action sequence (the ``llm`` pipeline; also used for explicit manoeuvres).
+
+    ``guarded``: stop (outcome ``aborted``) if the range finders see a wall within the safety clearance
+    (the ltm/lm executives guard explicit manoeuvres; the ``llm`` baseline runs unguarded, as given)."""
+
+    def __init__(self, actions: list[OpenLoopAction], guarded: bool = False, name: str = "llm") -> None:
+        self.name = name
+        self.actions = deque(actions)
+        self.guarded = guarded
+        self._current: OpenLoopAction | None = None
+        self._heading = 0.0
+        self._depth = 0.0
+        self._start_dist = 0.0
+
+    def start(self, ctx: MissionContext) -> None:
+        self._heading = float(ctx.nav.yaw_rad)
+        self._depth = float(ctx.operating_depth_m)
+        ctx.log.plan(ctx.time_s, "open_loop_sequence", pipeline=self.name,
+                     actions=[a.to_json() for a in self.actions])
+
+    def _next(self, ctx: MissionContext) -> None:
+        self._current = self.actions.popleft() if self.actions else None
+        if self._current is None:
+            return
+        a = self._current
+        ctx.task = a.label
+        ctx.log.decision(ctx.time_s, "execute", action=a.label)
+        if a.kind == "turn":
+            self._heading = float(wrap_to_pi(self._heading + a.value))
+        elif a.kind == "forward":
+            self._start_dist = ctx.nav.distance_m
+        elif a.kind == "depth":
+            self._depth = a.value
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self._current is None:
+            self._next(ctx)
+            if self._current is None:
+                ctx.finish("completed")
+                return None
+        if self.guarded:
+            hits = ctx.range_hits_ne()
+            if len(hits):
+                dmin = float(np.min(np.linalg.norm(hits - ctx.position_ne_m[None, :], axis=1)))
+                if dmin < ctx.safety.min_clearance_m:
+                    ctx.log.event(ctx.time_s, "safety_clearance", distance_m=dmin)
+                    ctx.finish("aborted", f"a wall {dmin:.1f} m ahead during {ctx.task}")
+                    return None
+        a = self._current
+        assert a is not None
+        if a.kind == "turn":
+            if abs(float(wrap_to_pi(self._heading - ctx.nav.yaw_rad))) < math.radians(3.0):
+                self._current = None
+        elif a.kind == "forward":
+            if ctx.nav.distance_m - self._start_dist >= a.value:
+                self._current = None
+        elif a.kind == "depth":
+            if abs(ctx.nav.position_ned_m[2] - self._depth) < 1.0:
+                self._current = None
+        return AutopilotSetpoint(heading_rad=self._heading, depth_m=self._depth, speed_m_s=ctx.speed_m_s)
+
+
+@dataclass(frozen=True)
+class ExecutiveConfig:
+    """Parameters of the closed-loop pipelines (metres, seconds)."""
+
+    leg_m: float = 40.0  # executed per horizon (ltm) / between checks (lm)
+    horizon_m: float = 80.0  # ltm A* horizon
+    margin_m: float = 5.0  # clearance of every planned path sample
+    arrive_m: float = 12.0  # navigation distance to the goal counted as arrived
+    drift_m: float = 8.0  # cross-track error that triggers a replan
+    check_period_steps: int = 5  # monitoring period (control steps)
+    min_replan_interval_s: float = 1.0
+    dropout_s: float = 1.0  # range finder silent this long = sensor dropout
+    max_task_replans: int = 4  # consecutive task-level replans before asking the operator
+    lookahead_m: float = 10.0
+
+
+class _PlannedPilot:
+    """Shared machinery of the ``ltm`` and ``lm`` pipelines: tracking a motion plan and monitoring it."""
+
+    name = "planned"
+
+    def __init__(self, model: UnicycleModel, cfg: ExecutiveConfig) -> None:
+        self.model = model
+        self.cfg = cfg
+        self.prims = PrimitiveSet.from_model(model)
+        self.tracker: PathTracker | None = None
+        self.leg_end_m = 0.0
+        self.leg_start_s = 0.0
+        self.plan_reaches_goal = False
+        self._last_plan_s = -1e9
+        self._step = 0
+        self._dropout = False
+        self._speed = 0.0
+
+    # -------------------------------------------------------------- motion planning
+    def _run_astar(self, ctx: MissionContext, config: AStarConfig) -> MotionPlanResult:
+        assert ctx.goal_ne_m is not None
+        planner = AStarPlanner(self.model, self.prims, config)
+        with ctx.planning():
+            res = planner.plan(ctx.mapper.grid, ctx.planning_pose(), ctx.goal_ne_m, current=ctx.current)
+        ctx.plans += 1
+        return res
+
+    def _adopt(self, ctx: MissionContext, res: MotionPlanResult, reason: str, leg_m: float) -> None:
+        path = np.asarray(res.swept_path_ne_m)
+        self.tracker = PathTracker(path, ctx.operating_depth_m, lookahead_m=self.cfg.lookahead_m)
+        self.plan_reaches_goal = bool(res.reached_goal)
+        total = self.tracker.length_m
+        self.leg_end_m = total if res.reached_goal else min(leg_m, total)
+        self.leg_start_s = ctx.time_s
+        self._last_plan_s = ctx.time_s
+        ctx.planned_paths.append(path.copy())
+        left = sum(v for n, v in res.primitives if n == "turn_left")
+        right = sum(v for n, v in res.primitives if n == "turn_right")
+        fwd = sum(v for n, v in res.primitives if n == "move_forward")
+        ctx.log.plan(
+            ctx.time_s, "motion", pipeline=self.name, reason=reason, status=res.status.value,
+            terminal=res.terminal, primitives=[list(p) for p in res.primitives],
+            turn_left_deg=round(math.degrees(left), 1), turn_right_deg=round(math.degrees(right), 1),
+            move_forward_m=round(fwd, 1), path_length_m=round(res.path_length_m, 1),
+            execute_m=round(self.leg_end_m, 1), expansions=res.expansions,
+            plan_time_ms=round(1e3 * res.time_s, 2), start_pose=ctx.planning_pose(),
+        )
+
+    # -------------------------------------------------------------- monitoring
+    def _monitor(self, ctx: MissionContext) -> str | None:
+        """An event that calls for a new plan, or None. Aborts (ctx.finish) on unrecoverable ones."""
+        cfg = self.cfg
+        pos = ctx.position_ne_m
+        hits = ctx.range_hits_ne()
+        if len(hits):
+            dmin = float(np.min(np.linalg.norm(hits - pos[None, :], axis=1)))
+            if dmin < ctx.safety.min_clearance_m:
+                ctx.log.event(ctx.time_s, "safety_clearance", distance_m=round(dmin, 2))
+                ctx.finish("aborted", f"a wall {dmin:.1f} m from the vehicle (safety clearance "
+                           f"{ctx.safety.min_clearance_m:g} m); abort and surface")
+                return None
+        last = ctx.nav.last_fresh_s.get(ctx.mapper.range_sensor, ctx.time_s)
+        silent = ctx.time_s - last
+        if silent > cfg.dropout_s and not self._dropout:
+            self._dropout = True
+            ctx.log.event(ctx.time_s, "sensor_dropout", sensor=ctx.mapper.range_sensor, silent_s=round(silent, 2))
+            ctx.log.decision(ctx.time_s, "slow_down", speed_m_s=0.5)
+        elif self._dropout and silent <= cfg.dropout_s:
+            self._dropout = False
+            ctx.log.event(ctx.time_s, "sensor_recovered", sensor=ctx.mapper.range_sensor)
+            return "sensor_recovered"
+        if self.tracker is None:
+            return None
+        if self._step % cfg.check_period_steps:
+            return None
+        ahead = self.tracker.remaining(pos, 2.0 * cfg.leg_m)
+        if ctx.path_blocked(ahead, cfg.margin_m - 1.5):
+            ctx.log.event(ctx.time_s, "obstacle_on_path", position_ne_m=pos)
+            return "obstacle_on_path"
+        xte = self.tracker.cross_track_m(ctx.nav.position_ned_m)
+        if abs(xte) > cfg.drift_m:
+            ctx.log.event(ctx.time_s, "drift", cross_track_m=round(xte, 2))
+            return "drift"
+        expected = self.leg_end_m / max(ctx.speed_m_s, 0.1)
+        if ctx.time_s - self.leg_start_s > 3.0 * expected + 20.0:
+            ctx.log.event(ctx.time_s, "timeout", leg_time_s=round(ctx.time_s - self.leg_start_s, 1))
+            return "timeout"
+        return None
+
+    def _check(self, ctx: MissionContext) -> bool:
+        """The paper's check(): the range finders see no obstacle within the margin of the path ahead,
+        and the vehicle is on track."""
+        assert self.tracker is not None
+        ahead = self.tracker.remaining(ctx.position_ne_m, self.cfg.leg_m)
+        near = ctx.hits_near_path(ahead, self.cfg.margin_m)
+        xte = abs(self.tracker.cross_track_m(ctx.nav.position_ned_m))
+        ok = near == 0 and xte <= self.cfg.drift_m
+        ctx.log.decision(ctx.time_s, "check", ok=ok, hits_near_path=near, cross_track_m=round(xte, 2))
+        return ok
+
+    def _arrived(self, ctx: MissionContext) -> bool:
+        return ctx.distance_to_go_m() <= self.cfg.arrive_m
+
+    def _setpoint(self, ctx: MissionContext) -> AutopilotSetpoint:
+        assert self.tracker is not None
+        heading, depth, _ = self.tracker.update(ctx)
+        speed = 0.5 if self._dropout else ctx.speed_m_s
+        return AutopilotSetpoint(heading_rad=heading, depth_m=depth, speed_m_s=speed)
+
+    def _hold(self, ctx: MissionContext, speed: float | None = None) -> AutopilotSetpoint:
+        return AutopilotSetpoint(heading_rad=ctx.nav.yaw_rad, depth_m=ctx.operating_depth_m,
+                                 speed_m_s=ctx.speed_m_s if speed is None else speed)
+
+
+class LTMPilot(_PlannedPilot):
+    """Ours: HTN task plan, short-horizon A* per leg on the observed region, check, replan."""
+
+    name = "ltm"
+
+    def __init__(self, model: UnicycleModel, cfg: ExecutiveConfig | None = None) -> None:
+        super().__init__(model, cfg or ExecutiveConfig())
+        c = self.cfg
+        self.astar = AStarConfig(horizon_m=c.horizon_m, margin_m=c.margin_m, goal_tolerance_m=10.0,
+                                 heuristic="euclidean", unknown_is_obstacle=True, stop_at_known_edge=True,
+                                 max_expansions=20_000, time_budget_s=1.0)
+        self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5), horizon_m=1.5 * c.horizon_m)
+        self.queue: deque[Any] = deque()
+        self.mode = "tasks"
+        self.place = 0
+        self.task_failures = 0
+        self.recover_until_s = 0.0
+        self.recover_heading = 0.0
+
+    # -------------------------------------------------------------- task level
+    def _task_plan(self, ctx: MissionContext, reason: str) -> bool:
+        from oceanchat.tasks import canyon_transit_problem, plan
+
+        legs = max(1, math.ceil(1.5 * ctx.distance_to_go_m() / self.cfg.leg_m))
+        with ctx.planning():
+            res = plan(canyon_transit_problem(legs))
+        ctx.log.plan(ctx.time_s, "task", pipeline=self.name, reason=reason, status=str(res.status),
+                     legs=legs, actions=[str(a) for a in res.plan], plan_time_ms=round(1e3 * res.time_s, 2))
+        if not res.found:
+            ctx.finish("infeasible", f"the task planner found no plan ({res.status})")
+            return False
+        self.queue = deque(res.plan)
+        return True
+
+    def start(self, ctx: MissionContext) -> None:
+        self._task_plan(ctx, "start")
+
+    def _task_replan(self, ctx: MissionContext, reason: str) -> None:
+        self.task_failures += 1
+        ctx.task_replans += 1
+        ctx.replans += 1
+        ctx.log.event(ctx.time_s, "motion_infeasible", reason=reason, consecutive=self.task_failures)
+        if self.task_failures > self.cfg.max_task_replans:
+            q = (f"I cannot find a safe way on from ({ctx.position_ne_m[0]:.0f}, {ctx.position_ne_m[1]:.0f}) m "
+                 f"with {ctx.distance_to_go_m():.0f} m to go. Shall I return to the entry or surface here?")
+            ctx.log.decision(ctx.time_s, "ask_operator", question=q)
+            ctx.finish("infeasible", f"no motion plan after {self.task_failures - 1} task-level replans ({reason})",
+                       question=q)
+            return
+        ctx.log.decision(ctx.time_s, "replan_task", reason=reason)
+        if not self._task_plan(ctx, reason):
+            return
+        # recovery perception manoeuvre: slow down and turn toward the most open direction to see more
+        self.recover_heading = self._open_heading(ctx)
+        self.recover_until_s = ctx.time_s + 8.0
+        self.tracker = None
+        ctx.log.decision(ctx.time_s, "perception_manoeuvre", heading_rad=round(self.recover_heading, 3),
+                         duration_s=8.0)
+
+    def _open_heading(self, ctx: MissionContext) -> float:
+        obs = ctx.observation
+        m = ctx.mapper
+        if obs is None or m._beam_dirs_body is None or m._beam_use is None:
+            return float(ctx.nav.yaw_rad)
+        r = obs[m.range_sensor]
+        vals = np.where(np.asarray(r.values) < 0, np.asarray(r.max_range_m), np.asarray(r.values))
+        use = m._beam_use
+        goal_dir = math.atan2(*(ctx.goal_ne_m - ctx.position_ne_m)[::-1]) if ctx.goal_ne_m is not None else 0.0
+        best, best_score = float(ctx.nav.yaw_rad), -math.inf
+        for k in np.flatnonzero(use):
+            d = m._beam_dirs_body[k]
+            h = float(wrap_to_pi(ctx.nav.yaw_rad + math.atan2(d[1], d[0])))
+            score = float(vals[k]) + 10.0 * math.cos(float(wrap_to_pi(h - goal_dir)))
+            if score > best_score:
+                best, best_score = h, score
+        return best
+
+    def _motion(self, ctx: MissionContext, reason: str) -> bool:
+        """Plan the current leg (filling its turn/move slots); relaxed retry; False if infeasible."""
+        for cfg, why in ((self.astar, reason), (self.relaxed, reason + "+relaxed")):
+            res = self._run_astar(ctx, cfg)
+            if res.status.value in ("found", "node_budget", "timeout") and res.primitives:
+                self._adopt(ctx, res, why, self.cfg.leg_m)
+                self.task_failures = 0
+                return True
+            ctx.log.event(ctx.time_s, "motion_plan_failed", status=res.status.value, reason=why,
+                          message=res.message)
+        self._task_replan(ctx, reason)
+        return False
+
+    def _replan(self, ctx: MissionContext, why: str) -> None:
+        if ctx.time_s - self._last_plan_s < self.cfg.min_replan_interval_s:
+            return
+        ctx.replans += 1
+        ctx.log.decision(ctx.time_s, "replan_motion", reason=why)
+        self._motion(ctx, why)
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        self._step += 1
+        if self._arrived(ctx):
+            ctx.finish("arrived")
+            return None
+        if ctx.time_s < self.recover_until_s:
+            ctx.task = "perception (recovery)"
+            return AutopilotSetpoint(heading_rad=self.recover_heading, depth_m=ctx.operating_depth_m, speed_m_s=0.6)
+        why = self._monitor(ctx)
+        if ctx.done:
+            return None
+        if why is not None and self.tracker is not None:
+            self._replan(ctx, why)
+            if ctx.done:
+                return None
+            if self.tracker is None:
+                return self._hold(ctx, 0.6)
+        # the current leg: move until its executed part is flown
+        if self.tracker is not None:
+            prog = self.tracker.progress_m(ctx.position_ne_m)
+            if prog < self.leg_end_m - 1.0 and not self.tracker.los.done:
+                return self._setpoint(ctx)
+            if self.plan_reaches_goal and not self.tracker.los.done:
+                return self._setpoint(ctx)
+        # leg flown (or none yet): work through the task queue
+        while True:
+            if not self.queue:
+                if not self._task_plan(ctx, "legs_exhausted"):
+                    return None
+                ctx.task_replans += 1
+            act = self.queue.popleft()
+            ctx.task = str(act)
+            if act.name == "perception":
+                ctx.log.decision(ctx.time_s, "task", action=str(act))
+                continue
+            if act.name in ("turn_left", "turn_right"):
+                if act.name == "turn_left" or self.tracker is None or self.leg_start_s < ctx.time_s - 1e-9:
+                    if not self._motion(ctx, "leg"):
+                        if ctx.done:
+                            return None
+                        return self._hold(ctx, 0.6)
+                continue
+            if act.name == "move_forward":
+                ctx.log.decision(ctx.time_s, "task", action=str(act), distance_m=round(self.leg_end_m, 1))
+                break
+            if act.name == "check":
+                if self.tracker is not None and not self._check(ctx):
+                    ctx.log.event(ctx.time_s, "check_failed")
+                    ctx.replans += 1
+                    ctx.log.decision(ctx.time_s, "replan_motion", reason="check_failed")
+                    # the next leg's motion plan is the replan; it runs at once
+                continue
+            ctx.log.decision(ctx.time_s, "task_skipped", action=str(act))
+        if self.tracker is None:
+            return self._hold(ctx, 0.6)
+        return self._setpoint(ctx)
+
+
+class LMPilot(_PlannedPilot):
+    """Baseline: long-horizon A* from the vehicle to the canyon exit (unknown = free), replan from
+    scratch when a check fails."""
+
+    name = "lm"
+
+    def __init__(self, model: UnicycleModel, cfg: ExecutiveConfig | None = None) -> None:
+        super().__init__(model, cfg or ExecutiveConfig(min_replan_interval_s=2.0))
+        c = self.cfg
+        self.astar = AStarConfig(horizon_m=20_000.0, margin_m=c.margin_m, goal_tolerance_m=10.0,
+                                 heuristic="dijkstra", unknown_is_obstacle=False, stop_at_known_edge=False,
+                                 max_expansions=400_000, time_budget_s=5.0, position_resolution_m=2.0)
+        self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5))
+        self.next_check_m = c.leg_m
+        self.failures = 0
+
+    def start(self, ctx: MissionContext) -> None:
+        ctx.task = "plan to the canyon exit"
+        self._plan(ctx, "start")
+
+    def _plan(self, ctx: MissionContext, reason: str) -> bool:
+        for cfg, why in ((self.astar, reason), (self.relaxed, reason + "+relaxed")):
+            res = self._run_astar(ctx, cfg)
+            if res.primitives:
+                self._adopt(ctx, res, why, math.inf)
+                self.next_check_m = self.cfg.leg_m
+                self.failures = 0
+                return True
+            ctx.log.event(ctx.time_s, "motion_plan_failed", status=res.status.value, reason=why,
+                          message=res.message)
+        self.failures += 1
+        self.tracker = None
+        if self.failures > self.cfg.max_task_replans:
+            ctx.finish("infeasible", f"the long-horizon motion planner found no path ({reason})")
+        return False
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        self._step += 1
+        if self._arrived(ctx):
+            ctx.finish("arrived")
+            return None
+        why = self._monitor(ctx)
+        if ctx.done:
+            return None
+        if self.tracker is None:
+            if ctx.time_s - self._last_plan_s >= self.cfg.min_replan_interval_s:
+                ctx.replans += 1
+                self._last_plan_s = ctx.time_s
+                ctx.log.decision(ctx.time_s, "replan_motion", reason="no_plan")
+                self._plan(ctx, "no_plan")
+            return self._hold(ctx, 0.6) if self.tracker is None else self._setpoint(ctx)
+        prog = self.tracker.progress_m(ctx.position_ne_m)
+        if why is None and prog >= self.next_check_m:
+            self.next_check_m = prog + self.cfg.leg_m
+            ctx.task = "check"
+            if not self._check(ctx):
+                why = "check_failed"
+                ctx.log.event(ctx.time_s, "check_failed")
+        if why is None and self.tracker.los.done and not self._arrived(ctx):
+            why = "plan_ended"
+        if why is not None and ctx.time_s - self._last_plan_s >= self.cfg.min_replan_interval_s:
+            ctx.replans += 1
+            ctx.log.decision(ctx.time_s, "replan_motion", reason=why)
+            self._plan(ctx, why)
+            if self.tracker is None:
+                return self._hold(ctx, 0.6)
+        ctx.task = "move_forward (long-horizon plan)"
+        return self._setpoint(ctx)
+
+
+def make_pilot(name: str, model: UnicycleModel, cfg: ExecutiveConfig | None = None) -> Any:
+    """The closed-loop pilot of pipeline ``name`` (``ltm`` or ``lm``)."""
+    if name == "ltm":
+        return LTMPilot(model, cfg)
+    if name == "lm":
+        return LMPilot(model, cfg)
+    from oceanchat.core.errors import ConfigError
+
+    raise ConfigError("pipeline", f"got {name!r}; allowed {', '.join(PIPELINES)}")

@@ -1,0 +1,268 @@
+"""Turning sensor readings into occupancy-grid updates: :class:`BeliefMapper`.
+
+The mapper keeps the vehicle's belief of the horizontal slice at the operating depth (an
+:class:`~oceanchat.perception.occupancy.OccupancyGrid`). It uses only what the vehicle itself knows:
+
+* its **navigation estimate** (:class:`NavPose`: dead-reckoned north/east, depth sensor, compass yaw,
+  and a position uncertainty ``sigma_m`` that widens the hits), never the true pose;
+* the **static geometry of its own sensors** (beam azimuths/elevations and camera intrinsics from the
+  sensor configuration, in the body frame);
+* the fresh readings of the laser range finders and the depth camera.
+
+Range beams: every fresh horizontal beam (|elevation| below ``max_beam_elevation_rad``; the paper's
+``down`` beam only gives altitude) is cast from the navigation position along the body direction
+rotated by the compass yaw (the vehicle is assumed level: pitch and roll are small at constant depth,
+a 3 degree pitch moves a 50 m beam end 2.6 m vertically, inside the slice). A reading of -1 on a valid
+beam means free water out to the beam's maximum range; a beam marked invalid (dropout) is ignored.
+
+Depth images: pixels are back-projected with the camera's pinhole geometry (z-depth divided by the
+cosine to the optical axis gives the slant range). A pixel whose hit lies in the depth slice
+(± ``slice_half_thickness_m``) marks an occupied cell; the part of every pixel ray that runs inside the
+slice before its end (hit or maximum range) is free water. Only rows within ``camera_row_band_rad`` of
+the horizon and every ``camera_column_stride``-th column are used (the others leave the slice within a
+few metres): a 64x48 image gives a few hundred rays.
+
+The water around the vehicle is free (it is there): a disc of ``self_free_radius_m`` around the
+navigation position is cleared of *unknown* (never of cells believed occupied), so that a pessimistic
+planner (unknown = obstacle) can start.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from oceanchat.core.errors import ConfigError, check_range
+from oceanchat.core.frames import FloatArray
+from oceanchat.perception.occupancy import GridSpec, InverseSensorModel, OccupancyGrid
+
+
+@dataclass(frozen=True)
+class NavPose:
+    """The vehicle's own estimate of where it is: NED position (m), yaw (rad, clockwise from north),
+    and a 1-sigma horizontal position uncertainty (m)."""
+
+    position_ned_m: FloatArray
+    yaw_rad: float
+    sigma_m: float = 0.0
+
+    @property
+    def pose_ne_psi(self) -> FloatArray:
+        """(north_m, east_m, yaw_rad), the pose a motion planner starts from."""
+        return np.array([float(self.position_ned_m[0]), float(self.position_ned_m[1]), float(self.yaw_rad)])
+
+
+def _rot_z(psi: float) -> FloatArray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class MapperStats:
+    """Counters of what has been integrated (for logs and tests)."""
+
+    range_updates: int
+    camera_updates: int
+    hits_in_slice: int
+
+
+class BeliefMapper:
+    """Integrates fresh range-finder beams and depth images into an occupancy grid of the depth slice.
+
+    Parameters
+    ----------
+    spec:
+        The grid (the mission area known from the scene summary: entry, exit plus a margin).
+    operating_depth_m:
+        Depth of the horizontal slice (m, positive down).
+    sensor_config:
+        The vehicle's sensor configuration (as for :class:`oceanchat.sensors.SensorSuite`; None: the
+        default suite). Only static geometry is read from it (beam directions, camera intrinsics).
+    range_sensor / camera_sensor:
+        Names of the range finder and depth camera in the observation (``"range"``, ``"depth_camera"``).
+    """
+
+    def __init__(
+        self,
+        spec: GridSpec,
+        operating_depth_m: float,
+        *,
+        sensor_config: Mapping[str, Any] | None = None,
+        range_sensor: str = "range",
+        camera_sensor: str = "depth_camera",
+        slice_half_thickness_m: float = 3.0,
+        max_beam_elevation_rad: float = math.radians(20.0),
+        camera_row_band_rad: float = math.radians(8.0),
+        camera_column_stride: int = 2,
+        self_free_radius_m: float = 6.0,
+        model: InverseSensorModel | None = None,
+    ) -> None:
+        from oceanchat.sensors.base import Mount, unit_direction
+        from oceanchat.sensors.cameras import CameraGeometry
+        from oceanchat.sensors.config import DepthCameraSpec, RangeFinderSpec, parse_suite_config
+
+        self.operating_depth_m = check_range("operating_depth_m", operating_depth_m, 0.0, 11000.0, "m")
+        self.slice_half_thickness_m = check_range("slice_half_thickness_m", slice_half_thickness_m, 0.1, 100.0, "m")
+        self.self_free_radius_m = check_range("self_free_radius_m", self_free_radius_m, 0.0, 100.0, "m")
+        check_range("camera_column_stride", camera_column_stride, 1, 64)
+        self.grid = OccupancyGrid(spec, model)
+        self.range_sensor = range_sensor
+        self.camera_sensor = camera_sensor
+        specs = parse_suite_config(sensor_config)
+        # --- range finder geometry (body frame)
+        self._beam_dirs_body: FloatArray | None = None
+        self._beam_use: np.ndarray | None = None
+        self._beam_mount: FloatArray = np.zeros(3)
+        rs = specs.get(range_sensor)
+        if rs is not None:
+            if not isinstance(rs, RangeFinderSpec):
+                raise ConfigError(f"sensors.{range_sensor}.type", "must be a RangeFinderSensor for the mapper")
+            beams = rs.beam_list()
+            az = np.radians([b.azimuth_deg for b in beams])
+            el = np.radians([b.elevation_deg for b in beams])
+            mount = Mount.from_spec(rs.position_body_m, rs.orientation_deg)
+            d = unit_direction(az, el) @ mount.sensor_to_body.T
+            self._beam_dirs_body = d
+            self._beam_use = np.abs(np.arcsin(np.clip(d[:, 2], -1.0, 1.0))) <= max_beam_elevation_rad
+            self._beam_mount = np.asarray(mount.position_body_m, dtype=float)
+        # --- depth camera geometry (body frame)
+        self._cam_dirs_body: FloatArray | None = None
+        self._cam_axis_cos: FloatArray | None = None
+        self._cam_index: np.ndarray | None = None
+        self._cam_mount: FloatArray = np.zeros(3)
+        self._cam_max_range_m = 0.0
+        cs = specs.get(camera_sensor)
+        if cs is not None:
+            if not isinstance(cs, DepthCameraSpec):
+                raise ConfigError(f"sensors.{camera_sensor}.type", "must be a DepthCamera for the mapper")
+            geom = CameraGeometry.from_spec(cs)
+            w, h = geom.width_px, geom.height_px
+            ii, jj = np.meshgrid(np.arange(h), np.arange(w), indexing="ij")
+            elev = np.arcsin(np.clip(geom.directions_body[:, 2], -1.0, 1.0)).reshape(h, w)
+            keep = (np.abs(elev) <= camera_row_band_rad) & (jj % camera_column_stride == 0)
+            self._cam_index = np.flatnonzero(keep.ravel())
+            self._cam_dirs_body = geom.directions_body[self._cam_index]
+            self._cam_axis_cos = geom.axis_cos[self._cam_index]
+            self._cam_mount = np.asarray(geom.mount.position_body_m, dtype=float)
+            self._cam_max_range_m = float(cs.max_range_m)
+        self._range_updates = 0
+        self._camera_updates = 0
+        self._hits = 0
+
+    @staticmethod
+    def area_spec(
+        entry_ne_m: FloatArray, exit_ne_m: FloatArray, margin_m: float = 300.0, resolution_m: float = 2.0
+    ) -> GridSpec:
+        """The grid covering the mission area from the scene summary: the box around entry and exit
+        grown by ``margin_m`` on every side (m)."""
+        check_range("margin_m", margin_m, 0.0, 1e5, "m")
+        a = np.asarray(entry_ne_m, dtype=float)[:2]
+        b = np.asarray(exit_ne_m, dtype=float)[:2]
+        lo = np.minimum(a, b) - margin_m
+        hi = np.maximum(a, b) + margin_m
+        return GridSpec.covering(float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), resolution_m)
+
+    @property
+    def stats(self) -> MapperStats:
+        return MapperStats(self._range_updates, self._camera_updates, self._hits)
+
+    # ------------------------------------------------------------------ update
+    def update(self, observation: Any, nav_pose: NavPose) -> int:
+        """Integrate the fresh readings of ``observation`` seen from ``nav_pose``; returns the number of
+        cells touched (0 when nothing was fresh)."""
+        touched = 0
+        rot = _rot_z(float(nav_pose.yaw_rad))
+        pos = np.asarray(nav_pose.position_ned_m, dtype=float)
+        sigma = float(nav_pose.sigma_m)
+        if self._beam_dirs_body is not None and self.range_sensor in observation:
+            r = observation[self.range_sensor]
+            if r.fresh:
+                touched += self._update_range(r, pos, rot, sigma)
+        if self._cam_dirs_body is not None and self.camera_sensor in observation:
+            c = observation[self.camera_sensor]
+            if c.fresh:
+                touched += self._update_camera(c, pos, rot, sigma)
+        if touched:
+            touched += self._free_around(pos[:2])
+        return touched
+
+    def _update_range(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
+        assert self._beam_dirs_body is not None and self._beam_use is not None
+        vals = np.asarray(reading.values, dtype=float)
+        valid = np.asarray(reading.valid, dtype=bool)
+        max_r = np.asarray(reading.max_range_m, dtype=float)
+        # valid -> a hit at that range; -1 without dropout is reported valid=0 too, so tell them apart:
+        # a value of -1 is "no hit" (free to max range) unless the sensor dropped out, which the reading
+        # cannot distinguish from "no hit"; a dropout therefore counts as free water only if it is not
+        # marked. We treat every -1 as free to the maximum range, as HoloOcean users do.
+        hit = valid & (vals >= 0.0)
+        use = self._beam_use.copy()
+        if not use.any():
+            return 0
+        d_ned = self._beam_dirs_body[use] @ rot.T
+        horiz = np.linalg.norm(d_ned[:, :2], axis=1)
+        origin = pos + rot @ self._beam_mount
+        ranges = np.where(hit[use], vals[use], max_r[use]) * horiz  # horizontal length
+        self._range_updates += 1
+        self._hits += int(hit[use].sum())
+        return self.grid.update_beams(
+            origin[:2], d_ned[:, :2], ranges, hit[use], max_r[use] * horiz, position_sigma_m=sigma
+        )
+
+    def _update_camera(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
+        assert self._cam_dirs_body is not None and self._cam_axis_cos is not None
+        assert self._cam_index is not None
+        z = np.asarray(reading.values, dtype=float).reshape(-1)[self._cam_index]
+        hit = z > 0.0
+        slant = np.where(hit, z / self._cam_axis_cos, self._cam_max_range_m)
+        d_ned = self._cam_dirs_body @ rot.T
+        origin = pos + rot @ self._cam_mount
+        dz = d_ned[:, 2]
+        # length along the ray that stays inside the slice (the origin is inside it)
+        top = self.operating_depth_m - self.slice_half_thickness_m
+        bot = self.operating_depth_m + self.slice_half_thickness_m
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_exit = np.where(dz > 1e-9, (bot - origin[2]) / dz, np.where(dz < -1e-9, (top - origin[2]) / dz, np.inf))
+        t_exit = np.maximum(t_exit, 0.0)
+        end_z = origin[2] + slant * dz
+        in_slice = hit & (np.abs(end_z - self.operating_depth_m) <= self.slice_half_thickness_m) & (slant <= t_exit)
+        length = np.minimum(slant, t_exit)
+        horiz = np.linalg.norm(d_ned[:, :2], axis=1)
+        good = (length > 0.0) & (horiz > 1e-6)
+        if not good.any():
+            return 0
+        self._camera_updates += 1
+        self._hits += int(in_slice[good].sum())
+        hl = length[good] * horiz[good]
+        return self.grid.update_beams(
+            origin[:2], d_ned[good, :2], hl, in_slice[good], hl, position_sigma_m=sigma
+        )
+
+    def _free_around(self, centre_ne: FloatArray) -> int:
+        """Clear unknown cells within ``self_free_radius_m`` of the vehicle (the water it is in)."""
+        rad = self.self_free_radius_m
+        if rad <= 0.0:
+            return 0
+        g = self.grid
+        res = g.spec.resolution_m
+        k = int(math.ceil(rad / res))
+        c = g.cell_of(centre_ne[None, :])[0]
+        nx, ny = g.spec.shape
+        i0, i1 = max(c[0] - k, 0), min(c[0] + k + 1, nx)
+        j0, j1 = max(c[1] - k, 0), min(c[1] + k + 1, ny)
+        if i0 >= i1 or j0 >= j1:
+            return 0
+        ii, jj = np.meshgrid(np.arange(i0, i1), np.arange(j0, j1), indexing="ij")
+        centres = g.center_of(np.column_stack([ii.ravel(), jj.ravel()]))
+        inside = np.hypot(centres[:, 0] - centre_ne[0], centres[:, 1] - centre_ne[1]) <= rad
+        block = g.log_odds[i0:i1, j0:j1].reshape(-1)
+        occ_lo = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
+        sel = inside & (block < occ_lo)
+        block[sel] = np.minimum(block[sel], np.float32(g.model.log_odds_free * 3.0))
+        g.log_odds[i0:i1, j0:j1] = block.reshape(i1 - i0, j1 - j0)
+        g.version += 1
+        return int(sel.sum())
