@@ -63,6 +63,8 @@ class MissionContext:
     outcome: str | None = None
     reason: str | None = None
     question: str | None = None
+    _current_here: FloatArray | None = None
+    _current_at_s: float = -math.inf
 
     @contextmanager
     def planning(self) -> Iterator[None]:
@@ -149,7 +151,10 @@ class MissionContext:
     def heading_for_course(self, course_rad: float) -> float:
         """Heading (rad) that makes good ``course_rad`` over ground in the estimated current: the crab
         angle psi = chi - asin(c_perp / v) where c_perp is the current across the course."""
-        c = self.current.velocity_ne_m_s(self.nav.position_ned_m[None, :2])[0]
+        if self.time_s - self._current_at_s >= 1.0 or self._current_here is None:
+            self._current_here = self.current.velocity_ne_m_s(self.nav.position_ned_m[None, :2])[0]
+            self._current_at_s = self.time_s
+        c = self._current_here
         c_perp = -c[0] * math.sin(course_rad) + c[1] * math.cos(course_rad)
         ratio = max(-0.9, min(0.9, c_perp / max(self.speed_m_s, 1e-3)))
         return float(wrap_to_pi(course_rad - math.asin(ratio)))
@@ -205,3 +210,58 @@ class PathTracker:
         """(heading_rad, depth_m, done): LOS course turned into a heading that crabs into the current."""
         course, depth, done = self.los.update(ctx.nav.position_ned_m)
         return ctx.heading_for_course(course), depth, done
+
+
+class LocalBelief:
+    """The belief map seen through a window around the vehicle (the ``ltm`` horizon's observed region).
+
+    It has the full map's :class:`GridSpec` (so goals anywhere in the mission area are valid), but its
+    clearance and cell states are computed only in a square of half-width ``half_width_m`` around
+    ``centre_ne_m``; outside it every cell is *unknown* (and, counted as obstacle, has clearance 0).
+    With the window wider than the horizon plus the longest primitive plus the margin, a pessimistic
+    planner (unknown = obstacle) gets exactly the plans it would get on the full map, at a fraction of
+    the cost of a full-map distance transform."""
+
+    def __init__(self, grid: Any, centre_ne_m: FloatArray, half_width_m: float) -> None:
+        from scipy import ndimage
+
+        self.grid = grid
+        self.spec = grid.spec
+        res = float(grid.spec.resolution_m)
+        nx, ny = grid.spec.shape
+        c = grid.cell_of(np.asarray(centre_ne_m, dtype=float)[None, :2])[0]
+        k = int(math.ceil(half_width_m / res))
+        self.i0, self.i1 = max(int(c[0]) - k, 0), min(int(c[0]) + k + 1, nx)
+        self.j0, self.j1 = max(int(c[1]) - k, 0), min(int(c[1]) + k + 1, ny)
+        m = grid.model
+        lo = grid.log_odds[self.i0 : self.i1, self.j0 : self.j1]
+        occ_t = math.log(m.occupied_threshold / (1.0 - m.occupied_threshold))
+        free_t = math.log(m.free_threshold / (1.0 - m.free_threshold))
+        st = np.full(lo.shape, -1, dtype=np.int8)
+        st[lo > occ_t] = 1
+        st[lo < free_t] = 0
+        self._win_states = st
+        self._ndimage = ndimage
+        self._cache: dict[bool, np.ndarray] = {}
+
+    def states(self) -> np.ndarray:
+        out = np.full(self.spec.shape, -1, dtype=np.int8)
+        out[self.i0 : self.i1, self.j0 : self.j1] = self._win_states
+        return out
+
+    def clearance_m(self, unknown_is_obstacle: bool = True) -> np.ndarray:
+        c = self._cache.get(unknown_is_obstacle)
+        if c is not None:
+            return c
+        st = self._win_states
+        obst = (st == 1) | (st == -1) if unknown_is_obstacle else (st == 1)
+        padded = np.pad(~obst, 1, constant_values=not unknown_is_obstacle)
+        dist = self._ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
+        clear = np.maximum(dist - 0.5, 0.0) * float(self.spec.resolution_m)
+        clear[obst] = 0.0
+        out = np.zeros(self.spec.shape, dtype=np.float32)
+        if not unknown_is_obstacle:
+            out[:] = np.inf
+        out[self.i0 : self.i1, self.j0 : self.j1] = clear
+        self._cache[unknown_is_obstacle] = out
+        return out

@@ -3,7 +3,8 @@
 * yaw: the compass (10 Hz, 1 degree white noise by default), the last fresh reading held between samples;
 * depth: the pressure depth sensor;
 * north/east: the DVL bottom-track velocity (body frame, over ground) rotated by the compass yaw and
-  integrated over the time since the previous DVL sample (5 Hz). Where bottom track is lost (altitude
+  integrated over the time since the previous DVL sample (5 Hz). Every ``current_sample_period_s`` a DVL
+  sample (bottom track minus water track) is handed to the current estimate. Where bottom track is lost (altitude
   beyond the DVL's range) the water-track velocity plus the current estimated so far is used instead.
 
 Dead reckoning drifts: the position error grows with distance travelled. The estimate carries a 1-sigma
@@ -36,6 +37,7 @@ class DeadReckoning:
         *,
         drift_fraction: float = 0.005,
         sigma0_m: float = 0.5,
+        current_sample_period_s: float = 2.0,
     ) -> None:
         self.position_ned_m = np.asarray(start_position_ned_m, dtype=float).copy()
         self.yaw_rad = float(start_yaw_rad)
@@ -45,6 +47,8 @@ class DeadReckoning:
         self.altitude_m = math.nan
         self.velocity_ne_m_s = np.zeros(2)
         self._last_dvl_t: float | None = None
+        self._last_current_t = -math.inf
+        self.current_sample_period_s = check_range("current_sample_period_s", current_sample_period_s, 0.0, 3600.0, "s")
         self.last_fresh_s: dict[str, float] = {}
 
     @property
@@ -70,7 +74,8 @@ class DeadReckoning:
             if bool(np.asarray(d.bottom_valid).reshape(-1)[0]):
                 vb = np.asarray(d.values, dtype=float)
                 v_ne = np.array([c * vb[0] - s * vb[1], s * vb[0] + c * vb[1]])
-                if current is not None:
+                if current is not None and t - self._last_current_t >= self.current_sample_period_s:
+                    self._last_current_t = t
                     current.add_dvl(self.position_ned_m[:2], vb, np.asarray(d.water_track_m_s), self.yaw_rad)
             else:
                 vw = np.asarray(d.water_track_m_s, dtype=float)

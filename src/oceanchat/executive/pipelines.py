@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from oceanchat.core.frames import FloatArray, wrap_to_pi
-from oceanchat.executive.context import MissionContext, PathTracker
+from oceanchat.executive.context import LocalBelief, MissionContext, PathTracker
 from oceanchat.motion import AStarConfig, AStarPlanner, MotionPlanResult, PrimitiveSet, UnicycleModel
 from oceanchat.vehicle import AutopilotSetpoint
 
@@ -197,13 +197,21 @@ class _PlannedPilot:
         self._step = 0
         self._dropout = False
         self._speed = 0.0
+        self._planners: dict[AStarConfig, AStarPlanner] = {}
 
     # -------------------------------------------------------------- motion planning
     def _run_astar(self, ctx: MissionContext, config: AStarConfig) -> MotionPlanResult:
         assert ctx.goal_ne_m is not None
-        planner = AStarPlanner(self.model, self.prims, config)
+        planner = self._planners.get(config)
+        if planner is None:
+            planner = AStarPlanner(self.model, self.prims, config)
+            self._planners[config] = planner
         with ctx.planning():
-            res = planner.plan(ctx.mapper.grid, ctx.planning_pose(), ctx.goal_ne_m, current=ctx.current)
+            grid: Any = ctx.mapper.grid
+            if config.unknown_is_obstacle:
+                half = config.horizon_m + 2.0 * self.prims.max_length_m + config.margin_m + 10.0
+                grid = LocalBelief(grid, ctx.position_ne_m, half)
+            res = planner.plan(grid, ctx.planning_pose(), ctx.goal_ne_m, current=ctx.current)
         ctx.plans += 1
         return res
 

@@ -36,9 +36,81 @@ from typing import Any
 
 import numpy as np
 
+import numba
+
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
 from oceanchat.perception.occupancy import GridSpec, InverseSensorModel, OccupancyGrid
+
+
+@numba.njit(cache=True)
+def _integrate_beams(
+    log_odds: np.ndarray,
+    n0: float,
+    e0: float,
+    res: float,
+    origin: np.ndarray,
+    dirs: np.ndarray,
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    lo_free: float,
+    lo_occ: float,
+    offs: np.ndarray,
+    weights: np.ndarray,
+    clamp: float,
+) -> int:  # pragma: no cover - compiled
+    """The inverse sensor model of :meth:`OccupancyGrid.update_beams` as one compiled pass: each beam
+    adds ``lo_free`` once to every cell it crosses (sampled every half cell, up to one cell short of a
+    hit) and ``lo_occ * weight`` to the cells around its end point when it hit."""
+    nx, ny = log_odds.shape
+    step = 0.5 * res
+    touched = 0
+    for b in range(dirs.shape[0]):
+        r = ranges[b]
+        if not (r >= 0.0):
+            continue
+        dn, de = dirs[b, 0], dirs[b, 1]
+        free_len = r - res if hit[b] else r
+        if free_len < 0.0:
+            free_len = 0.0
+        k = int(np.ceil(free_len / step))
+        last_i, last_j = -(1 << 30), -(1 << 30)
+        for s in range(k):
+            t = (s + 0.5) * step
+            if t > free_len:
+                t = free_len
+            i = int(np.floor((origin[0] + dn * t - n0) / res))
+            j = int(np.floor((origin[1] + de * t - e0) / res))
+            if i == last_i and j == last_j:
+                continue
+            last_i, last_j = i, j
+            if 0 <= i < nx and 0 <= j < ny:
+                v = log_odds[i, j] + lo_free
+                log_odds[i, j] = v if v > -clamp else -clamp
+                touched += 1
+        if hit[b]:
+            ci = int(np.floor((origin[0] + dn * r - n0) / res))
+            cj = int(np.floor((origin[1] + de * r - e0) / res))
+            for q in range(offs.shape[0]):
+                i = ci + offs[q, 0]
+                j = cj + offs[q, 1]
+                if 0 <= i < nx and 0 <= j < ny:
+                    v = log_odds[i, j] + lo_occ * weights[q]
+                    log_odds[i, j] = v if v < clamp else clamp
+                    touched += 1
+    return touched
+
+
+def _hit_kernel(sigma_m: float, res: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cell offsets and weights over which one hit is spread (as OccupancyGrid._add_hits does)."""
+    rad = int(np.ceil(2.0 * sigma_m / res)) if sigma_m > 0 else 0
+    offs = np.array([(i, j) for i in range(-rad, rad + 1) for j in range(-rad, rad + 1)], dtype=np.int64)
+    if rad == 0:
+        return offs.reshape(-1, 2), np.ones(1)
+    d2 = (offs[:, 0] ** 2 + offs[:, 1] ** 2) * res * res
+    w = np.exp(-0.5 * d2 / (sigma_m * sigma_m))
+    keep = w > 0.1
+    return offs[keep], w[keep] / w[keep].max()
 
 
 @dataclass(frozen=True)
@@ -149,6 +221,7 @@ class BeliefMapper:
             self._cam_axis_cos = geom.axis_cos[self._cam_index]
             self._cam_mount = np.asarray(geom.mount.position_body_m, dtype=float)
             self._cam_max_range_m = float(cs.max_range_m)
+        self._kernels: dict[float, tuple[np.ndarray, np.ndarray]] = {}
         self._range_updates = 0
         self._camera_updates = 0
         self._hits = 0
@@ -209,9 +282,7 @@ class BeliefMapper:
         ranges = np.where(hit[use], vals[use], max_r[use]) * horiz  # horizontal length
         self._range_updates += 1
         self._hits += int(hit[use].sum())
-        return self.grid.update_beams(
-            origin[:2], d_ned[:, :2], ranges, hit[use], max_r[use] * horiz, position_sigma_m=sigma
-        )
+        return self._beams(origin[:2], d_ned[:, :2] / horiz[:, None], ranges, hit[use], sigma)
 
     def _update_camera(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
         assert self._cam_dirs_body is not None and self._cam_axis_cos is not None
@@ -238,9 +309,27 @@ class BeliefMapper:
         self._camera_updates += 1
         self._hits += int(in_slice[good].sum())
         hl = length[good] * horiz[good]
-        return self.grid.update_beams(
-            origin[:2], d_ned[good, :2], hl, in_slice[good], hl, position_sigma_m=sigma
+        return self._beams(origin[:2], d_ned[good, :2] / horiz[good, None], hl, in_slice[good], sigma)
+
+    def _beams(self, origin_ne: FloatArray, dirs_ne: FloatArray, ranges_m: FloatArray, hit: np.ndarray,
+               sigma_m: float) -> int:
+        """Integrate horizontal beams (unit directions, horizontal lengths in m) into the grid."""
+        g = self.grid
+        res = g.spec.resolution_m
+        key = round(sigma_m / res * 4.0) / 4.0  # spread kernels on a quarter-cell lattice
+        kern = self._kernels.get(key)
+        if kern is None:
+            kern = _hit_kernel(key * res, res)
+            self._kernels[key] = kern
+        m = g.model
+        n = _integrate_beams(
+            g.log_odds, float(g.spec.origin_ne_m[0]), float(g.spec.origin_ne_m[1]), float(res),
+            np.ascontiguousarray(origin_ne, dtype=np.float64), np.ascontiguousarray(dirs_ne, dtype=np.float64),
+            np.ascontiguousarray(ranges_m, dtype=np.float64), np.ascontiguousarray(hit, dtype=np.bool_),
+            float(m.log_odds_free), float(m.log_odds_occupied), kern[0], kern[1], float(m.clamp),
         )
+        g.version += 1
+        return int(n)
 
     def _free_around(self, centre_ne: FloatArray) -> int:
         """Clear unknown cells within ``self_free_radius_m`` of the vehicle (the water it is in)."""
