@@ -14,8 +14,10 @@ ground truth.
 ``lm`` -- LLM-motion planning (second baseline). The goal (the canyon exit) drives the A* motion planner
     directly over the long horizon: one search over primitive sequences from the vehicle to the exit on
     the whole map, with unknown space counted free (nothing is known at the start, so a pessimistic
-    search would have no path), the obstacle-aware Dijkstra heuristic and generous budgets so that it is
-    a fair long-horizon planner. It replans from scratch when a check fails: range finders see an
+    search would have no path), the obstacle-aware Dijkstra heuristic, a 20 m closed-set lattice (a
+    hybrid-A* approximation: poses stay exact; with 5 m the 2 km search does not finish in 3 s, because a
+    start heading off the 15 degree lattice leaves a wide band of near-ties) and a 3 s budget per plan,
+    so that it is a fair long-horizon planner. It replans from scratch when a check fails: range finders see an
     obstacle within the margin of the planned path, a newly mapped obstacle lies on it, or the vehicle
     drifted off it.
 ``ltm`` -- LLM-task-motion planning (ours). Goal -> HTN task sequence (``canyon_transit_problem`` with one
@@ -468,7 +470,8 @@ class LMPilot(_PlannedPilot):
         c = self.cfg
         self.astar = AStarConfig(horizon_m=20_000.0, margin_m=c.margin_m, goal_tolerance_m=10.0,
                                  heuristic="dijkstra", unknown_is_obstacle=False, stop_at_known_edge=False,
-                                 max_expansions=400_000, time_budget_s=5.0, position_resolution_m=2.0)
+                                 max_expansions=200_000, time_budget_s=3.0, position_resolution_m=20.0,
+                                 dijkstra_cell_m=4.0, turn_penalty_m_per_rad=0.5)
         self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5))
         self.next_check_m = c.leg_m
         self.failures = 0

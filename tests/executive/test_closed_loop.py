@@ -1,0 +1,133 @@
+"""End-to-end missions of the three pipelines on short and full canyons."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from oceanchat.core.errors import ConfigError, ParameterRangeError
+from oceanchat.executive import PIPELINES, MissionConfig, run_mission
+from oceanchat.world import build_world, get_scenario
+from oceanchat.world.scenario import LandmarkSpec
+
+from .conftest import short_canyon
+
+SUMMARY_KEYS = {"outcome", "success", "pipeline", "scenario", "seed", "command", "planning_time_s", "sim_time_s",
+                "mission_time_s", "wall_time_s", "path_length_m", "replans", "collisions", "reason"}
+
+
+def test_pipelines_names() -> None:
+    assert PIPELINES == ("ltm", "lm", "llm")
+
+
+@pytest.mark.parametrize("field,kw", [("pipeline", {"pipeline": "rrt"}), ("backend", {"backend": "magic"}),
+                                       ("max_time_s", {"max_time_s": -1.0}), ("seed", {"seed": -3})])
+def test_bad_config_is_a_typed_error(field: str, kw: dict) -> None:
+    with pytest.raises(ConfigError) as e:
+        MissionConfig(**kw)
+    assert e.value.field == field
+    if field in ("max_time_s", "seed"):
+        assert isinstance(e.value, ParameterRangeError)
+
+
+def test_ltm_short_canyon_success_and_log(tmp_path) -> None:
+    res = run_mission(MissionConfig(scenario=short_canyon(), seed=0, pipeline="ltm", run_dir=tmp_path))
+    s = res.summary
+    assert SUMMARY_KEYS <= set(s)
+    assert s["outcome"] == "success", s
+    assert s["collisions"] == 0 and s["min_clearance_m"] > 0.0
+    assert s["final_distance_to_exit_m"] <= 25.0
+    assert 0.0 < s["planning_time_s"] < s["wall_time_s"]
+    # the log has the goal, a task plan, motion plans and checks, with times that never go back
+    kinds = [r["kind"] for r in res.events]
+    for k in ("goal", "task", "motion", "check", "success"):
+        assert k in kinds
+    t = [r["time_s"] for r in res.events]
+    assert all(b >= a for a, b in zip(t, t[1:], strict=False))
+    lines = (tmp_path / "events.jsonl").read_text().splitlines()
+    assert len(lines) == len(res.events)
+    assert (tmp_path / "summary.json").exists() and (tmp_path / "trajectory.jsonl").exists()
+    # dead reckoning drifts only a little
+    assert s["navigation_error_m"] < 5.0
+    # the belief is built from sensors only: it knows walls where the true world has them
+    assert res.grid is not None and res.grid.known_fraction() > 0.01
+
+
+def test_deterministic() -> None:
+    a = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), seed=3, pipeline="ltm", max_time_s=120.0)).summary
+    b = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), seed=3, pipeline="ltm", max_time_s=120.0)).summary
+    for k in ("outcome", "path_length_m", "sim_time_s", "replans"):
+        assert a[k] == b[k]
+
+
+def test_planted_obstacle_forces_replan_and_is_avoided() -> None:
+    """A rock on the canyon axis, 300 m in: invisible at the start (beyond the 50 m lasers), seen
+    mid-run; the plan through it must be replaced and the vehicle must not hit it."""
+    base = short_canyon(length_m=600.0)
+    world = build_world(base, 0)
+    route = np.asarray(world.route_ned_m)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(route[:, :2], axis=0), axis=1))])
+    k = int(np.searchsorted(s, 300.0))
+    p = route[k]
+    rock = LandmarkSpec(id="planted_rock", kind="rock", position_ned_m=(float(p[0]), float(p[1]),
+                        float(world.operating_depth_m)), size_m=(14.0, 14.0, 14.0))
+    spec = base.model_copy(update={"landmarks": [rock], "id": "canyon-rock-v0"})
+    res = run_mission(MissionConfig(scenario=spec, seed=0, pipeline="ltm"))
+    summ = res.summary
+    assert summ["outcome"] == "success", summ
+    assert summ["collisions"] == 0
+    seen = [r for r in res.events if r["kind"] in ("obstacle_on_path", "check_failed", "motion_plan_failed")]
+    assert seen, "the rock never disturbed a plan"
+    d = np.linalg.norm(res.trajectory_ned_m[:, :2] - p[None, :2], axis=1)
+    assert d.min() > 7.0 + 1.0  # half the rock plus some of the margin
+
+
+def test_strong_cross_current_is_compensated() -> None:
+    cur = [{"kind": "uniform", "velocity_ned_m_s": [0.0, 0.4, 0.0]}]
+    base = short_canyon(length_m=500.0)
+    spec = type(base).model_validate(base.model_dump() | {"current": cur, "id": "canyon-cross-v0"})
+    res = run_mission(MissionConfig(scenario=spec, seed=1, pipeline="ltm"))
+    s = res.summary
+    assert s["outcome"] == "success", s
+    # the vehicle crabbed: its heading differs from its course by about asin(0.4 / 1.3) = 18 deg
+    crab = [r for r in res.events if r["kind"] == "check"]
+    assert crab and max(abs(r["cross_track_m"]) for r in crab) < 8.0
+
+
+def test_llm_baseline_fails_in_a_sinuous_canyon() -> None:
+    """The straight line from entry to exit leaves a winding canyon: the open-loop plan hits a wall."""
+    res = run_mission(MissionConfig(scenario="canyon-hard-v0", seed=0, pipeline="llm"))
+    s = res.summary
+    assert s["outcome"] == "collision", s
+    assert s["replans"] == 0
+    seq = [r for r in res.events if r["kind"] == "open_loop_sequence"][0]["actions"]
+    assert all(a["kind"] in ("turn", "forward") for a in seq)
+    assert sum(a["value"] for a in seq if a["kind"] == "forward") == pytest.approx(
+        float(np.hypot(*build_world(get_scenario("canyon-hard-v0"), 0).exit_ned_m[:2])), rel=1e-6)
+
+
+def test_clarification_ends_without_flying() -> None:
+    res = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), command="blow up the reef"))
+    s = res.summary
+    assert s["outcome"] == "aborted" and s["goal_kind"] == "clarification"
+    assert s["sim_time_s"] == 0.0 and s["question"]
+
+
+def test_explicit_manoeuvres_are_flown() -> None:
+    res = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), command="move forward 30 m",
+                                    pipeline="ltm"))
+    s = res.summary
+    assert s["outcome"] == "success", s
+    assert 25.0 < s["path_length_m"] < 45.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario,seed", [("canyon-easy-v0", 0), ("canyon-v0", 1), ("canyon-hard-v0", 2)])
+def test_ltm_full_canyons(scenario: str, seed: int) -> None:
+    s = run_mission(MissionConfig(scenario=scenario, seed=seed, pipeline="ltm")).summary
+    assert s["outcome"] == "success", s
+    assert s["collisions"] == 0
+    assert s["planning_time_s"] < 0.2 * s["wall_time_s"]
+    assert not math.isnan(s["path_length_m"])
