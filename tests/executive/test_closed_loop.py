@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -45,7 +46,7 @@ def test_ltm_short_canyon_success_and_log(tmp_path) -> None:
     for k in ("goal", "task", "motion", "check", "success"):
         assert k in kinds
     t = [r["time_s"] for r in res.events]
-    assert all(b >= a for a, b in zip(t, t[1:], strict=False))
+    assert all(b >= a for a, b in itertools.pairwise(t))
     lines = (tmp_path / "events.jsonl").read_text().splitlines()
     assert len(lines) == len(res.events)
     assert (tmp_path / "summary.json").exists() and (tmp_path / "trajectory.jsonl").exists()
@@ -102,7 +103,7 @@ def test_llm_baseline_fails_in_a_sinuous_canyon() -> None:
     s = res.summary
     assert s["outcome"] == "collision", s
     assert s["replans"] == 0
-    seq = [r for r in res.events if r["kind"] == "open_loop_sequence"][0]["actions"]
+    seq = next(r for r in res.events if r["kind"] == "open_loop_sequence")["actions"]
     assert all(a["kind"] in ("turn", "forward") for a in seq)
     assert sum(a["value"] for a in seq if a["kind"] == "forward") == pytest.approx(
         float(np.hypot(*build_world(get_scenario("canyon-hard-v0"), 0).exit_ned_m[:2])), rel=1e-6)
@@ -131,3 +132,50 @@ def test_ltm_full_canyons(scenario: str, seed: int) -> None:
     assert s["collisions"] == 0
     assert s["planning_time_s"] < 0.2 * s["wall_time_s"]
     assert not math.isnan(s["path_length_m"])
+
+
+def test_pilot_cli_json_and_clarification(tmp_path) -> None:
+    import json
+
+    import typer
+    from typer.testing import CliRunner
+
+    from oceanchat.executive.commands import register
+
+    app = typer.Typer()
+    register(app)
+
+    @app.command("noop")
+    def _noop() -> None:  # a second command keeps typer's sub-command layout
+        pass
+
+    runner = CliRunner()
+    r = runner.invoke(app, ["pilot", "--scenario", "canyon-hard-v0", "--pipeline", "llm", "--out", str(tmp_path),
+                            "--json", "--no-animation"])
+    assert r.exit_code == 0, r.output
+    s = json.loads(r.stdout.strip().splitlines()[-1])
+    for k in ("outcome", "success", "pipeline", "planning_time_s", "sim_time_s", "path_length_m", "replans",
+              "collisions"):
+        assert k in s
+    assert s["outcome"] == "collision" and s["pipeline"] == "llm"
+    run = next(tmp_path.iterdir())
+    for f in ("events.jsonl", "trajectory.jsonl", "summary.json", "map.png"):
+        assert (run / f).exists(), f
+    r = runner.invoke(app, ["pilot", "blow up the reef", "--out", str(tmp_path), "--json"])
+    assert r.exit_code == 3
+
+
+def test_animation_frames(tmp_path) -> None:
+    from oceanchat.viz.animation import write_animation
+
+    res = run_mission(MissionConfig(scenario="canyon-hard-v0", pipeline="llm", record_frames=True,
+                                    frame_period_s=10.0))
+    assert 5 <= len(res.frames) <= 200
+    from oceanchat.sim import Simulator
+
+    w = Simulator("canyon-hard-v0", 0).world
+    out = write_animation(res.frames[:6], tmp_path / "a.gif", raycaster=w.raycaster, water_type=w.water_type)
+    import imageio.v2 as imageio
+
+    imgs = imageio.mimread(out)
+    assert len(imgs) == 6 and imgs[0].shape[1] == 600

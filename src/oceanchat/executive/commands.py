@@ -53,13 +53,16 @@ def pilot(
         t.add_row("replans", str(state["replans"]))
         return t
 
-    with Live(table(), console=console, refresh_per_second=2, transient=True, disable=as_json) as live:
+    if as_json:
+        res = run_mission(cfg)
+    else:
+        with Live(table(), console=console, refresh_per_second=2, transient=True) as live:
 
-        def progress(p: dict[str, Any]) -> None:
-            state.update(p)
-            live.update(table())
+            def progress(p: dict[str, Any]) -> None:
+                state.update(p)
+                live.update(table())
 
-        res = run_mission(cfg, progress=progress)
+            res = run_mission(cfg, progress=progress)
     s = res.summary
     if res.grid is not None:
         _pictures(res, run_dir, cfg, console, as_json)

@@ -126,7 +126,7 @@ class MissionContext:
             return False
         g = self.mapper.grid
         res = g.spec.resolution_m
-        k = int(math.ceil(margin_m / res))
+        k = math.ceil(margin_m / res)
         a = np.arange(-k, k + 1)
         di, dj = np.meshgrid(a, a, indexing="ij")
         disc = (di * di + dj * dj) * res * res <= (margin_m + 0.5 * res) ** 2
@@ -230,7 +230,7 @@ class LocalBelief:
         res = float(grid.spec.resolution_m)
         nx, ny = grid.spec.shape
         c = grid.cell_of(np.asarray(centre_ne_m, dtype=float)[None, :2])[0]
-        k = int(math.ceil(half_width_m / res))
+        k = math.ceil(half_width_m / res)
         self.i0, self.i1 = max(int(c[0]) - k, 0), min(int(c[0]) + k + 1, nx)
         self.j0, self.j1 = max(int(c[1]) - k, 0), min(int(c[1]) + k + 1, ny)
         m = grid.model

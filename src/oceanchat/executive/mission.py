@@ -240,8 +240,8 @@ def run_mission(cfg: MissionConfig, progress: Callable[[dict[str, Any]], None] |
     if goal.constraints.max_depth_m is not None:
         depth_m = min(depth_m, float(goal.constraints.max_depth_m))
     corners = [start_ned[:2]] + ([target] if target is not None else [])
-    for r in scene.canyons():
-        for p in (r.entry_ned_m, r.exit_ned_m):
+    for reg in scene.canyons():
+        for p in (reg.entry_ned_m, reg.exit_ned_m):
             if p is not None:
                 corners.append(np.asarray(p, float)[:2])
     pts = np.asarray(corners)

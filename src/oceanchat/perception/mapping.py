@@ -34,9 +34,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 import numba
+import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
@@ -213,7 +212,7 @@ class BeliefMapper:
                 raise ConfigError(f"sensors.{camera_sensor}.type", "must be a DepthCamera for the mapper")
             geom = CameraGeometry.from_spec(cs)
             w, h = geom.width_px, geom.height_px
-            ii, jj = np.meshgrid(np.arange(h), np.arange(w), indexing="ij")
+            _ii, jj = np.meshgrid(np.arange(h), np.arange(w), indexing="ij")
             elev = np.arcsin(np.clip(geom.directions_body[:, 2], -1.0, 1.0)).reshape(h, w)
             keep = (np.abs(elev) <= camera_row_band_rad) & (jj % camera_column_stride == 0)
             self._cam_index = np.flatnonzero(keep.ravel())
@@ -338,7 +337,7 @@ class BeliefMapper:
             return 0
         g = self.grid
         res = g.spec.resolution_m
-        k = int(math.ceil(rad / res))
+        k = math.ceil(rad / res)
         c = g.cell_of(centre_ne[None, :])[0]
         nx, ny = g.spec.shape
         i0, i1 = max(c[0] - k, 0), min(c[0] + k + 1, nx)

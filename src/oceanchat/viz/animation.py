@@ -87,7 +87,7 @@ def plot_belief_map(
 
 
 def _colour(states: np.ndarray) -> np.ndarray:
-    img = np.empty(states.shape + (3,), dtype=np.uint8)
+    img = np.empty((*states.shape, 3), dtype=np.uint8)
     img[:] = _UNKNOWN
     img[states == 0] = _FREE
     img[states == 1] = _OCC
@@ -141,7 +141,7 @@ def _map_panel(frame: Any, size_px: int) -> np.ndarray:
     r, c = px(frame.nav_ne_m)
     h = (math.cos(frame.yaw_rad), math.sin(frame.yaw_rad))
     _draw_line(out, (r, c), (r - 8 * h[0], c + 8 * h[1]), np.array([255, 60, 60], np.uint8))
-    rr, cc = int(round(r)), int(round(c))
+    rr, cc = round(r), round(c)
     out[max(rr - 2, 0) : rr + 3, max(cc - 2, 0) : cc + 3] = (255, 60, 60)
     return out
 
@@ -185,5 +185,5 @@ def write_animation(
         images.append(compose_frame(fr, rgb, panel_px))
     out = Path(path)
     if images:
-        imageio.mimsave(out, images, duration=1.0 / fps, loop=0)
+        imageio.mimsave(out, images, duration=1.0 / fps, loop=0)  # type: ignore[arg-type]
     return out

@@ -1,0 +1,96 @@
+"""BeliefMapper: readings from a real simulator into the occupancy grid of the depth slice."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from oceanchat.core.errors import ParameterRangeError
+from oceanchat.perception import CellState
+from oceanchat.perception.mapping import BeliefMapper, NavPose
+from oceanchat.sim import Simulator
+
+
+@pytest.fixture(scope="module")
+def sim() -> Simulator:
+    return Simulator("canyon-hard-v0", 0)
+
+
+def _mapper(sim: Simulator) -> BeliefMapper:
+    w = sim.world
+    spec = BeliefMapper.area_spec(np.asarray(w.entry_ned_m)[:2], np.asarray(w.exit_ned_m)[:2], 100.0, 2.0)
+    return BeliefMapper(spec, float(w.operating_depth_m), sensor_config=sim.spec.sensors)
+
+
+def _true_pose(sim: Simulator) -> NavPose:
+    return NavPose(sim.vehicle.eta[:3].copy(), float(sim.vehicle.eta[5]), 0.0)
+
+
+def test_occupied_cells_are_true_walls_and_free_cells_are_water(sim: Simulator) -> None:
+    m = _mapper(sim)
+    from oceanchat.vehicle import AutopilotSetpoint
+
+    obs = sim.observation
+    m.update(obs, _true_pose(sim))
+    for _ in range(150):  # 15 s of flight along the start heading
+        r = sim.step(AutopilotSetpoint(float(sim.vehicle.eta[5]), float(sim.world.operating_depth_m), 1.3))
+        m.update(r.observation, _true_pose(sim))
+    g = m.grid
+    st = g.states()
+    occ = np.argwhere(st == CellState.OCCUPIED)
+    free = np.argwhere(st == CellState.FREE)
+    assert len(free) > 200 and m.stats.range_updates > 100 and m.stats.camera_updates > 10
+    depth = sim.world.operating_depth_m
+    b = sim.world.bathymetry
+    fc = g.center_of(free)
+    seabed_free = np.asarray(b.seabed_depth_at(fc[:, 0], fc[:, 1], outside="nan"))
+    # almost all believed-free cells are water at the operating depth (seabed deeper than the slice)
+    assert np.nanmean(seabed_free > depth - 3.0) > 0.97
+    if len(occ):
+        oc = g.center_of(occ)
+        seabed_occ = np.asarray(b.seabed_depth_at(oc[:, 0], oc[:, 1], outside="nan"))
+        # occupied cells sit on the wall: the seabed there is near or above the slice
+        assert np.nanmean(seabed_occ < depth + 6.0) > 0.9
+
+
+def test_only_fresh_readings_are_integrated(sim: Simulator) -> None:
+    m = _mapper(sim)
+    obs = sim.observation
+    pose = _true_pose(sim)
+    assert m.update(obs, pose) > 0
+    before = m.grid.log_odds.copy()
+
+    class Stale:
+        def __init__(self, o):  # every reading marked not fresh
+            self._o = o
+
+        def __contains__(self, k):
+            return k in self._o
+
+        def __getitem__(self, k):
+            return self._o[k].stale()
+
+    assert m.update(Stale(obs), pose) == 0
+    assert np.array_equal(before, m.grid.log_odds)
+
+
+def test_the_down_beam_is_not_mapped(sim: Simulator) -> None:
+    m = _mapper(sim)
+    assert m._beam_use is not None and m._beam_dirs_body is not None
+    down = np.argmax(m._beam_dirs_body[:, 2])
+    assert not m._beam_use[down] and m._beam_use.sum() == 7
+
+
+def test_area_spec_covers_entry_exit_with_margin() -> None:
+    spec = BeliefMapper.area_spec(np.array([0.0, 0.0]), np.array([1000.0, -50.0]), 200.0, 2.0)
+    n0, n1, e0, e1 = spec.extent_ne_m
+    assert n0 <= -200.0 and n1 >= 1200.0 and e0 <= -250.0 and e1 >= 200.0
+    with pytest.raises(ParameterRangeError):
+        BeliefMapper.area_spec(np.zeros(2), np.ones(2), -1.0)
+
+
+def test_bad_depth_is_a_range_error() -> None:
+    spec = BeliefMapper.area_spec(np.zeros(2), np.ones(2) * 10, 10.0)
+    with pytest.raises(ParameterRangeError) as e:
+        BeliefMapper(spec, -5.0)
+    assert e.value.field == "operating_depth_m"
