@@ -104,6 +104,17 @@ def executive_mission(spec: RunSpec) -> dict[str, Any]:
     return dict(run_mission(cfg).summary)
 
 
+def executive_margin_m() -> float:
+    """The executive's planning safety margin (m), which the oracle path keeps too; 5 m if the executive
+    does not say."""
+    try:
+        from oceanchat.executive.pipelines import ExecutiveConfig
+
+        return float(ExecutiveConfig().margin_m)
+    except (ImportError, AttributeError, TypeError):
+        return 5.0
+
+
 def run_one(mission_fn: MissionFn, spec: RunSpec) -> dict[str, Any]:
     """Run one mission and return its record (see the module docstring). An exception of the mission
     function becomes a record with ``status`` "error", ``success`` False and the reason; KeyboardInterrupt
@@ -320,7 +331,7 @@ def run_canyon_bench(
     command: str = DEFAULT_COMMAND,
     max_time_s: float = 3600.0,
     oracle: bool = True,
-    margin_m: float = 4.0,
+    margin_m: float | None = None,
     figure: bool = True,
     progress: bool = True,
     oracle_fn: Callable[[OracleSpec], OracleResult] = compute_oracle,
@@ -328,6 +339,8 @@ def run_canyon_bench(
     """The whole experiment: sweep, oracle, aggregation; writes ``report.json`` and ``fig6.png`` into
     ``out_dir`` and returns the report dict (``report["pipelines"]`` is the per-pipeline list)."""
     pipelines = list(dict.fromkeys(pipelines))
+    if margin_m is None:
+        margin_m = executive_margin_m()
     specs = sweep_specs(scenario, seeds, pipelines, backend, command, max_time_s)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -421,7 +434,9 @@ def canyon_command(
     backend: Annotated[str, typer.Option(help="Language backend of the missions.")] = "offline",
     command: Annotated[str, typer.Option(help="The operator's command.")] = DEFAULT_COMMAND,
     max_time_s: Annotated[float, typer.Option(help="Simulated time limit per mission (s).")] = 3600.0,
-    margin_m: Annotated[float, typer.Option(help="Safety margin of the oracle path (m).")] = 4.0,
+    margin_m: Annotated[
+        float | None, typer.Option(help="Safety margin of the oracle path (m); default: the executive's.")
+    ] = None,
     oracle: Annotated[bool, typer.Option(help="Compute path length against the oracle path.")] = True,
     as_json: Annotated[
         bool, typer.Option("--json", help="Print the per-pipeline entries as JSON only.")
@@ -437,7 +452,8 @@ def canyon_command(
     if workers is not None:
         check_range("--workers", workers, 1, 1024)
     check_range("--max-time-s", max_time_s, 1e-3, 1e7, "s")
-    check_range("--margin-m", margin_m, 0.0, 100.0, "m")
+    if margin_m is not None:
+        check_range("--margin-m", margin_m, 0.0, 100.0, "m")
     from oceanchat.bench.commands import parse_seeds
 
     seed_list = parse_seeds(seeds)
