@@ -26,6 +26,7 @@ def _register() -> None:
     import importlib
 
     for module_name in (
+        "oceanchat.executive.commands",
         "oceanchat.world.commands",
         "oceanchat.vehicle.commands",
         "oceanchat.sim.commands",

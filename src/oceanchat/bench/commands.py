@@ -10,12 +10,15 @@ import typer
 
 def register(app: typer.Typer) -> None:
     bench = typer.Typer(
-        help="Benchmarks: simulator speed (and, later, the paper's experiment).", no_args_is_help=True
+        help="Benchmarks: the paper's experiment (canyon), simulator speed, planners, depth from RGB.", no_args_is_help=True
     )
     bench.command("sim")(sim)
     bench.command("htn")(htn)
     bench.command("motion")(motion)
     bench.command("depth")(depth)
+    from oceanchat.bench.canyon_bench import canyon_command
+
+    bench.command("canyon")(canyon_command)
     app.add_typer(bench, name="bench")
 
 
