@@ -1,18 +1,28 @@
 # Sourced by bin/oceanchat and bin/test: make sure .venv exists and holds this project.
+# bin/oceanchat needs the package; bin/test also the dev tools (OCEANCHAT_EXTRAS=dev).
 # Reinstalls only when pyproject.toml changed since the last install.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="$ROOT/.venv"
 PY="${PYTHON:-python3}"
-extras="${OCEANCHAT_EXTRAS:-dev}"
-stamp="$VENV/.oceanchat-installed-$extras"
+extras="${OCEANCHAT_EXTRAS:-}"
 if [ ! -x "$VENV/bin/python" ]; then
   echo "[oceanchat] creating virtual environment in .venv" >&2
   "$PY" -m venv "$VENV"
 fi
-if [ ! -f "$stamp" ] || [ "$ROOT/pyproject.toml" -nt "$stamp" ]; then
-  echo "[oceanchat] installing oceanchat[$extras] into .venv (first run takes a few minutes)" >&2
+fresh() { [ -f "$1" ] && [ ! "$ROOT/pyproject.toml" -nt "$1" ]; }
+stamp_base="$VENV/.oceanchat-installed"
+stamp_dev="$VENV/.oceanchat-installed-dev"
+if [ -n "$extras" ]; then
+  want="$ROOT[$extras]"; stamp="$VENV/.oceanchat-installed-$extras"
+  fresh "$stamp" && need=0 || need=1
+else
+  want="$ROOT"; stamp="$stamp_base"
+  { fresh "$stamp_base" || fresh "$stamp_dev"; } && need=0 || need=1
+fi
+if [ "$need" = 1 ]; then
+  echo "[oceanchat] installing ${want#"$ROOT"} oceanchat into .venv (the first run takes a few minutes)" >&2
   "$VENV/bin/python" -m pip install -q --disable-pip-version-check --upgrade pip >&2
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check -e "$ROOT[$extras]" >&2
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check -e "$want" >&2
   touch "$stamp"
 fi
