@@ -148,15 +148,17 @@ class MissionContext:
         d = np.min(np.linalg.norm(hits[:, None, :] - pts[None, :, :], axis=2), axis=1)
         return int(np.sum(d < margin_m))
 
-    def heading_for_course(self, course_rad: float) -> float:
+    def heading_for_course(self, course_rad: float, speed_m_s: float | None = None) -> float:
         """Heading (rad) that makes good ``course_rad`` over ground in the estimated current: the crab
-        angle psi = chi - asin(c_perp / v) where c_perp is the current across the course."""
+        angle psi = chi - asin(c_perp / v) where c_perp is the current across the course and v the
+        speed through water (``speed_m_s``, default the mission speed)."""
         if self.time_s - self._current_at_s >= 1.0 or self._current_here is None:
             self._current_here = self.current.velocity_ne_m_s(self.nav.position_ned_m[None, :2])[0]
             self._current_at_s = self.time_s
         c = self._current_here
         c_perp = -c[0] * math.sin(course_rad) + c[1] * math.cos(course_rad)
-        ratio = max(-0.9, min(0.9, c_perp / max(self.speed_m_s, 1e-3)))
+        v = self.speed_m_s if speed_m_s is None else speed_m_s
+        ratio = max(-0.9, min(0.9, c_perp / max(v, 1e-3)))
         return float(wrap_to_pi(course_rad - math.asin(ratio)))
 
 

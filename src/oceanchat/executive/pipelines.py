@@ -180,6 +180,10 @@ class ExecutiveConfig:
     dropout_s: float = 1.0  # range finder silent this long = sensor dropout
     max_task_replans: int = 4  # consecutive task-level replans before asking the operator
     lookahead_m: float = 10.0
+    clearance_preference_m: float = 12.0  # ltm: plans prefer this clearance to known walls (soft cost)
+    clearance_weight: float = 0.5  # extra metres of cost per metre of path and metre of missing clearance
+    current_margin_s: float = 10.0  # ltm: margin widened by |estimated current| * this (drift in that time)
+    max_current_margin_m: float = 4.0  # cap of that widening
 
 
 class _PlannedPilot:
@@ -314,7 +318,9 @@ class LTMPilot(_PlannedPilot):
         c = self.cfg
         self.astar = AStarConfig(horizon_m=c.horizon_m, margin_m=c.margin_m, goal_tolerance_m=10.0,
                                  heuristic="euclidean", unknown_is_obstacle=True, stop_at_known_edge=True,
-                                 max_expansions=20_000, time_budget_s=1.0)
+                                 max_expansions=20_000, time_budget_s=1.0,
+                                 clearance_preference_m=c.clearance_preference_m,
+                                 clearance_weight=c.clearance_weight)
         self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5), horizon_m=1.5 * c.horizon_m)
         self.queue: deque[Any] = deque()
         self.mode = "tasks"
@@ -372,18 +378,45 @@ class LTMPilot(_PlannedPilot):
         vals = np.where(np.asarray(r.values) < 0, np.asarray(r.max_range_m), np.asarray(r.values))
         use = m._beam_use
         goal_dir = math.atan2(*(ctx.goal_ne_m - ctx.position_ne_m)[::-1]) if ctx.goal_ne_m is not None else 0.0
+        # away from the nearest wall seen, when it is close (escape before the safety clearance)
+        hits = ctx.range_hits_ne()
+        away, near_w = 0.0, 0.0
+        if len(hits):
+            dv = ctx.position_ne_m[None, :] - hits
+            dist = np.linalg.norm(dv, axis=1)
+            i = int(np.argmin(dist))
+            if dist[i] < self.cfg.margin_m + 5.0:
+                away = math.atan2(dv[i, 1], dv[i, 0])
+                near_w = 20.0
         best, best_score = float(ctx.nav.yaw_rad), -math.inf
         for k in np.flatnonzero(use):
             d = m._beam_dirs_body[k]
             h = float(wrap_to_pi(ctx.nav.yaw_rad + math.atan2(d[1], d[0])))
             score = float(vals[k]) + 10.0 * math.cos(float(wrap_to_pi(h - goal_dir)))
+            score += near_w * math.cos(float(wrap_to_pi(h - away)))
             if score > best_score:
                 best, best_score = h, score
         return best
 
+    def _current_margin_m(self, ctx: MissionContext) -> float:
+        """Extra margin (m, multiple of 0.5 m) for the estimated current at the vehicle: the distance it
+        would drift in ``current_margin_s`` if the crab angle were wrong, capped."""
+        c = ctx.current.velocity_ne_m_s(ctx.position_ne_m[None, :])[0]
+        extra = min(float(np.hypot(c[0], c[1])) * self.cfg.current_margin_s, self.cfg.max_current_margin_m)
+        return 0.5 * math.floor(2.0 * extra)
+
+    def _motion_configs(self, ctx: MissionContext, reason: str) -> list[tuple[AStarConfig, str]]:
+        extra = self._current_margin_m(ctx)
+        out: list[tuple[AStarConfig, str]] = []
+        if extra > 0.0:
+            out.append((replace(self.astar, margin_m=self.astar.margin_m + extra), reason + "+current_margin"))
+        out += [(self.astar, reason), (self.relaxed, reason + "+relaxed")]
+        return out
+
     def _motion(self, ctx: MissionContext, reason: str) -> bool:
-        """Plan the current leg (filling its turn/move slots); relaxed retry; False if infeasible."""
-        for cfg, why in ((self.astar, reason), (self.relaxed, reason + "+relaxed")):
+        """Plan the current leg (filling its turn/move slots): first with the margin widened for the
+        estimated current, then the nominal margin, then relaxed; False if infeasible."""
+        for cfg, why in self._motion_configs(ctx, reason):
             res = self._run_astar(ctx, cfg)
             if res.status.value in ("found", "node_budget", "timeout") and res.primitives:
                 self._adopt(ctx, res, why, self.cfg.leg_m)
@@ -408,7 +441,9 @@ class LTMPilot(_PlannedPilot):
             return None
         if ctx.time_s < self.recover_until_s:
             ctx.task = "perception (recovery)"
-            return AutopilotSetpoint(heading_rad=self.recover_heading, depth_m=ctx.operating_depth_m, speed_m_s=0.6)
+            speed = min(0.8, ctx.speed_m_s)
+            return AutopilotSetpoint(heading_rad=ctx.heading_for_course(self.recover_heading, speed),
+                                     depth_m=ctx.operating_depth_m, speed_m_s=speed)
         why = self._monitor(ctx)
         if ctx.done:
             return None

@@ -7,6 +7,9 @@ With a tiny ``position_resolution_m`` the search is exact over primitive sequenc
 test checks); with the default of 1 m it is the usual hybrid-A* approximation.
 
 Cost of a primitive (metres): its path length + ``turn_penalty_m_per_rad * |heading change|`` +
+``clearance_weight * integral of max(0, clearance_preference_m - known clearance) ds`` (off by default:
+a soft preference for the middle of a passage, measured to *known* obstacles only, so that a plan does
+not hug a wall a current may push it onto) +
 ``current_weight * max(0, v * t_over_ground - length)`` where a current estimate is given: the extra
 still-water distance the vehicle must fly because the current slows it down along the path (a
 following current earns no credit, so the heuristics stay admissible; a primitive along which the
@@ -112,6 +115,10 @@ class AStarConfig:
     ``min_progress_m``: least reduction of h for a dead-end fallback to count as progress.
     ``dijkstra_cell_m``: coarse cell of the Dijkstra heuristic.
     ``current_grid_m``: spacing of the lattice on which a current estimate is sampled once per plan.
+    ``clearance_preference_m`` / ``clearance_weight``: a path sample whose clearance to *known* obstacles
+    (unknown counted free) is below the preference
+    costs ``clearance_weight * (preference - clearance)`` extra metres per metre of path (0 = off; the
+    cost is non-negative, so the heuristics stay admissible).
     """
 
     horizon_m: float = 80.0
@@ -129,6 +136,8 @@ class AStarConfig:
     min_progress_m: float = 1.0
     dijkstra_cell_m: float = 8.0
     current_grid_m: float = 10.0
+    clearance_preference_m: float = 0.0
+    clearance_weight: float = 0.0
 
     def __post_init__(self) -> None:
         check_range("horizon_m", self.horizon_m, 1e-6, 1e5, "m")
@@ -145,6 +154,8 @@ class AStarConfig:
         check_range("min_progress_m", self.min_progress_m, 0.0, 1e5, "m")
         check_range("dijkstra_cell_m", self.dijkstra_cell_m, 0.05, 1000.0, "m")
         check_range("current_grid_m", self.current_grid_m, 0.1, 1e4, "m")
+        check_range("clearance_preference_m", self.clearance_preference_m, 0.0, 1e3, "m")
+        check_range("clearance_weight", self.clearance_weight, 0.0, 1e3)
 
 
 @dataclass(frozen=True)
@@ -441,6 +452,7 @@ class AStarPlanner:
         tol2 = cfg.goal_tolerance_m**2
         hor2 = cfg.horizon_m**2
         margin = cfg.margin_m
+        pref_m, pref_w = cfg.clearance_preference_m, cfg.clearance_weight
         reach = self.primitives.max_length_m + margin + 2.0 * res
         starts = self._sample_starts
         base_cost = self._base_cost
@@ -513,6 +525,12 @@ class AStarPlanner:
             if not ok.any():
                 continue
             step_cost = base_cost
+            if pref_w > 0.0:
+                if look_known is None:
+                    look_known = _known_obstacle_lookup(grid, start[:2], cfg.horizon_m + reach)
+                ck = look_known(pn, pe)
+                short = np.maximum(pref_m - np.minimum(ck, pref_m), 0.0) * self._ds
+                step_cost = step_cost + pref_w * np.add.reduceat(short, starts)
             if cur is not None:
                 step_cost = base_cost + cfg.current_weight * self._current_extra(cur, pn, pe, hc.tangents, v)
             end_n = hc.end_offsets[:, 0] + n
