@@ -11,7 +11,11 @@ Dead reckoning drifts: the position error grows with distance travelled. The est
 bound ``sigma_m = sigma0 + drift_fraction * distance`` (default 0.5 % of the distance flown, a typical
 figure for a DVL-aided AUV without an INS: e.g. Paull et al., "AUV navigation and localization: a
 review", IEEE J. Oceanic Eng. 2014, quote 0.1-1 % of distance travelled for DVL dead reckoning), which
-the mapper uses to widen its wall hits.
+bounds the absolute position error. The mapper widens its wall hits by the *local* bound instead,
+``sigma0 + drift_fraction * min(distance, local_window_m)``: the belief map is used to avoid walls near
+the vehicle, and the error between where a wall was seen and where the vehicle is when it passes it is
+the drift accumulated in between (a few hundred metres of flight), not since the start. Widening every
+hit by the absolute bound (8.5 m after 1.6 km) filled a 70 m canyon with phantom wall late in a mission.
 """
 
 from __future__ import annotations
@@ -38,12 +42,14 @@ class DeadReckoning:
         drift_fraction: float = 0.005,
         sigma0_m: float = 0.5,
         current_sample_period_s: float = 2.0,
+        local_window_m: float = 200.0,
     ) -> None:
         self.position_ned_m = np.asarray(start_position_ned_m, dtype=float).copy()
         self.yaw_rad = float(start_yaw_rad)
         self.drift_fraction = check_range("drift_fraction", drift_fraction, 0.0, 1.0)
         self.sigma0_m = check_range("sigma0_m", sigma0_m, 0.0, 1e4, "m")
         self.distance_m = 0.0
+        self.local_window_m = check_range("local_window_m", local_window_m, 0.0, 1e7, "m")
         self.altitude_m = math.nan
         self.velocity_ne_m_s = np.zeros(2)
         self._last_dvl_t: float | None = None
@@ -55,8 +61,14 @@ class DeadReckoning:
     def sigma_m(self) -> float:
         return self.sigma0_m + self.drift_fraction * self.distance_m
 
+    @property
+    def local_sigma_m(self) -> float:
+        """1-sigma error (m) relative to what was seen within the last ``local_window_m`` of flight."""
+        return self.sigma0_m + self.drift_fraction * min(self.distance_m, self.local_window_m)
+
     def pose(self) -> NavPose:
-        return NavPose(self.position_ned_m.copy(), self.yaw_rad, self.sigma_m)
+        """The pose handed to the mapper, with the local uncertainty (see the module docstring)."""
+        return NavPose(self.position_ned_m.copy(), self.yaw_rad, self.local_sigma_m)
 
     def update(self, observation: Any, current: CurrentEstimate | None = None) -> None:
         """Take the fresh readings of ``observation``; ``current`` (if given) receives DVL current samples."""

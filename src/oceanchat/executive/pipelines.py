@@ -47,6 +47,12 @@ from oceanchat.vehicle import AutopilotSetpoint
 
 PIPELINES: tuple[str, ...] = ("ltm", "lm", "llm")
 
+#: The ``lm`` baseline's long-horizon search: primitives (degrees / metres) and budget per plan.
+LM_TURN_ANGLES_DEG: tuple[float, ...] = (15.0, 30.0, 45.0)
+LM_FORWARD_DISTANCES_M: tuple[float, ...] = (10.0, 20.0, 40.0)
+LM_TIME_BUDGET_S = 20.0
+LM_MAX_EXPANSIONS = 200_000
+
 
 @dataclass(frozen=True)
 class OpenLoopAction:
@@ -503,10 +509,17 @@ class LMPilot(_PlannedPilot):
     def __init__(self, model: UnicycleModel, cfg: ExecutiveConfig | None = None) -> None:
         super().__init__(model, cfg or ExecutiveConfig(min_replan_interval_s=2.0))
         c = self.cfg
+        # coarse, long primitives for the 2 km search (turns of 15-45 deg at the minimum radius, straight
+        # moves of 10-40 m) on a 10 m closed-set lattice, a 20 s / 200k-expansion budget per plan
+        self.prims = PrimitiveSet.from_model(
+            model, turn_angles_rad=tuple(math.radians(a) for a in LM_TURN_ANGLES_DEG),
+            forward_distances_m=LM_FORWARD_DISTANCES_M,
+        )
         self.astar = AStarConfig(horizon_m=20_000.0, margin_m=c.margin_m, goal_tolerance_m=10.0,
                                  heuristic="dijkstra", unknown_is_obstacle=False, stop_at_known_edge=False,
-                                 max_expansions=200_000, time_budget_s=3.0, position_resolution_m=20.0,
-                                 dijkstra_cell_m=4.0, turn_penalty_m_per_rad=0.5)
+                                 max_expansions=LM_MAX_EXPANSIONS, time_budget_s=LM_TIME_BUDGET_S,
+                                 position_resolution_m=10.0, dijkstra_cell_m=4.0, turn_penalty_m_per_rad=0.5,
+                                 current_grid_m=40.0)
         self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5))
         self.next_check_m = c.leg_m
         self.failures = 0

@@ -443,7 +443,11 @@ class AStarPlanner:
         cur: _CurrentLattice | None = None
         if current_fn is not None and cfg.current_weight > 0.0:
             half = cfg.horizon_m + 2.0 * self.primitives.max_length_m
-            cur = _CurrentLattice(current_fn, start[:2], half, cfg.current_grid_m)
+            # no farther than the map reaches from the start (a long horizon must not sample an
+            # enormous lattice of current estimates outside the map)
+            corners = np.array([[origin[0], origin[1]], [origin[0] + nx * res, origin[1] + ny * res]])
+            reach_map = float(np.max(np.abs(corners - start[None, :2]))) + self.primitives.max_length_m
+            cur = _CurrentLattice(current_fn, start[:2], min(half, reach_map), cfg.current_grid_m)
         v = self.model.speed_m_s
 
         pos_inv = 1.0 / cfg.position_resolution_m
