@@ -222,6 +222,29 @@ def test_worker_processes_give_the_same_records_as_one_process(tmp_path: Path) -
     assert [r["seed"] for r in two.records] == [s.seed for s in SPECS]  # returned in sweep order
 
 
+def dies_on_seed_1(spec: RunSpec) -> dict[str, Any]:
+    """Kills its own worker process on seed 1 (as the OOM killer would); the stand-in otherwise."""
+    if spec.seed == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return standin_mission(spec)
+
+
+def test_a_worker_killed_under_a_run_costs_only_that_run(tmp_path: Path) -> None:
+    res = run_sweep(SPECS, tmp_path, dies_on_seed_1, LocalExecutor(2), progress=False)
+    assert res.ran == 12 and len(_lines(tmp_path)) == 12
+    bad = {(r["seed"], r["pipeline"]) for r in res.records if r["status"] == "error"}
+    assert bad == {(1, "ltm"), (1, "lm"), (1, "llm")}
+    assert all("worker process died" in r["reason"] for r in res.records if r["status"] == "error")
+    ok = [r for r in res.records if r["status"] == "done"]
+    want = _det([run_one(standin_mission, RunSpec("canyon-v0", r["seed"], r["pipeline"])) for r in ok])
+    assert _det(ok) == want
+    # without a handler the broken pool is an error, not a silent loss
+    from concurrent.futures.process import BrokenProcessPool
+
+    with pytest.raises(BrokenProcessPool):
+        list(LocalExecutor(2).map_unordered(dies_on_seed_1, SPECS[:6]))
+
+
 def _fake_oracle(spec: OracleSpec) -> OracleResult:
     """A stand-in oracle length (the real one is tested in test_oracle.py)."""
     return OracleResult(

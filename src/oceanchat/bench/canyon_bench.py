@@ -136,6 +136,21 @@ def run_one(mission_fn: MissionFn, spec: RunSpec) -> dict[str, Any]:
     return json_safe(rec)
 
 
+def worker_death_record(spec: RunSpec, exc: BaseException) -> dict[str, Any]:
+    """The record of a run whose worker process died under it (killed by the OOM killer, a crash): a
+    failed run with ``status`` "error" (retried by the next sweep over the same out directory)."""
+    rec: dict[str, Any] = {f: None for f in SUMMARY_FIELDS}
+    rec.update(asdict(spec))
+    rec.update(
+        outcome="error",
+        success=False,
+        status="error",
+        seed=int(spec.seed),
+        reason=f"the worker process died during the run (out of memory?): {type(exc).__name__}: {exc}",
+    )
+    return rec
+
+
 def record_key(rec: Mapping[str, Any]) -> RunKey:
     return (str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"]))
 
@@ -270,7 +285,7 @@ def run_sweep(
     errors: list[str] = []
     try:
         with prog:
-            for rec in ex.map_unordered(fn, todo):
+            for rec in ex.map_unordered(fn, todo, on_worker_death=worker_death_record):
                 log.append(rec)
                 have[record_key(rec)] = rec
                 if rec.get("status") == "error":

@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol, TypeVar
 
 from oceanchat.core.errors import ConfigError, OceanChatError, check_range
@@ -38,7 +39,12 @@ class Executor(Protocol):
     name: str
     workers: int
 
-    def map_unordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[R]: ...
+    def map_unordered(
+        self,
+        fn: Callable[[T], R],
+        items: Sequence[T],
+        on_worker_death: Callable[[T, BaseException], R] | None = None,
+    ) -> Iterator[R]: ...
 
     def close(self) -> None: ...
 
@@ -57,22 +63,65 @@ class LocalExecutor:
         check_range("workers", n, 1, 1024)
         self.workers = int(n)
 
-    def map_unordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[R]:
+    def map_unordered(
+        self,
+        fn: Callable[[T], R],
+        items: Sequence[T],
+        on_worker_death: Callable[[T, BaseException], R] | None = None,
+    ) -> Iterator[R]:
+        """Yield ``fn(item)`` for every item, in completion order.
+
+        A worker process that dies (killed by the OOM killer, a segfault) breaks the pool; the items
+        that were in flight are then re-run one at a time, each in a fresh process of its own: one that
+        kills its own process again yields ``on_worker_death(item, exc)`` (without a handler the
+        ``BrokenProcessPool`` error propagates); the others carry on in a new pool.
+        """
         if self.workers == 1 or len(items) <= 1:
             for it in items:
                 yield fn(it)
             return
-        pool = ProcessPoolExecutor(max_workers=min(self.workers, len(items)))
-        finished = False
-        try:
-            pending: set[Future[R]] = {pool.submit(fn, it) for it in items}
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for f in done:
-                    yield f.result()
-            finished = True
-        finally:
-            pool.shutdown(wait=finished, cancel_futures=True)
+        remaining: dict[int, T] = dict(enumerate(items))
+        suspects: list[int] = []
+        while remaining:
+            for i in suspects:  # isolate the runs that were in flight when a worker died
+                single = ProcessPoolExecutor(max_workers=1)
+                try:
+                    r = single.submit(fn, remaining[i]).result()
+                except BrokenProcessPool as exc:
+                    if on_worker_death is None:
+                        raise
+                    r = on_worker_death(remaining[i], exc)
+                finally:
+                    single.shutdown(wait=True, cancel_futures=True)
+                del remaining[i]
+                yield r
+            suspects = []
+            if not remaining:
+                break
+            pool = ProcessPoolExecutor(max_workers=min(self.workers, len(remaining)))
+            finished = False
+            try:
+                futs: dict[Future[R], int] = {pool.submit(fn, it): i for i, it in remaining.items()}
+                pending = set(futs)
+                started: set[int] = set()
+                broken = False
+                while pending and not broken:
+                    started |= {futs[f] for f in pending if f.running()}
+                    done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                    for f in done:
+                        i = futs[f]
+                        try:
+                            r = f.result()
+                        except BrokenProcessPool:
+                            broken = True
+                            continue
+                        del remaining[i]
+                        yield r
+                if broken:
+                    suspects = sorted(i for i in started if i in remaining) or sorted(remaining)[:1]
+                finished = not broken
+            finally:
+                pool.shutdown(wait=finished, cancel_futures=True)
 
     def close(self) -> None:
         return None
@@ -129,18 +178,38 @@ class RayExecutor:
         self.workers = int(ray.cluster_resources().get("CPU", 1))
         self._remote = ray.remote(num_cpus=1, max_retries=0)(_ray_call)
 
-    def map_unordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[R]:
+    def map_unordered(
+        self,
+        fn: Callable[[T], R],
+        items: Sequence[T],
+        on_worker_death: Callable[[T, BaseException], R] | None = None,
+    ) -> Iterator[R]:
+        """Yield ``fn(item)`` per item in completion order; a task whose worker died (Ray's OOM killer,
+        a crash) yields ``on_worker_death(item, exc)`` when given, else the Ray error propagates."""
         ray = self._ray
         if not items:
             return
+        from ray.exceptions import RayError, RayTaskError
+
         fn_ref = ray.put(fn)
-        pending = [self._remote.remote(fn_ref, it) for it in items]
+        item_of = {}
+        for it in items:
+            item_of[self._remote.remote(fn_ref, it)] = it
+        pending = list(item_of)
         finished = False
         try:
             while pending:
                 done, pending = ray.wait(pending, num_returns=1)
                 for ref in done:
-                    yield ray.get(ref)
+                    try:
+                        r = ray.get(ref)
+                    except RayTaskError as exc:  # fn itself raised: re-raise its own exception
+                        raise exc.as_instanceof_cause() from None
+                    except RayError as exc:
+                        if on_worker_death is None:
+                            raise
+                        r = on_worker_death(item_of[ref], exc)
+                    yield r
             finished = True
         finally:
             if not finished:
