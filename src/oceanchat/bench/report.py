@@ -264,16 +264,17 @@ def plot_fig6(entries: Sequence[Mapping[str, Any]], path: str | Path, title: str
         [np.nan_to_num(tm - np.array([c[0] for c in ci])), np.nan_to_num(np.array([c[1] for c in ci]) - tm)]
     )
     t_err = np.clip(t_err, 0.0, None)
+    t_err[0] = np.minimum(t_err[0], np.nan_to_num(tm))  # a time is never negative: clip the bar at 0
     colors = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"]
     fig = Figure(figsize=(9.0, 3.8), dpi=120)
     ax1, ax2 = fig.subplots(1, 2)
     ax1.bar(x, 100 * np.nan_to_num(rate), yerr=100 * rate_err, capsize=6, color=colors[: len(x)])
     ax1.set_xticks(x, labels)
-    ax1.set_ylim(0, 105)
+    ax1.set_ylim(0, 108)
     ax1.set_ylabel("success rate (%)")
     ax1.set_title("success rate (95% Wilson CI)")
     for i, e in enumerate(entries):
-        ax1.text(i, 2, f"n={e['runs']}", ha="center", va="bottom", fontsize=8, color="white")
+        ax1.text(i, 101, f"n={e['runs']}", ha="center", va="bottom", fontsize=8)
     ax2.bar(x, np.nan_to_num(tm), yerr=t_err, capsize=6, color=colors[: len(x)])
     ax2.set_xticks(x, labels)
     ax2.set_ylabel("planning computation time per run (s)")
