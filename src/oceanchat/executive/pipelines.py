@@ -190,6 +190,10 @@ class ExecutiveConfig:
     clearance_weight: float = 0.5  # extra metres of cost per metre of path and metre of missing clearance
     current_margin_s: float = 10.0  # ltm: margin widened by |estimated current| * this (drift in that time)
     max_current_margin_m: float = 4.0  # cap of that widening
+    short_plan_m: float = 10.0  # ltm: a plan shorter than this (not reaching the goal) is "short"
+    max_short_plans: int = 2  # ltm: this many short plans in a row = motion-infeasible (recover early)
+    recover_min_s: float = 8.0  # ltm: the recovery perception manoeuvre lasts at least this long
+    recover_max_s: float = 30.0  # ltm: and at most this long, until the heading is within 15 deg
 
 
 class _PlannedPilot:
@@ -333,7 +337,9 @@ class LTMPilot(_PlannedPilot):
         self.place = 0
         self.task_failures = 0
         self.recover_until_s = 0.0
+        self.recover_max_until_s = 0.0
         self.recover_heading = 0.0
+        self.short_plans = 0
 
     # -------------------------------------------------------------- task level
     def _task_plan(self, ctx: MissionContext, reason: str) -> bool:
@@ -370,10 +376,24 @@ class LTMPilot(_PlannedPilot):
             return
         # recovery perception manoeuvre: slow down and turn toward the most open direction to see more
         self.recover_heading = self._open_heading(ctx)
-        self.recover_until_s = ctx.time_s + 8.0
+        self.recover_until_s = ctx.time_s + self.cfg.recover_min_s
+        self.recover_max_until_s = ctx.time_s + max(self.cfg.recover_max_s, self.cfg.recover_min_s)
         self.tracker = None
+        self.short_plans = 0
         ctx.log.decision(ctx.time_s, "perception_manoeuvre", heading_rad=round(self.recover_heading, 3),
-                         duration_s=8.0)
+                         duration_s=self.cfg.recover_min_s, max_duration_s=self.cfg.recover_max_s)
+
+    def _recovering(self, ctx: MissionContext) -> bool:
+        """The recovery manoeuvre goes on for ``recover_min_s``, then until the vehicle heads within
+        15 deg of the open heading (a fin-steered AUV needs ~R * angle / v to turn), at most
+        ``recover_max_s``."""
+        if ctx.time_s < self.recover_until_s:
+            return True
+        if ctx.time_s < self.recover_max_until_s:
+            if abs(float(wrap_to_pi(self.recover_heading - ctx.course_rad()))) > math.radians(15.0):
+                return True
+            self.recover_max_until_s = 0.0
+        return False
 
     def _open_heading(self, ctx: MissionContext) -> float:
         obs = ctx.observation
@@ -425,6 +445,17 @@ class LTMPilot(_PlannedPilot):
         for cfg, why in self._motion_configs(ctx, reason):
             res = self._run_astar(ctx, cfg)
             if res.status.value in ("found", "node_budget", "timeout") and res.primitives:
+                if res.path_length_m < self.cfg.short_plan_m and not res.reached_goal:
+                    self.short_plans += 1
+                    if self.short_plans >= self.cfg.max_short_plans:
+                        # creeping on plans of a few metres leads into a pocket with no room to turn:
+                        # motion-infeasible now, while there is still room for the recovery manoeuvre
+                        ctx.log.event(ctx.time_s, "short_plans", count=self.short_plans,
+                                      path_length_m=round(res.path_length_m, 1))
+                        self._task_replan(ctx, reason + "+short_plans")
+                        return False
+                else:
+                    self.short_plans = 0
                 self._adopt(ctx, res, why, self.cfg.leg_m)
                 self.task_failures = 0
                 return True
@@ -445,7 +476,7 @@ class LTMPilot(_PlannedPilot):
         if self._arrived(ctx):
             ctx.finish("arrived")
             return None
-        if ctx.time_s < self.recover_until_s:
+        if self._recovering(ctx):
             ctx.task = "perception (recovery)"
             speed = min(0.8, ctx.speed_m_s)
             return AutopilotSetpoint(heading_rad=ctx.heading_for_course(self.recover_heading, speed),
