@@ -25,12 +25,13 @@ ground truth.
     short-horizon A* on the observed region (unknown = obstacle, the plan ends where knowledge ends),
     whose primitives fill the legs' open slots (turn angles, distance) -> execute the first ``leg_m``
     metres with LOS tracking and current compensation -> check() with the range finders -> next leg.
-    Events (failed check, obstacle on the path, drift, infeasible motion plan, a run of plans shorter
-    than ``short_plan_m`` -- creeping into a narrowing pocket, treated as infeasible while there is
-    still room to turn --, sensor dropout, leg timeout) trigger replanning at the lowest level that can fix it: the motion plan first (then with a
-    relaxed margin and a longer horizon), then the task level (a new HTN plan from where the vehicle is,
-    beginning with a slow perception manoeuvre to see more: turn toward the most open direction, for
-    ``recover_min_s`` and then until the heading is reached, at most ``recover_max_s``), then back to the operator with a question.
+    Events (failed check, obstacle on the path, drift, infeasible motion plan, a run of plans shorter than
+    ``short_plan_m`` -- creeping into a narrowing pocket, treated as infeasible while there is still room to
+    turn --, sensor dropout, leg timeout) trigger replanning at the lowest level that can fix it: the motion
+    plan first (then with a relaxed margin and a longer horizon), then the task level (a new HTN plan from
+    where the vehicle is, beginning with a slow perception manoeuvre to see more: turn toward the most open
+    direction, for ``recover_min_s`` and then until the heading is reached, at most ``recover_max_s``), then
+    back to the operator with a question.
 """
 
 from __future__ import annotations
