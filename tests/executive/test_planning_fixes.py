@@ -5,7 +5,6 @@ the current-dependent margin, the long-horizon search with a current estimate, a
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -109,9 +108,8 @@ def test_long_horizon_search_with_a_current_estimate_is_not_swamped() -> None:
         cur.add(rng.uniform([0, 10], [200, 70]), np.array([0.0, 0.1]))
     pilot = LMPilot(MODEL)
     planner = AStarPlanner(MODEL, pilot.prims, pilot.astar)
-    t0 = time.perf_counter()
     r = planner.plan(grid, (10.0, 40.0, 0.0), (190.0, 40.0), current=cur)
-    assert time.perf_counter() - t0 < 5.0
+    assert r.status.name not in ("TIMEOUT", "NODE_BUDGET"), r.message  # inside its own budgets
     assert r.expansions > 0 and r.reached_goal, r.message
 
 

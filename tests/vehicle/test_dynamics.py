@@ -5,7 +5,6 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-import time
 
 import numpy as np
 import pytest
@@ -229,14 +228,3 @@ def test_actuator_command_validation() -> None:
     assert cmd.validated(REMUS) == cmd
     with pytest.raises(ParameterRangeError, match="rudder_rad"):
         ActuatorCommand(0.5, 0.0, 900.0).validated(REMUS)
-
-
-def test_speed_budget_per_physics_step(dyn: VehicleDynamics) -> None:
-    """Loose guard on the compiled path (the real benchmark is elsewhere): < 20 us per step."""
-    s = dyn.initial_state(position_ned_m=np.array([0.0, 0.0, 10.0]), surge_m_s=1.5)
-    cmd = ActuatorCommand(0.05, 0.0, 1000.0)
-    dyn.step(s, cmd, n_steps=10)
-    t0 = time.perf_counter()
-    dyn.step(s, cmd, dt_s=0.02, n_steps=20000)
-    per_step = (time.perf_counter() - t0) / 20000
-    assert per_step < 20e-6

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -115,13 +113,11 @@ def test_hard_is_narrower_and_more_sinuous_than_easy() -> None:
         assert hard.sinuosity > easy.sinuosity
 
 
-def test_mesh_size_and_generation_time_of_a_2km_medium_canyon() -> None:
+def test_mesh_size_of_a_2km_medium_canyon() -> None:
+    # generation time is a benchmark figure (oceanchat bench sim reports the world build), not a test
     p = canyon_preset("medium")
     assert p.length_m == 2000.0
-    t0 = time.perf_counter()
     parts = generate_canyon(p, np.random.default_rng(0))
-    elapsed = time.perf_counter() - t0
     mesh = parts.bathymetry.to_mesh()
     assert len(mesh.faces) < 1_000_000
     assert 2.0 <= parts.bathymetry.resolution_m <= 4.0
-    assert elapsed < 2.0, f"generation took {elapsed:.2f} s"
