@@ -152,3 +152,18 @@ def test_ltm_recovers_early_from_a_run_of_short_plans() -> None:
     for i, k in enumerate(kinds):
         if k == "short_plans":
             assert "perception_manoeuvre" in kinds[i : i + 6]
+
+
+def test_executive_config_rejects_out_of_range_values() -> None:
+    import pytest
+
+    from oceanchat.core.errors import ConfigError, ParameterRangeError
+    from oceanchat.executive import ExecutiveConfig
+
+    with pytest.raises(ParameterRangeError, match=r"executive\.margin_m"):
+        ExecutiveConfig(margin_m=-1.0)
+    with pytest.raises(ParameterRangeError, match=r"executive\.horizon_m"):
+        ExecutiveConfig(horizon_m=0.0)
+    with pytest.raises(ConfigError, match="recover_max_s"):
+        ExecutiveConfig(recover_min_s=20.0, recover_max_s=10.0)
+    assert ExecutiveConfig().margin_m == 5.0

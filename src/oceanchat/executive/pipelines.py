@@ -43,6 +43,7 @@ from typing import Any
 
 import numpy as np
 
+from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray, wrap_to_pi
 from oceanchat.executive.context import LocalBelief, MissionContext, PathTracker
 from oceanchat.motion import AStarConfig, AStarPlanner, MotionPlanResult, PrimitiveSet, UnicycleModel
@@ -197,6 +198,31 @@ class ExecutiveConfig:
     max_short_plans: int = 2  # ltm: this many short plans in a row = motion-infeasible (recover early)
     recover_min_s: float = 8.0  # ltm: the recovery perception manoeuvre lasts at least this long
     recover_max_s: float = 30.0  # ltm: and at most this long, until the heading is within 15 deg
+
+    def __post_init__(self) -> None:
+        for name, low, high, unit in (
+            ("leg_m", 1.0, 10_000.0, "m"),
+            ("horizon_m", 1.0, 100_000.0, "m"),
+            ("margin_m", 0.0, 100.0, "m"),
+            ("arrive_m", 0.1, 1_000.0, "m"),
+            ("drift_m", 0.1, 1_000.0, "m"),
+            ("check_period_steps", 1, 1_000, ""),
+            ("min_replan_interval_s", 0.0, 3_600.0, "s"),
+            ("dropout_s", 0.0, 3_600.0, "s"),
+            ("max_task_replans", 0, 1_000, ""),
+            ("lookahead_m", 0.5, 1_000.0, "m"),
+            ("clearance_preference_m", 0.0, 1_000.0, "m"),
+            ("clearance_weight", 0.0, 1_000.0, ""),
+            ("current_margin_s", 0.0, 3_600.0, "s"),
+            ("max_current_margin_m", 0.0, 100.0, "m"),
+            ("short_plan_m", 0.0, 1_000.0, "m"),
+            ("max_short_plans", 1, 1_000, ""),
+            ("recover_min_s", 0.0, 3_600.0, "s"),
+            ("recover_max_s", 0.0, 3_600.0, "s"),
+        ):
+            check_range(f"executive.{name}", getattr(self, name), low, high, unit)
+        if self.recover_max_s < self.recover_min_s:
+            raise ConfigError("executive.recover_max_s", f"must be >= recover_min_s ({self.recover_min_s:g} s)")
 
 
 class _PlannedPilot:
