@@ -33,6 +33,7 @@ def _register() -> None:
         "oceanchat.tasks.commands",
         "oceanchat.language.commands",
         "oceanchat.bench.commands",
+        "oceanchat.web.commands",
     ):
         try:
             module = importlib.import_module(module_name)

@@ -5,7 +5,15 @@
     res.summary["outcome"]
 """
 
-from oceanchat.executive.mission import BACKENDS, OUTCOMES, Frame, MissionConfig, MissionResult, run_mission
+from oceanchat.executive.mission import (
+    BACKENDS,
+    OUTCOMES,
+    Frame,
+    Mission,
+    MissionConfig,
+    MissionResult,
+    run_mission,
+)
 from oceanchat.executive.pipelines import PIPELINES, ExecutiveConfig
 
 __all__ = [
@@ -14,6 +22,7 @@ __all__ = [
     "PIPELINES",
     "ExecutiveConfig",
     "Frame",
+    "Mission",
     "MissionConfig",
     "MissionResult",
     "run_mission",

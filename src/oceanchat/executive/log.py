@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +25,16 @@ class EventLog:
         self.records: list[dict[str, Any]] = []
         self.counts: Counter[str] = Counter()
         self._keep = int(keep)
+        #: called with every record as it is written (live displays); must not raise
+        self.listeners: list[Callable[[dict[str, Any]], None]] = []
+
+    def attach(self, path: Path) -> None:
+        """Start writing to ``path`` (JSON lines), first the records kept so far."""
+        if self._writer is not None:
+            self._writer.close()
+        self._writer = JsonlWriter(path)
+        for rec in self.records:
+            self._writer.write(rec)
 
     def write(self, time_s: float, category: str, kind: str, **data: Any) -> dict[str, Any]:
         rec = {
@@ -38,6 +49,8 @@ class EventLog:
             self.records.append(rec)
         if self._writer is not None:
             self._writer.write(rec)
+        for listener in self.listeners:
+            listener(rec)
         return rec
 
     def event(self, time_s: float, kind: str, **data: Any) -> dict[str, Any]:

@@ -142,16 +142,8 @@ def _target(goal: Any, scene: Any) -> tuple[str, FloatArray | None, str | None]:
     return "none", None, f"the executive cannot fly the tasks {actions} yet"
 
 
-def _frame(sim: Any, ctx: MissionContext, obs: Any, half_m: float = 120.0) -> Frame:
-    g = ctx.mapper.grid
-    res = g.spec.resolution_m
-    c = g.cell_of(ctx.position_ne_m[None, :])[0]
-    k = int(half_m / res)
-    nx, ny = g.spec.shape
-    i0, i1 = max(c[0] - k, 0), min(c[0] + k, nx)
-    j0, j1 = max(c[1] - k, 0), min(c[1] + k, ny)
-    states = g.states()[i0:i1, j0:j1].copy() if i1 > i0 and j1 > j0 else np.zeros((1, 1), np.int8)
-    n0, e0 = g.spec.origin_ne_m
+def _beams(ctx: MissionContext, obs: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The horizontal range-finder beams as segments (K, 2, 2) in the navigation frame, and hit flags."""
     m = ctx.mapper
     segs = np.zeros((0, 2, 2))
     hit = np.zeros(0, bool)
@@ -166,6 +158,20 @@ def _frame(sim: Any, ctx: MissionContext, obs: Any, half_m: float = 120.0) -> Fr
         d_ne = np.column_stack([cy * d[:, 0] - sy * d[:, 1], sy * d[:, 0] + cy * d[:, 1]])
         p0 = np.repeat(ctx.position_ne_m[None, :], len(d), axis=0)
         segs = np.stack([p0, p0 + d_ne * length[:, None]], axis=1)
+    return segs, hit
+
+
+def _frame(sim: Any, ctx: MissionContext, obs: Any, half_m: float = 120.0) -> Frame:
+    g = ctx.mapper.grid
+    res = g.spec.resolution_m
+    c = g.cell_of(ctx.position_ne_m[None, :])[0]
+    k = int(half_m / res)
+    nx, ny = g.spec.shape
+    i0, i1 = max(c[0] - k, 0), min(c[0] + k, nx)
+    j0, j1 = max(c[1] - k, 0), min(c[1] + k, ny)
+    states = g.states()[i0:i1, j0:j1].copy() if i1 > i0 and j1 > j0 else np.zeros((1, 1), np.int8)
+    n0, e0 = g.spec.origin_ne_m
+    segs, hit = _beams(ctx, obs)
     depth = np.asarray(obs["depth_camera"].values, dtype=np.float32).copy() if "depth_camera" in obs else np.zeros((1, 1))
     return Frame(
         time_s=ctx.time_s, true_state=sim.vehicle.rigid_body(), depth_m=depth, beams_ne_m=segs, beam_hit=hit,
@@ -175,234 +181,448 @@ def _frame(sim: Any, ctx: MissionContext, obs: Any, half_m: float = 120.0) -> Fr
     )
 
 
+class Mission:
+    """One mission you can step: the form :func:`run_mission` and the web app share.
+
+    ``Mission(cfg)`` builds the simulator and the scene summary; :meth:`interpret` turns a command into a
+    goal (call it again with a longer command to answer a clarification); :meth:`begin` sets up the
+    belief, the navigation and the pipeline (and opens the run folder); :meth:`step` runs one control
+    step and returns False once the mission has ended; :meth:`stop` aborts it for the operator;
+    :meth:`finish` evaluates the run against ground truth and returns the :class:`MissionResult`.
+    ``log.listeners`` and :meth:`telemetry` are for live displays."""
+
+    def __init__(self, cfg: MissionConfig) -> None:
+        from oceanchat.language import scene_from_world
+        from oceanchat.sim.simulator import Simulator
+
+        self.cfg = cfg
+        self.wall0 = time.perf_counter()
+        self.sim = Simulator(cfg.scenario, cfg.seed, sensors=cfg.sensors)
+        self.world = self.sim.world  # evaluation, the scene summary and pictures only
+        self.scenario_id = self.sim.spec.id
+        self.scene = scene_from_world(self.world, self.sim.params)
+        self.log = EventLog(None)
+        self.run_dir: Path | None = Path(cfg.run_dir) if cfg.run_dir is not None else None
+        self.command = cfg.command
+        self.planning_s = 0.0
+        self.goal: Any = None
+        self.goal_json: dict[str, Any] | None = None
+        self.interpretation: Any = None
+        self.ctx: MissionContext | None = None
+        self.pilot: Any = None
+        self.result: MissionResult | None = None
+        self._outcome: str | None = None
+        self._reason: str | None = None
+        self._started = False
+        self.log.event(0.0, "mission_start", scenario=self.scenario_id, seed=cfg.seed, pipeline=cfg.pipeline,
+                       backend=cfg.backend, command=cfg.command)
+
+    # ---------------------------------------------------------------- language
+    def interpret(self, command: str | None = None) -> Any:
+        """Interpret ``command`` (default: the configured one) into ``self.goal``; returns the
+        :class:`~oceanchat.language.InterpretResult`. The time counts as planning time."""
+        from oceanchat.language import interpret, make_backend
+
+        if self._started:
+            raise ConfigError("mission", "already started: interpret before begin()")
+        if command is not None:
+            self.command = command
+        t0 = time.perf_counter()
+        backend = make_backend(self.cfg.backend, replay_path=self.cfg.replay_path)
+        ires = interpret(self.command, self.scene, backend)
+        self.planning_s += time.perf_counter() - t0
+        self.interpretation = ires
+        self.goal = ires.goal
+        self.goal_json = self.goal.to_json_dict() if self.goal is not None else None
+        self.log.plan(0.0, "goal", status=str(ires.status), backend=ires.backend, goal=self.goal_json,
+                      latency_s=round(ires.latency_s, 4), command=self.command)
+        return ires
+
+    @property
+    def base_summary(self) -> dict[str, Any]:
+        cfg = self.cfg
+        return {"pipeline": cfg.pipeline, "scenario": self.scenario_id, "seed": int(cfg.seed),
+                "command": self.command, "backend": cfg.backend}
+
+    def _open_run_dir(self) -> None:
+        if self.run_dir is not None:
+            self.run_dir.mkdir(parents=True, exist_ok=True)
+            self.log.attach(self.run_dir / "events.jsonl")
+
+    def _early(self, outcome: str, reason: str, **extra: Any) -> MissionResult:
+        from oceanchat.sim.recording import write_json
+
+        self._open_run_dir()
+        self.log.write(0.0, "outcome", outcome, reason=reason)
+        self.log.close()
+        summary = self.base_summary | {
+            "outcome": outcome, "success": False, "planning_time_s": self.planning_s, "sim_time_s": 0.0,
+            "mission_time_s": 0.0, "wall_time_s": time.perf_counter() - self.wall0, "path_length_m": 0.0,
+            "replans": 0, "collisions": 0, "reason": reason, **extra,
+        }
+        if self.run_dir:
+            write_json(self.run_dir / "summary.json", summary)
+        p0 = np.asarray(self.world.start_position_ned_m, float)[None, :]
+        self.result = MissionResult(summary, p0, p0.copy(), np.zeros(1), None, goal=self.goal_json,
+                                    run_dir=self.run_dir)
+        return self.result
+
+    def target(self) -> tuple[str, FloatArray | None, str | None]:
+        """(mode, target_ne_m, problem) of the current goal (see :func:`_target`)."""
+        if self.goal is None or self.goal.kind.value != "goal":
+            return "none", None, "no goal"
+        return _target(self.goal, self.scene)
+
+    # ---------------------------------------------------------------- set-up
+    def begin(self, run_dir: str | Path | None = None) -> MissionResult | None:
+        """Set the mission up to fly the interpreted goal. Returns the (early) result when there is
+        nothing to fly (no goal, a clarification, a refusal, no target), else None."""
+        from oceanchat.motion import UnicycleModel
+        from oceanchat.sim.recording import JsonlWriter
+
+        if self._started:
+            raise ConfigError("mission", "begin() was already called")
+        if self.interpretation is None:
+            self.interpret()
+        self._started = True
+        if run_dir is not None:
+            self.run_dir = Path(run_dir)
+        cfg, sim, scene, world, goal = self.cfg, self.sim, self.scene, self.world, self.goal
+        ires = self.interpretation
+        if goal is None:
+            return self._early("aborted", "the language layer gave no goal: " + "; ".join(ires.errors),
+                               goal_kind="none")
+        if goal.kind.value != "goal":
+            if goal.kind.value == "clarification":
+                return self._early("aborted", f"clarification: {goal.question}", goal_kind="clarification",
+                                   question=goal.question)
+            return self._early("aborted", f"refusal: {goal.reason}", goal_kind="refusal", question=None)
+        mode, target, why_not = _target(goal, scene)
+        if mode == "none":
+            return self._early("infeasible", why_not or "no target", goal_kind="goal")
+        self._open_run_dir()
+
+        # ------------------------------------------------------------ the belief and the vehicle's state
+        start_ned = np.asarray(scene.position_ned_m, dtype=float)
+        depth_m = float(world.operating_depth_m)
+        if goal.constraints.max_depth_m is not None:
+            depth_m = min(depth_m, float(goal.constraints.max_depth_m))
+        corners = [start_ned[:2]] + ([target] if target is not None else [])
+        for reg in scene.canyons():
+            for p in (reg.entry_ned_m, reg.exit_ned_m):
+                if p is not None:
+                    corners.append(np.asarray(p, float)[:2])
+        pts = np.asarray(corners)
+        spec = BeliefMapper.area_spec(pts.min(axis=0), pts.max(axis=0), margin_m=300.0, resolution_m=2.0)
+        mapper = BeliefMapper(spec, depth_m,
+                              sensor_config=cfg.sensors if cfg.sensors is not None else sim.spec.sensors,
+                              self_free_radius_m=8.0)
+        nav = DeadReckoning(start_ned, float(scene.heading_rad))
+        current = CurrentEstimate()
+        ext = spec.extent_ne_m
+        safety = SafetyEnvelope(
+            max_depth_m=min(float(scene.envelope.depth_rating_m) - 5.0,
+                            float(goal.constraints.max_depth_m or 1e9) + 5.0),
+            geofence_ne_m=ext,
+        )
+        speed = float(goal.constraints.speed_m_s or sim.params.cruise_speed_m_s)
+        speed = min(speed, float(sim.params.max_speed_m_s))
+        ctx = MissionContext(nav=nav, mapper=mapper, current=current, log=self.log, goal_ne_m=target,
+                             operating_depth_m=depth_m, speed_m_s=speed, safety=safety)
+        ctx.planning_time_s = self.planning_s
+        obs = sim.observation
+        ctx.observation = obs
+        nav.update(obs, current)
+        mapper.update(obs, nav.pose())
+
+        self.guarded = cfg.pipeline != "llm"
+        if cfg.pipeline == "llm" or mode == "sequence":
+            if mode == "sequence":
+                actions = actions_from_goal_tasks(list(goal.tasks)) or []
+            else:
+                assert target is not None
+                t1 = time.perf_counter()
+                actions = compose_straight_line(start_ned[:2], float(scene.heading_rad), target)
+                ctx.planning_time_s += time.perf_counter() - t1
+            pilot: Any = SequencePilot(actions, guarded=self.guarded, name=cfg.pipeline)
+        else:
+            model = UnicycleModel.from_vehicle(sim.spec.vehicle.preset)
+            pilot = make_pilot(cfg.pipeline, model, cfg.executive)
+        pilot.start(ctx)
+        self.ctx, self.pilot, self.target_ne_m = ctx, pilot, target
+
+        # ------------------------------------------------------------ the record of the run
+        self._traj_w = JsonlWriter(self.run_dir / "trajectory.jsonl") if self.run_dir else None
+        self.true_traj = [sim.vehicle.eta[:3].copy()]
+        self.nav_traj = [nav.position_ned_m.copy()]
+        self.times = [0.0]
+        self.frames: list[Frame] = []
+        self.collisions = 0
+        self.min_clear = sim.clearance_m()
+        self._next_frame_s = 0.0
+        self._steps = 0
+        self._running = True
+        self.task_history: list[str] = []
+        self._last_task = ctx.task
+        return None
+
+    @property
+    def running(self) -> bool:
+        return self._started and self.result is None and getattr(self, "_running", False)
+
+    # ---------------------------------------------------------------- the closed loop
+    def step(self) -> bool:
+        """One control step (pilot, safety envelope, simulator, estimators). False once it has ended."""
+        from oceanchat.sim.events import SimEventKind
+
+        if not self.running:
+            return False
+        ctx, cfg, sim, pilot, nav, safety = self.ctx, self.cfg, self.sim, self.pilot, None, None
+        assert ctx is not None
+        nav, safety = ctx.nav, ctx.safety
+        obs = ctx.observation
+        if cfg.record_frames and ctx.time_s >= self._next_frame_s and len(self.frames) < cfg.max_frames:
+            self.frames.append(_frame(sim, ctx, obs))
+            self._next_frame_s += cfg.frame_period_s
+        if ctx.time_s >= cfg.max_time_s:
+            self._end("timeout", f"simulated time limit {cfg.max_time_s:g} s reached")
+            self.log.event(ctx.time_s, "timeout", max_time_s=cfg.max_time_s)
+            return False
+        sp = pilot.step(ctx)
+        if ctx.task != self._last_task:
+            self.task_history.append(self._last_task)
+            self._last_task = ctx.task
+        if ctx.done or sp is None:
+            self._end(None, None)
+            return False
+        if self.guarded:
+            p = nav.position_ned_m
+            n0, n1, e0, e1 = safety.geofence_ne_m
+            bad = None
+            if not (n0 <= p[0] <= n1 and e0 <= p[1] <= e1):
+                bad = "geofence"
+            elif p[2] > safety.max_depth_m:
+                bad = "max_depth"
+            elif math.isfinite(nav.altitude_m) and nav.altitude_m < safety.min_altitude_m:
+                bad = "min_altitude"
+            if bad is not None:
+                self.log.event(ctx.time_s, f"safety_{bad}", position_ned_m=p, altitude_m=nav.altitude_m)
+                self.log.decision(ctx.time_s, "abort_and_surface")
+                ctx.finish("aborted", f"safety envelope: {bad}")
+                self._end(None, None)
+                return False
+        r = sim.step(sp)
+        self._steps += 1
+        ctx.time_s = float(r.time_s)
+        obs = r.observation
+        ctx.observation = obs
+        nav.update(obs, ctx.current)
+        ctx.mapper.update(obs, nav.pose())
+        pos = sim.vehicle.eta[:3].copy()
+        self.true_traj.append(pos)
+        self.nav_traj.append(nav.position_ned_m.copy())
+        self.times.append(ctx.time_s)
+        clear = sim.clearance_m()
+        self.min_clear = min(self.min_clear, clear)
+        if self._traj_w is not None and self._steps % 10 == 0:
+            self._traj_w.write({"time_s": ctx.time_s, "position_ned_m": pos, "nav_position_ned_m": nav.position_ned_m,
+                                "yaw_rad": float(sim.vehicle.eta[5]), "nav_yaw_rad": nav.yaw_rad,
+                                "clearance_m": clear, "task": ctx.task})
+        for e in r.events:
+            self.log.event(ctx.time_s, "sim_" + str(e.kind), message=e.message, data=e.data)
+            if e.kind is SimEventKind.COLLISION:
+                self.collisions += 1
+        if r.terminated:
+            kinds = [str(e.kind) for e in r.events]
+            self._end("collision" if self.collisions else "aborted",
+                      f"simulator ended the episode: {', '.join(kinds) or 'terminated'}")
+            return False
+        return True
+
+    def _end(self, outcome: str | None, reason: str | None) -> None:
+        self._running = False
+        self._outcome, self._reason = outcome, reason
+        if self._traj_w is not None:
+            self._traj_w.close()
+            self._traj_w = None
+
+    # ---------------------------------------------------------------- live views (web app, displays)
+    def pending_tasks(self) -> list[str]:
+        """What the pilot still has queued, in words (the HTN actions of ``ltm``, the open-loop
+        actions of ``llm``; ``lm`` has one long plan)."""
+        from oceanchat.executive.describe import task_label
+
+        p = self.pilot
+        queue = getattr(p, "queue", None)
+        if queue is not None:
+            return [task_label(a) for a in queue]
+        actions = getattr(p, "actions", None)
+        if actions is not None:
+            return [a.label for a in actions]
+        return ["reach the goal"] if self.running else []
+
+    def task_key(self) -> tuple[str, int, int]:
+        """Changes whenever :meth:`task_view` would (cheap: for deciding when to send it)."""
+        if self.ctx is None:
+            return ("", 0, 0)
+        p = self.pilot
+        q: Any = getattr(p, "queue", None)
+        if q is None:
+            q = getattr(p, "actions", ())
+        return (self.ctx.task, len(self.task_history), len(q))
+
+    def task_view(self, before: int = 4, after: int = 12) -> dict[str, Any]:
+        """The task list around the active task: ``items`` [{label, status}], ``done_count``,
+        ``pending_count``."""
+        from oceanchat.executive.describe import task_label
+
+        if self.ctx is None:
+            return {"items": [], "done_count": 0, "pending_count": 0}
+        done = [task_label(t) for t in self.task_history[-before:]]
+        pending = self.pending_tasks()
+        items = [{"label": t, "status": "done"} for t in done]
+        finished = self.result is not None or not self.running
+        items.append({"label": task_label(self.ctx.task), "status": "done" if finished else "active"})
+        items += [{"label": t, "status": "pending"} for t in pending[:after]]
+        return {"items": items, "done_count": len(self.task_history) + (1 if finished else 0),
+                "pending_count": len(pending)}
+
+    def beams_ne(self) -> np.ndarray:
+        """Horizontal range-finder beams of the latest reading in the navigation frame, (K, 5):
+        n0, e0, n1, e1, hit (1.0 if the beam hit something within range)."""
+        if self.ctx is None or self.ctx.observation is None:
+            return np.zeros((0, 5))
+        fr = _beams(self.ctx, self.ctx.observation)
+        segs, hit = fr
+        if len(segs) == 0:
+            return np.zeros((0, 5))
+        return np.column_stack([segs[:, 0, :], segs[:, 1, :], hit.astype(float)])
+
+    def telemetry(self) -> dict[str, Any]:
+        """What a live display shows about the vehicle now: the estimate (``position_ned_m``), the truth
+        (``true_position_ned_m``, for the display only), attitude, speed, current, task, replans."""
+        ctx, sim = self.ctx, self.sim
+        true_p = sim.vehicle.eta[:3]
+        if ctx is None:
+            yaw = float(sim.vehicle.eta[5])
+            return {"time_s": 0.0, "position_ned_m": true_p.tolist(), "true_position_ned_m": true_p.tolist(),
+                    "yaw_rad": yaw, "heading_deg": math.degrees(yaw) % 360.0, "depth_m": float(true_p[2]),
+                    "altitude_m": None, "speed_m_s": 0.0, "current_ne_m_s": [0.0, 0.0],
+                    "distance_to_go_m": None, "task": "waiting", "replans": 0}
+        nav = ctx.nav
+        v = nav.velocity_ne_m_s
+        cur = ctx.current.velocity_ne_m_s(nav.position_ned_m[None, :2])[0]
+        dist = ctx.distance_to_go_m()
+        alt = float(nav.altitude_m)
+        return {
+            "time_s": float(ctx.time_s),
+            "position_ned_m": [float(x) for x in nav.position_ned_m],
+            "true_position_ned_m": [float(x) for x in true_p],
+            "yaw_rad": float(nav.yaw_rad),
+            "heading_deg": math.degrees(float(nav.yaw_rad)) % 360.0,
+            "depth_m": float(nav.position_ned_m[2]),
+            "altitude_m": alt if math.isfinite(alt) else None,
+            "speed_m_s": float(np.hypot(v[0], v[1])),
+            "current_ne_m_s": [float(cur[0]), float(cur[1])],
+            "distance_to_go_m": dist if math.isfinite(dist) else None,
+            "task": ctx.task,
+            "replans": int(ctx.replans),
+        }
+
+    def stop(self, reason: str = "stopped by the operator") -> None:
+        """Abort a running mission (outcome ``aborted`` with ``reason``); :meth:`finish` evaluates it."""
+        if self.running:
+            assert self.ctx is not None
+            self.log.decision(self.ctx.time_s, "operator_stop", reason=reason)
+            self._end("aborted", reason)
+
+    # ---------------------------------------------------------------- evaluation (ground truth)
+    def finish(self) -> MissionResult:
+        """Evaluate the ended (or stopped) mission and write summary.json; idempotent."""
+        from oceanchat.sim.recording import write_json
+
+        if self.result is not None:
+            return self.result
+        if not self._started:
+            raise ConfigError("mission", "finish() before begin()")
+        if self.running:
+            self.stop("finished before the mission ended")
+        ctx, cfg, sim, world = self.ctx, self.cfg, self.sim, self.world
+        assert ctx is not None
+        target = self.target_ne_m
+        outcome, reason = self._outcome, self._reason
+        true_final = sim.vehicle.eta[:3].copy()
+        exit_true = world.exit_ned_m
+        final_dist = (float(np.hypot(*(true_final[:2] - np.asarray(exit_true)[:2])))
+                      if exit_true is not None else math.nan)
+        goal_dist = float(np.hypot(*(true_final[:2] - target))) if target is not None else math.nan
+        if self.collisions:
+            outcome = "collision"
+            reason = reason or "the vehicle hit the seabed or a wall"
+        elif outcome is None:
+            o = ctx.outcome
+            if o == "arrived" or (o == "completed" and target is not None):
+                if goal_dist <= cfg.success_radius_m:
+                    outcome, reason = "success", None
+                else:
+                    outcome = "aborted"
+                    reason = (f"the {'plan' if o == 'completed' else 'vehicle'} ended {goal_dist:.0f} m from the "
+                              f"goal (success radius {cfg.success_radius_m:g} m)")
+            elif o == "completed":
+                outcome, reason = "success", None
+            else:
+                outcome, reason = (o or "aborted"), ctx.reason
+        tt = np.asarray(self.true_traj)
+        nt = np.asarray(self.nav_traj)
+        length = float(np.linalg.norm(np.diff(tt[:, :2], axis=0), axis=1).sum()) if len(tt) > 1 else 0.0
+        summary = self.base_summary | {
+            "outcome": outcome,
+            "success": outcome == "success",
+            "planning_time_s": float(ctx.planning_time_s),
+            "sim_time_s": float(ctx.time_s),
+            "mission_time_s": float(ctx.time_s),
+            "wall_time_s": time.perf_counter() - self.wall0,
+            "path_length_m": length,
+            "replans": int(ctx.replans),
+            "task_replans": int(ctx.task_replans),
+            "plans": int(ctx.plans),
+            "collisions": int(self.collisions),
+            "reason": reason,
+            "question": ctx.question,
+            "goal_kind": "goal",
+            "final_distance_to_goal_m": goal_dist,
+            "final_distance_to_exit_m": final_dist,
+            "navigation_error_m": float(np.hypot(*(nt[-1, :2] - tt[-1, :2]))),
+            "min_clearance_m": float(self.min_clear),
+            "known_fraction": float(ctx.mapper.grid.known_fraction()),
+        }
+        self.log.write(ctx.time_s, "outcome", str(outcome), reason=reason, success=summary["success"])
+        self.log.close()
+        self.result = MissionResult(summary, tt, nt, np.asarray(self.times), ctx.mapper.grid, ctx.planned_paths,
+                                    self.log.records, self.frames, self.goal_json, self.run_dir)
+        if self.run_dir is not None:
+            write_json(self.run_dir / "summary.json", summary)
+        return self.result
+
+
 def run_mission(cfg: MissionConfig, progress: Callable[[dict[str, Any]], None] | None = None) -> MissionResult:
     """Run one mission (see the module docstring). ``progress(dict)`` is called about once per second
     of wall time with ``time_s``, ``distance_to_go_m``, ``task``, ``replans``."""
-    from oceanchat.language import interpret, make_backend, scene_from_world
-    from oceanchat.motion import UnicycleModel
-    from oceanchat.sim.events import SimEventKind
-    from oceanchat.sim.recording import JsonlWriter, write_json
-    from oceanchat.sim.simulator import Simulator
-
-    wall0 = time.perf_counter()
-    run_dir = Path(cfg.run_dir) if cfg.run_dir is not None else None
-    if run_dir is not None:
-        run_dir.mkdir(parents=True, exist_ok=True)
-    sim = Simulator(cfg.scenario, cfg.seed, sensors=cfg.sensors)
-    world = sim.world  # evaluation and the scene summary only
-    scenario_id = sim.spec.id
-    log = EventLog(run_dir / "events.jsonl" if run_dir else None)
-    scene = scene_from_world(world, sim.params)
-    log.event(0.0, "mission_start", scenario=scenario_id, seed=cfg.seed, pipeline=cfg.pipeline,
-              backend=cfg.backend, command=cfg.command)
-    planning_s = 0.0
-    t0 = time.perf_counter()
-    backend = make_backend(cfg.backend, replay_path=cfg.replay_path)
-    ires = interpret(cfg.command, scene, backend)
-    planning_s += time.perf_counter() - t0
-    goal = ires.goal
-    goal_json = goal.to_json_dict() if goal is not None else None
-    log.plan(0.0, "goal", status=str(ires.status), backend=ires.backend, goal=goal_json,
-             latency_s=round(ires.latency_s, 4))
-
-    base: dict[str, Any] = {
-        "pipeline": cfg.pipeline, "scenario": scenario_id, "seed": int(cfg.seed), "command": cfg.command,
-        "backend": cfg.backend,
-    }
-
-    def early(outcome: str, reason: str, **extra: Any) -> MissionResult:
-        log.write(0.0, "outcome", outcome, reason=reason)
-        log.close()
-        summary = base | {
-            "outcome": outcome, "success": False, "planning_time_s": planning_s, "sim_time_s": 0.0,
-            "mission_time_s": 0.0, "wall_time_s": time.perf_counter() - wall0, "path_length_m": 0.0,
-            "replans": 0, "collisions": 0, "reason": reason, **extra,
-        }
-        if run_dir:
-            write_json(run_dir / "summary.json", summary)
-        p0 = np.asarray(world.start_position_ned_m, float)[None, :]
-        return MissionResult(summary, p0, p0.copy(), np.zeros(1), None, goal=goal_json, run_dir=run_dir)
-
-    if goal is None:
-        return early("aborted", "the language layer gave no goal: " + "; ".join(ires.errors), goal_kind="none")
-    if goal.kind.value != "goal":
-        if goal.kind.value == "clarification":
-            return early("aborted", f"clarification: {goal.question}", goal_kind="clarification",
-                         question=goal.question)
-        return early("aborted", f"refusal: {goal.reason}", goal_kind="refusal", question=None)
-    mode, target, why_not = _target(goal, scene)
-    if mode == "none":
-        return early("infeasible", why_not or "no target", goal_kind="goal")
-
-    # ---------------------------------------------------------------- the belief and the vehicle's state
-    start_ned = np.asarray(scene.position_ned_m, dtype=float)
-    depth_m = float(world.operating_depth_m)
-    if goal.constraints.max_depth_m is not None:
-        depth_m = min(depth_m, float(goal.constraints.max_depth_m))
-    corners = [start_ned[:2]] + ([target] if target is not None else [])
-    for reg in scene.canyons():
-        for p in (reg.entry_ned_m, reg.exit_ned_m):
-            if p is not None:
-                corners.append(np.asarray(p, float)[:2])
-    pts = np.asarray(corners)
-    spec = BeliefMapper.area_spec(pts.min(axis=0), pts.max(axis=0), margin_m=300.0, resolution_m=2.0)
-    mapper = BeliefMapper(spec, depth_m, sensor_config=cfg.sensors if cfg.sensors is not None else sim.spec.sensors,
-                          self_free_radius_m=8.0)
-    nav = DeadReckoning(start_ned, float(scene.heading_rad))
-    current = CurrentEstimate()
-    ext = spec.extent_ne_m
-    safety = SafetyEnvelope(
-        max_depth_m=min(float(scene.envelope.depth_rating_m) - 5.0, float(goal.constraints.max_depth_m or 1e9) + 5.0),
-        geofence_ne_m=ext,
-    )
-    speed = float(goal.constraints.speed_m_s or sim.params.cruise_speed_m_s)
-    speed = min(speed, float(sim.params.max_speed_m_s))
-    ctx = MissionContext(nav=nav, mapper=mapper, current=current, log=log, goal_ne_m=target,
-                         operating_depth_m=depth_m, speed_m_s=speed, safety=safety)
-    ctx.planning_time_s = planning_s
-    obs = sim.observation
-    ctx.observation = obs
-    nav.update(obs, current)
-    mapper.update(obs, nav.pose())
-
-    guarded = cfg.pipeline != "llm"
-    if cfg.pipeline == "llm" or mode == "sequence":
-        if mode == "sequence":
-            actions = actions_from_goal_tasks(list(goal.tasks)) or []
-        else:
-            assert target is not None
-            t1 = time.perf_counter()
-            actions = compose_straight_line(start_ned[:2], float(scene.heading_rad), target)
-            ctx.planning_time_s += time.perf_counter() - t1
-        pilot: Any = SequencePilot(actions, guarded=guarded, name=cfg.pipeline)
-    else:
-        model = UnicycleModel.from_vehicle(sim.spec.vehicle.preset)
-        pilot = make_pilot(cfg.pipeline, model, cfg.executive)
-    pilot.start(ctx)
-
-    # ---------------------------------------------------------------- closed loop
-    traj_w = JsonlWriter(run_dir / "trajectory.jsonl") if run_dir else None
-    true_traj = [sim.vehicle.eta[:3].copy()]
-    nav_traj = [nav.position_ned_m.copy()]
-    times = [0.0]
-    frames: list[Frame] = []
-    collisions = 0
-    min_clear = sim.clearance_m()
-    outcome: str | None = None
-    reason: str | None = None
+    mission = Mission(cfg)
+    mission.interpret()
+    early = mission.begin()
+    if early is not None:
+        return early
+    ctx = mission.ctx
+    assert ctx is not None
     last_progress = time.perf_counter()
-    next_frame_s = 0.0
-    steps = 0
     try:
-        while True:
-            if cfg.record_frames and ctx.time_s >= next_frame_s and len(frames) < cfg.max_frames:
-                frames.append(_frame(sim, ctx, obs))
-                next_frame_s += cfg.frame_period_s
-            if ctx.time_s >= cfg.max_time_s:
-                outcome, reason = "timeout", f"simulated time limit {cfg.max_time_s:g} s reached"
-                log.event(ctx.time_s, "timeout", max_time_s=cfg.max_time_s)
-                break
-            sp = pilot.step(ctx)
-            if ctx.done or sp is None:
-                break
-            if guarded:
-                p = nav.position_ned_m
-                n0, n1, e0, e1 = safety.geofence_ne_m
-                bad = None
-                if not (n0 <= p[0] <= n1 and e0 <= p[1] <= e1):
-                    bad = "geofence"
-                elif p[2] > safety.max_depth_m:
-                    bad = "max_depth"
-                elif math.isfinite(nav.altitude_m) and nav.altitude_m < safety.min_altitude_m:
-                    bad = "min_altitude"
-                if bad is not None:
-                    log.event(ctx.time_s, f"safety_{bad}", position_ned_m=p, altitude_m=nav.altitude_m)
-                    log.decision(ctx.time_s, "abort_and_surface")
-                    ctx.finish("aborted", f"safety envelope: {bad}")
-                    break
-            r = sim.step(sp)
-            steps += 1
-            ctx.time_s = float(r.time_s)
-            obs = r.observation
-            ctx.observation = obs
-            nav.update(obs, current)
-            mapper.update(obs, nav.pose())
-            pos = sim.vehicle.eta[:3].copy()
-            true_traj.append(pos)
-            nav_traj.append(nav.position_ned_m.copy())
-            times.append(ctx.time_s)
-            clear = sim.clearance_m()
-            min_clear = min(min_clear, clear)
-            if traj_w is not None and steps % 10 == 0:
-                traj_w.write({"time_s": ctx.time_s, "position_ned_m": pos, "nav_position_ned_m": nav.position_ned_m,
-                              "yaw_rad": float(sim.vehicle.eta[5]), "nav_yaw_rad": nav.yaw_rad,
-                              "clearance_m": clear, "task": ctx.task})
-            for e in r.events:
-                log.event(ctx.time_s, "sim_" + str(e.kind), message=e.message, data=e.data)
-                if e.kind is SimEventKind.COLLISION:
-                    collisions += 1
-            if r.terminated:
-                kinds = [str(e.kind) for e in r.events]
-                outcome = "collision" if collisions else "aborted"
-                reason = f"simulator ended the episode: {', '.join(kinds) or 'terminated'}"
-                break
+        while mission.step():
             if progress is not None and time.perf_counter() - last_progress >= 1.0:
                 last_progress = time.perf_counter()
                 progress({"time_s": ctx.time_s, "distance_to_go_m": ctx.distance_to_go_m(), "task": ctx.task,
                           "replans": ctx.replans, "pipeline": cfg.pipeline})
     finally:
-        if traj_w is not None:
-            traj_w.close()
-
-    # ---------------------------------------------------------------- evaluation (ground truth)
-    true_final = sim.vehicle.eta[:3].copy()
-    exit_true = world.exit_ned_m
-    final_dist = float(np.hypot(*(true_final[:2] - np.asarray(exit_true)[:2]))) if exit_true is not None else math.nan
-    goal_dist = float(np.hypot(*(true_final[:2] - target))) if target is not None else math.nan
-    if collisions:
-        outcome = "collision"
-        reason = reason or "the vehicle hit the seabed or a wall"
-    elif outcome is None:
-        o = ctx.outcome
-        if o == "arrived" or (o == "completed" and target is not None):
-            if goal_dist <= cfg.success_radius_m:
-                outcome, reason = "success", None
-            else:
-                outcome = "aborted"
-                reason = (f"the {'plan' if o == 'completed' else 'vehicle'} ended {goal_dist:.0f} m from the goal "
-                          f"(success radius {cfg.success_radius_m:g} m)")
-        elif o == "completed":
-            outcome, reason = "success", None
-        else:
-            outcome, reason = (o or "aborted"), ctx.reason
-    tt = np.asarray(true_traj)
-    nt = np.asarray(nav_traj)
-    length = float(np.linalg.norm(np.diff(tt[:, :2], axis=0), axis=1).sum()) if len(tt) > 1 else 0.0
-    summary = base | {
-        "outcome": outcome,
-        "success": outcome == "success",
-        "planning_time_s": float(ctx.planning_time_s),
-        "sim_time_s": float(ctx.time_s),
-        "mission_time_s": float(ctx.time_s),
-        "wall_time_s": time.perf_counter() - wall0,
-        "path_length_m": length,
-        "replans": int(ctx.replans),
-        "task_replans": int(ctx.task_replans),
-        "plans": int(ctx.plans),
-        "collisions": int(collisions),
-        "reason": reason,
-        "question": ctx.question,
-        "goal_kind": "goal",
-        "final_distance_to_goal_m": goal_dist,
-        "final_distance_to_exit_m": final_dist,
-        "navigation_error_m": float(np.hypot(*(nt[-1, :2] - tt[-1, :2]))),
-        "min_clearance_m": float(min_clear),
-        "known_fraction": float(mapper.grid.known_fraction()),
-    }
-    log.write(ctx.time_s, "outcome", str(outcome), reason=reason, success=summary["success"])
-    log.close()
-    result = MissionResult(summary, tt, nt, np.asarray(times), mapper.grid, ctx.planned_paths, log.records,
-                           frames, goal_json, run_dir)
-    if run_dir is not None:
-        write_json(run_dir / "summary.json", summary)
-    return result
+        if mission.running:
+            mission.stop("interrupted")
+    return mission.finish()

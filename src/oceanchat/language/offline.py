@@ -889,7 +889,8 @@ def _disambiguate(cands: list[Landmark], toks: Sequence[Tok], ctx: _Ctx) -> Land
                 return ordered[k - 1] if k > 0 else ordered[-1]
     if len(pool) == 1:
         return pool[0]
-    options = "; ".join(f"{lm.id} ({_describe(lm, ctx.scene)})" for lm in pool)
+    # listed in id order, the order "the first / second one" counts in
+    options = "; ".join(f"{lm.id} ({_describe(lm, ctx.scene)})" for lm in sorted(pool, key=lambda lm: lm.id))
     noun = next((w for w in words if w in lx.OBJECT_NOUNS), "object")
     raise _Clarify(f"There are {len(pool)} matches for '{noun}': {options}. Which one do you mean?")
 

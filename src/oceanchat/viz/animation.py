@@ -100,7 +100,8 @@ def _resize_nearest(img: np.ndarray, h: int, w: int) -> np.ndarray:
     return img[ii][:, jj]
 
 
-def _depth_rgb(depth_m: np.ndarray, max_m: float = 50.0) -> np.ndarray:
+def depth_colour_image(depth_m: np.ndarray, max_m: float = 50.0) -> np.ndarray:
+    """A depth image (m; negative = no return) as RGB uint8: near is bright, far dark (viridis)."""
     from matplotlib import colormaps
 
     d = np.asarray(depth_m, dtype=float)
@@ -150,7 +151,7 @@ def compose_frame(frame: Any, rgb: np.ndarray | None, panel_px: int = 200) -> np
     """One animation image: [agent-view RGB | depth map | belief map with beams], (H, 3W, 3) uint8."""
     h = int(panel_px * 3 / 4)
     rgb_p = _resize_nearest(rgb, h, panel_px) if rgb is not None else np.zeros((h, panel_px, 3), np.uint8)
-    dep_p = _resize_nearest(_depth_rgb(frame.depth_m), h, panel_px)
+    dep_p = _resize_nearest(depth_colour_image(frame.depth_m), h, panel_px)
     top = np.zeros((panel_px, 2 * panel_px, 3), dtype=np.uint8)
     top[:h, :panel_px] = rgb_p
     top[:h, panel_px:] = dep_p

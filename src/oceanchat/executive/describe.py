@@ -1,0 +1,119 @@
+"""Goals, plans and tasks in plain words, for an operator who does not read JSON.
+
+:func:`describe_goal` says what the vehicle understood; :func:`plan_preview` says how the selected
+pipeline will go about it (before anything moves); :func:`task_label` turns one HTN action
+(``turn_left(p3)``) into words.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from oceanchat.core.frames import FloatArray
+
+_ACTION_WORDS = {
+    "perception": "look around with the range finders and cameras",
+    "turn_left": "turn left (the motion planner picks the angle)",
+    "turn_right": "turn right (the motion planner picks the angle)",
+    "move_forward": "move forward (the motion planner picks the distance)",
+    "check": "check the way is clear and the vehicle on track",
+}
+
+
+def _task_words(t: Any) -> str:
+    a = t.action
+    if a == "transit_canyon":
+        return f"transit the canyon{f' {t.region_id}' if getattr(t, 'region_id', None) else ''} to its exit"
+    if a == "go_to_landmark":
+        return f"go to {t.landmark_id}"
+    if a == "go_to_position":
+        p = t.position_ned_m
+        return f"go to {p[0]:.0f} m north, {p[1]:.0f} m east"
+    if a in ("turn_left", "turn_right"):
+        return f"turn {'left' if a == 'turn_left' else 'right'} {t.angle_deg:g} degrees"
+    if a == "move_forward":
+        return f"move forward {t.distance_m:g} m" if t.distance_m is not None else "move forward"
+    if a == "change_depth":
+        return f"change depth to {t.depth_m:g} m"
+    if a == "inspect_object":
+        return f"inspect {getattr(t, 'landmark_id', 'the object')}"
+    return a.replace("_", " ")
+
+
+def describe_goal(goal: Any) -> str:
+    """One or two sentences: what the interpreted goal asks for, and its constraints."""
+    kind = goal.kind.value
+    if kind == "clarification":
+        return f"I need to know more: {goal.question}"
+    if kind == "refusal":
+        return f"I will not do that: {goal.reason}"
+    parts = [_task_words(t) for t in goal.tasks]
+    text = "I will " + (", then ".join(parts) if parts else "hold position")
+    c = goal.constraints
+    limits = []
+    if c.max_depth_m is not None:
+        limits.append(f"no deeper than {c.max_depth_m:g} m")
+    if c.speed_m_s is not None:
+        limits.append(f"at {c.speed_m_s:g} m/s")
+    if c.min_altitude_m is not None:
+        limits.append(f"at least {c.min_altitude_m:g} m above the seabed")
+    if c.no_go_ids:
+        limits.append("keeping away from " + ", ".join(c.no_go_ids))
+    if limits:
+        text += " (" + ", ".join(limits) + ")"
+    return text + "."
+
+
+def task_label(action: Any) -> str:
+    """An HTN action (``name`` + ``args``, or its string form) in words, e.g. ``turn_left(p3)`` ->
+    "leg 4: turn left ..."; anything else comes back as it is."""
+    if isinstance(action, str):
+        name, _, rest = action.partition("(")
+        args: tuple[Any, ...] = tuple(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
+    else:
+        name, args = getattr(action, "name", str(action)), tuple(getattr(action, "args", ()))
+    leg = ""
+    if args and isinstance(args[0], str) and args[0][:1] == "p" and args[0][1:].isdigit():
+        leg = f"leg {int(args[0][1:]) + 1}: "
+    if name not in _ACTION_WORDS:
+        return str(action)
+    return leg + _ACTION_WORDS[name]
+
+
+def plan_preview(pipeline: str, goal: Any, start_ne_m: FloatArray, heading_rad: float,
+                 target_ne_m: FloatArray | None, leg_m: float = 40.0, max_items: int = 12) -> list[str]:
+    """How ``pipeline`` will fly ``goal``, in words, before anything moves."""
+    import numpy as np
+
+    from oceanchat.executive.pipelines import actions_from_goal_tasks, compose_straight_line
+
+    explicit = actions_from_goal_tasks(list(goal.tasks)) if goal.kind.value == "goal" else None
+    if explicit is not None and target_ne_m is None:
+        return [a.label for a in explicit][:max_items] or ["nothing to fly"]
+    if target_ne_m is None:
+        return ["nothing to fly"]
+    dist = float(np.hypot(*(np.asarray(target_ne_m) - np.asarray(start_ne_m)[:2])))
+    if pipeline == "llm":
+        acts = compose_straight_line(start_ne_m, heading_rad, target_ne_m)
+        out = [a.label for a in acts]
+        if len(out) > max_items:
+            out = [*out[: max_items - 1], f"... {len(out) - max_items + 1} more"]
+        return ["fly the whole sequence as composed, without replanning:", *out]
+    if pipeline == "lm":
+        return [
+            f"plan one long path to the goal ({dist:.0f} m away) with A*, unknown water counted free",
+            f"fly it, checking the range finders every {leg_m:g} m",
+            "replan from scratch when a check fails or a new obstacle lies on the path",
+        ]
+    from oceanchat.tasks import canyon_transit_problem, plan
+
+    legs = max(1, math.ceil(1.5 * dist / leg_m))
+    res = plan(canyon_transit_problem(min(legs, 2)))
+    out = [task_label(a) for a in res.plan]
+    return [
+        f"about {math.ceil(dist / leg_m)} legs of {leg_m:g} m over {dist:.0f} m, each planned on what the "
+        f"sensors have seen:",
+        *out,
+        "... and so on until the goal; a failed check or a new obstacle replans the leg",
+    ]

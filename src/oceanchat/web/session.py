@@ -1,0 +1,496 @@
+"""One browser session: its own world and mission, run in a worker thread off the event loop.
+
+The worker steps the :class:`~oceanchat.executive.mission.Mission` (paced to the chosen speed, or as
+fast as the machine goes), keeps the latest telemetry snapshot and posts events, task lists, belief
+maps, camera pictures and the outcome to an outbox. The event loop sends the outbox as it fills and a
+telemetry message at a steady rate (``telemetry_hz``), whatever the simulation speed. The operator's
+messages are validated (:mod:`oceanchat.web.protocol`) and rate-limited; a bad one gets an ``error``
+reply and the session goes on.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import math
+import threading
+import time
+import uuid
+from collections import deque
+from collections.abc import Awaitable, Callable
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from oceanchat.core.errors import OceanChatError
+from oceanchat.web import protocol as P
+
+Send = Callable[[dict[str, Any]], Awaitable[None]]
+
+#: log records the page is sent (the rest stay in the run folder)
+_QUIET_KINDS = frozenset({"task"})
+_TRAIL_PERIOD_S = 0.5  # simulated seconds between trail points
+
+
+def _jsonable(o: Any) -> Any:
+    import numpy as np
+
+    if isinstance(o, dict):
+        return {str(k): _jsonable(v) for k, v in o.items()}
+    if isinstance(o, list | tuple):
+        return [_jsonable(v) for v in o]
+    if isinstance(o, np.ndarray):
+        return _jsonable(o.tolist())
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    return o
+
+
+class RateLimiter:
+    """Token bucket: ``rate`` messages a second, bursts of ``burst``."""
+
+    def __init__(self, rate: float, burst: float) -> None:
+        self.rate, self.burst = float(rate), float(burst)
+        self.tokens = float(burst)
+        self.t = time.monotonic()
+
+    def allow(self) -> bool:
+        now = time.monotonic()
+        self.tokens = min(self.burst, self.tokens + (now - self.t) * self.rate)
+        self.t = now
+        if self.tokens >= 1.0:
+            self.tokens -= 1.0
+            return True
+        return False
+
+
+class WebSession:
+    """State of one WebSocket session. ``handle(text)`` takes one frame from the page; ``run()`` sends
+    the outbox and the steady telemetry until ``close()``."""
+
+    def __init__(self, send: Send, runs_dir: Path, telemetry_hz: float = 10.0,
+                 scenarios: list[dict[str, Any]] | None = None) -> None:
+        self.id = uuid.uuid4().hex[:12]
+        self._send = send
+        self.runs_dir = Path(runs_dir)
+        self.telemetry_hz = float(telemetry_hz)
+        self.scenarios = scenarios or []
+        self.loop: asyncio.AbstractEventLoop | None = None
+        self.outbox: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=2_000)
+        self.limiter = RateLimiter(P.MAX_MESSAGES_PER_S, 2 * P.MAX_MESSAGES_PER_S)
+        self.mission: Any = None  # the interpreted (pending) or running mission
+        self.pending: P.Start | None = None  # the start request whose goal awaits confirm / an answer
+        self.state = "idle"  # idle | interpreting | question | confirm | running | replay
+        self.speed = 0.0
+        self._worker: threading.Thread | None = None
+        self._stop = threading.Event()
+        self._lock = threading.Lock()
+        self._latest: dict[str, Any] | None = None
+        self._latest_seq = 0
+        self._sent_seq = 0
+        self._trail: list[list[float]] = []
+        self._plan_id_sent = -1
+        self._closed = False
+
+    # ---------------------------------------------------------------- sending
+    def post(self, msg: dict[str, Any]) -> None:
+        """Queue ``msg`` for the page; safe from any thread. Drops the message if the page is too slow."""
+        if self.loop is None or self._closed:
+            return
+
+        def put() -> None:
+            if not self.outbox.full():
+                self.outbox.put_nowait(msg)
+
+        if self._on_loop():
+            put()
+        else:
+            self.loop.call_soon_threadsafe(put)
+
+    def _on_loop(self) -> bool:
+        try:
+            return asyncio.get_running_loop() is self.loop
+        except RuntimeError:
+            return False
+
+    async def run(self) -> None:
+        """Send the outbox as it fills and telemetry at ``telemetry_hz`` (until cancelled)."""
+        self.loop = asyncio.get_running_loop()
+        period = 1.0 / self.telemetry_hz
+        ticker = asyncio.create_task(self._tick(period))
+        try:
+            while True:
+                msg = await self.outbox.get()
+                await self._send(_jsonable(msg))
+        finally:
+            ticker.cancel()
+
+    async def _tick(self, period: float) -> None:
+        next_t = time.monotonic()
+        while True:
+            next_t += period
+            await asyncio.sleep(max(0.0, next_t - time.monotonic()))
+            msg = self._telemetry_message()
+            if msg is not None and not self.outbox.full():
+                self.outbox.put_nowait(msg)
+
+    def _telemetry_message(self) -> dict[str, Any] | None:
+        with self._lock:
+            if self._latest is None or self._latest_seq == self._sent_seq:
+                return None
+            self._sent_seq = self._latest_seq
+            msg = dict(self._latest)
+            msg["trail_ne_m"] = self._trail
+            self._trail = []
+        if msg.get("plan_id") == self._plan_id_sent:
+            msg.pop("planned_path_ne_m", None)
+        else:
+            self._plan_id_sent = int(msg.get("plan_id", -1))
+        return msg
+
+    def hello(self) -> dict[str, Any]:
+        from oceanchat.executive.mission import BACKENDS
+        from oceanchat.executive.pipelines import PIPELINES
+
+        return {
+            "type": "hello", "session_id": self.id, "scenarios": self.scenarios, "pipelines": list(PIPELINES),
+            "backends": [b for b in BACKENDS if b != "replay"], "runs": list_runs(self.runs_dir),
+            "telemetry_hz": self.telemetry_hz,
+            "limits": {"max_message_bytes": P.MAX_MESSAGE_BYTES, "max_messages_per_s": P.MAX_MESSAGES_PER_S},
+        }
+
+    # ---------------------------------------------------------------- receiving
+    async def handle(self, text: str) -> None:
+        """One frame from the page: validate, then act; every problem is an ``error`` reply."""
+        if len(text.encode("utf-8", "replace")) > P.MAX_MESSAGE_BYTES:
+            self.post({"type": "error", "message": f"message too long (over {P.MAX_MESSAGE_BYTES} bytes): "
+                                                   "send one short JSON object"})
+            return
+        if not self.limiter.allow():
+            self.post({"type": "error", "message": f"too many messages (limit {P.MAX_MESSAGES_PER_S:g} a second): "
+                                                   "this one was dropped"})
+            return
+        try:
+            msg = P.CLIENT_MESSAGE.validate_json(text)
+        except ValidationError as exc:
+            self.post({"type": "error", "message": _validation_message(exc, text)})
+            return
+        try:
+            await self._dispatch(msg)
+        except OceanChatError as exc:
+            self.post({"type": "error", "message": str(exc)})
+
+    async def _dispatch(self, msg: Any) -> None:
+        if isinstance(msg, P.Ping):
+            self.post({"type": "pong"})
+        elif isinstance(msg, P.Start):
+            if self.state in ("running", "replay"):
+                self.post({"type": "error", "message": "a mission is running: stop it first"})
+                return
+            known = {sc["id"] for sc in self.scenarios}
+            if known and msg.scenario not in known:
+                self.post({"type": "error", "message": f"unknown scenario {msg.scenario!r}: pick one of "
+                                                       + ", ".join(sorted(known))})
+                return
+            self.pending = msg
+            self.speed = msg.speed
+            await self._interpret(msg.command, fresh=True)
+        elif isinstance(msg, P.Answer):
+            if self.state != "question" or self.pending is None or self.mission is None:
+                self.post({"type": "error", "message": "there is no question to answer: send a command"})
+                return
+            # the answer completes the command ("go to the reef" + "the northern one")
+            await self._interpret(f"{self.mission.command} {msg.text}", fresh=False)
+        elif isinstance(msg, P.Confirm):
+            if self.state != "confirm":
+                self.post({"type": "error", "message": "nothing to confirm: send a command first"})
+                return
+            self._start_mission()
+        elif isinstance(msg, P.Cancel):
+            if self.state not in ("confirm", "question"):
+                self.post({"type": "error", "message": "nothing to cancel"})
+                return
+            self.mission, self.pending, self.state = None, None, "idle"
+            self.post({"type": "mission", "state": "cancelled", "run": None, "replay": False})
+        elif isinstance(msg, P.Stop):
+            if self.state not in ("running", "replay"):
+                self.post({"type": "error", "message": "nothing is running"})
+                return
+            self._stop.set()
+        elif isinstance(msg, P.Speed):
+            self.speed = msg.speed
+        elif isinstance(msg, P.Replay):
+            if self.state in ("running", "replay"):
+                self.post({"type": "error", "message": "a mission is running: stop it first"})
+                return
+            self._start_replay(msg.run)
+
+    async def _interpret(self, command: str, fresh: bool) -> None:
+        """Build the world (fresh) and interpret ``command`` in a thread; reply with the outcome."""
+        from oceanchat.executive.mission import Mission, MissionConfig
+
+        req = self.pending
+        assert req is not None
+        self.state = "interpreting"
+
+        def work() -> tuple[Any, Any]:
+            if fresh or self.mission is None:
+                cfg = MissionConfig(scenario=req.scenario, seed=req.seed, pipeline=req.pipeline,
+                                    backend=req.backend, command=command)
+                mission = Mission(cfg)
+                new_world = True
+            else:
+                mission, new_world = self.mission, False
+            return mission, (mission.interpret(command), new_world)
+
+        try:
+            mission, (ires, new_world) = await asyncio.to_thread(work)
+        except OceanChatError:
+            self.state = "idle"
+            raise
+        self.mission = mission
+        if new_world:
+            from oceanchat.web.views import world_message
+
+            self.post(await asyncio.to_thread(world_message, mission.sim, mission.scene))
+            self._publish_idle_telemetry(mission)
+        goal = ires.goal
+        if goal is None:
+            self.state = "idle"
+            self.post({"type": "refusal", "reason": "I could not understand that: " + "; ".join(ires.errors)})
+            return
+        kind = goal.kind.value
+        if kind == "clarification":
+            self.state = "question"
+            self.post({"type": "question", "question": goal.question})
+            return
+        if kind == "refusal":
+            self.state = "idle"
+            self.post({"type": "refusal", "reason": goal.reason})
+            return
+        from oceanchat.executive.describe import describe_goal, plan_preview
+
+        mode, target, why_not = mission.target()
+        if mode == "none":
+            self.state = "idle"
+            self.post({"type": "refusal", "reason": f"I understood the goal but cannot fly it: {why_not}"})
+            return
+        scene = mission.scene
+        tasks = plan_preview(req.pipeline, goal, scene.position_ned_m[:2], float(scene.heading_rad), target)
+        self.state = "confirm"
+        self.post({"type": "interpretation", "command": mission.command, "goal": mission.goal_json,
+                   "summary": describe_goal(goal), "tasks": tasks, "pipeline": req.pipeline,
+                   "backend": req.backend})
+
+    def _publish_idle_telemetry(self, mission: Any) -> None:
+        snap = mission.telemetry()
+        snap.update({"type": "telemetry", "beams": [], "plan_id": -1})
+        with self._lock:
+            self._latest, self._latest_seq = snap, self._latest_seq + 1
+
+    # ---------------------------------------------------------------- the mission worker
+    def _start_mission(self) -> None:
+        from oceanchat.sim.recording import new_run_dir
+
+        mission, req = self.mission, self.pending
+        assert mission is not None and req is not None
+        run_dir = new_run_dir(self.runs_dir, f"web-{req.scenario}-s{req.seed}-{req.pipeline}")
+        self.state = "running"
+        self._stop.clear()
+        self._worker = threading.Thread(target=self._fly, args=(mission, run_dir), daemon=True,
+                                        name=f"oceanchat-mission-{self.id}")
+        self._worker.start()
+
+    def _fly(self, mission: Any, run_dir: Path) -> None:
+        from oceanchat.web.views import belief_message, camera_message
+
+        try:
+            mission.log.listeners.append(self._on_record)
+            early = mission.begin(run_dir=run_dir)
+            self.post({"type": "mission", "state": "running", "run": run_dir.name, "replay": False})
+            if early is None:
+                ctx = mission.ctx
+                wall0, sim0 = time.perf_counter(), ctx.time_s
+                last_snap = last_belief = last_camera = -math.inf
+                next_trail_s = 0.0
+                last_tasks: Any = None
+                speed_seen = self.speed
+                while not self._stop.is_set() and mission.step():
+                    now = time.perf_counter()
+                    if ctx.time_s >= next_trail_s:
+                        p = mission.sim.vehicle.eta
+                        with self._lock:
+                            self._trail.append([round(float(p[0]), 2), round(float(p[1]), 2)])
+                        next_trail_s = ctx.time_s + _TRAIL_PERIOD_S
+                    if now - last_snap >= 0.5 / self.telemetry_hz:
+                        last_snap = now
+                        self._snapshot(mission)
+                    key = mission.task_key()
+                    if key != last_tasks:
+                        last_tasks = key
+                        self.post({"type": "tasks", **mission.task_view()})
+                    if now - last_belief >= 2.0:
+                        last_belief = now
+                        self.post(belief_message(ctx.mapper.grid))
+                    if now - last_camera >= 1.0:
+                        last_camera = now
+                        self.post(camera_message(mission.sim, ctx.observation))
+                    # pacing: simulated time runs at `speed` x wall time (0: as fast as possible)
+                    if self.speed != speed_seen:
+                        speed_seen, wall0, sim0 = self.speed, now, ctx.time_s
+                    if speed_seen > 0:
+                        ahead = (ctx.time_s - sim0) / speed_seen - (time.perf_counter() - wall0)
+                        if ahead > 0:
+                            self._stop.wait(min(ahead, 0.5))
+                if self._stop.is_set():
+                    mission.stop("stopped by the operator")
+                result = mission.finish()
+                self._snapshot(mission)
+                self.post({"type": "tasks", **mission.task_view()})
+                self.post(belief_message(ctx.mapper.grid))
+            else:
+                result = early
+            self.post({"type": "outcome", "summary": result.summary | {"run": run_dir.name}})
+        except Exception as exc:  # the session must live on; say what happened
+            self.post({"type": "error", "message": f"the mission stopped with an internal error: {exc!r}"})
+            if mission.running:
+                mission.stop(f"internal error: {exc!r}")
+            try:
+                self.post({"type": "outcome", "summary": mission.finish().summary | {"run": run_dir.name}})
+            except Exception:
+                pass
+        finally:
+            self.state = "idle"
+            self.mission, self.pending = None, None
+            self.post({"type": "mission", "state": "finished", "run": run_dir.name, "replay": False})
+
+    def _snapshot(self, mission: Any) -> None:
+        snap = mission.telemetry()
+        beams = mission.beams_ne()
+        snap["beams"] = [[round(float(x), 1) for x in b[:4]] + [int(b[4])] for b in beams]
+        paths = mission.ctx.planned_paths if mission.ctx is not None else []
+        snap["plan_id"] = len(paths) - 1
+        if paths:
+            snap["planned_path_ne_m"] = [[round(float(p[0]), 1), round(float(p[1]), 1)] for p in paths[-1]]
+        snap["type"] = "telemetry"
+        with self._lock:
+            self._latest, self._latest_seq = snap, self._latest_seq + 1
+
+    def _on_record(self, rec: dict[str, Any]) -> None:
+        if rec.get("category") == "outcome" or rec.get("kind") in _QUIET_KINDS:
+            return
+        data = {k: v for k, v in rec.items() if k not in ("time_s", "wall_s", "category", "kind")}
+        self.post({"type": "event", "time_s": rec.get("time_s", 0.0), "kind": rec.get("category"),
+                   "name": rec.get("kind"), "data": data})
+
+    # ---------------------------------------------------------------- replay
+    def _start_replay(self, run: str) -> None:
+        folder = (self.runs_dir / run).resolve()
+        if folder.parent != self.runs_dir.resolve() or not (folder / "summary.json").is_file():
+            self.post({"type": "error", "message": f"no finished run called {run!r}: pick one from the list"})
+            return
+        self.state = "replay"
+        self._stop.clear()
+        self._worker = threading.Thread(target=self._replay, args=(folder,), daemon=True,
+                                        name=f"oceanchat-replay-{self.id}")
+        self._worker.start()
+
+    def _replay(self, folder: Path) -> None:
+        from oceanchat.language import scene_from_world
+        from oceanchat.sim.simulator import Simulator
+        from oceanchat.web.views import world_message
+
+        try:
+            summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+            traj = _read_jsonl(folder / "trajectory.jsonl")
+            events = _read_jsonl(folder / "events.jsonl")
+            sim = Simulator(summary["scenario"], int(summary["seed"]))
+            self.post(world_message(sim, scene_from_world(sim.world, sim.params)))
+            self.post({"type": "mission", "state": "running", "run": folder.name, "replay": True})
+            ev = deque(e for e in events if e.get("category") != "outcome")
+            wall0 = time.perf_counter()
+            last_t = 0.0
+            done: list[str] = []
+            for rec in traj:
+                if self._stop.is_set():
+                    break
+                t = float(rec.get("time_s", 0.0))
+                speed = self.speed if self.speed > 0 else 50.0
+                delay = (t - last_t) / speed
+                if delay > 0:
+                    self._stop.wait(min(delay, 1.0))
+                last_t = t
+                while ev and float(ev[0].get("time_s", 0.0)) <= t:
+                    self._on_record(ev.popleft())
+                p, q = rec.get("position_ned_m", [0, 0, 0]), rec.get("nav_position_ned_m", [0, 0, 0])
+                task = str(rec.get("task", ""))
+                if not done or done[-1] != task:
+                    done.append(task)
+                    self.post({"type": "tasks", "items": [{"label": x, "status": "done"} for x in done[-5:-1]]
+                               + [{"label": task, "status": "active"}], "done_count": len(done) - 1,
+                               "pending_count": 0})
+                yaw = float(rec.get("nav_yaw_rad", rec.get("yaw_rad", 0.0)))
+                snap = {"type": "telemetry", "time_s": t, "position_ned_m": q, "true_position_ned_m": p,
+                        "yaw_rad": yaw, "heading_deg": math.degrees(yaw) % 360.0, "depth_m": float(q[2]),
+                        "altitude_m": None, "speed_m_s": None, "current_ne_m_s": None, "distance_to_go_m": None,
+                        "task": task, "replans": None, "beams": [], "plan_id": -1}
+                with self._lock:
+                    self._trail.append([round(float(p[0]), 2), round(float(p[1]), 2)])
+                    self._latest, self._latest_seq = snap, self._latest_seq + 1
+            self.post({"type": "outcome", "summary": summary | {"run": folder.name, "replayed": True,
+                                                                "replay_wall_s": time.perf_counter() - wall0}})
+        except (OSError, ValueError, KeyError, OceanChatError) as exc:
+            self.post({"type": "error", "message": f"cannot replay {folder.name}: {exc}"})
+        finally:
+            self.state = "idle"
+            self.post({"type": "mission", "state": "finished", "run": folder.name, "replay": True})
+
+    # ---------------------------------------------------------------- end
+    def close(self) -> None:
+        """Stop the worker (the mission is evaluated and its run folder completed)."""
+        self._closed = True
+        self._stop.set()
+        w = self._worker
+        if w is not None and w.is_alive():
+            w.join(timeout=10.0)
+
+
+def _read_jsonl(path: Path) -> list[dict[str, Any]]:
+    out: list[dict[str, Any]] = []
+    if not path.is_file():
+        return out
+    for line in path.read_text(encoding="utf-8").splitlines():
+        line = line.strip()
+        if line:
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError:
+                break  # a run cut off mid-line: keep what is whole
+    return out
+
+
+def list_runs(runs_dir: Path, limit: int = 50) -> list[str]:
+    """Finished run folders under ``runs_dir`` (newest first) that can be replayed."""
+    if not runs_dir.is_dir():
+        return []
+    runs = [p for p in runs_dir.iterdir() if (p / "summary.json").is_file() and (p / "trajectory.jsonl").is_file()]
+    runs.sort(key=lambda p: p.name, reverse=True)
+    return [p.name for p in runs[:limit]]
+
+
+def _validation_message(exc: ValidationError, text: str) -> str:
+    try:
+        obj = json.loads(text)
+    except json.JSONDecodeError:
+        return "not JSON: send one JSON object such as {\"type\": \"start\", \"command\": \"...\"}"
+    if not isinstance(obj, dict) or "type" not in obj:
+        return "a message is a JSON object with a \"type\" (start, answer, confirm, cancel, stop, speed, replay, ping)"
+    errs = exc.errors()
+    parts = []
+    for e in errs[:3]:
+        loc = ".".join(str(x) for x in e.get("loc", ())[1:]) or str(obj.get("type"))
+        parts.append(f"{loc}: {e.get('msg')}")
+    return f"bad {obj.get('type')!r} message: " + "; ".join(parts)
