@@ -1,0 +1,43 @@
+"""Goals, plans and tasks in plain words."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from oceanchat.executive.describe import describe_goal, plan_preview, task_label
+from oceanchat.language import Goal
+
+
+def _goal(tasks: list[dict], **constraints: float) -> Goal:
+    end = ({"kind": "canyon_exit", "region_id": "canyon"} if tasks[0]["action"] == "transit_canyon"
+           else {"kind": "after_tasks"})
+    return Goal.model_validate({"kind": "goal", "tasks": tasks, "end_state": end, "constraints": constraints})
+
+
+def test_goals_in_words() -> None:
+    g = _goal([{"action": "transit_canyon", "region_id": "canyon"}], max_depth_m=60.0, speed_m_s=1.2)
+    text = describe_goal(g)
+    assert "transit the canyon" in text and "60 m" in text and "1.2 m/s" in text
+    assert describe_goal(Goal.clarification("Which reef?")).endswith("Which reef?")
+    g2 = _goal([{"action": "turn_left", "angle_deg": 30.0}, {"action": "move_forward", "distance_m": 20.0}])
+    assert describe_goal(g2) == "I will turn left 30 degrees, then move forward 20 m."
+
+
+def test_task_labels() -> None:
+    assert task_label("turn_left(p3)").startswith("leg 4: turn left")
+    assert task_label("check(p0)").startswith("leg 1: check")
+    assert task_label("move_forward (long-horizon plan)") == "move_forward (long-horizon plan)"
+
+
+def test_plan_previews_differ_by_pipeline() -> None:
+    g = _goal([{"action": "transit_canyon", "region_id": "canyon"}])
+    start, target = np.array([0.0, 0.0]), np.array([2000.0, 0.0])
+    ltm = plan_preview("ltm", g, start, 0.0, target)
+    assert "50 legs" in ltm[0] and any("turn left" in t for t in ltm) and any("check" in t for t in ltm)
+    llm = plan_preview("llm", g, start, 0.0, target)
+    assert "without replanning" in llm[0] and any("move_forward(100.0 m)" in t for t in llm)
+    assert len(llm) <= 13
+    lm = plan_preview("lm", g, start, 0.0, target)
+    assert "A*" in lm[0] and "2000 m" in lm[0]
+    explicit = _goal([{"action": "turn_right", "angle_deg": 90.0}])
+    assert plan_preview("ltm", explicit, start, 0.0, None) == ["turn_right(90 deg)"]

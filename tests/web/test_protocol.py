@@ -1,0 +1,76 @@
+"""The WebSocket protocol parser: every frame is either a valid message or a clear error."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from pydantic import ValidationError
+
+from oceanchat.web import protocol as P
+from oceanchat.web.session import RateLimiter, _validation_message
+from oceanchat.web.views import auto_exposure, belief_message
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=20),
+    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=8), children, max_size=4),
+    max_leaves=20,
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(json_values.map(json.dumps), st.text(max_size=200),
+                 st.fixed_dictionaries({"type": st.sampled_from(["start", "answer", "confirm", "stop", "speed",
+                                                                 "replay", "ping", "cancel"])},
+                                       optional={"command": json_values, "text": json_values, "seed": json_values,
+                                                 "speed": json_values, "run": json_values,
+                                                 "scenario": json_values}).map(json.dumps)))
+def test_any_frame_parses_or_gets_a_message(frame: str) -> None:
+    try:
+        msg = P.CLIENT_MESSAGE.validate_json(frame)
+    except ValidationError as exc:
+        text = _validation_message(exc, frame)
+        assert isinstance(text, str) and text
+    else:
+        assert msg.type in ("start", "answer", "confirm", "cancel", "stop", "speed", "replay", "ping")
+
+
+def test_a_start_message_has_defaults_and_limits() -> None:
+    m = P.CLIENT_MESSAGE.validate_json('{"type": "start", "command": "navigate through the canyon"}')
+    assert isinstance(m, P.Start) and m.scenario == "canyon-v0" and m.pipeline == "ltm" and m.speed == 0.0
+    for bad in ('{"type": "start", "command": ""}', '{"type": "start", "command": "go", "speed": -1}',
+                '{"type": "start", "command": "go", "seed": "3"}',
+                '{"type": "replay", "run": "../secrets"}',
+                '{"type": "start", "command": "' + "x" * (P.MAX_COMMAND_CHARS + 1) + '"}'):
+        with pytest.raises(ValidationError):
+            P.CLIENT_MESSAGE.validate_json(bad)
+
+
+def test_the_rate_limiter_lets_a_burst_through_then_refuses() -> None:
+    r = RateLimiter(rate=1e-6, burst=5)
+    assert [r.allow() for _ in range(7)] == [True] * 5 + [False, False]
+
+
+def test_belief_pooling_keeps_occupied_cells_visible() -> None:
+    from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
+
+    g = OccupancyGrid(GridSpec(origin_ne_m=(0.0, 0.0), shape=(1000, 600), resolution_m=2.0))
+    g.log_odds[500, 300] = 10.0  # one occupied cell
+    g.log_odds[10:20, 10:20] = -10.0  # a free patch
+    m = belief_message(g)
+    nx, ny = m["shape"]
+    assert nx * ny <= 150_000 and m["resolution_m"] > 2.0
+    import base64
+
+    states = np.frombuffer(base64.b64decode(m["states_b64"]), dtype=np.int8).reshape(nx, ny)
+    assert (states == 1).sum() == 1 and (states == 0).sum() >= 1 and (states == -1).sum() > 0.9 * nx * ny
+
+
+def test_auto_exposure_brightens_a_dark_picture() -> None:
+    dark = np.full((30, 40, 3), 0.02)
+    dark[5, 5] = 0.05
+    out = auto_exposure(dark)
+    assert out.dtype == np.uint8 and out.max() == 255 and out.mean() > 100
