@@ -1,0 +1,197 @@
+// The chat panel: the message log, the command input, the interpretation box and the
+// confirm / cancel / stop buttons.
+//
+// What the input sends depends on what is pending (app.state.pending):
+//   null             -> `start` {command, scenario, seed, pipeline, backend, speed} (from the pickers)
+//   "question"       -> `answer` {text}
+//   "interpretation" -> "yes"/"go"/"ok" confirms, "no"/"cancel" cancels, anything else is a new
+//                       command (`start`), which replaces the interpretation.
+
+import { byId, el } from "./format.js";
+
+const MAX_CHAT = 400;
+const YES = /^(y|yes|ok|okay|go|go ahead|confirm|do it|sure)[.!]*$/i;
+const NO = /^(n|no|cancel|stop|abort|never mind|nevermind)[.!]*$/i;
+const PLACEHOLDER_COMMAND = "Tell the vehicle what to do, e.g. transit the canyon";
+const PLACEHOLDER_ANSWER = "Your answer...";
+const PLACEHOLDER_CONFIRM = "Type yes to go ahead, no to cancel, or a new command";
+
+export function createChat(app, pickers) {
+  const log = byId("chat-log");
+  const input = byId("command-input");
+  const sendBtn = byId("send-btn");
+  const confirmBtn = byId("confirm-btn");
+  const cancelBtn = byId("cancel-btn");
+  const stopBtn = byId("stop-btn");
+  const interp = byId("interpretation");
+  const form = byId("command-form");
+  const state = app.state;
+
+  /** Append a message to the chat log; `kind` is user | bot | question | error | note. */
+  function add(kind, text, extra) {
+    const div = el("div", `msg ${kind}`);
+    if (text) div.appendChild(el("div", "msg-text", text));
+    if (extra) div.appendChild(extra);
+    log.appendChild(div);
+    while (log.childElementCount > MAX_CHAT) log.removeChild(log.firstChild);
+    log.scrollTop = log.scrollHeight;
+    return div;
+  }
+
+  function taskList(tasks) {
+    const ol = el("ol", "plan-tasks");
+    for (const t of tasks || []) ol.appendChild(el("li", null, String(t)));
+    return ol;
+  }
+
+  function setMode() {
+    const mode = state.pending === "question" ? "answer" : state.pending === "interpretation" ? "confirm" : "command";
+    input.dataset.mode = mode;
+    form.dataset.mode = mode;
+    input.placeholder = mode === "answer" ? PLACEHOLDER_ANSWER : mode === "confirm" ? PLACEHOLDER_CONFIRM : PLACEHOLDER_COMMAND;
+  }
+
+  function hideInterpretation() {
+    interp.hidden = true;
+    interp.textContent = "";
+    interp.classList.add("empty");
+  }
+
+  function clearPending() {
+    state.pending = null;
+    state.question = null;
+    hideInterpretation();
+    setMode();
+    app.updateControls();
+  }
+
+  function startMission(command) {
+    const fields = pickers.startFields();
+    if (app.send({ type: "start", command, ...fields })) {
+      state.pending = null;
+      state.interpretation = null;
+      hideInterpretation();
+      setMode();
+      state.lastStart = { command, ...fields };
+      app.updateControls();
+    }
+  }
+
+  function confirm() {
+    if (state.pending !== "interpretation") return;
+    if (app.send({ type: "confirm" })) {
+      add("user", "Go ahead.");
+      clearPending();
+    }
+  }
+
+  function cancel() {
+    if (state.pending !== "interpretation") return;
+    if (app.send({ type: "cancel" })) {
+      add("user", "Cancel.");
+      add("note", "Cancelled: nothing moves. Type a new command when you are ready.");
+      clearPending();
+    }
+  }
+
+  function submit() {
+    const text = input.value.trim();
+    if (!text) return;
+    if (!state.connected) {
+      add("error", "Not connected to the server yet; your message was not sent. Please wait a moment.");
+      return;
+    }
+    if (state.pending === "question") {
+      if (app.send({ type: "answer", text })) {
+        add("user", text);
+        input.value = "";
+        clearPending();
+      }
+      return;
+    }
+    if (state.pending === "interpretation") {
+      if (YES.test(text)) {
+        input.value = "";
+        confirm();
+        return;
+      }
+      if (NO.test(text)) {
+        input.value = "";
+        cancel();
+        return;
+      }
+    }
+    add("user", text);
+    input.value = "";
+    startMission(text);
+  }
+
+  input.addEventListener("keydown", (ev) => {
+    if (ev.key === "Enter" && !ev.isComposing) {
+      ev.preventDefault();
+      submit();
+    }
+  });
+  form.addEventListener("submit", (ev) => ev.preventDefault());
+  sendBtn.addEventListener("click", submit);
+  confirmBtn.addEventListener("click", confirm);
+  cancelBtn.addEventListener("click", cancel);
+  stopBtn.addEventListener("click", () => {
+    if (app.send({ type: "stop" })) add("user", "Stop!");
+  });
+  setMode();
+
+  return {
+    add,
+
+    /** `interpretation` {command, goal, summary, tasks, pipeline, backend} */
+    interpretation(m) {
+      state.pending = "interpretation";
+      state.interpretation = m;
+      const tasks = Array.isArray(m.tasks) ? m.tasks : [];
+      const body = el("div", "msg-plan");
+      if (tasks.length) {
+        body.appendChild(el("div", "plan-head", "The plan:"));
+        body.appendChild(taskList(tasks));
+      }
+      body.appendChild(el("div", "plan-hint", "Press Go ahead to fly it, or Cancel."));
+      add("bot interpretation", `I understood: ${m.summary || m.command || "(no summary)"}`, body);
+
+      interp.textContent = "";
+      interp.classList.remove("empty");
+      interp.appendChild(el("div", "interp-title", "Waiting for your go-ahead"));
+      interp.appendChild(el("div", "interp-summary", m.summary || ""));
+      if (tasks.length) interp.appendChild(taskList(tasks));
+      const meta = [m.pipeline && `planner: ${m.pipeline}`, m.backend && `language: ${m.backend}`].filter(Boolean).join(" · ");
+      if (meta) interp.appendChild(el("div", "interp-meta", meta));
+      interp.hidden = false;
+      setMode();
+      app.updateControls();
+    },
+
+    /** `question` {question}: the next thing typed is the answer. */
+    question(m) {
+      state.pending = "question";
+      state.question = m.question;
+      hideInterpretation();
+      add("question", m.question || "(a question without text)");
+      setMode();
+      app.updateControls();
+      input.focus();
+    },
+
+    /** `refusal` {reason} */
+    refusal(m) {
+      add("bot refusal", `I can't do that: ${m.reason || "no reason given"}`);
+      clearPending();
+    },
+
+    /** `error` {message}: shown; the session continues (pending state kept). */
+    error(m) {
+      add("error", m.message || "The server reported an error.");
+    },
+
+    clearPending,
+    setMode,
+  };
+}
