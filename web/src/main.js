@@ -179,7 +179,8 @@ const handlers = {
       // "finished" (or "cancelled", which the server sends after `cancel`)
       app.state.running = false;
       if (m.state === "finished") {
-        if (m.run && !m.replay) pickers.addRun(m.run);
+        if (Array.isArray(m.runs)) pickers.setRuns(m.runs);
+        else if (m.run && !m.replay) pickers.addRun(m.run);
         if (!app.state.outcome) outcome.running("Finished.");
       }
     }

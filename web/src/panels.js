@@ -94,6 +94,8 @@ export function createPickers() {
       if (Array.isArray(h.runs)) setRuns(h.runs);
     },
 
+    setRuns,
+
     /** Add a run (e.g. the one just finished) to the replay list if it is not there yet. */
     addRun(name) {
       if (!name) return;

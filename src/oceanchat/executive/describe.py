@@ -24,7 +24,8 @@ _ACTION_WORDS = {
 def _task_words(t: Any) -> str:
     a = t.action
     if a == "transit_canyon":
-        return f"transit the canyon{f' {t.region_id}' if getattr(t, 'region_id', None) else ''} to its exit"
+        rid = getattr(t, "region_id", None)
+        return f"transit the canyon{f' {rid}' if rid and rid != 'canyon' else ''} to its exit"
     if a == "go_to_landmark":
         return f"go to {t.landmark_id}"
     if a == "go_to_position":

@@ -20,7 +20,8 @@ Page -> server (:data:`ClientMessage`)
 Server -> page
     ``hello``          {session_id, scenarios: [{id, title, kind}], pipelines, backends, runs: [name],
                         telemetry_hz, limits: {max_message_bytes, max_messages_per_s}}
-    ``world``          {scenario, seed, origin_ne_m: [n0, e0], resolution_m, shape: [nx, ny],
+    ``world``          {scenario, seed, origin_ne_m: [n0, e0] (the first heightfield sample),
+                        resolution_m: [dn, de] (sample spacing), shape: [nx, ny],
                         depth_m: flat row-major list (index i*ny + j; i along north) of seabed depths,
                         landmarks: [{id, kind, label, position_ned_m, radius_m}], entry_ne_m, exit_ne_m,
                         start_ned_m, operating_depth_m, currents: [{position_ne_m, velocity_ne_m_s}]}
@@ -28,7 +29,8 @@ Server -> page
                         pipeline, backend}
     ``question``       {question}
     ``refusal``        {reason}
-    ``mission``        {state: "running" | "finished", run: name of the run folder, replay: bool}
+    ``mission``        {state: "running" | "finished" | "cancelled", run: name of the run folder (None
+                        when cancelled), replay: bool, runs: the replayable runs (with "finished")}
     ``telemetry``      sent at ``telemetry_hz`` whatever the simulation speed: {time_s,
                         position_ned_m (the vehicle's estimate), true_position_ned_m, yaw_rad,
                         heading_deg, depth_m, altitude_m, speed_m_s, current_ne_m_s,
@@ -37,8 +39,9 @@ Server -> page
                         plan_id, planned_path_ne_m (only when plan_id changed, else omitted)}
     ``tasks``          {items: [{label, status: "done" | "active" | "pending"}], done_count,
                         pending_count} (a window around the active task; sent when it changes)
-    ``belief``         {origin_ne_m, resolution_m, shape: [nx, ny], states_b64: base64 of int8 row-major
-                        (-1 unknown, 0 free, 1 occupied)} about every 2 s
+    ``belief``         {origin_ne_m (the corner of cell (0, 0)), resolution_m (one number: square
+                        cells), shape: [nx, ny], states_b64: base64 of int8 row-major (-1 unknown,
+                        0 free, 1 occupied), known_fraction} about every 2 s
     ``camera``         {time_s, rgb_png_b64, depth_png_b64} about once a second
     ``event``          {time_s, kind, name, data}: the executive's log (replans with their reason ...)
     ``outcome``        {summary}: the run's summary JSON (outcome, success, reason, replans ...)

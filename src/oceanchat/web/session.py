@@ -365,7 +365,8 @@ class WebSession:
         finally:
             self.state = "idle"
             self.mission, self.pending = None, None
-            self.post({"type": "mission", "state": "finished", "run": run_dir.name, "replay": False})
+            self.post({"type": "mission", "state": "finished", "run": run_dir.name, "replay": False,
+                       "runs": list_runs(self.runs_dir)})
 
     def _snapshot(self, mission: Any) -> None:
         snap = mission.telemetry()
@@ -399,6 +400,7 @@ class WebSession:
         self._worker.start()
 
     def _replay(self, folder: Path) -> None:
+        from oceanchat.executive.describe import task_label
         from oceanchat.language import scene_from_world
         from oceanchat.sim.simulator import Simulator
         from oceanchat.web.views import world_message
@@ -426,7 +428,7 @@ class WebSession:
                 while ev and float(ev[0].get("time_s", 0.0)) <= t:
                     self._on_record(ev.popleft())
                 p, q = rec.get("position_ned_m", [0, 0, 0]), rec.get("nav_position_ned_m", [0, 0, 0])
-                task = str(rec.get("task", ""))
+                task = task_label(str(rec.get("task", "")))
                 if not done or done[-1] != task:
                     done.append(task)
                     self.post({"type": "tasks", "items": [{"label": x, "status": "done"} for x in done[-5:-1]]
@@ -446,7 +448,8 @@ class WebSession:
             self.post({"type": "error", "message": f"cannot replay {folder.name}: {exc}"})
         finally:
             self.state = "idle"
-            self.post({"type": "mission", "state": "finished", "run": folder.name, "replay": True})
+            self.post({"type": "mission", "state": "finished", "run": folder.name, "replay": True,
+                       "runs": list_runs(self.runs_dir)})
 
     # ---------------------------------------------------------------- end
     def close(self) -> None:

@@ -42,7 +42,8 @@ def world_message(sim: Any, scene: Any) -> dict[str, Any]:
     es = np.linspace(bathy.bounds[2], bathy.bounds[3], 9)[1:-1]
     nn, ee = np.meshgrid(ns, es, indexing="ij")
     pts = np.column_stack([nn.ravel(), ee.ravel(), np.full(nn.size, float(world.operating_depth_m))])
-    vel = world.current.velocity_ned_m_s(pts, 0.0)
+    state = world.current.initial_state(np.random.default_rng(int(sim.seed)))  # turbulence: a sample
+    vel = world.current.velocity_ned_m_s(pts, 0.0, state)
     currents = [{"position_ne_m": _round(p[:2]), "velocity_ne_m_s": _round(v[:2], 3)}
                 for p, v in zip(pts, vel, strict=True) if float(np.hypot(v[0], v[1])) > 1e-3]
     return {
@@ -94,14 +95,14 @@ def png_b64(rgb: np.ndarray) -> str:
 
 
 def auto_exposure(rgb: np.ndarray) -> np.ndarray:
-    """Stretch an image for display (the 99th percentile to white, gamma 1/2.2): a camera at 50 m
-    sees little light, and a nearly black picture tells the operator nothing."""
+    """Stretch an image for display (the 99th percentile to 70 % grey, at most 40x gain, gamma
+    1/2.2): a camera at 50 m sees little light, and a nearly black picture tells the operator nothing."""
     x = np.asarray(rgb, dtype=float)
     if x.max() > 1.0:
         x = x / 255.0
     hi = float(np.percentile(x, 99.0))
     if hi > 1e-6:
-        x = np.clip(x / hi, 0.0, 1.0)
+        x = np.clip(x * min(0.7 / hi, 40.0), 0.0, 1.0)
     return (255.0 * x ** (1.0 / 2.2)).astype(np.uint8)
 
 
