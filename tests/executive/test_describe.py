@@ -41,3 +41,22 @@ def test_plan_previews_differ_by_pipeline() -> None:
     assert "A*" in lm[0] and "2000 m" in lm[0]
     explicit = _goal([{"action": "turn_right", "angle_deg": 90.0}])
     assert plan_preview("ltm", explicit, start, 0.0, None) == ["turn_right(90 deg)"]
+
+
+def test_the_task_list_counts_legs_on_across_a_task_level_replan() -> None:
+    from oceanchat.executive import Mission, MissionConfig
+
+    m = Mission(MissionConfig(scenario="canyon-short-v0"))
+    m.interpret()
+    assert m.begin() is None
+    assert m.ctx is not None
+    view = m.task_view()
+    assert [i["status"] for i in view["items"]][:1] == ["active"] and view["pending_count"] > 0
+    # legs 1-3 flown, then a task-level replan: the new plan starts again at p0 where the vehicle is
+    m.task_history = ["perception(p0)", "move_forward(p0, p1)", "check(p1)", "move_forward(p1, p2)",
+                      "check(p2)", "move_forward(p2, p3)", "perception (recovery)"]
+    m.ctx.task = "turn_left(p0)"
+    labels = [i["label"] for i in m.task_view(before=3, after=2)["items"]]
+    assert labels[0].startswith("leg 3: check") and labels[1].startswith("leg 3: move forward")
+    assert labels[2] == "perception (recovery)" and labels[3].startswith("leg 4: turn left")
+    assert m.finish().summary["outcome"] == "aborted"  # finished before it flew: stopped, evaluated

@@ -66,9 +66,28 @@ def describe_goal(goal: Any) -> str:
     return text + "."
 
 
-def task_label(action: Any) -> str:
+def _places(action: Any) -> list[int]:
+    text = action if isinstance(action, str) else str(action)
+    _, _, rest = text.partition("(")
+    args = [a.strip().rstrip(")") for a in rest.split(",")] if rest else []
+    return [int(a[1:]) for a in args if a[:1] == "p" and a[1:].isdigit()]
+
+
+def leg_index(action: Any) -> int | None:
+    """The place ``pK`` an HTN action starts at (0-based), or None."""
+    p = _places(action)
+    return p[0] if p else None
+
+
+def place_reached(action: Any) -> int | None:
+    """The place ``pK`` the vehicle is at after the action (``move_forward(p2, p3)``: 3), or None."""
+    p = _places(action)
+    return p[-1] if p else None
+
+
+def task_label(action: Any, leg_offset: int = 0) -> str:
     """An HTN action (``name`` + ``args``, or its string form) in words, e.g. ``turn_left(p3)`` ->
-    "leg 4: turn left ..."; anything else comes back as it is."""
+    "leg 4: turn left ..." (legs counted from ``leg_offset``); anything else comes back as it is."""
     if isinstance(action, str):
         name, _, rest = action.partition("(")
         args: tuple[Any, ...] = tuple(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
@@ -76,7 +95,7 @@ def task_label(action: Any) -> str:
         name, args = getattr(action, "name", str(action)), tuple(getattr(action, "args", ()))
     leg = ""
     if args and isinstance(args[0], str) and args[0][:1] == "p" and args[0][1:].isdigit():
-        leg = f"leg {int(args[0][1:]) + 1}: "
+        leg = f"leg {int(args[0][1:]) + 1 + leg_offset}: "
     if name not in _ACTION_WORDS:
         return str(action)
     return leg + _ACTION_WORDS[name]

@@ -214,6 +214,7 @@ class Mission:
         self._outcome: str | None = None
         self._reason: str | None = None
         self._started = False
+        self._leg_reached = 0
         self.log.event(0.0, "mission_start", scenario=self.scenario_id, seed=cfg.seed, pipeline=cfg.pipeline,
                        backend=cfg.backend, command=cfg.command)
 
@@ -455,7 +456,13 @@ class Mission:
         p = self.pilot
         queue = getattr(p, "queue", None)
         if queue is not None:
-            return [task_label(a) for a in queue]
+            from oceanchat.executive.describe import leg_index
+
+            _, offset, last = self._leg_offsets()
+            first = leg_index(queue[0]) if queue else None
+            if first is not None and first < last:
+                offset += self._leg_reached  # a new plan, not yet begun
+            return [task_label(a, offset) for a in queue]
         actions = getattr(p, "actions", None)
         if actions is not None:
             return [a.label for a in actions]
@@ -478,14 +485,34 @@ class Mission:
 
         if self.ctx is None:
             return {"items": [], "done_count": 0, "pending_count": 0}
-        done = [task_label(t) for t in self.task_history[-before:]]
+        offsets, current, _ = self._leg_offsets()
+        n = len(self.task_history)
+        done = [task_label(self.task_history[k], offsets[k]) for k in range(max(0, n - before), n)]
         pending = self.pending_tasks()
         items = [{"label": t, "status": "done"} for t in done]
         finished = self.result is not None or not self.running
-        items.append({"label": task_label(self.ctx.task), "status": "done" if finished else "active"})
+        items.append({"label": task_label(self.ctx.task, current), "status": "done" if finished else "active"})
         items += [{"label": t, "status": "pending"} for t in pending[:after]]
         return {"items": items, "done_count": len(self.task_history) + (1 if finished else 0),
                 "pending_count": len(pending)}
+
+    def _leg_offsets(self) -> tuple[list[int], int, int]:
+        """Leg numbering across task-level replans: each new HTN plan starts again at ``p0`` where the
+        vehicle is, so its legs continue the count of the old plan. Returns the offset of every history
+        entry, the offset of the active task, and the place the last numbered task started at."""
+        from oceanchat.executive.describe import leg_index, place_reached
+
+        offsets: list[int] = []
+        base, first, reached = 0, -1, 0
+        for t in [*self.task_history, self.ctx.task if self.ctx is not None else ""]:
+            i = leg_index(t)
+            if i is not None:
+                if i < first:
+                    base += reached  # a new plan: its p0 is where the old one had got to
+                first, reached = i, int(place_reached(t) or i)
+            offsets.append(base)
+        self._leg_reached = reached
+        return offsets[:-1], offsets[-1], first
 
     def beams_ne(self) -> np.ndarray:
         """Horizontal range-finder beams of the latest reading in the navigation frame, (K, 5):
