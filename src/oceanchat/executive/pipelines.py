@@ -14,12 +14,15 @@ ground truth.
 ``lm`` -- LLM-motion planning (second baseline). The goal (the canyon exit) drives the A* motion planner
     directly over the long horizon: one search over primitive sequences from the vehicle to the exit on
     the whole map, with unknown space counted free (nothing is known at the start, so a pessimistic
-    search would have no path), the obstacle-aware Dijkstra heuristic, a 20 m closed-set lattice (a
-    hybrid-A* approximation: poses stay exact; with 5 m the 2 km search does not finish in 3 s, because a
-    start heading off the 15 degree lattice leaves a wide band of near-ties) and a 3 s budget per plan,
-    so that it is a fair long-horizon planner. It replans from scratch when a check fails: range finders see an
-    obstacle within the margin of the planned path, a newly mapped obstacle lies on it, or the vehicle
-    drifted off it.
+    search would have no path), the obstacle-aware Dijkstra heuristic, coarse primitives (turns of
+    15-45 degrees, straight moves of 10-40 m) and a 10 m closed-set lattice (a hybrid-A* approximation:
+    poses stay exact, the lattice only merges near-duplicate states so that a 2 km search fits its
+    budget), so that it is a fair long-horizon planner. Each search is bounded by a node budget,
+    :data:`LM_MAX_EXPANSIONS` expansions (about 20 s on an idle machine), not by the wall clock, so that
+    a run gives the same plans however busy the machine is; the wall-clock cap
+    :data:`LM_WALL_CLOCK_CAP_S` is only a last resort for a stalled machine. It replans from scratch when
+    a check fails: range finders see an obstacle within the margin of the planned path, a newly mapped
+    obstacle lies on it, or the vehicle drifted off it.
 ``ltm`` -- LLM-task-motion planning (ours). Goal -> HTN task sequence (``canyon_transit_problem`` with one
     leg per horizon: perception, turn_left, turn_right, move_forward, check) -> for each leg a
     short-horizon A* on the observed region (unknown = obstacle, the plan ends where knowledge ends),
@@ -54,8 +57,14 @@ PIPELINES: tuple[str, ...] = ("ltm", "lm", "llm")
 #: The ``lm`` baseline's long-horizon search: primitives (degrees / metres) and budget per plan.
 LM_TURN_ANGLES_DEG: tuple[float, ...] = (15.0, 30.0, 45.0)
 LM_FORWARD_DISTANCES_M: tuple[float, ...] = (10.0, 20.0, 40.0)
-LM_TIME_BUDGET_S = 20.0
+#: Node budget of one search, the bound that ends it (deterministic: the same plans on any machine, at
+#: any load). An expansion of this search costs about 110-120 us of CPU (measured on the canyon-v0
+#: start plans of seeds 0-2, which need 35k-57k expansions), so the budget is about 20-24 s of planning
+#: on an idle machine, the 20 s wall-clock budget the search had before (and the same expansion cap).
 LM_MAX_EXPANSIONS = 200_000
+#: Wall-clock cap of one search (s): a last resort for a stalled or overloaded machine, about 25 times
+#: what the node budget costs on an idle machine; a search it ends is logged with status ``timeout``.
+LM_WALL_CLOCK_CAP_S = 600.0
 
 
 @dataclass(frozen=True)
@@ -570,14 +579,15 @@ class LMPilot(_PlannedPilot):
         super().__init__(model, cfg or ExecutiveConfig(min_replan_interval_s=2.0))
         c = self.cfg
         # coarse, long primitives for the 2 km search (turns of 15-45 deg at the minimum radius, straight
-        # moves of 10-40 m) on a 10 m closed-set lattice, a 20 s / 200k-expansion budget per plan
+        # moves of 10-40 m) on a 10 m closed-set lattice; a node budget per plan (LM_MAX_EXPANSIONS),
+        # the wall clock only as a last-resort cap
         self.prims = PrimitiveSet.from_model(
             model, turn_angles_rad=tuple(math.radians(a) for a in LM_TURN_ANGLES_DEG),
             forward_distances_m=LM_FORWARD_DISTANCES_M,
         )
         self.astar = AStarConfig(horizon_m=20_000.0, margin_m=c.margin_m, goal_tolerance_m=10.0,
                                  heuristic="dijkstra", unknown_is_obstacle=False, stop_at_known_edge=False,
-                                 max_expansions=LM_MAX_EXPANSIONS, time_budget_s=LM_TIME_BUDGET_S,
+                                 max_expansions=LM_MAX_EXPANSIONS, time_budget_s=LM_WALL_CLOCK_CAP_S,
                                  position_resolution_m=10.0, dijkstra_cell_m=4.0, turn_penalty_m_per_rad=0.5,
                                  current_grid_m=40.0)
         self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5))
