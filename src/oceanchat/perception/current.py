@@ -38,22 +38,32 @@ class CurrentEstimate:
     def __post_init__(self) -> None:
         check_range("length_scale_m", self.length_scale_m, 1.0, 1e6, "m")
         check_range("prior_weight", self.prior_weight, 0.0, None)
-        self._pos: list[np.ndarray] = []
-        self._vel: list[np.ndarray] = []
+        # samples in arrival order, rows [0, _n) of growing buffers (one (N, 2) array each, not a list of
+        # small arrays to stack on every query)
+        self._n = 0
+        self._pos = np.empty((16, 2))
+        self._vel = np.empty((16, 2))
 
     @property
     def n_samples(self) -> int:
-        return len(self._pos)
+        return self._n
 
     def add(self, position_ne_m: np.ndarray, current_ne_m_s: np.ndarray) -> None:
         v = np.asarray(current_ne_m_s, float)[:2]
         if not np.all(np.isfinite(v)):
             return
-        self._pos.append(np.asarray(position_ne_m, float)[:2].copy())
-        self._vel.append(v.copy())
-        if len(self._pos) > self.max_samples:  # keep the newest
-            self._pos = self._pos[-self.max_samples :]
-            self._vel = self._vel[-self.max_samples :]
+        if self._n == len(self._pos):
+            grow = max(16, 2 * self._n)
+            self._pos = np.concatenate([self._pos, np.empty((grow, 2))])
+            self._vel = np.concatenate([self._vel, np.empty((grow, 2))])
+        self._pos[self._n] = np.asarray(position_ne_m, float)[:2]
+        self._vel[self._n] = v
+        self._n += 1
+        if self._n > self.max_samples:  # keep the newest
+            drop = self._n - self.max_samples
+            self._pos[: self.max_samples] = self._pos[drop : self._n].copy()
+            self._vel[: self.max_samples] = self._vel[drop : self._n].copy()
+            self._n = self.max_samples
 
     def add_dvl(
         self,
@@ -65,17 +75,17 @@ class CurrentEstimate:
         self.add(position_ne_m, current_from_dvl(bottom_track_body_m_s, water_track_body_m_s, yaw_rad))
 
     def mean_ne_m_s(self) -> FloatArray:
-        if not self._vel:
+        if not self._n:
             return np.zeros(2)
-        return np.mean(np.asarray(self._vel), axis=0)
+        return np.mean(self._vel[: self._n], axis=0)
 
     def velocity_ne_m_s(self, points_ne_m: np.ndarray) -> FloatArray:
         """Estimated current (N, 2) at points (N, 2); zeros before any sample."""
         p = np.atleast_2d(np.asarray(points_ne_m, float))[:, :2]
-        if not self._pos:
+        if not self._n:
             return np.zeros((len(p), 2))
-        s = np.asarray(self._pos)
-        v = np.asarray(self._vel)
+        s = self._pos[: self._n]
+        v = self._vel[: self._n]
         d2 = ((p[:, None, :] - s[None, :, :]) ** 2).sum(axis=2)
         w = np.exp(-0.5 * d2 / self.length_scale_m**2)
         wsum = w.sum(axis=1, keepdims=True)
