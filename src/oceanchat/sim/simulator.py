@@ -12,6 +12,7 @@ is available from :meth:`Simulator.ground_truth` for evaluation only: planners m
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -31,6 +32,7 @@ from oceanchat.vehicle import (
     load_preset,
 )
 from oceanchat.world import ScenarioSpec, World, build_world, resolve_scenario
+from oceanchat.world.currents import CurrentState
 
 Command = AutopilotSetpoint | ActuatorCommand
 
@@ -134,6 +136,8 @@ class Simulator:
         self.time_s = 0.0
         self.terminated = False
         self._collided = False
+        self._current_cache: tuple[VehicleState, float, CurrentState, FloatArray] | None = None
+        self._clearance_cache: tuple[VehicleState, World, float] | None = None
         self.observation = self._observe()
 
     def reset(self, *, seed: int | None = None) -> Observation:
@@ -149,20 +153,32 @@ class Simulator:
         return self._seed
 
     def current_at_vehicle(self) -> FloatArray:
-        return np.asarray(
-            self.world.current.velocity_ned_m_s(self.vehicle.eta[:3], self.time_s, self._current_state),
-            dtype=float,
-        )
+        return self._current_for(self.vehicle, self.time_s, self._current_state)
 
-    def _observe(self) -> Observation:
-        ctx = SensorContext(
-            time_s=self.time_s,
-            state=self.vehicle.rigid_body(),
-            water_velocity_ned_m_s=self.current_at_vehicle(),
+    def _current_for(self, vehicle: VehicleState, time_s: float, current_state: CurrentState) -> FloatArray:
+        # The same (vehicle state, time, current state) gives the same water velocity: the value the
+        # observation after a physics chunk computed is reused by the next chunk's integration.
+        # (VehicleState and CurrentState objects are replaced, never changed, when they advance.)
+        c = self._current_cache
+        if c is not None and c[0] is vehicle and c[1] == time_s and c[2] is current_state:
+            return c[3].copy()
+        v = np.asarray(self.world.current.velocity_ned_m_s(vehicle.eta[:3], time_s, current_state), dtype=float)
+        self._current_cache = (vehicle, time_s, current_state, v.copy())
+        return v
+
+    def _context_at(self, vehicle: VehicleState, time_s: float, current_state: CurrentState) -> SensorContext:
+        """What the sensors see of ``vehicle`` at ``time_s`` (the simulator's state, or one kept from
+        earlier in the control period)."""
+        return SensorContext(
+            time_s=time_s,
+            state=vehicle.rigid_body(),
+            water_velocity_ned_m_s=self._current_for(vehicle, time_s, current_state),
             raycaster=self.world.raycaster,
             water_type=self.world.water_type,
         )
-        return self.sensors.observe(self.step_index, ctx)
+
+    def _observe(self) -> Observation:
+        return self.sensors.observe(self.step_index, self._context_at(self.vehicle, self.time_s, self._current_state))
 
     def hull_points_ned_m(self) -> FloatArray:
         rb = self.vehicle.rigid_body()
@@ -170,8 +186,13 @@ class Simulator:
 
     def clearance_m(self) -> float:
         """Distance from the hull surface to the nearest solid (negative: contact)."""
+        c = self._clearance_cache
+        if c is not None and c[0] is self.vehicle and c[1] is self.world:
+            return c[2]  # the collision check and the caller's evaluation ask at the same state
         d = self.world.hull_clearance_m(self.hull_points_ned_m())
-        return float(np.min(d)) - self.params.hull_radius_m
+        out = float(np.min(d)) - self.params.hull_radius_m
+        self._clearance_cache = (self.vehicle, self.world, out)
+        return out
 
     def ground_truth(self) -> GroundTruth:
         return GroundTruth(self.time_s, self.vehicle.copy(), self.current_at_vehicle(), self.clearance_m())
@@ -241,7 +262,8 @@ class Simulator:
         actuators = self._to_actuators(command)
         events: list[SimEvent] = []
         remaining = self.steps_per_control
-        obs = self.observation
+        report_step = self.step_index + remaining
+        obs: Observation | None = self.observation
         try:
             while remaining > 0:
                 # Integrate in one call up to the next physics step at which any sensor is due.
@@ -254,9 +276,21 @@ class Simulator:
                 self.step_index += n
                 self.time_s = self.step_index * self.dt_s
                 remaining -= n
-                obs = self._observe()
+                if remaining > 0:
+                    # inside the control period nobody sees the observation: the sensors only advance
+                    # (the ones measured again before the period ends skip computing their reading)
+                    self.sensors.advance(
+                        self.step_index, self.time_s,
+                        functools.partial(self._context_at, self.vehicle, self.time_s, self._current_state),
+                        report_step,
+                    )
+                    obs = None
+                else:
+                    obs = self._observe()
         except PhysicsDivergedError as exc:
             events.append(SimEvent(self.time_s, SimEventKind.PHYSICS_DIVERGED, str(exc)))
+        if obs is None:  # diverged inside the period: report the last step that was integrated
+            obs = self.sensors.observation_after_advance()
         self.observation = obs
         if not events:
             events.extend(self._check_events())
