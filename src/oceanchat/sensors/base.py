@@ -12,6 +12,7 @@ import dataclasses
 import zlib
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, ClassVar
 
 import numpy as np
@@ -37,6 +38,12 @@ class SensorContext:
     water_type: str = "II"
     sun_elevation_deg: float = 60.0
 
+    @cached_property
+    def rotation(self) -> FloatArray:
+        """``state.rotation()`` (body to NED), computed once per context: every sensor due at this step
+        shares it (read-only)."""
+        return frozen(self.state.rotation())
+
 
 @dataclass(frozen=True)
 class Reading:
@@ -61,8 +68,15 @@ class Reading:
         return out
 
     def stale(self) -> Reading:
-        """The same reading, marked not fresh."""
-        return dataclasses.replace(self, fresh=False) if self.fresh else self
+        """The same reading, marked not fresh (the same field values, ``fresh=False``)."""
+        if not self.fresh:
+            return self
+        # what dataclasses.replace(self, fresh=False) gives, without re-running __init__ field by field
+        # (readings define no __post_init__; this runs for every reading the suite measures)
+        out = object.__new__(type(self))
+        out.__dict__.update(self.__dict__)
+        out.__dict__["fresh"] = False
+        return out
 
 
 def frozen(a: np.ndarray) -> np.ndarray:
@@ -199,6 +213,21 @@ class Sensor(ABC):
         req = self.ray_request(ctx)
         hits = ctx.raycaster.cast(req.origins_ned_m, req.directions_ned, req.max_range_m)
         return self.measure_hits(ctx, st, req, hits)
+
+    deferrable: ClassVar[bool] = False
+    """A deferrable sensor splits :meth:`measure` into :meth:`advance` (the random draws and state
+    updates, no context needed) and :meth:`materialize` (the reading from them, in the context):
+    ``measure(ctx, st) == materialize(ctx, st, advance(st))``. The suite advances it without
+    materializing at steps whose reading is replaced before anyone sees it (see
+    :meth:`~oceanchat.sensors.suite.SensorSuite.advance`)."""
+
+    def advance(self, st: SensorState) -> Any:
+        """Advance ``st`` as a measurement would; returns what :meth:`materialize` needs."""
+        raise NotImplementedError(f"{type(self).__name__} is not deferrable")
+
+    def materialize(self, ctx: SensorContext, st: SensorState, token: Any) -> Reading:
+        """The reading of the measurement :meth:`advance` began (``token``), in ``ctx``."""
+        raise NotImplementedError(f"{type(self).__name__} is not deferrable")
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
         raise NotImplementedError(f"{type(self).__name__} casts no rays")

@@ -37,6 +37,8 @@ class IMU(Sensor):
         super().__init__(name, spec, period_steps, physics_hz)
         self.s: IMUSpec = spec
         self._r_body_to_sensor = self.mount.sensor_to_body.T
+        self._sqdt = np.sqrt(self.period_s)
+        self._g_ned = np.array([0.0, 0.0, spec.gravity_m_s2])
 
     def init_state(self, rng: np.random.Generator) -> SensorState:
         st = super().init_state(rng)
@@ -44,20 +46,34 @@ class IMU(Sensor):
         st.extra["gyro_bias_rad_s"] = np.zeros(3)
         return st
 
+    deferrable = True
+
     def measure(self, ctx: SensorContext, st: SensorState) -> IMUReading:
+        return self.materialize(ctx, st, self.advance(st))
+
+    def advance(self, st: SensorState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The bias random walk and the noise draws of one sample: (normals, accel bias, gyro bias)."""
         s = self.s
-        rng = st.rng
-        sqdt = np.sqrt(self.period_s)
-        ba = st.extra["accel_bias_m_s2"] + rng.standard_normal(3) * s.accel_bias_walk_m_s2_sqrt_s * sqdt
-        bg = st.extra["gyro_bias_rad_s"] + rng.standard_normal(3) * s.gyro_bias_walk_rad_s_sqrt_s * sqdt
-        st.extra["accel_bias_m_s2"] = ba
-        st.extra["gyro_bias_rad_s"] = bg
+        sqdt = self._sqdt
+        # one draw of 12 normals is the same stream as four draws of 3 (accel walk, gyro walk, accel
+        # noise, gyro noise, in that order)
+        z = st.rng.standard_normal(12)
+        extra = st.extra
+        ba = extra["accel_bias_m_s2"] + z[0:3] * s.accel_bias_walk_m_s2_sqrt_s * sqdt
+        bg = extra["gyro_bias_rad_s"] + z[3:6] * s.gyro_bias_walk_rad_s_sqrt_s * sqdt
+        extra["accel_bias_m_s2"] = ba
+        extra["gyro_bias_rad_s"] = bg
+        return z, ba, bg
+
+    def materialize(self, ctx: SensorContext, st: SensorState, token: tuple[np.ndarray, ...]) -> IMUReading:
+        s = self.s
+        z, ba, bg = token
         state = ctx.state
-        r = state.rotation()
-        f_body = np.asarray(state.acceleration_body_m_s2, dtype=float) - r.T @ np.array([0.0, 0.0, s.gravity_m_s2])
+        r = ctx.rotation
+        f_body = np.asarray(state.acceleration_body_m_s2, dtype=float) - r.T @ self._g_ned
         w_body = np.asarray(state.angular_velocity_body_rad_s, dtype=float)
-        f = self._r_body_to_sensor @ f_body + ba + rng.standard_normal(3) * s.accel_sigma_m_s2
-        w = self._r_body_to_sensor @ w_body + bg + rng.standard_normal(3) * s.gyro_sigma_rad_s
+        f = self._r_body_to_sensor @ f_body + ba + z[6:9] * s.accel_sigma_m_s2
+        w = self._r_body_to_sensor @ w_body + bg + z[9:12] * s.gyro_sigma_rad_s
         return IMUReading(
             fresh=True,
             time_s=float(ctx.time_s),
@@ -98,7 +114,7 @@ class DepthSensor(Sensor):
         self.sigma_m = float(spec.sigma_m)
 
     def measure(self, ctx: SensorContext, st: SensorState) -> ScalarReading:
-        r = ctx.state.rotation()
+        r = ctx.rotation
         depth = float(self.mount.origin_ned_m(ctx.state, r)[2]) + st.rng.standard_normal() * self.sigma_m
         return ScalarReading(True, float(ctx.time_s), frozen(np.array([depth])))
 
@@ -153,7 +169,7 @@ class GPS(Sensor):
         self.max_fix_depth_m = float(spec.max_fix_depth_m)
 
     def measure(self, ctx: SensorContext, st: SensorState) -> PositionReading:
-        r = ctx.state.rotation()
+        r = ctx.rotation
         p = self.mount.origin_ned_m(ctx.state, r)
         noise = st.rng.standard_normal(3) * self.sigma_m
         if p[2] > self.max_fix_depth_m:
@@ -183,7 +199,7 @@ class Location(Sensor):
         self.sigma_m = float(spec.sigma_m)
 
     def measure(self, ctx: SensorContext, st: SensorState) -> PositionReading:
-        r = ctx.state.rotation()
+        r = ctx.rotation
         p = self.mount.origin_ned_m(ctx.state, r) + st.rng.standard_normal(3) * self.sigma_m
         return PositionReading(True, float(ctx.time_s), frozen(p), frozen(np.ones(1, dtype=np.int8)))
 

@@ -64,7 +64,7 @@ class RangeFinder(Sensor):
     uses_rays = True
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
-        r = ctx.state.rotation()
+        r = ctx.rotation
         return RayRequest(self.mount.origin_ned_m(ctx.state, r), self.directions_body @ r.T, self.max_range_m)
 
     def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> RangeReading:
@@ -153,7 +153,7 @@ class DVL(Sensor):
     uses_rays = True
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
-        r = ctx.state.rotation()
+        r = ctx.rotation
         return RayRequest(self.mount.origin_ned_m(ctx.state, r), self.directions_body @ r.T, self.s.max_range_m, r)
 
     def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> DVLReading:

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+import math
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any, TypeVar
@@ -22,6 +23,8 @@ SENSOR_CLASSES: dict[str, type[Sensor]] = {
 }
 
 R = TypeVar("R", bound=Reading)
+
+_MAX_PHASES = 10_000  # at most this many phases of the sensors' common period are remembered
 
 
 @dataclass(frozen=True)
@@ -74,6 +77,14 @@ class SensorSuite:
         self._sensor_list: list[Sensor] = list(self.sensors.values())
         self._states: dict[str, SensorState] | None = None
         self._stale_view: Mapping[str, Reading] | None = None
+        # which sensors are due depends only on step_index modulo the common period of all sensors:
+        # the due list and the steps to the next due step are looked up per phase, not recomputed
+        self._cycle = math.lcm(*(sn.period_steps for sn in self._sensor_list)) if self._sensor_list else 1
+        self._due_by_phase: dict[int, tuple[Sensor, ...]] = {}
+        self._until_due_by_phase: dict[int, int] = {}
+        # deferred measurements (see advance): name -> (step index, context factory, Sensor.advance token)
+        self._pending: dict[str, tuple[int, Callable[[], SensorContext], Any]] = {}
+        self._last_advance: tuple[int, float] | None = None
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any] | None, physics_hz: int) -> SensorSuite:
@@ -104,28 +115,35 @@ class SensorSuite:
         entropy = int(rng.integers(0, 2**63 - 1))
         self._states = {name: s.init_state(sensor_rng(entropy, name)) for name, s in self.sensors.items()}
         self._stale_view = None
+        self._pending.clear()
+        self._last_advance = None
 
-    def observe(self, step_index: int, ctx: SensorContext) -> Observation:
-        """Measure the sensors due at physics step ``step_index`` (``step_index % period == 0``); the
-        others keep their last reading with ``fresh=False``."""
-        states = self._states
-        if states is None:
-            raise SimulationError("SensorSuite.observe called before reset(rng)")
-        due = [sensor for sensor in self._sensor_list if step_index % sensor.period_steps == 0]
-        if not due and self._stale_view is not None:
-            # Nothing due: every reading is the last one, marked stale; share one read-only mapping.
-            return Observation(int(step_index), float(ctx.time_s), self._stale_view)
-        readings: dict[str, Reading] = {name: st.last_stale for name, st in states.items()}
+    def _due(self, step_index: int) -> tuple[Sensor, ...]:
+        phase = int(step_index) % self._cycle
+        due = self._due_by_phase.get(phase)
+        if due is None:
+            due = tuple(sensor for sensor in self._sensor_list if step_index % sensor.period_steps == 0)
+            if len(self._due_by_phase) < _MAX_PHASES:
+                self._due_by_phase[phase] = due
+        return due
+
+    def _measure(self, sensors: Sequence[Sensor], ctx: SensorContext, states: dict[str, SensorState],
+                 readings: dict[str, Reading] | None) -> None:
+        """Measure ``sensors`` (all due now) in ``ctx``: the ray casters' rays in one batch."""
+        pending = self._pending
         ray_sensors: list[Sensor] = []
-        for sensor in due:
+        for sensor in sensors:
             if sensor.uses_rays:
                 ray_sensors.append(sensor)
                 continue
             st = states[sensor.name]
+            if pending:
+                pending.pop(sensor.name, None)  # superseded: nobody saw it
             reading = sensor.measure(ctx, st)
             st.last = reading
             st.last_stale = reading.stale()
-            readings[sensor.name] = reading
+            if readings is not None:
+                readings[sensor.name] = reading
         if ray_sensors:
             requests = [s.ray_request(ctx) for s in ray_sensors]
             for sensor, req, hits in zip(ray_sensors, requests, cast_batched(ctx.raycaster, requests), strict=True):
@@ -133,9 +151,83 @@ class SensorSuite:
                 reading = sensor.measure_hits(ctx, st, req, hits)
                 st.last = reading
                 st.last_stale = reading.stale()
-                readings[sensor.name] = reading
+                if readings is not None:
+                    readings[sensor.name] = reading
+
+    def observe(self, step_index: int, ctx: SensorContext) -> Observation:
+        """Measure the sensors due at physics step ``step_index`` (``step_index % period == 0``); the
+        others keep their last reading with ``fresh=False``."""
+        states = self._states
+        if states is None:
+            raise SimulationError("SensorSuite.observe called before reset(rng)")
+        if self._pending:
+            self._materialize_pending(states, except_due_at=step_index)
+        due = self._due(step_index)
+        if not due and self._stale_view is not None:
+            # Nothing due: every reading is the last one, marked stale; share one read-only mapping.
+            return Observation(int(step_index), float(ctx.time_s), self._stale_view)
+        readings: dict[str, Reading] = {name: st.last_stale for name, st in states.items()}
+        self._measure(due, ctx, states, readings)
         self._stale_view = MappingProxyType({name: st.last_stale for name, st in states.items()})
+        self._last_advance = None
         return Observation(int(step_index), float(ctx.time_s), readings)
+
+    def advance(self, step_index: int, time_s: float, make_ctx: Callable[[], SensorContext], report_step: int) -> None:
+        """What :meth:`observe` does to the sensors' state at physics step ``step_index``, for a step whose
+        observation nobody sees (a simulator reports only the one at ``report_step``, the end of its
+        control period). A ``deferrable`` sensor that is due again by ``report_step`` would have its
+        reading replaced before anyone looked at it: it only makes the same random draws and state
+        updates as a measurement (:meth:`Sensor.advance`); the rest is done only if this step's
+        observation is asked for after all (:meth:`observation_after_advance`). The others measure as
+        in :meth:`observe`. ``make_ctx()`` gives the context of this step; it is called only if needed."""
+        states = self._states
+        if states is None:
+            raise SimulationError("SensorSuite.advance called before reset(rng)")
+        due = self._due(step_index)
+        measure: list[Sensor] = []
+        for sensor in due:
+            if sensor.deferrable and step_index + sensor.period_steps <= report_step:
+                self._pending[sensor.name] = (int(step_index), make_ctx, sensor.advance(states[sensor.name]))
+            else:
+                measure.append(sensor)
+        if measure:
+            ctx = make_ctx()
+            self._measure(measure, ctx, states, None)
+        self._stale_view = None
+        self._last_advance = (int(step_index), float(time_s))
+
+    def _materialize_pending(self, states: dict[str, SensorState], except_due_at: int | None = None) -> None:
+        """Turn the deferred measurements into readings (in their own step's context), except those of
+        sensors due at ``except_due_at`` (about to be measured again)."""
+        ctxs: dict[int, SensorContext] = {}
+        for name, (k, make_ctx, token) in list(self._pending.items()):
+            sensor = self.sensors[name]
+            if except_due_at is not None and except_due_at % sensor.period_steps == 0:
+                continue
+            ctx = ctxs.get(k)
+            if ctx is None:
+                ctx = ctxs[k] = make_ctx()
+            st = states[name]
+            reading = sensor.materialize(ctx, st, token)
+            st.last = reading
+            st.last_stale = reading.stale()
+            del self._pending[name]
+
+    def observation_after_advance(self) -> Observation:
+        """The observation :meth:`observe` would have returned at the last :meth:`advance` step (the
+        deferred measurements completed): for a simulator that must report a step inside its control
+        period (the physics diverged in the next one)."""
+        states = self._states
+        if states is None or self._last_advance is None:
+            raise SimulationError("SensorSuite.observation_after_advance called without a preceding advance")
+        step_index, time_s = self._last_advance
+        self._materialize_pending(states)
+        readings = {
+            name: (st.last if step_index % self.sensors[name].period_steps == 0 else st.last_stale)
+            for name, st in states.items()
+        }
+        self._stale_view = MappingProxyType({name: st.last_stale for name, st in states.items()})
+        return Observation(step_index, time_s, readings)
 
     def observation_space(self) -> spaces.Dict:
         """gymnasium Dict space of :meth:`Observation.as_arrays`."""
@@ -148,7 +240,13 @@ class SensorSuite:
         if not self.sensors:
             return 2**31
         k = int(step_index)
-        return min((-k) % s.period_steps for s in self.sensors.values()) + 1
+        phase = k % self._cycle
+        n = self._until_due_by_phase.get(phase)
+        if n is None:
+            n = min((-k) % s.period_steps for s in self.sensors.values()) + 1
+            if len(self._until_due_by_phase) < _MAX_PHASES:
+                self._until_due_by_phase[phase] = n
+        return n
 
     def period_steps(self, name: str) -> int:
         return self.sensors[name].period_steps
