@@ -221,6 +221,7 @@ class BeliefMapper:
             self._cam_mount = np.asarray(geom.mount.position_body_m, dtype=float)
             self._cam_max_range_m = float(cs.max_range_m)
         self._kernels: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+        self._centres: tuple[GridSpec, FloatArray, FloatArray] | None = None
         self._range_updates = 0
         self._camera_updates = 0
         self._hits = 0
@@ -330,6 +331,17 @@ class BeliefMapper:
         g.version += 1
         return int(n)
 
+    def _cell_centres(self) -> tuple[FloatArray, FloatArray]:
+        """North of every grid row's cell centres and east of every column's (as ``center_of``)."""
+        spec = self.grid.spec
+        if self._centres is None or self._centres[0] is not spec:
+            n0, e0 = spec.origin_ne_m
+            res = spec.resolution_m
+            rows = n0 + (np.arange(spec.shape[0], dtype=float) + 0.5) * res
+            cols = e0 + (np.arange(spec.shape[1], dtype=float) + 0.5) * res
+            self._centres = (spec, rows, cols)
+        return self._centres[1], self._centres[2]
+
     def _free_around(self, centre_ne: FloatArray) -> int:
         """Clear unknown cells within ``self_free_radius_m`` of the vehicle (the water it is in)."""
         rad = self.self_free_radius_m
@@ -344,13 +356,13 @@ class BeliefMapper:
         j0, j1 = max(c[1] - k, 0), min(c[1] + k + 1, ny)
         if i0 >= i1 or j0 >= j1:
             return 0
-        ii, jj = np.meshgrid(np.arange(i0, i1), np.arange(j0, j1), indexing="ij")
-        centres = g.center_of(np.column_stack([ii.ravel(), jj.ravel()]))
-        inside = np.hypot(centres[:, 0] - centre_ne[0], centres[:, 1] - centre_ne[1]) <= rad
-        block = g.log_odds[i0:i1, j0:j1].reshape(-1)
+        # cell centres (as OccupancyGrid.center_of computes them) relative to the vehicle, by row and
+        # column: the disc test broadcasts them instead of building every (i, j) pair
+        rows, cols = self._cell_centres()
+        inside = np.hypot(rows[i0:i1, None] - centre_ne[0], cols[None, j0:j1] - centre_ne[1]) <= rad
+        block = g.log_odds[i0:i1, j0:j1]  # a view: updated in place
         occ_lo = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
         sel = inside & (block < occ_lo)
         block[sel] = np.minimum(block[sel], np.float32(g.model.log_odds_free * 3.0))
-        g.log_odds[i0:i1, j0:j1] = block.reshape(i1 - i0, j1 - j0)
         g.version += 1
         return int(sel.sum())
