@@ -8,6 +8,7 @@ and the "is a known obstacle on this path?" test.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Iterator
@@ -126,11 +127,7 @@ class MissionContext:
             return False
         g = self.mapper.grid
         res = g.spec.resolution_m
-        k = math.ceil(margin_m / res)
-        a = np.arange(-k, k + 1)
-        di, dj = np.meshgrid(a, a, indexing="ij")
-        disc = (di * di + dj * dj) * res * res <= (margin_m + 0.5 * res) ** 2
-        di, dj = di[disc], dj[disc]
+        di, dj = _disc_offsets(float(margin_m), float(res))
         cells = g.cell_of(pts)
         ii = (cells[:, :1] + di[None, :]).ravel()
         jj = (cells[:, 1:2] + dj[None, :]).ravel()
@@ -160,6 +157,19 @@ class MissionContext:
         v = self.speed_m_s if speed_m_s is None else speed_m_s
         ratio = max(-0.9, min(0.9, c_perp / max(v, 1e-3)))
         return float(wrap_to_pi(course_rad - math.asin(ratio)))
+
+
+@functools.lru_cache(maxsize=64)
+def _disc_offsets(margin_m: float, res: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cell offsets (di, dj) whose centres lie within ``margin_m`` plus half a cell of a cell centre."""
+    k = math.ceil(margin_m / res)
+    a = np.arange(-k, k + 1)
+    di, dj = np.meshgrid(a, a, indexing="ij")
+    disc = (di * di + dj * dj) * res * res <= (margin_m + 0.5 * res) ** 2
+    di, dj = di[disc], dj[disc]
+    di.setflags(write=False)
+    dj.setflags(write=False)
+    return di, dj
 
 
 def resample_path(path_ne_m: FloatArray, spacing_m: float) -> FloatArray:
