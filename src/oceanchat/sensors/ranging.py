@@ -149,6 +149,7 @@ class DVL(Sensor):
         el = np.full(4, np.pi / 2 - np.radians(spec.beam_angle_deg))
         self.directions_body: FloatArray = unit_direction(az, el) @ self.mount.sensor_to_body.T
         self.s: DVLSpec = spec
+        self._lever_m = tuple(float(x) for x in self.mount.position_body_m)
 
     uses_rays = True
 
@@ -161,18 +162,22 @@ class DVL(Sensor):
         state = ctx.state
         r = req.extra
         dirs = req.directions_ned
-        rng = st.rng
-        range_noise = rng.standard_normal(4) * s.range_sigma_m
-        vel_noise = rng.standard_normal(3) * s.velocity_sigma_m_s
-        wt_noise = rng.standard_normal(3) * s.water_track_sigma_m_s
+        # one draw of 10 normals is the same stream as three draws: range (4), velocity (3), water track (3)
+        z = st.rng.standard_normal(10)
+        range_noise = z[0:4] * s.range_sigma_m
+        vel_noise = z[4:7] * s.velocity_sigma_m_s
+        wt_noise = z[7:10] * s.water_track_sigma_m_s
         beam_valid = hits.hit & (dirs[:, 2] > 1e-6)
         slant = np.where(beam_valid, np.maximum(hits.distance_m + range_noise, 0.0), NO_HIT)
         n_valid = int(beam_valid.sum())
         altitude = float(np.mean(slant[beam_valid] * dirs[beam_valid, 2])) if n_valid else NO_HIT
         bottom_ok = n_valid >= s.min_valid_beams
         # Velocity of the sensor point (lever arm), body frame.
-        omega = np.asarray(state.angular_velocity_body_rad_s, dtype=float)
-        v_body = np.asarray(state.velocity_body_m_s, dtype=float) + np.cross(omega, self.mount.position_body_m)
+        # omega x lever arm, term by term as np.cross computes it (the same products and differences)
+        o0, o1, o2 = (float(x) for x in state.angular_velocity_body_rad_s)
+        p0, p1, p2 = self._lever_m
+        lever_v = np.array([o1 * p2 - o2 * p1, o2 * p0 - o0 * p2, o0 * p1 - o1 * p0])
+        v_body = np.asarray(state.velocity_body_m_s, dtype=float) + lever_v
         current_body = r.T @ np.asarray(ctx.water_velocity_ned_m_s, dtype=float)
         bottom = v_body + vel_noise if bottom_ok else np.zeros(3)
         return DVLReading(
