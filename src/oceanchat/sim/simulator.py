@@ -5,6 +5,9 @@ fixed physics rate.
 observation and ``step(command)`` advances one *control period* (``physics_hz // control_hz`` physics
 steps) and returns a :class:`StepResult` with the observation, the events of that period and separate
 ``terminated`` / ``truncated`` flags. Sensors run at their own rates, each dividing the physics rate.
+The observation is built once, at the end of the control period: at the physics steps inside it the
+sensors due only advance (:meth:`oceanchat.sensors.SensorSuite.advance`: the same random draws and
+state updates, and the same readings where anyone sees them, as observing at every step).
 
 Ground truth (the true vehicle state, the current at the vehicle, the clearance to the nearest solid)
 is available from :meth:`Simulator.ground_truth` for evaluation only: planners must use observations.
