@@ -65,6 +65,10 @@ LM_MAX_EXPANSIONS = 200_000
 #: Wall-clock cap of one search (s): a last resort for a stalled or overloaded machine, about 25 times
 #: what the node budget costs on an idle machine; a search it ends is logged with status ``timeout``.
 LM_WALL_CLOCK_CAP_S = 600.0
+#: The ``ltm`` horizon search: bounded by expansions (a plan takes at most a few hundred; deterministic
+#: whatever the machine's load), with a wall-clock cap only as a last resort for a stalled machine.
+LTM_MAX_EXPANSIONS = 20_000
+LTM_WALL_CLOCK_CAP_S = 30.0
 
 
 @dataclass(frozen=True)
@@ -366,7 +370,7 @@ class LTMPilot(_PlannedPilot):
         c = self.cfg
         self.astar = AStarConfig(horizon_m=c.horizon_m, margin_m=c.margin_m, goal_tolerance_m=10.0,
                                  heuristic="euclidean", unknown_is_obstacle=True, stop_at_known_edge=True,
-                                 max_expansions=20_000, time_budget_s=1.0,
+                                 max_expansions=LTM_MAX_EXPANSIONS, time_budget_s=LTM_WALL_CLOCK_CAP_S,
                                  clearance_preference_m=c.clearance_preference_m,
                                  clearance_weight=c.clearance_weight)
         self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5), horizon_m=1.5 * c.horizon_m)
