@@ -30,11 +30,13 @@ ground truth.
     metres with LOS tracking and current compensation -> check() with the range finders -> next leg.
     Events (failed check, obstacle on the path, drift, infeasible motion plan, a run of plans shorter than
     ``short_plan_m`` -- creeping into a narrowing pocket, treated as infeasible while there is still room to
-    turn --, sensor dropout, leg timeout) trigger replanning at the lowest level that can fix it: the motion
+    turn --, a leg that would end where neither a quarter turn to port nor to starboard at the turning
+    radius fits between the walls already seen while the vehicle has such a turn now -- it cannot stop or
+    turn on the spot, so that is where it must recover --, sensor dropout, leg timeout) trigger replanning at the lowest level that can fix it: the motion
     plan first (then with a relaxed margin and a longer horizon), then the task level (a new HTN plan from
     where the vehicle is, beginning with a slow perception manoeuvre to see more: turn toward the most open
-    direction, for ``recover_min_s`` and then until the heading is reached, at most ``recover_max_s``), then
-    back to the operator with a question.
+    direction, for ``recover_min_s`` and then until the heading is reached, at most ``recover_max_s``; held
+    to the safety clearance like every manoeuvre), then back to the operator with a question.
 """
 
 from __future__ import annotations
@@ -211,6 +213,9 @@ class ExecutiveConfig:
     max_short_plans: int = 2  # ltm: this many short plans in a row = motion-infeasible (recover early)
     recover_min_s: float = 8.0  # ltm: the recovery perception manoeuvre lasts at least this long
     recover_max_s: float = 30.0  # ltm: and at most this long, until the heading is within 15 deg
+    escape_turn_deg: float = 90.0  # ltm: the escape turn a leg must leave room for (to port or starboard)
+    escape_radius_factor: float = 1.2  # ltm: its radius, x the model's minimum (slower, lagging turns)
+    escape_margin_m: float = 2.0  # ltm: its clearance to cells believed occupied (the safety clearance)
 
     def __post_init__(self) -> None:
         for name, low, high, unit in (
@@ -232,6 +237,9 @@ class ExecutiveConfig:
             ("max_short_plans", 1, 1_000, ""),
             ("recover_min_s", 0.0, 3_600.0, "s"),
             ("recover_max_s", 0.0, 3_600.0, "s"),
+            ("escape_turn_deg", 0.0, 360.0, "deg"),
+            ("escape_radius_factor", 0.1, 100.0, ""),
+            ("escape_margin_m", 0.0, 100.0, "m"),
         ):
             check_range(f"executive.{name}", getattr(self, name), low, high, unit)
         if self.recover_max_s < self.recover_min_s:
@@ -295,18 +303,25 @@ class _PlannedPilot:
         )
 
     # -------------------------------------------------------------- monitoring
-    def _monitor(self, ctx: MissionContext) -> str | None:
-        """An event that calls for a new plan, or None. Aborts (ctx.finish) on unrecoverable ones."""
-        cfg = self.cfg
-        pos = ctx.position_ne_m
+    def _clearance_ok(self, ctx: MissionContext) -> bool:
+        """The safety envelope's wall clearance: False (and the mission aborted) when a range-finder hit
+        lies closer than ``safety.min_clearance_m`` to the vehicle. Every manoeuvre is held to it."""
         hits = ctx.range_hits_ne()
         if len(hits):
-            dmin = float(np.min(np.linalg.norm(hits - pos[None, :], axis=1)))
+            dmin = float(np.min(np.linalg.norm(hits - ctx.position_ne_m[None, :], axis=1)))
             if dmin < ctx.safety.min_clearance_m:
                 ctx.log.event(ctx.time_s, "safety_clearance", distance_m=round(dmin, 2))
                 ctx.finish("aborted", f"a wall {dmin:.1f} m from the vehicle (safety clearance "
                            f"{ctx.safety.min_clearance_m:g} m); abort and surface")
-                return None
+                return False
+        return True
+
+    def _monitor(self, ctx: MissionContext) -> str | None:
+        """An event that calls for a new plan, or None. Aborts (ctx.finish) on unrecoverable ones."""
+        cfg = self.cfg
+        pos = ctx.position_ne_m
+        if not self._clearance_ok(ctx):
+            return None
         last = ctx.nav.last_fresh_s.get(ctx.mapper.range_sensor, ctx.time_s)
         silent = ctx.time_s - last
         if silent > cfg.dropout_s and not self._dropout:
@@ -466,6 +481,42 @@ class LTMPilot(_PlannedPilot):
                 best, best_score = h, score
         return best
 
+    def _escape_arc(self, pose: FloatArray, side: float) -> FloatArray:
+        """Points (every ~2 m) of the escape turn from ``pose`` (n, e, course): ``escape_turn_deg`` at
+        ``escape_radius_factor`` x the minimum turning radius, to starboard (``side`` +1) or port (-1)."""
+        n, e, psi = float(pose[0]), float(pose[1]), float(pose[2])
+        r = self.model.min_turn_radius_m * self.cfg.escape_radius_factor
+        ang = math.radians(self.cfg.escape_turn_deg)
+        d = np.linspace(0.0, ang, max(2, math.ceil(r * ang / 2.0)) + 1)
+        cn, ce = n - side * r * math.sin(psi), e + side * r * math.cos(psi)  # centre of the turn
+        p = psi + side * d
+        return np.column_stack([cn + side * r * np.sin(p), ce - side * r * np.cos(p)])
+
+    def _has_escape(self, ctx: MissionContext, pose: FloatArray) -> bool:
+        """A turn to port or to starboard from ``pose`` stays ``escape_margin_m`` clear of every cell
+        believed occupied (unknown cells count free: this is about walls already seen)."""
+        return any(not ctx.path_blocked(self._escape_arc(pose, side), self.cfg.escape_margin_m)
+                   for side in (-1.0, 1.0))
+
+    def _gives_up_escape(self, ctx: MissionContext, res: MotionPlanResult) -> bool:
+        """True when the vehicle has an escape turn now but would have none at the end of the leg it
+        would fly of plan ``res`` (its first ``leg_m`` metres)."""
+        if self.cfg.escape_turn_deg <= 0.0:
+            return False
+        path = np.asarray(res.swept_path_ne_m, dtype=float)
+        if len(path) < 2 or not self._has_escape(ctx, ctx.planning_pose()):
+            return False
+        cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+        i = min(max(int(np.searchsorted(cum, min(self.cfg.leg_m, cum[-1]))), 1), len(path) - 1)
+        j = i
+        while j > 0 and cum[j] - cum[j - 1] < 1e-6:
+            j -= 1
+        if j == 0:
+            return False
+        d = path[j] - path[j - 1]
+        end = np.array([path[i, 0], path[i, 1], math.atan2(d[1], d[0])])
+        return not self._has_escape(ctx, end)
+
     def _current_margin_m(self, ctx: MissionContext) -> float:
         """Extra margin (m, multiple of 0.5 m) for the estimated current at the vehicle: the distance it
         would drift in ``current_margin_s`` if the crab angle were wrong, capped."""
@@ -498,6 +549,14 @@ class LTMPilot(_PlannedPilot):
                         return False
                 else:
                     self.short_plans = 0
+                if not res.reached_goal and self._gives_up_escape(ctx, res):
+                    # the leg would end where neither turn fits between the walls already seen (an
+                    # inevitable-collision state for a vehicle that cannot stop or turn on the spot):
+                    # recover now, while the turn still fits
+                    ctx.log.event(ctx.time_s, "no_escape_after_leg", execute_m=round(min(self.cfg.leg_m,
+                                  res.path_length_m), 1))
+                    self._task_replan(ctx, reason + "+no_escape")
+                    return False
                 self._adopt(ctx, res, why, self.cfg.leg_m)
                 self.task_failures = 0
                 return True
@@ -519,6 +578,9 @@ class LTMPilot(_PlannedPilot):
             ctx.finish("arrived")
             return None
         if self._recovering(ctx):
+            # the recovery manoeuvre bypasses the plan monitor, not the safety envelope
+            if not self._clearance_ok(ctx):
+                return None
             ctx.task = "perception (recovery)"
             speed = min(0.8, ctx.speed_m_s)
             return AutopilotSetpoint(heading_rad=ctx.heading_for_course(self.recover_heading, speed),
