@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
+from oceanchat.core.jsonsafe import json_safe
 
 PIPELINE_LABELS = {"ltm": "LLM-task-motion", "lm": "LLM-motion", "llm": "LLM planning"}
 
@@ -104,22 +105,7 @@ def mean_ci95(xs: Iterable[Any]) -> list[float] | None:
     return [m - half, m + half]
 
 
-def _clean(x: Any) -> Any:
-    """JSON-safe copy: NaN/inf -> None, tuples -> lists, numpy scalars -> Python."""
-    if isinstance(x, Mapping):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_clean(v) for v in x]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
-def json_safe(x: Any) -> Any:
-    """Public form of :func:`_clean` (strict JSON: no NaN)."""
-    return _clean(x)
+_clean = json_safe  # the report's JSON-safe copy (:func:`oceanchat.core.jsonsafe.json_safe`)
 
 
 def aggregate_pipeline(

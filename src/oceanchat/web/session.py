@@ -24,6 +24,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from oceanchat.core.errors import OceanChatError
+from oceanchat.core.jsonsafe import json_safe
 from oceanchat.web import protocol as P
 
 Send = Callable[[dict[str, Any]], Awaitable[None]]
@@ -31,22 +32,6 @@ Send = Callable[[dict[str, Any]], Awaitable[None]]
 #: log records the page is sent (the rest stay in the run folder)
 _QUIET_KINDS = frozenset({"task"})
 _TRAIL_PERIOD_S = 0.5  # simulated seconds between trail points
-
-
-def _jsonable(o: Any) -> Any:
-    import numpy as np
-
-    if isinstance(o, dict):
-        return {str(k): _jsonable(v) for k, v in o.items()}
-    if isinstance(o, list | tuple):
-        return [_jsonable(v) for v in o]
-    if isinstance(o, np.ndarray):
-        return _jsonable(o.tolist())
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    return o
 
 
 class RateLimiter:
@@ -124,7 +109,7 @@ class WebSession:
         try:
             while True:
                 msg = await self.outbox.get()
-                await self._send(_jsonable(msg))
+                await self._send(json_safe(msg))
         finally:
             ticker.cancel()
 
