@@ -378,7 +378,7 @@ class Mission:
 
         if not self.running:
             return False
-        ctx, cfg, sim, pilot, nav, safety = self.ctx, self.cfg, self.sim, self.pilot, None, None
+        ctx, cfg, sim, pilot = self.ctx, self.cfg, self.sim, self.pilot
         assert ctx is not None
         nav, safety = ctx.nav, ctx.safety
         obs = ctx.observation
@@ -519,8 +519,7 @@ class Mission:
         n0, e0, n1, e1, hit (1.0 if the beam hit something within range)."""
         if self.ctx is None or self.ctx.observation is None:
             return np.zeros((0, 5))
-        fr = _beams(self.ctx, self.ctx.observation)
-        segs, hit = fr
+        segs, hit = _beams(self.ctx, self.ctx.observation)
         if len(segs) == 0:
             return np.zeros((0, 5))
         return np.column_stack([segs[:, 0, :], segs[:, 1, :], hit.astype(float)])
