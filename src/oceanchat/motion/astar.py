@@ -66,11 +66,13 @@ from scipy import ndimage
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
+from oceanchat.motion import _astar_kernel as _kernel
 from oceanchat.motion.heuristics import HEURISTICS, DijkstraHeuristic, EuclideanHeuristic, Heuristic
 from oceanchat.motion.primitives import PrimitiveSet
 from oceanchat.motion.unicycle import UnicycleModel
 
 TWO_PI = 2.0 * math.pi
+ENGINES = ("auto", "compiled", "python")
 
 
 class MotionStatus(Enum):
@@ -119,6 +121,10 @@ class AStarConfig:
     (unknown counted free) is below the preference
     costs ``clearance_weight * (preference - clearance)`` extra metres per metre of path (0 = off; the
     cost is non-negative, so the heuristics stay admissible).
+    ``engine``: ``"compiled"`` runs the search loop in numba (``_astar_kernel``), ``"python"`` in Python
+    and numpy (the reference; any :class:`Heuristic`), ``"auto"`` the compiled loop whenever the heuristic
+    is a :class:`EuclideanHeuristic` or :class:`DijkstraHeuristic`. Both give the same plan; the compiled
+    loop looks at the clock every 64 expansions only, so a ``TIMEOUT`` may come a few expansions late.
     """
 
     horizon_m: float = 80.0
@@ -138,8 +144,11 @@ class AStarConfig:
     current_grid_m: float = 10.0
     clearance_preference_m: float = 0.0
     clearance_weight: float = 0.0
+    engine: str = "auto"
 
     def __post_init__(self) -> None:
+        if self.engine not in ENGINES:
+            raise ConfigError("engine", f"unknown engine {self.engine!r}; known: {', '.join(ENGINES)}")
         check_range("horizon_m", self.horizon_m, 1e-6, 1e5, "m")
         check_range("margin_m", self.margin_m, 0.0, 1e3, "m")
         check_range("goal_tolerance_m", self.goal_tolerance_m, 0.0, 1e5, "m")
@@ -319,6 +328,49 @@ class _HeadingCache:
     tangents: FloatArray  # (S, 2) unit path directions at the samples
 
 
+@dataclass(frozen=True)
+class _SearchInput:
+    """What both search loops start from (built once per plan)."""
+
+    start: FloatArray  # (n, e, psi)
+    goal: FloatArray  # (n, e)
+    look: _ClearanceLookup  # clearance under the configured unknown rule
+    known: _ClearanceLookup | None  # clearance to known obstacles (edge test, clearance preference)
+    heuristic: Heuristic
+    h_start: float
+    current: _CurrentLattice | None
+    edge_test: bool
+    deadline: float  # time.perf_counter() value
+
+
+@dataclass(frozen=True)
+class _RawSearch:
+    """What a search loop found: the raw status, chosen node and the node table (arrays or lists)."""
+
+    status: MotionStatus
+    chosen: int
+    terminal: str
+    best_fallback: int
+    expansions: int
+    node_n: Any
+    node_e: Any
+    node_psi: Any
+    node_g: Any
+    node_parent: Any
+    node_prim: Any
+
+
+_KERNEL_STATUS = {
+    _kernel.STATUS_NO_PATH: MotionStatus.NO_PATH_WITHIN_HORIZON,
+    _kernel.STATUS_FOUND: MotionStatus.FOUND,
+    _kernel.STATUS_NODE_BUDGET: MotionStatus.NODE_BUDGET,
+    _kernel.STATUS_TIMEOUT: MotionStatus.TIMEOUT,
+}
+_NO_ARRAY_2D = np.zeros((1, 1))
+_NO_CURRENT = np.zeros((1, 1, 2))
+_NO_LOOKUP = _ClearanceLookup(np.zeros((1, 1)), (0.0, 0.0), 1.0, outside=math.inf)
+
+
 class AStarPlanner:
     """A* over primitive sequences (static description: model, primitive set, config).
 
@@ -418,7 +470,6 @@ class AStarPlanner:
             )
         look = _ClearanceLookup(grid.clearance_m(unknown_is_obstacle=cfg.unknown_is_obstacle), origin, res)
         edge_test = cfg.unknown_is_obstacle and cfg.stop_at_known_edge
-        look_known: _ClearanceLookup | None = None  # built on first need
         c_start = float(look(start[:1], start[1:2])[0])
         if c_start < cfg.margin_m:
             where = "outside the map" if c_start == -math.inf else f"only {c_start:.2f} m from an obstacle"
@@ -448,8 +499,82 @@ class AStarPlanner:
             corners = np.array([[origin[0], origin[1]], [origin[0] + nx * res, origin[1] + ny * res]])
             reach_map = float(np.max(np.abs(corners - start[None, :2]))) + self.primitives.max_length_m
             cur = _CurrentLattice(current_fn, start[:2], min(half, reach_map), cfg.current_grid_m)
-        v = self.model.speed_m_s
 
+        reach = self.primitives.max_length_m + cfg.margin_m + 2.0 * res
+        look_known: _ClearanceLookup | None = None  # clearance to known obstacles, where something uses it
+        if edge_test or cfg.clearance_weight > 0.0:
+            look_known = _known_obstacle_lookup(grid, start[:2], cfg.horizon_m + reach)
+        search = _SearchInput(start, goal, look, look_known, h_fn, h_start, cur, edge_test, t0 + cfg.time_budget_s)
+        compiled = cfg.engine != "python" and isinstance(h_fn, EuclideanHeuristic | DijkstraHeuristic)
+        if cfg.engine == "compiled" and not compiled:
+            raise ConfigError(
+                "engine",
+                f"the compiled engine knows the euclidean and dijkstra heuristics, not {type(h_fn).__name__}; "
+                "use engine='python' (or 'auto') for a heuristic of your own",
+            )
+        raw = self._search_compiled(search) if compiled else self._search_python(search)
+        status, chosen, terminal, expansions = raw.status, raw.chosen, raw.terminal, raw.expansions
+        best_fallback = raw.best_fallback
+
+        if status is MotionStatus.NO_PATH_WITHIN_HORIZON and best_fallback >= 0:
+            status, chosen, terminal = MotionStatus.FOUND, best_fallback, "best_progress"
+            message = message or "the search space inside the horizon was exhausted; best progressing node returned"
+        elif status in (MotionStatus.NODE_BUDGET, MotionStatus.TIMEOUT):
+            chosen = best_fallback
+            terminal = "best_progress" if chosen >= 0 else "none"
+            message = (
+                f"{'max_expansions' if status is MotionStatus.NODE_BUDGET else 'time_budget_s'} exhausted after "
+                f"{expansions} expansions; carrying the best partial plan ({'none' if chosen < 0 else 'progressing'})"
+            )
+        elif status is MotionStatus.NO_PATH_WITHIN_HORIZON:
+            message = f"no primitive sequence inside the horizon reduces the heuristic by {cfg.min_progress_m:g} m"
+
+        return self._result(
+            status, chosen, terminal, hname, message, h_fn, raw, t0, h_time,
+        )
+
+    def _search_compiled(self, s: _SearchInput) -> _RawSearch:
+        """The search loop in numba (``_astar_kernel.search``): the same search as :meth:`_search_python`."""
+        cfg = self.config
+        h = s.heuristic
+        assert isinstance(h, EuclideanHeuristic | DijkstraHeuristic)
+        if isinstance(h, DijkstraHeuristic):
+            h_kind, h_dist = _kernel.HEURISTIC_DIJKSTRA, np.ascontiguousarray(h.distance_m, dtype=float)
+            h_n0, h_e0, h_cell = float(h.origin_ne_m[0]), float(h.origin_ne_m[1]), float(h.cell_m)
+        else:
+            h_kind, h_dist, h_n0, h_e0, h_cell = _kernel.HEURISTIC_EUCLIDEAN, _NO_ARRAY_2D, 0.0, 0.0, 1.0
+        k = s.known if s.known is not None else _NO_LOOKUP
+        if s.current is not None:
+            cur_v, cur_n0, cur_e0, cur_inv = s.current.v, s.current.n0, s.current.e0, s.current.inv
+        else:
+            cur_v, cur_n0, cur_e0, cur_inv = _NO_CURRENT, 0.0, 0.0, 1.0
+        out = _kernel.search(
+            float(s.start[0]), float(s.start[1]), float((s.start[2] + math.pi) % TWO_PI - math.pi), s.h_start,
+            float(s.goal[0]), float(s.goal[1]),
+            self._sx, self._sy, self._sdpsi, self._sample_starts, self._ex, self._ey, self._edpsi,
+            self._base_cost, self._ds, self._lengths,
+            s.look.padded, s.look.n0, s.look.e0, s.look.inv,
+            k.padded, k.n0, k.e0, k.inv, s.known is not None,
+            h_kind, float(h.goal_ne_m[0]), float(h.goal_ne_m[1]), float(h.goal_tolerance_m), h_dist, h_n0, h_e0,
+            h_cell,
+            cur_v, cur_n0, cur_e0, cur_inv, s.current is not None, float(cfg.current_weight), self.model.speed_m_s,
+            1.0 / cfg.position_resolution_m, 1.0 / cfg.heading_resolution_rad,
+            max(1, round(TWO_PI / cfg.heading_resolution_rad)), cfg.goal_tolerance_m**2, cfg.horizon_m**2,
+            cfg.margin_m, cfg.clearance_preference_m, cfg.clearance_weight if s.known is not None else 0.0,
+            s.edge_test, s.h_start - cfg.min_progress_m, int(cfg.max_expansions), s.deadline,
+        )
+        code, chosen, term, best_fallback, expansions, _count, nn, ne, npsi, ng, npar, nprim = out
+        return _RawSearch(
+            _KERNEL_STATUS[code], int(chosen), _kernel.TERMINAL_NAMES[term], int(best_fallback), int(expansions),
+            nn, ne, npsi, ng, npar, nprim,
+        )
+
+    def _search_python(self, s: _SearchInput) -> _RawSearch:
+        """The search loop in Python and numpy (the reference the compiled loop is checked against)."""
+        cfg = self.config
+        look, look_known, h_fn, cur, edge_test = s.look, s.known, s.heuristic, s.current, s.edge_test
+        start, goal, h_start, deadline = s.start, s.goal, s.h_start, s.deadline
+        v = self.model.speed_m_s
         pos_inv = 1.0 / cfg.position_resolution_m
         head_inv = 1.0 / cfg.heading_resolution_rad
         n_head = max(1, round(TWO_PI * head_inv))
@@ -457,7 +582,6 @@ class AStarPlanner:
         hor2 = cfg.horizon_m**2
         margin = cfg.margin_m
         pref_m, pref_w = cfg.clearance_preference_m, cfg.clearance_weight
-        reach = self.primitives.max_length_m + margin + 2.0 * res
         starts = self._sample_starts
         base_cost = self._base_cost
         n_prim = len(base_cost)
@@ -489,7 +613,6 @@ class AStarPlanner:
         status = MotionStatus.NO_PATH_WITHIN_HORIZON
         chosen = -1
         terminal = "none"
-        deadline = t0 + cfg.time_budget_s
 
         while heap:
             _f, g, _, idx = heapq.heappop(heap)
@@ -520,8 +643,7 @@ class AStarPlanner:
             ok = np.minimum.reduceat(clear, starts) >= margin
             if edge_test and idx > 0 and not ok.all() and node_h[idx] <= progress_h:
                 # blocked only by unknown space: this node is at the edge of what is known
-                if look_known is None:
-                    look_known = _known_obstacle_lookup(grid, start[:2], cfg.horizon_m + reach)
+                assert look_known is not None
                 ok_known = np.minimum.reduceat(look_known(pn, pe), starts) >= margin
                 if (ok_known & ~ok).any():
                     chosen, terminal, status = idx, "known_edge", MotionStatus.FOUND
@@ -530,13 +652,12 @@ class AStarPlanner:
                 continue
             step_cost = base_cost
             if pref_w > 0.0:
-                if look_known is None:
-                    look_known = _known_obstacle_lookup(grid, start[:2], cfg.horizon_m + reach)
+                assert look_known is not None
                 ck = look_known(pn, pe)
                 short = np.maximum(pref_m - np.minimum(ck, pref_m), 0.0) * self._ds
                 step_cost = step_cost + pref_w * np.add.reduceat(short, starts)
             if cur is not None:
-                step_cost = base_cost + cfg.current_weight * self._current_extra(cur, pn, pe, hc.tangents, v)
+                step_cost = step_cost + cfg.current_weight * self._current_extra(cur, pn, pe, hc.tangents, v)
             end_n = hc.end_offsets[:, 0] + n
             end_e = hc.end_offsets[:, 1] + e
             ends = np.column_stack([end_n, end_e])
@@ -577,22 +698,9 @@ class AStarPlanner:
                 tie += 1
                 heapq.heappush(heap, (fn, gn, tie, j))
 
-        if status is MotionStatus.NO_PATH_WITHIN_HORIZON and best_fallback >= 0:
-            status, chosen, terminal = MotionStatus.FOUND, best_fallback, "best_progress"
-            message = message or "the search space inside the horizon was exhausted; best progressing node returned"
-        elif status in (MotionStatus.NODE_BUDGET, MotionStatus.TIMEOUT):
-            chosen = best_fallback
-            terminal = "best_progress" if chosen >= 0 else "none"
-            message = (
-                f"{'max_expansions' if status is MotionStatus.NODE_BUDGET else 'time_budget_s'} exhausted after "
-                f"{expansions} expansions; carrying the best partial plan ({'none' if chosen < 0 else 'progressing'})"
-            )
-        elif status is MotionStatus.NO_PATH_WITHIN_HORIZON:
-            message = f"no primitive sequence inside the horizon reduces the heuristic by {cfg.min_progress_m:g} m"
-
-        return self._result(
-            status, chosen, terminal, hname, message, h_fn, node_n, node_e, node_psi, node_g, node_parent,
-            node_prim, expansions, len(node_n) - 1, t0, h_time,
+        return _RawSearch(
+            status, chosen, terminal, best_fallback, expansions, node_n, node_e, node_psi, node_g, node_parent,
+            node_prim,
         )
 
     def _current_extra(
@@ -619,22 +727,18 @@ class AStarPlanner:
         hname: str,
         message: str,
         h_fn: Heuristic,
-        node_n: list[float],
-        node_e: list[float],
-        node_psi: list[float],
-        node_g: list[float],
-        node_parent: list[int],
-        node_prim: list[int],
-        expansions: int,
-        generated: int,
+        raw: _RawSearch,
         t0: float,
         h_time: float,
     ) -> MotionPlanResult:
+        node_n, node_e, node_psi, node_g = raw.node_n, raw.node_e, raw.node_psi, raw.node_g
+        node_parent, node_prim = raw.node_parent, raw.node_prim
+        expansions, generated = raw.expansions, len(node_n) - 1
         chain: list[int] = []
         j = chosen
         while j > 0:
             chain.append(j)
-            j = node_parent[j]
+            j = int(node_parent[j])
         chain.reverse()
         poses = np.empty((len(chain) + 1, 3))
         poses[0] = (node_n[0], node_e[0], node_psi[0])
@@ -643,11 +747,11 @@ class AStarPlanner:
         indices: list[int] = []
         for k, j in enumerate(chain):
             poses[k + 1] = (node_n[j], node_e[j], node_psi[j])
-            prim = self.primitives[node_prim[j]]
+            prim = self.primitives[int(node_prim[j])]
             pieces.append(prim.swept_path_ne(poses[k]))
             prims.append(prim.as_tuple())
-            indices.append(node_prim[j])
-        cost = node_g[chosen] if chosen >= 0 else 0.0
+            indices.append(int(node_prim[j]))
+        cost = float(node_g[chosen]) if chosen >= 0 else 0.0
         value = cost + float(h_fn(poses[-1:, :2])[0]) if chosen >= 0 else math.inf
         length = float(sum(self.primitives[i].length_m for i in indices))
         return MotionPlanResult(
