@@ -60,9 +60,10 @@ PIPELINES: tuple[str, ...] = ("ltm", "lm", "llm")
 LM_TURN_ANGLES_DEG: tuple[float, ...] = (15.0, 30.0, 45.0)
 LM_FORWARD_DISTANCES_M: tuple[float, ...] = (10.0, 20.0, 40.0)
 #: Node budget of one search, the bound that ends it (deterministic: the same plans on any machine, at
-#: any load). An expansion of this search costs about 110-120 us of CPU (measured on the canyon-v0
-#: start plans of seeds 0-2, which need 35k-57k expansions), so the budget is about 20-24 s of planning
-#: on an idle machine, the 20 s wall-clock budget the search had before (and the same expansion cap).
+#: any load). It was set to the 20 s wall-clock budget the search first had, when an expansion cost
+#: 110-120 us in the planner's Python loop (the canyon-v0 start plans of seeds 0-2 need 35k-57k
+#: expansions); the compiled loop (``AStarConfig.engine``) now does an expansion in a few microseconds,
+#: so the budget is reached in about a second, and the plans are the same as before.
 LM_MAX_EXPANSIONS = 200_000
 #: Wall-clock cap of one search (s): a last resort for a stalled or overloaded machine, about 25 times
 #: what the node budget costs on an idle machine; a search it ends is logged with status ``timeout``.
@@ -71,6 +72,9 @@ LM_WALL_CLOCK_CAP_S = 600.0
 #: whatever the machine's load), with a wall-clock cap only as a last resort for a stalled machine.
 LTM_MAX_EXPANSIONS = 20_000
 LTM_WALL_CLOCK_CAP_S = 30.0
+#: Spacing of the lattice on which ltm samples the current estimate once per plan (m): the estimate is a
+#: Gaussian-kernel regression of 150 m length scale, which a 20 m lattice resolves (lm uses 40 m).
+LTM_CURRENT_GRID_M = 20.0
 
 
 @dataclass(frozen=True)
@@ -387,7 +391,7 @@ class LTMPilot(_PlannedPilot):
                                  heuristic="euclidean", unknown_is_obstacle=True, stop_at_known_edge=True,
                                  max_expansions=LTM_MAX_EXPANSIONS, time_budget_s=LTM_WALL_CLOCK_CAP_S,
                                  clearance_preference_m=c.clearance_preference_m,
-                                 clearance_weight=c.clearance_weight)
+                                 clearance_weight=c.clearance_weight, current_grid_m=LTM_CURRENT_GRID_M)
         self.relaxed = replace(self.astar, margin_m=max(2.5, c.margin_m - 1.5), horizon_m=1.5 * c.horizon_m)
         self.queue: deque[Any] = deque()
         self.mode = "tasks"

@@ -493,7 +493,9 @@ class AStarPlanner:
 
         cur: _CurrentLattice | None = None
         if current_fn is not None and cfg.current_weight > 0.0:
-            half = cfg.horizon_m + 2.0 * self.primitives.max_length_m
+            # every sample the search looks at lies within horizon + one primitive of the start (nodes
+            # beyond the horizon are terminal, never expanded)
+            half = cfg.horizon_m + self.primitives.max_length_m
             # no farther than the map reaches from the start (a long horizon must not sample an
             # enormous lattice of current estimates outside the map)
             corners = np.array([[origin[0], origin[1]], [origin[0] + nx * res, origin[1] + ny * res]])
