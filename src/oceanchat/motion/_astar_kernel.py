@@ -82,15 +82,14 @@ def _reduceat_sum(a: np.ndarray, lo: int, hi: int) -> float:
 
 
 @numba.njit(cache=True, inline="always")
-def _cell(padded: np.ndarray, n0: float, e0: float, inv: float, n: float, e: float) -> float:
-    """Nearest-cell lookup in a padded clearance array (the pad answers for points outside the map)."""
-    nx = padded.shape[0] - 2
-    ny = padded.shape[1] - 2
+def _cell(grid: np.ndarray, outside: float, n0: float, e0: float, inv: float, n: float, e: float) -> float:
+    """Nearest-cell lookup in a clearance array, ``outside`` for points outside it (the Python loop's
+    padded-array lookup, with the bounds tested instead of a padded copy)."""
     fi = np.floor((n - n0) * inv)
     fj = np.floor((e - e0) * inv)
-    fi = min(max(fi, -1.0), float(nx))
-    fj = min(max(fj, -1.0), float(ny))
-    return padded[int(fi) + 1, int(fj) + 1]
+    if fi < 0.0 or fj < 0.0 or fi >= grid.shape[0] or fj >= grid.shape[1]:
+        return outside
+    return grid[int(fi), int(fj)]
 
 
 @numba.njit(cache=True, inline="always")
@@ -124,9 +123,9 @@ def search(  # one flat signature keeps the compiled call cheap
     smp_x: np.ndarray, smp_y: np.ndarray, smp_dpsi: np.ndarray, starts: np.ndarray,
     end_x: np.ndarray, end_y: np.ndarray, end_dpsi: np.ndarray,
     base_cost: np.ndarray, ds: np.ndarray, lengths: np.ndarray,
-    # clearance lookups (padded) and their frames
-    clear: np.ndarray, c_n0: float, c_e0: float, c_inv: float,
-    known: np.ndarray, k_n0: float, k_e0: float, k_inv: float, has_known: bool,
+    # clearance lookups (value outside the array) and their frames
+    clear: np.ndarray, c_out: float, c_n0: float, c_e0: float, c_inv: float,
+    known: np.ndarray, k_out: float, k_n0: float, k_e0: float, k_inv: float, has_known: bool,
     # heuristic (its own goal point and tolerance)
     h_kind: int, h_gx: float, h_gy: float, tol_h: float, h_dist: np.ndarray, h_n0: float, h_e0: float, h_cell: float,
     # current lattice
@@ -215,7 +214,7 @@ def search(  # one flat signature keeps the compiled call cheap
             hi = starts[p + 1] if p + 1 < n_prim else n_smp
             m = np.inf
             for q in range(lo, hi):
-                v = _cell(clear, c_n0, c_e0, c_inv, pn[q], pe[q])
+                v = _cell(clear, c_out, c_n0, c_e0, c_inv, pn[q], pe[q])
                 if v < m:
                     m = v
             ok[p] = m >= margin
@@ -232,7 +231,7 @@ def search(  # one flat signature keeps the compiled call cheap
                 hi = starts[p + 1] if p + 1 < n_prim else n_smp
                 m = np.inf
                 for q in range(lo, hi):
-                    v = _cell(known, k_n0, k_e0, k_inv, pn[q], pe[q])
+                    v = _cell(known, k_out, k_n0, k_e0, k_inv, pn[q], pe[q])
                     if v < m:
                         m = v
                 if m >= margin:
@@ -248,7 +247,7 @@ def search(  # one flat signature keeps the compiled call cheap
             step[p] = base_cost[p]
         if pref_w > 0.0:
             for q in range(n_smp):
-                ck = _cell(known, k_n0, k_e0, k_inv, pn[q], pe[q])
+                ck = _cell(known, k_out, k_n0, k_e0, k_inv, pn[q], pe[q])
                 buf[q] = max(pref_m - min(ck, pref_m), 0.0) * ds[q]
             for p in range(n_prim):
                 hi = starts[p + 1] if p + 1 < n_prim else n_smp

@@ -237,14 +237,30 @@ class _ClearanceLookup:
         resolution_m: float,
         outside: float = -math.inf,
     ) -> None:
-        self.c = np.asarray(clearance, dtype=np.float64)
+        self.c = np.ascontiguousarray(clearance, dtype=np.float64)
         self.nx, self.ny = self.c.shape
-        # pad on every side so that out-of-map points index the pad after clipping
-        self.padded = np.full((self.nx + 2, self.ny + 2), outside)
-        self.padded[1:-1, 1:-1] = self.c
+        self.outside = float(outside)
         self.n0 = float(origin_ne_m[0])
         self.e0 = float(origin_ne_m[1])
         self.inv = 1.0 / float(resolution_m)
+        self._padded: np.ndarray | None = None
+
+    @property
+    def padded(self) -> np.ndarray:
+        """The array padded on every side with ``outside``, so that out-of-map points index the pad after
+        clipping (built on first use: the compiled search tests the bounds instead)."""
+        if self._padded is None:
+            self._padded = np.full((self.nx + 2, self.ny + 2), self.outside)
+            self._padded[1:-1, 1:-1] = self.c
+        return self._padded
+
+    def at(self, n: float, e: float) -> float:
+        """The lookup at one point (no padded copy needed)."""
+        i = math.floor((n - self.n0) * self.inv)
+        j = math.floor((e - self.e0) * self.inv)
+        if 0 <= i < self.nx and 0 <= j < self.ny:
+            return float(self.c[i, j])
+        return self.outside
 
     def __call__(self, n: FloatArray, e: FloatArray) -> FloatArray:
         i = np.floor((n - self.n0) * self.inv)
@@ -470,7 +486,7 @@ class AStarPlanner:
             )
         look = _ClearanceLookup(grid.clearance_m(unknown_is_obstacle=cfg.unknown_is_obstacle), origin, res)
         edge_test = cfg.unknown_is_obstacle and cfg.stop_at_known_edge
-        c_start = float(look(start[:1], start[1:2])[0])
+        c_start = look.at(float(start[0]), float(start[1]))
         if c_start < cfg.margin_m:
             where = "outside the map" if c_start == -math.inf else f"only {c_start:.2f} m from an obstacle"
             rule = "unknown counted as obstacle" if cfg.unknown_is_obstacle else "unknown counted as free"
@@ -555,8 +571,8 @@ class AStarPlanner:
             float(s.goal[0]), float(s.goal[1]),
             self._sx, self._sy, self._sdpsi, self._sample_starts, self._ex, self._ey, self._edpsi,
             self._base_cost, self._ds, self._lengths,
-            s.look.padded, s.look.n0, s.look.e0, s.look.inv,
-            k.padded, k.n0, k.e0, k.inv, s.known is not None,
+            s.look.c, s.look.outside, s.look.n0, s.look.e0, s.look.inv,
+            k.c, k.outside, k.n0, k.e0, k.inv, s.known is not None,
             h_kind, float(h.goal_ne_m[0]), float(h.goal_ne_m[1]), float(h.goal_tolerance_m), h_dist, h_n0, h_e0,
             h_cell,
             cur_v, cur_n0, cur_e0, cur_inv, s.current is not None, float(cfg.current_weight), self.model.speed_m_s,
