@@ -154,6 +154,28 @@ def test_aggregate_splits_by_pipeline_in_order_and_is_json() -> None:
     json.dumps(entries, allow_nan=False)  # strict JSON: no NaN anywhere
 
 
+def test_planning_time_against_the_lm_baseline_by_hand() -> None:
+    recs = [
+        _rec(0, "lm", True, planning_time_s=10.0),
+        _rec(1, "lm", True, planning_time_s=40.0),
+        _rec(2, "lm", False, status="error", outcome="error", planning_time_s=None),
+        _rec(0, "ltm", True, planning_time_s=1.0),  # 10 % of lm on seed 0
+        _rec(1, "ltm", True, planning_time_s=2.0),  # 5 % on seed 1
+        _rec(2, "ltm", True, planning_time_s=3.0),  # no lm time on seed 2: not paired
+        _rec(0, "llm", True, planning_time_s=0.0),
+    ]
+    ltm, lm, llm = aggregate(recs, ["ltm", "lm", "llm"])
+    vs = ltm["planning_time_vs_lm"]
+    assert vs["ratio_of_means"] == pytest.approx(2.0 / 25.0)
+    assert vs["paired_seeds"] == 2
+    assert vs["paired_median"] == pytest.approx(0.075) and vs["paired_max"] == pytest.approx(0.1)
+    assert llm["planning_time_vs_lm"]["ratio_of_means"] == 0.0
+    assert "planning_time_vs_lm" not in lm
+    # without lm in the sweep there is nothing to compare against
+    assert "planning_time_vs_lm" not in aggregate(recs[3:], ["ltm", "llm"])[0]
+    json.dumps([ltm, lm, llm], allow_nan=False)
+
+
 def test_json_file_figure_and_table(tmp_path) -> None:  # type: ignore[no-untyped-def]
     recs = [
         _rec(s, p, (s + len(p)) % 3 != 0, planning_time_s=0.1 * (s + 1) * len(p))

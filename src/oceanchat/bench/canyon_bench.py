@@ -512,5 +512,13 @@ def canyon_command(
         f"oracle {tm['oracle_wall_s']:.1f} s. Files: {report['files']['report']}, "
         f"{report['files'].get('figure', '(no figure)')}, {report['files']['results']}"
     )
+    for e in report["pipelines"]:
+        vs = e.get("planning_time_vs_lm")
+        if vs and vs.get("ratio_of_means") is not None:
+            c.print(
+                f"{e['pipeline']} planning time / lm's: {100 * vs['ratio_of_means']:.1f} % (ratio of the means); "
+                f"per seed median {100 * vs['paired_median']:.1f} %, worst {100 * vs['paired_max']:.1f} % "
+                f"({vs['paired_seeds']} seeds)"
+            )
     if report["errors"]:
         c.print(f"[red]{len(report['errors'])} runs raised[/red]; first: {report['errors'][0]}")

@@ -12,6 +12,10 @@ of the paper's Fig. 6) the report gives:
 * ``path_length_m`` and ``path_length_ratio`` = flown path length / oracle path length (the shortest
   feasible path on the fully known map, see :mod:`oceanchat.bench.oracle`), over successful runs;
 * ``replans`` and ``collisions``: mean, median, p95 and totals over all runs; ``outcomes``: counts.
+* ``planning_time_vs_lm`` (when the sweep has ``lm`` and the pipeline is not ``lm``): this pipeline's
+  planning time against the LLM-motion baseline's, the paper's comparison: ``ratio_of_means`` (mean
+  over mean, all runs of each), and over the seeds both ran, ``paired_median`` / ``paired_p95`` /
+  ``paired_max`` of the per-seed ratios and ``paired_seeds``.
 
 Percentiles are numpy's default (linear interpolation). Undefined statistics (no runs to take them
 over) are ``None`` in JSON.
@@ -174,7 +178,36 @@ def aggregate(
         p = str(r.get("pipeline"))
         if p in by:
             by[p].append(r)
-    return [aggregate_pipeline(p, by[p], oracle_m) for p in pipelines]
+    entries = [aggregate_pipeline(p, by[p], oracle_m) for p in pipelines]
+    if by.get("lm"):
+        for e in entries:
+            if e["pipeline"] != "lm":
+                e["planning_time_vs_lm"] = planning_time_vs(by[e["pipeline"]], by["lm"])
+    return entries
+
+
+def planning_time_vs(records: Sequence[Mapping[str, Any]], reference: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Planning time of ``records`` against ``reference`` (run records): the ratio of the means over all
+    runs, and the per-seed ratios over the (scenario, seed) pairs both have (median, p95, max)."""
+    mine = _finite(r.get("planning_time_s") for r in records)
+    ref = _finite(r.get("planning_time_s") for r in reference)
+    ref_by = {(r.get("scenario"), r.get("seed")): r.get("planning_time_s") for r in reference}
+    paired: list[float] = []
+    for r in records:
+        a = _finite([r.get("planning_time_s")])
+        b = _finite([ref_by.get((r.get("scenario"), r.get("seed")))])
+        if a and b and b[0] > 0:
+            paired.append(a[0] / b[0])
+    mean_ref = float(np.mean(ref)) if ref else math.nan
+    return _clean(
+        {
+            "ratio_of_means": float(np.mean(mine)) / mean_ref if mine and ref and mean_ref > 0 else None,
+            "paired_seeds": len(paired),
+            "paired_median": float(np.median(paired)) if paired else None,
+            "paired_p95": float(np.percentile(paired, 95)) if paired else None,
+            "paired_max": max(paired) if paired else None,
+        }
+    )
 
 
 def write_json(path: str | Path, obj: Any) -> Path:
