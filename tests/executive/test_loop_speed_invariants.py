@@ -5,7 +5,8 @@ what the straightforward code computes.
   reading replaced before the period ends is not built). Reference: the simulator observing after
   every physics chunk, as it used to. Observations, states and events must be identical, also when the
   physics diverges in the middle of a period.
-* The current estimate keeps its samples in arrays; reference: lists stacked on every query.
+* The current estimate keeps its samples in arrays; reference: lists stacked on every query (the field
+  equal to rounding: it is now computed by a compiled loop, which adds in another order than numpy).
 * The mapper clears the disc around the vehicle from cached cell centres; reference: every (i, j) pair.
 * The ``lm`` search ends on its node budget (deterministic), not on the clock.
 """
@@ -187,7 +188,8 @@ def test_current_estimate_in_arrays_gives_the_same_field(max_samples: int) -> No
         fast.add(p, v)
         ref.add(p, v)
         q = rng.normal(size=(1 + i % 7, 2)) * 300.0
-        assert fast.velocity_ne_m_s(q).tobytes() == ref.velocity_ne_m_s(q).tobytes()
+        # the compiled kernel regression adds the weights in another order than numpy: equal to rounding
+        np.testing.assert_allclose(fast.velocity_ne_m_s(q), ref.velocity_ne_m_s(q), rtol=1e-12, atol=1e-15)
         assert fast.n_samples == len(ref._pos)
         if ref._vel:
             assert fast.mean_ne_m_s().tobytes() == np.mean(np.asarray(ref._vel), axis=0).tobytes()

@@ -10,8 +10,10 @@ planner can price a path by the current it will meet.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from oceanchat.core.errors import check_range
@@ -25,6 +27,39 @@ def current_from_dvl(
     c_body = np.asarray(bottom_track_body_m_s, float)[:2] - np.asarray(water_track_body_m_s, float)[:2]
     cy, sy = np.cos(yaw_rad), np.sin(yaw_rad)
     return np.array([cy * c_body[0] - sy * c_body[1], sy * c_body[0] + cy * c_body[1]])
+
+
+#: A sample whose kernel exponent exceeds this is skipped: its weight, below e^-40 ~ 4e-18, is lost
+#: against the prior's pseudo-weight in the last bit of a double.
+_FAR_EXPONENT = 40.0
+
+
+@numba.njit(cache=True)
+def _kernel_regression(
+    points: np.ndarray, pos: np.ndarray, vel: np.ndarray, inv_two_l2: float, prior_w: float, mean: np.ndarray
+) -> np.ndarray:
+    """Nadaraya-Watson with a Gaussian kernel, shrunk toward ``mean`` by ``prior_w`` pseudo-samples: for
+    every point, (sum w v + prior_w mean) / (sum w + prior_w), w = exp(-|p - s|^2 / (2 l^2))."""
+    out = np.empty((points.shape[0], 2))
+    for i in range(points.shape[0]):
+        px = points[i, 0]
+        py = points[i, 1]
+        wsum = 0.0
+        a0 = 0.0
+        a1 = 0.0
+        for k in range(pos.shape[0]):
+            dx = px - pos[k, 0]
+            dy = py - pos[k, 1]
+            x = (dx * dx + dy * dy) * inv_two_l2
+            if x > _FAR_EXPONENT:
+                continue
+            w = math.exp(-x)
+            wsum += w
+            a0 += w * vel[k, 0]
+            a1 += w * vel[k, 1]
+        out[i, 0] = (a0 + prior_w * mean[0]) / (wsum + prior_w)
+        out[i, 1] = (a1 + prior_w * mean[1]) / (wsum + prior_w)
+    return out
 
 
 @dataclass
@@ -84,10 +119,8 @@ class CurrentEstimate:
         p = np.atleast_2d(np.asarray(points_ne_m, float))[:, :2]
         if not self._n:
             return np.zeros((len(p), 2))
-        s = self._pos[: self._n]
         v = self._vel[: self._n]
-        d2 = ((p[:, None, :] - s[None, :, :]) ** 2).sum(axis=2)
-        w = np.exp(-0.5 * d2 / self.length_scale_m**2)
-        wsum = w.sum(axis=1, keepdims=True)
-        mean = v.mean(axis=0)
-        return (w @ v + self.prior_weight * mean) / (wsum + self.prior_weight)
+        return _kernel_regression(
+            np.ascontiguousarray(p), self._pos[: self._n], v, 0.5 / self.length_scale_m**2,
+            float(self.prior_weight), v.mean(axis=0),
+        )
