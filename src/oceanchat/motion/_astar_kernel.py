@@ -116,6 +116,13 @@ def _grow(a: np.ndarray, size: int) -> np.ndarray:
 
 
 @numba.njit(cache=True)
+def _grow_rows(a: np.ndarray, rows: int) -> np.ndarray:
+    out = np.empty((rows, a.shape[1]), dtype=a.dtype)
+    out[: a.shape[0]] = a
+    return out
+
+
+@numba.njit(cache=True)
 def search(  # one flat signature keeps the compiled call cheap
     # start and goal
     sx0: float, sy0: float, spsi0: float, h_start: float, gx: float, gy: float,
@@ -154,7 +161,17 @@ def search(  # one flat signature keeps the compiled call cheap
 
     best_g = Dict.empty(key_type=_KEY, value_type=types.float64)
     closed = Dict.empty(key_type=_KEY, value_type=types.boolean)
-    heading_psi = Dict.empty(key_type=types.int64, value_type=types.float64)
+    # per-heading tables (the Python loop's heading cache): sample offsets, tangents, end offsets, end yaw
+    heading_slot = Dict.empty(key_type=types.int64, value_type=types.int64)
+    slots = 0
+    slot_cap = 32
+    rot_n = np.empty((slot_cap, n_smp))
+    rot_e = np.empty((slot_cap, n_smp))
+    tan_n = np.empty((slot_cap, n_smp))
+    tan_e = np.empty((slot_cap, n_smp))
+    off_n = np.empty((slot_cap, n_prim))
+    off_e = np.empty((slot_cap, n_prim))
+    yaw_end = np.empty((slot_cap, n_prim))
     k0 = (int(np.rint(sx0 * pos_inv)), int(np.rint(sy0 * pos_inv)), int(np.rint(spsi0 * head_inv)) % n_head)
     best_g[k0] = 0.0
     heap = [(h_start, 0.0, 0, 0)]
@@ -195,18 +212,39 @@ def search(  # one flat signature keeps the compiled call cheap
             break
         expansions += 1
 
-        # headings within 1e-9 rad share the pose arithmetic of the first one seen (as the Python loop's
-        # per-heading cache does), so both loops compute the very same floats
+        # headings within 1e-9 rad share the tables of the first one seen (as the Python loop's per-heading
+        # cache does), so both loops compute the very same floats
         hk = int(np.rint(psi * 1e9))
-        if hk in heading_psi:
-            psi = heading_psi[hk]
+        if hk in heading_slot:
+            h = heading_slot[hk]
         else:
-            heading_psi[hk] = psi
-        c = math.cos(psi)
-        s = math.sin(psi)
+            if slots == slot_cap:
+                slot_cap *= 2
+                rot_n = _grow_rows(rot_n, slot_cap)
+                rot_e = _grow_rows(rot_e, slot_cap)
+                tan_n = _grow_rows(tan_n, slot_cap)
+                tan_e = _grow_rows(tan_e, slot_cap)
+                off_n = _grow_rows(off_n, slot_cap)
+                off_e = _grow_rows(off_e, slot_cap)
+                yaw_end = _grow_rows(yaw_end, slot_cap)
+            h = slots
+            slots += 1
+            heading_slot[hk] = h
+            c = math.cos(psi)
+            s = math.sin(psi)
+            for q in range(n_smp):
+                rot_n[h, q] = c * smp_x[q] - s * smp_y[q]
+                rot_e[h, q] = s * smp_x[q] + c * smp_y[q]
+                th = psi + smp_dpsi[q]
+                tan_n[h, q] = math.cos(th)
+                tan_e[h, q] = math.sin(th)
+            for p in range(n_prim):
+                off_n[h, p] = c * end_x[p] - s * end_y[p]
+                off_e[h, p] = s * end_x[p] + c * end_y[p]
+                yaw_end[h, p] = (psi + end_dpsi[p] + math.pi) % TWO_PI - math.pi
         for q in range(n_smp):
-            pn[q] = (c * smp_x[q] - s * smp_y[q]) + n
-            pe[q] = (s * smp_x[q] + c * smp_y[q]) + e
+            pn[q] = rot_n[h, q] + n
+            pe[q] = rot_e[h, q] + e
         any_ok = False
         all_ok = True
         for p in range(n_prim):
@@ -263,9 +301,8 @@ def search(  # one flat signature keeps the compiled call cheap
                     cj = int(min(max(np.rint((pe[q] - cur_e0) * cur_inv), 0.0), size - 1.0))
                     w0 = cur_v[ci, cj, 0]
                     w1 = cur_v[ci, cj, 1]
-                    th = psi + smp_dpsi[q]
-                    tx = math.cos(th)
-                    ty = math.sin(th)
+                    tx = tan_n[h, q]
+                    ty = tan_e[h, q]
                     along = w0 * tx + w1 * ty
                     cross2 = (w0 * w0 + w1 * w1) - along * along
                     rad = speed * speed - cross2
@@ -280,9 +317,9 @@ def search(  # one flat signature keeps the compiled call cheap
                     step[p] = step[p] + cur_weight * max(speed * t - lengths[p], 0.0)
 
         for p in range(n_prim):
-            end_n[p] = (c * end_x[p] - s * end_y[p]) + n
-            end_e[p] = (s * end_x[p] + c * end_y[p]) + e
-            end_psi[p] = (psi + end_dpsi[p] + math.pi) % TWO_PI - math.pi
+            end_n[p] = off_n[h, p] + n
+            end_e[p] = off_e[h, p] + e
+            end_psi[p] = yaw_end[h, p]
             h_end[p] = _heuristic(h_kind, h_gx, h_gy, tol_h, h_dist, h_n0, h_e0, h_cell, end_n[p], end_e[p])
 
         for p in range(n_prim):
