@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -253,7 +254,28 @@ class VehicleParams:
         return float(self.r_bg_m[2] - self.r_bb_m[2])
 
     def rigid_body_mass_matrix(self) -> FloatArray:
-        """MRB about the CO: [[m I, -m S(r_g)], [m S(r_g), I_g - m S(r_g)^2]] (Fossen 2021, eq. 3.44)."""
+        """MRB about the CO: [[m I, -m S(r_g)], [m S(r_g), I_g - m S(r_g)^2]] (Fossen 2021, eq. 3.44).
+
+        A new array each call (the matrix is computed once per parameter object)."""
+        return self._rigid_body_mass_matrix.copy()
+
+    def mass_matrix(self) -> FloatArray:
+        """M = MRB + MA (6x6, CO). A new array each call (computed once per parameter object)."""
+        return self._mass_matrix.copy()
+
+    def linear_damping(self) -> FloatArray:
+        """Diagonal of the low-speed linear damping D (N s/m, N m s/rad), before the speed fade.
+
+        Surge, sway, heave and yaw from time constants (D_ii = M_ii / T_i); roll and pitch from damping
+        ratios and the natural frequencies w_n = sqrt(W GM / M_ii) (Fossen 2021, §8.4.2). A new array
+        each call (computed once per parameter object).
+        """
+        return self._linear_damping.copy()
+
+    # The fields are frozen, so what depends only on them is computed on first use and kept (in the
+    # instance __dict__, outside the dataclass fields: equality, hashing and repr do not see it).
+    @cached_property
+    def _rigid_body_mass_matrix(self) -> FloatArray:
         m = self.mass_kg
         s = _skew(np.asarray(self.r_bg_m, dtype=float))
         mrb = np.zeros((6, 6))
@@ -261,23 +283,22 @@ class VehicleParams:
         mrb[:3, 3:] = -m * s
         mrb[3:, :3] = m * s
         mrb[3:, 3:] = np.diag(self.inertia_kg_m2) - m * s @ s
+        mrb.setflags(write=False)
         return mrb
 
-    def mass_matrix(self) -> FloatArray:
-        """M = MRB + MA (6x6, CO)."""
-        return self.rigid_body_mass_matrix() + np.diag(self.added_mass)
+    @cached_property
+    def _mass_matrix(self) -> FloatArray:
+        m = self._rigid_body_mass_matrix + np.diag(self.added_mass)
+        m.setflags(write=False)
+        return m
 
-    def linear_damping(self) -> FloatArray:
-        """Diagonal of the low-speed linear damping D (N s/m, N m s/rad), before the speed fade.
-
-        Surge, sway, heave and yaw from time constants (D_ii = M_ii / T_i); roll and pitch from damping
-        ratios and the natural frequencies w_n = sqrt(W GM / M_ii) (Fossen 2021, §8.4.2).
-        """
-        m = self.mass_matrix()
+    @cached_property
+    def _linear_damping(self) -> FloatArray:
+        m = self._mass_matrix
         gm_w = self.weight_n * self.metacentric_height_m
         w_roll = math.sqrt(gm_w / m[3, 3])
         w_pitch = math.sqrt(gm_w / m[4, 4])
-        return np.array(
+        d = np.array(
             [
                 m[0, 0] / self.t_surge_s,
                 m[1, 1] / self.t_sway_s,
@@ -287,6 +308,13 @@ class VehicleParams:
                 m[5, 5] / self.t_yaw_s,
             ]
         )
+        d.setflags(write=False)
+        return d
+
+    @cached_property
+    def _surge_damping_n_s_m(self) -> float:
+        """D_11 (the surge entry of :meth:`linear_damping`) as a Python float."""
+        return float(self._linear_damping[0])
 
     @property
     def lift_area_m2(self) -> float:
@@ -363,7 +391,7 @@ class VehicleParams:
         b = self.diameter_m / 2.0
         cd0 = self.hull_drag_coefficient * math.pi * b * b / s
         drag = 0.5 * rho * u_m_s * abs(u_m_s) * s * cd0
-        d_lin = self.linear_damping()[0] * math.exp(-self.linear_damping_fade_s_m * abs(u_m_s)) * u_m_s
+        d_lin = self._surge_damping_n_s_m * math.exp(-self.linear_damping_fade_s_m * abs(u_m_s)) * u_m_s
         return (1.0 - self.thrust_deduction) * thrust - drag - d_lin
 
     def steady_surge_m_s(self, rpm: float) -> float:
