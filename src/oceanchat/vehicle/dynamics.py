@@ -248,12 +248,18 @@ class VehicleState:
     __hash__ = None  # type: ignore[assignment]
 
 
+_NEW_STATE = object.__new__
+
+
 class VehicleDynamics:
-    """Integrates a :class:`VehicleState` for one :class:`VehicleParams` (stateless between calls)."""
+    """Integrates a :class:`VehicleState` for one :class:`VehicleParams` (stateless between calls: it
+    only keeps the array of the last command, to reuse while the same command object is held)."""
 
     def __init__(self, params: VehicleParams) -> None:
         self.params = params
         self._p = params.packed()
+        self._last_command: ActuatorCommand | None = None
+        self._last_command_array = np.zeros(3)
 
     def initial_state(
         self,
@@ -294,7 +300,10 @@ class VehicleDynamics:
         if current_ned_m_s is None:
             vc = np.zeros(3)
         else:
-            vc = np.asarray(current_ned_m_s, dtype=np.float64)
+            if type(current_ned_m_s) is np.ndarray and current_ned_m_s.dtype == np.float64:
+                vc = current_ned_m_s  # what np.asarray would return
+            else:
+                vc = np.asarray(current_ned_m_s, dtype=np.float64)
             if vc.shape != (3,):
                 raise ConfigError("current_ned_m_s", f"must be a 3-vector in NED (m/s), got shape {vc.shape}")
             if not math.isfinite(vc[0] + vc[1] + vc[2]):
@@ -303,7 +312,14 @@ class VehicleDynamics:
             check_range("dt_s", dt_s, 1e-6, 0.5, "s")
         if n_steps < 0:
             check_range("n_steps", n_steps, 0)
-        cmd = np.array([command.rudder_rad, command.stern_rad, command.rpm], dtype=np.float64)
+        # A controller holds one command over several integration chunks: its array is built once
+        # (the kernel only reads it; ActuatorCommand is frozen, so the same object means the same values).
+        if command is self._last_command and type(command) is ActuatorCommand:
+            cmd = self._last_command_array
+        else:
+            cmd = np.array([command.rudder_rad, command.stern_rad, command.rpm], dtype=np.float64)
+            self._last_command = command
+            self._last_command_array = cmd
         x_out = np.empty(_kernels.N_STATE)
         acc = np.empty(3)
         status = _kernels.integrate(state._x, cmd, vc, self._p, float(dt_s), int(n_steps), x_out, acc)
@@ -313,7 +329,13 @@ class VehicleDynamics:
                 f"at t = {state.time_s:.2f}..{state.time_s + n_steps * dt_s:.2f} s (dt_s = {dt_s:g}); "
                 "reduce dt_s or check the inputs"
             )
-        return VehicleState._from_vector(x_out, state.time_s + n_steps * dt_s, acc)
+        x_out.setflags(write=False)
+        acc.setflags(write=False)
+        new = _NEW_STATE(VehicleState)
+        new._x = x_out
+        new._acc = acc
+        new.time_s = state.time_s + n_steps * dt_s
+        return new
 
     def derivative(
         self, state: VehicleState, command: ActuatorCommand, current_ned_m_s: ArrayLike | None = None
