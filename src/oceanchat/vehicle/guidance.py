@@ -37,6 +37,11 @@ class LOSGuidance:
             raise ConfigError("waypoints_ned_m", "all waypoint coordinates must be finite")
         self.waypoints_ned_m: FloatArray = wp
         self.waypoints_ned_m.setflags(write=False)
+        # the same coordinates as Python floats: update() does scalar arithmetic on them (the same
+        # IEEE operations as on numpy float64 scalars, without their per-element overhead)
+        self._wp: tuple[tuple[float, float, float], ...] = tuple(
+            (float(n), float(e), float(d)) for n, e, d in wp.tolist()
+        )
         self.lookahead_m = check_range("lookahead_m", lookahead_m, 0.1, 1e4, "m")
         self.acceptance_radius_m = check_range("acceptance_radius_m", acceptance_radius_m, 0.0, 1e4, "m")
         self.reset()
@@ -45,6 +50,7 @@ class LOSGuidance:
         """Restart from the first waypoint; the next update() position becomes the start of the path."""
         self._index = 0
         self._start: FloatArray | None = None
+        self._start_f: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._done = False
         self._path_angle_rad = 0.0
 
@@ -75,20 +81,27 @@ class LOSGuidance:
 
     def update(self, position_ned_m: ArrayLike) -> tuple[float, float, bool]:
         """Desired ``(heading_rad, depth_m, done)`` for the vehicle at ``position_ned_m``."""
-        pos = np.asarray(position_ned_m, dtype=np.float64)
-        if pos.shape != (3,) or not np.all(np.isfinite(pos)):
+        if type(position_ned_m) is np.ndarray and position_ned_m.dtype == np.float64:
+            pos = position_ned_m
+        else:
+            pos = np.asarray(position_ned_m, dtype=np.float64)
+        if pos.shape != (3,):
+            raise ConfigError("position_ned_m", f"must be a finite 3-vector (north, east, down), got {pos!r}")
+        pn, pe, pd = pos.tolist()
+        if not (math.isfinite(pn) and math.isfinite(pe) and math.isfinite(pd)):
             raise ConfigError("position_ned_m", f"must be a finite 3-vector (north, east, down), got {pos!r}")
         if self._start is None:
             self._start = pos.copy()
-        wps = self.waypoints_ned_m
-        n_wp = wps.shape[0]
+            self._start_f = (pn, pe, pd)
+        wps = self._wp
+        n_wp = len(wps)
         while not self._done:
-            a = self._segment_start()
+            a = self._start_f if self._index == 0 else wps[self._index - 1]
             b = wps[self._index]
             dn, de = b[0] - a[0], b[1] - a[1]
             seg_len = math.hypot(dn, de)
-            dist = math.hypot(b[0] - pos[0], b[1] - pos[1])
-            along = ((pos[0] - a[0]) * dn + (pos[1] - a[1]) * de) / seg_len if seg_len > 1e-9 else 0.0
+            dist = math.hypot(b[0] - pn, b[1] - pe)
+            along = ((pn - a[0]) * dn + (pe - a[1]) * de) / seg_len if seg_len > 1e-9 else 0.0
             if dist <= self.acceptance_radius_m or along >= seg_len:
                 self._index += 1
                 if self._index >= n_wp:
@@ -96,10 +109,10 @@ class LOSGuidance:
                 continue
             ang = math.atan2(de, dn)
             self._path_angle_rad = ang
-            e = -(pos[0] - a[0]) * math.sin(ang) + (pos[1] - a[1]) * math.cos(ang)
+            e = -(pn - a[0]) * math.sin(ang) + (pe - a[1]) * math.cos(ang)
             heading = ang - math.atan(e / self.lookahead_m)
             frac = min(max(along / seg_len, 0.0), 1.0)
-            depth = float(a[2] + frac * (b[2] - a[2]))
-            return float((heading + math.pi) % (2.0 * math.pi) - math.pi), depth, False
+            depth = a[2] + frac * (b[2] - a[2])
+            return (heading + math.pi) % (2.0 * math.pi) - math.pi, depth, False
         # done: hold the direction of the last segment flown and the last waypoint's depth
-        return float(self._path_angle_rad), float(wps[-1][2]), True
+        return float(self._path_angle_rad), wps[-1][2], True
