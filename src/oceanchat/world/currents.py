@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -65,8 +66,15 @@ class UniformCurrent:
             check_range(f"uniform.velocity_ned_m_s.{name}", x, -5.0, 5.0, "m/s")
         object.__setattr__(self, "velocity_ned_m_s", v)
 
+    @cached_property
+    def _array(self) -> FloatArray:
+        """The velocity as a read-only (3,) array (kept: the dataclass is frozen)."""
+        v = np.asarray(self.velocity_ned_m_s)
+        v.setflags(write=False)
+        return v
+
     def velocity(self, points_ned_m: FloatArray, time_s: float, state: FloatArray | None) -> FloatArray:
-        return np.broadcast_to(np.asarray(self.velocity_ned_m_s), points_ned_m.shape).copy()
+        return np.broadcast_to(self._array, points_ned_m.shape).copy()
 
 
 @dataclass(frozen=True)
@@ -123,6 +131,10 @@ class LambOseenVortex:
     @property
     def circulation_m2_s(self) -> float:
         """Γ [m²/s], positive clockwise seen from above."""
+        return self._circulation
+
+    @cached_property
+    def _circulation(self) -> float:
         g = self.peak_speed_m_s * 2.0 * math.pi * self.core_radius_m / _LO_VPEAK_FACTOR
         return g if self.clockwise else -g
 
@@ -274,11 +286,16 @@ class GaussMarkovTurbulence:
         """A draw from the stationary distribution."""
         return np.asarray(self.sigma_ned_m_s) * rng.standard_normal(3)
 
+    @cached_property
+    def _sigma(self) -> FloatArray:
+        """``sigma_ned_m_s`` as a read-only (3,) array (kept: the dataclass is frozen)."""
+        s = np.asarray(self.sigma_ned_m_s)
+        s.setflags(write=False)
+        return s
+
     def advance(self, v: FloatArray, dt_s: float, rng: np.random.Generator) -> FloatArray:
         a = math.exp(-dt_s / self.correlation_time_s)
-        return np.asarray(
-            a * v + np.asarray(self.sigma_ned_m_s) * math.sqrt(1 - a * a) * rng.standard_normal(3)
-        )
+        return np.asarray(a * v + self._sigma * math.sqrt(1 - a * a) * rng.standard_normal(3))
 
     def velocity(self, points_ned_m: FloatArray, time_s: float, state: FloatArray | None) -> FloatArray:
         if state is None:
@@ -311,10 +328,20 @@ class CurrentField:
             tuple(c.initial(rng) if isinstance(c, GaussMarkovTurbulence) else None for c in self.components)
         )
 
+    @cached_property
+    def _stochastic(self) -> bool:
+        """Whether any component has a changing state (kept: the dataclass is frozen)."""
+        return any(isinstance(c, GaussMarkovTurbulence) for c in self.components)
+
     def advance(self, state: CurrentState, dt_s: float, rng: np.random.Generator) -> CurrentState:
-        """Advance the stochastic components by ``dt_s`` seconds (exact Gauss–Markov update)."""
-        check_range("dt_s", dt_s, 0.0, None, "s")
+        """Advance the stochastic components by ``dt_s`` seconds (exact Gauss–Markov update).
+
+        A field without stochastic components returns ``state`` itself (nothing in it changes)."""
+        if type(dt_s) is not float or not 0.0 <= dt_s < math.inf:
+            check_range("dt_s", dt_s, 0.0, None, "s")
         self._check(state)
+        if not self._stochastic:
+            return state
         return CurrentState(
             tuple(
                 c.advance(s, dt_s, rng) if isinstance(c, GaussMarkovTurbulence) and s is not None else s
@@ -325,7 +352,17 @@ class CurrentField:
     def velocity_ned_m_s(
         self, position_ned_m: ArrayLike, time_s: float, state: CurrentState | None = None
     ) -> FloatArray:
-        """Water velocity NED [m/s] at ``position_ned_m`` ((3,) -> (3,), (N,3) -> (N,3))."""
+        """Water velocity NED [m/s] at ``position_ned_m`` ((3,) -> (3,), (N,3) -> (N,3)).
+
+        A single point given as a float64 (3,) array (the simulator's case) takes a shorter path with
+        the same arithmetic: each component is evaluated on the same (1,3) view, uniform and
+        turbulence components add their vector directly."""
+        if (
+            type(position_ned_m) is np.ndarray
+            and position_ned_m.shape == (3,)
+            and position_ned_m.dtype == np.float64
+        ):
+            return self._velocity_at_point(position_ned_m, time_s, state)
         p, single = _points(position_ned_m)
         if state is None:
             state = CurrentState((None,) * len(self.components))
@@ -334,6 +371,29 @@ class CurrentField:
         for c, s in zip(self.components, state.components, strict=True):
             out += c.velocity(p, float(time_s), s)
         return out[0] if single else out
+
+    def _velocity_at_point(self, point: FloatArray, time_s: float, state: CurrentState | None) -> FloatArray:
+        """:meth:`velocity_ned_m_s` of one float64 (3,) point: the same sum, in the same order, of the
+        same component values (0 + v_1 + v_2 + ...), without the general path's reshaping."""
+        components = self.components
+        if state is None:
+            states: tuple[FloatArray | None, ...] = (None,) * len(components)
+        else:
+            self._check(state)
+            states = state.components
+        out = np.zeros(3)
+        if not components:
+            return out
+        t = float(time_s)
+        p = point[np.newaxis, :]  # what np.atleast_2d gives for a 1-D array
+        for c, s in zip(components, states, strict=True):
+            if type(c) is UniformCurrent:
+                out += c._array
+            elif type(c) is GaussMarkovTurbulence and type(s) is np.ndarray and s.shape == (3,):
+                out += s
+            else:
+                out += c.velocity(p, t, s)[0]
+        return out
 
     def _check(self, state: CurrentState) -> None:
         if len(state.components) != len(self.components):
