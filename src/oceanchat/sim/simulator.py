@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from oceanchat.core.errors import ConfigError, PhysicsDivergedError, check_range
-from oceanchat.core.frames import FloatArray
+from oceanchat.core.frames import FloatArray, rotation_body_to_ned
 from oceanchat.sensors import Observation, SensorContext, SensorSuite
 from oceanchat.sim.events import TERMINAL_EVENTS, SimEvent, SimEventKind
 from oceanchat.vehicle import (
@@ -165,7 +165,9 @@ class Simulator:
         c = self._current_cache
         if c is not None and c[0] is vehicle and c[1] == time_s and c[2] is current_state:
             return c[3].copy()
-        v = np.asarray(self.world.current.velocity_ned_m_s(vehicle.eta[:3], time_s, current_state), dtype=float)
+        v = self.world.current.velocity_ned_m_s(vehicle.position_ned_m, time_s, current_state)
+        if type(v) is not np.ndarray or v.dtype != np.float64:
+            v = np.asarray(v, dtype=float)
         self._current_cache = (vehicle, time_s, current_state, v.copy())
         return v
 
@@ -184,8 +186,11 @@ class Simulator:
         return self.sensors.observe(self.step_index, self._context_at(self.vehicle, self.time_s, self._current_state))
 
     def hull_points_ned_m(self) -> FloatArray:
-        rb = self.vehicle.rigid_body()
-        return rb.position_ned_m + self._hull_body @ rb.rotation().T
+        # = rb.position_ned_m + self._hull_body @ rb.rotation().T of rb = self.vehicle.rigid_body(),
+        # without building the RigidBodyState (the same floats go into the same operations)
+        x = self.vehicle.vector
+        rot = rotation_body_to_ned(float(x[3]), float(x[4]), float(x[5]))
+        return x[:3] + self._hull_body @ rot.T
 
     def clearance_m(self) -> float:
         """Distance from the hull surface to the nearest solid (negative: contact)."""
@@ -267,17 +272,18 @@ class Simulator:
         remaining = self.steps_per_control
         report_step = self.step_index + remaining
         obs: Observation | None = self.observation
+        dynamics = self.dynamics
+        current_field = self.world.current
+        dt_s = self.dt_s
         try:
             while remaining > 0:
                 # Integrate in one call up to the next physics step at which any sensor is due.
                 n = min(remaining, self.sensors.steps_until_due(self.step_index + 1))
-                current = self.current_at_vehicle()
-                self.vehicle = self.dynamics.step(self.vehicle, actuators, current, self.dt_s, n_steps=n)
-                self._current_state = self.world.current.advance(
-                    self._current_state, n * self.dt_s, self._current_rng
-                )
+                current = self._current_for(self.vehicle, self.time_s, self._current_state)
+                self.vehicle = dynamics.step(self.vehicle, actuators, current, dt_s, n_steps=n)
+                self._current_state = current_field.advance(self._current_state, n * dt_s, self._current_rng)
                 self.step_index += n
-                self.time_s = self.step_index * self.dt_s
+                self.time_s = self.step_index * dt_s
                 remaining -= n
                 if remaining > 0:
                     # inside the control period nobody sees the observation: the sensors only advance
