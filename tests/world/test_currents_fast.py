@@ -198,3 +198,29 @@ def test_vortex_circulation_formula() -> None:
             / ((1.0 - math.exp(-(1.1209059099**2))) / 1.1209059099)
         )
         assert v.circulation_m2_s == (g if v.clockwise else -g)
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # r ~ 1e-323: inf * 0 = NaN both ways
+@pytest.mark.parametrize("name", ["vortex", "vortex_ccw"])
+def test_vortex_single_point_at_all_scales(name: str) -> None:
+    field = FIELDS[name]
+    vortex = COMPONENTS[name]
+    assert isinstance(vortex, LambOseenVortex)
+    rng = np.random.default_rng(11)
+    centre = np.array([*vortex.centre_ne_m, 0.0])
+    scales = 10.0 ** rng.uniform(-300.0, 6.0, 3000)
+    angles = rng.uniform(-math.pi, math.pi, 3000)
+    offsets = np.column_stack([scales * np.cos(angles), scales * np.sin(angles), rng.uniform(0, 50, 3000)])
+    pts = np.vstack(
+        [
+            centre + offsets,
+            centre,
+            centre + np.array([5e-324, 0.0, 0.0]),
+            centre + np.array([0.0, -5e-324, 1.0]),
+        ]
+    )
+    for p in pts:
+        assert same_bits(field.velocity_ned_m_s(p, 0.0), reference_velocity(field, p, 0.0, None))
+    batched = field.velocity_ned_m_s(pts, 0.0)
+    for p, v in zip(pts, batched, strict=True):
+        assert same_bits(field.velocity_ned_m_s(p, 0.0), v)

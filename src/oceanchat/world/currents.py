@@ -157,6 +157,24 @@ class LambOseenVortex:
         out[:, 1] = vt * dn / safe
         return out
 
+    def _velocity_at_point(self, north_m: float, east_m: float) -> FloatArray:
+        """``velocity`` of one point, (3,): the same operations on the same values. The two
+        transcendental functions run as numpy ufuncs on fresh contiguous 1-element arrays, as in
+        ``velocity`` (numpy may pick a different implementation for other layouts); the rest is
+        IEEE arithmetic (+ - * /, and x * x for numpy's x ** 2), identical on Python floats."""
+        dn = north_m - self.centre_ne_m[0]
+        de = east_m - self.centre_ne_m[1]
+        r = float(np.hypot(np.array([dn]), np.array([de]))[0])
+        if r > 0:
+            q = r / self.core_radius_m
+            em = float(np.expm1(np.array([-(q * q)]))[0])
+            vt = self._circulation / (2.0 * math.pi * r) * -em
+            safe = r
+        else:
+            vt = 0.0
+            safe = 1.0
+        return np.array([-vt * de / safe, vt * dn / safe, 0.0])
+
 
 @dataclass(frozen=True)
 class DoubleGyre:
@@ -355,8 +373,9 @@ class CurrentField:
         """Water velocity NED [m/s] at ``position_ned_m`` ((3,) -> (3,), (N,3) -> (N,3)).
 
         A single point given as a float64 (3,) array (the simulator's case) takes a shorter path with
-        the same arithmetic: each component is evaluated on the same (1,3) view, uniform and
-        turbulence components add their vector directly."""
+        the same arithmetic, bit for bit: uniform and turbulence components add their vector
+        directly, a vortex is evaluated on scalars (``LambOseenVortex._velocity_at_point``), any other
+        component on the same (1,3) view as the general path."""
         if (
             type(position_ned_m) is np.ndarray
             and position_ned_m.shape == (3,)
@@ -389,6 +408,8 @@ class CurrentField:
         for c, s in zip(components, states, strict=True):
             if type(c) is UniformCurrent:
                 out += c._array
+            elif type(c) is LambOseenVortex:
+                out += c._velocity_at_point(float(point[0]), float(point[1]))
             elif type(c) is GaussMarkovTurbulence and type(s) is np.ndarray and s.shape == (3,):
                 out += s
             else:
