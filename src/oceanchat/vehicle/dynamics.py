@@ -249,6 +249,7 @@ class VehicleState:
 
 
 _NEW_STATE = object.__new__
+_FLOAT64 = np.dtype(np.float64)
 
 
 class VehicleDynamics:
@@ -300,13 +301,15 @@ class VehicleDynamics:
         if current_ned_m_s is None:
             vc = np.zeros(3)
         else:
-            if type(current_ned_m_s) is np.ndarray and current_ned_m_s.dtype == np.float64:
-                vc = current_ned_m_s  # what np.asarray would return
+            cur = current_ned_m_s
+            if type(cur) is np.ndarray and cur.dtype is _FLOAT64:
+                vc = cur  # what np.asarray(cur, dtype=np.float64) returns
             else:
-                vc = np.asarray(current_ned_m_s, dtype=np.float64)
+                vc = np.asarray(cur, dtype=np.float64)
             if vc.shape != (3,):
                 raise ConfigError("current_ned_m_s", f"must be a 3-vector in NED (m/s), got shape {vc.shape}")
-            if not math.isfinite(vc[0] + vc[1] + vc[2]):
+            c0, c1, c2 = vc.tolist()
+            if not math.isfinite(c0 + c1 + c2):
                 raise ConfigError("current_ned_m_s", f"must be finite, got {vc.tolist()}")
         if not 0.0 < dt_s <= 0.5:
             check_range("dt_s", dt_s, 1e-6, 0.5, "s")

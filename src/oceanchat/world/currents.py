@@ -357,7 +357,8 @@ class CurrentField:
         A field without stochastic components returns ``state`` itself (nothing in it changes)."""
         if type(dt_s) is not float or not 0.0 <= dt_s < math.inf:
             check_range("dt_s", dt_s, 0.0, None, "s")
-        self._check(state)
+        if len(state.components) != len(self.components):
+            self._check(state)
         if not self._stochastic:
             return state
         return CurrentState(
@@ -398,8 +399,9 @@ class CurrentField:
         if state is None:
             states: tuple[FloatArray | None, ...] = (None,) * len(components)
         else:
-            self._check(state)
             states = state.components
+            if len(states) != len(components):
+                self._check(state)
         out = np.zeros(3)
         if not components:
             return out
