@@ -13,7 +13,7 @@ import zlib
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Self
 
 import numpy as np
 from gymnasium import spaces
@@ -65,6 +65,15 @@ class Reading:
             if f.name in ("fresh", "time_s"):
                 continue
             out[f.name] = getattr(self, f.name)
+        return out
+
+    @classmethod
+    def make(cls, **fields: Any) -> Self:
+        """``cls(**fields)`` without running the frozen dataclass ``__init__`` field by field (readings
+        define no ``__post_init__``; the suite makes one per measurement). ``fields`` must give every
+        field, by name."""
+        out = object.__new__(cls)
+        out.__dict__.update(fields)
         return out
 
     def stale(self) -> Reading:
@@ -121,12 +130,26 @@ def unit_direction(azimuth_rad: FloatArray, elevation_rad: FloatArray) -> FloatA
 
 @dataclass
 class SensorState:
-    """Changing state of one sensor: its generator, last reading and sensor-specific extras."""
+    """Changing state of one sensor: its generator, last reading and sensor-specific extras.
+
+    ``last_stale`` is ``last.stale()``, made when first asked for after ``last`` changed (most readings
+    are replaced before anyone sees their stale copy)."""
 
     rng: np.random.Generator
     last: Reading
-    last_stale: Reading
     extra: dict[str, Any] = field(default_factory=dict)
+    _stale: Reading | None = field(default=None, repr=False, compare=False)
+    _stale_of: Reading | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def last_stale(self) -> Reading:
+        """The last reading marked not fresh (one object per reading, made once)."""
+        last = self.last
+        stale = self._stale
+        if stale is None or self._stale_of is not last:
+            stale = self._stale = last.stale()
+            self._stale_of = last
+        return stale
 
 
 def sensor_rng(entropy: int, name: str) -> np.random.Generator:
@@ -137,29 +160,47 @@ def sensor_rng(entropy: int, name: str) -> np.random.Generator:
 
 @dataclass(frozen=True)
 class RayRequest:
-    """Rays a sensor wants cast at this step: origins (N, 3) or (3,), unit directions (N, 3), NED."""
+    """Rays a sensor wants cast at this step: origins (N, 3) or (3,), unit directions (N, 3), NED.
+
+    ``surface`` False says that the sensor reads only ``distance_m`` and ``hit`` of the hits it gets:
+    cast in a batch with longer-ranged rays (:func:`cast_batched`), only those two are then masked to
+    ``max_range_m``, and its ``normal_ned``, ``albedo_rgb`` and ``object_index`` are the batch's, which
+    may describe a surface beyond the range (not to be read)."""
 
     origins_ned_m: FloatArray
     directions_ned: FloatArray
     max_range_m: float
     extra: Any = None
+    surface: bool = True
 
     @property
     def n_rays(self) -> int:
         return int(self.directions_ned.shape[0])
 
 
-def slice_hits(hits: RayHits, start: int, stop: int, max_range_m: float) -> RayHits:
-    """Rays ``start:stop`` of a batched cast, with hits beyond ``max_range_m`` turned into misses."""
+def slice_hits(hits: RayHits, start: int, stop: int, max_range_m: float, surface: bool = True) -> RayHits:
+    """Rays ``start:stop`` of a batched cast, with hits beyond ``max_range_m`` turned into misses
+    (``surface`` False: in ``distance_m`` and ``hit`` only, see :class:`RayRequest`).
+
+    Only rays that hit can lie beyond: a miss already reads as one (``inf``, ``False``, zero normal
+    and albedo, index -2, the :class:`~oceanchat.world.raycast.RayHits` contract), so masking it again
+    changes no bit, and the slices are returned as they are unless some hit is too far.
+    """
     dist = hits.distance_m[start:stop]
+    hit = hits.hit[start:stop]
     far = dist > max_range_m
+    far &= hit
     if not far.any():
-        return RayHits(dist, hits.hit[start:stop], hits.normal_ned[start:stop], hits.albedo_rgb[start:stop],
+        return RayHits(dist, hit, hits.normal_ned[start:stop], hits.albedo_rgb[start:stop],
                        hits.object_index[start:stop])
+    if not surface:
+        # far is a subset of hit: hit ^ far is hit & ~far
+        return RayHits(np.where(far, np.inf, dist), hit ^ far, hits.normal_ned[start:stop],
+                       hits.albedo_rgb[start:stop], hits.object_index[start:stop])
     keep = ~far
     return RayHits(
         np.where(far, np.inf, dist),
-        hits.hit[start:stop] & keep,
+        hit & keep,
         hits.normal_ned[start:stop] * keep[:, None],
         hits.albedo_rgb[start:stop] * keep[:, None],
         np.where(far, -2, hits.object_index[start:stop]),
@@ -167,20 +208,40 @@ def slice_hits(hits: RayHits, start: int, stop: int, max_range_m: float) -> RayH
 
 
 def cast_batched(raycaster: RayCaster, requests: list[RayRequest]) -> list[RayHits]:
-    """Cast several sensors' rays in one call (one Embree query instead of one per sensor)."""
+    """Cast several sensors' rays in one call (one Embree query instead of one per sensor).
+
+    The rays are cast to the longest of the requests' ranges; a request with a shorter range gets
+    its hits beyond it turned into misses (:func:`slice_hits`, in the fields it reads), one with the
+    longest gets its slice as it is (no hit can lie beyond the range the batch was cast to).
+    """
     if len(requests) == 1:
         q = requests[0]
         return [raycaster.cast(q.origins_ned_m, q.directions_ned, q.max_range_m)]
-    origins = np.concatenate(
-        [np.broadcast_to(np.asarray(q.origins_ned_m, dtype=float), q.directions_ned.shape) for q in requests]
-    )
-    dirs = np.concatenate([q.directions_ned for q in requests])
-    hits = raycaster.cast(origins, dirs, max(q.max_range_m for q in requests))
+    stops = []
+    stop = 0
+    for q in requests:
+        stop += q.directions_ned.shape[0]
+        stops.append(stop)
+    # one origin row per ray (each request's origin broadcast over its rays) and the directions,
+    # written into one array each: the values np.concatenate of the broadcasts would give
+    origins = np.empty((stop, 3))
+    dirs = np.empty((stop, 3))
+    start = 0
+    for q, stop in zip(requests, stops, strict=True):
+        origins[start:stop] = q.origins_ned_m
+        dirs[start:stop] = q.directions_ned
+        start = stop
+    max_range_m = max(q.max_range_m for q in requests)
+    hits = raycaster.cast(origins, dirs, max_range_m)
     out = []
     start = 0
-    for q in requests:
-        out.append(slice_hits(hits, start, start + q.n_rays, q.max_range_m))
-        start += q.n_rays
+    for q, stop in zip(requests, stops, strict=True):
+        if q.max_range_m >= max_range_m:
+            out.append(RayHits(hits.distance_m[start:stop], hits.hit[start:stop], hits.normal_ned[start:stop],
+                               hits.albedo_rgb[start:stop], hits.object_index[start:stop]))
+        else:
+            out.append(slice_hits(hits, start, stop, q.max_range_m, q.surface))
+        start = stop
     return out
 
 
@@ -200,8 +261,7 @@ class Sensor(ABC):
         return step_index % self.period_steps == 0
 
     def init_state(self, rng: np.random.Generator) -> SensorState:
-        empty = self.empty()
-        return SensorState(rng=rng, last=empty, last_stale=empty)
+        return SensorState(rng=rng, last=self.empty())
 
     uses_rays: ClassVar[bool] = False
     """Ray-casting sensors implement :meth:`ray_request` and :meth:`measure_hits`; the suite casts the

@@ -65,6 +65,23 @@ class Observation:
         return {name: r.as_arrays() for name, r in self.readings.items()}
 
 
+@dataclass(frozen=True)
+class _Plan:
+    """The sensors due at one phase of a suite's cycle: all of them in suite order, split into those
+    measured one by one and the ray casters, and for each sensor of the suite whether it is due."""
+
+    due: tuple[Sensor, ...]
+    plain: tuple[Sensor, ...]
+    rays: tuple[Sensor, ...]
+    due_mask: tuple[bool, ...]
+
+    @classmethod
+    def of(cls, sensors: Sequence[Sensor], step_index: int) -> _Plan:
+        mask = tuple(step_index % s.period_steps == 0 for s in sensors)
+        due = tuple(s for s, d in zip(sensors, mask, strict=True) if d)
+        return cls(due, tuple(s for s in due if not s.uses_rays), tuple(s for s in due if s.uses_rays), mask)
+
+
 class SensorSuite:
     """A set of sensors (static definitions) plus their state (generators, last readings, biases).
 
@@ -76,11 +93,15 @@ class SensorSuite:
         self.sensors: dict[str, Sensor] = {s.name: s for s in sensors}
         self._sensor_list: list[Sensor] = list(self.sensors.values())
         self._states: dict[str, SensorState] | None = None
+        # The readings of an observation at which nothing is due (every one the last, marked stale):
+        # valid while _stale_ok (no advance since the last observation), made when first asked for.
         self._stale_view: Mapping[str, Reading] | None = None
+        self._stale_ok = False
         # which sensors are due depends only on step_index modulo the common period of all sensors:
-        # the due list and the steps to the next due step are looked up per phase, not recomputed
+        # the due list (split into sensors measured alone and ray casters) and the steps to the next
+        # due step are looked up per phase, not recomputed
         self._cycle = math.lcm(*(sn.period_steps for sn in self._sensor_list)) if self._sensor_list else 1
-        self._due_by_phase: dict[int, tuple[Sensor, ...]] = {}
+        self._plan_by_phase: dict[int, _Plan] = {}
         self._until_due_by_phase: dict[int, int] = {}
         # deferred measurements (see advance): name -> (step index, context factory, Sensor.advance token)
         self._pending: dict[str, tuple[int, Callable[[], SensorContext], Any]] = {}
@@ -115,44 +136,34 @@ class SensorSuite:
         entropy = int(rng.integers(0, 2**63 - 1))
         self._states = {name: s.init_state(sensor_rng(entropy, name)) for name, s in self.sensors.items()}
         self._stale_view = None
+        self._stale_ok = False
         self._pending.clear()
         self._last_advance = None
 
-    def _due(self, step_index: int) -> tuple[Sensor, ...]:
+    def _plan(self, step_index: int) -> _Plan:
         phase = int(step_index) % self._cycle
-        due = self._due_by_phase.get(phase)
-        if due is None:
-            due = tuple(sensor for sensor in self._sensor_list if step_index % sensor.period_steps == 0)
-            if len(self._due_by_phase) < _MAX_PHASES:
-                self._due_by_phase[phase] = due
-        return due
+        plan = self._plan_by_phase.get(phase)
+        if plan is None:
+            plan = _Plan.of(self._sensor_list, step_index)
+            if len(self._plan_by_phase) < _MAX_PHASES:
+                self._plan_by_phase[phase] = plan
+        return plan
 
-    def _measure(self, sensors: Sequence[Sensor], ctx: SensorContext, states: dict[str, SensorState],
-                 readings: dict[str, Reading] | None) -> None:
-        """Measure ``sensors`` (all due now) in ``ctx``: the ray casters' rays in one batch."""
+    def _measure(self, plain: Sequence[Sensor], rays: Sequence[Sensor], ctx: SensorContext,
+                 states: dict[str, SensorState]) -> None:
+        """Measure ``plain`` (each alone) and ``rays`` (ray casters: their rays in one batch), all due now,
+        in ``ctx``."""
         pending = self._pending
-        ray_sensors: list[Sensor] = []
-        for sensor in sensors:
-            if sensor.uses_rays:
-                ray_sensors.append(sensor)
-                continue
+        for sensor in plain:
             st = states[sensor.name]
             if pending:
                 pending.pop(sensor.name, None)  # superseded: nobody saw it
-            reading = sensor.measure(ctx, st)
-            st.last = reading
-            st.last_stale = reading.stale()
-            if readings is not None:
-                readings[sensor.name] = reading
-        if ray_sensors:
-            requests = [s.ray_request(ctx) for s in ray_sensors]
-            for sensor, req, hits in zip(ray_sensors, requests, cast_batched(ctx.raycaster, requests), strict=True):
+            st.last = sensor.measure(ctx, st)
+        if rays:
+            requests = [s.ray_request(ctx) for s in rays]
+            for sensor, req, hits in zip(rays, requests, cast_batched(ctx.raycaster, requests), strict=True):
                 st = states[sensor.name]
-                reading = sensor.measure_hits(ctx, st, req, hits)
-                st.last = reading
-                st.last_stale = reading.stale()
-                if readings is not None:
-                    readings[sensor.name] = reading
+                st.last = sensor.measure_hits(ctx, st, req, hits)
 
     def observe(self, step_index: int, ctx: SensorContext) -> Observation:
         """Measure the sensors due at physics step ``step_index`` (``step_index % period == 0``); the
@@ -162,13 +173,20 @@ class SensorSuite:
             raise SimulationError("SensorSuite.observe called before reset(rng)")
         if self._pending:
             self._materialize_pending(states, except_due_at=step_index)
-        due = self._due(step_index)
-        if not due and self._stale_view is not None:
+        plan = self._plan(step_index)
+        if not plan.due and self._stale_ok:
             # Nothing due: every reading is the last one, marked stale; share one read-only mapping.
-            return Observation(int(step_index), float(ctx.time_s), self._stale_view)
-        readings: dict[str, Reading] = {name: st.last_stale for name, st in states.items()}
-        self._measure(due, ctx, states, readings)
-        self._stale_view = MappingProxyType({name: st.last_stale for name, st in states.items()})
+            view = self._stale_view
+            if view is None:
+                view = self._stale_view = MappingProxyType({name: st.last_stale for name, st in states.items()})
+            return Observation(int(step_index), float(ctx.time_s), view)
+        self._measure(plan.plain, plan.rays, ctx, states)
+        readings: dict[str, Reading] = {
+            name: (st.last if due else st.last_stale)
+            for (name, st), due in zip(states.items(), plan.due_mask, strict=True)
+        }
+        self._stale_view = None
+        self._stale_ok = True
         self._last_advance = None
         return Observation(int(step_index), float(ctx.time_s), readings)
 
@@ -183,17 +201,18 @@ class SensorSuite:
         states = self._states
         if states is None:
             raise SimulationError("SensorSuite.advance called before reset(rng)")
-        due = self._due(step_index)
         measure: list[Sensor] = []
-        for sensor in due:
+        pending = self._pending
+        for sensor in self._plan(step_index).due:
             if sensor.deferrable and step_index + sensor.period_steps <= report_step:
-                self._pending[sensor.name] = (int(step_index), make_ctx, sensor.advance(states[sensor.name]))
+                pending[sensor.name] = (int(step_index), make_ctx, sensor.advance(states[sensor.name]))
             else:
                 measure.append(sensor)
         if measure:
             ctx = make_ctx()
-            self._measure(measure, ctx, states, None)
+            self._measure([s for s in measure if not s.uses_rays], [s for s in measure if s.uses_rays], ctx, states)
         self._stale_view = None
+        self._stale_ok = False
         self._last_advance = (int(step_index), float(time_s))
 
     def _materialize_pending(self, states: dict[str, SensorState], except_due_at: int | None = None) -> None:
@@ -208,9 +227,7 @@ class SensorSuite:
             if ctx is None:
                 ctx = ctxs[k] = make_ctx()
             st = states[name]
-            reading = sensor.materialize(ctx, st, token)
-            st.last = reading
-            st.last_stale = reading.stale()
+            st.last = sensor.materialize(ctx, st, token)
             del self._pending[name]
 
     def observation_after_advance(self) -> Observation:
@@ -226,7 +243,8 @@ class SensorSuite:
             name: (st.last if step_index % self.sensors[name].period_steps == 0 else st.last_stale)
             for name, st in states.items()
         }
-        self._stale_view = MappingProxyType({name: st.last_stale for name, st in states.items()})
+        self._stale_view = None
+        self._stale_ok = True
         return Observation(step_index, time_s, readings)
 
     def observation_space(self) -> spaces.Dict:
