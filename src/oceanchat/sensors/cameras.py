@@ -29,6 +29,7 @@ so brightness and colour carry distance information.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -88,10 +89,37 @@ class CameraGeometry:
         dirs = np.ascontiguousarray(rays @ mount.sensor_to_body.T)
         return cls(w, h, hfov, dirs, 1.0 / norm, mount)
 
-    def world_rays(self, state: RigidBodyState) -> tuple[FloatArray, FloatArray]:
-        """Camera centre (3,) and unit pixel rays (H*W, 3) in NED."""
-        r = state.rotation()
+    def world_rays(self, state: RigidBodyState,
+                   r_body_to_ned: FloatArray | None = None) -> tuple[FloatArray, FloatArray]:
+        """Camera centre (3,) and unit pixel rays (H*W, 3) in NED. ``r_body_to_ned`` is
+        ``state.rotation()`` if the caller has it already (a sensor context's ``rotation``)."""
+        r = state.rotation() if r_body_to_ned is None else r_body_to_ned
         return self.mount.origin_ned_m(state, r), self.directions_body @ r.T
+
+
+_GEOMETRY_CACHE: dict[tuple[Any, ...], CameraGeometry] = {}
+_GEOMETRY_CACHE_SIZE = 8
+_GEOMETRY_LOCK = threading.Lock()
+
+
+def _cached_geometry(spec: DepthCameraSpec | RGBCameraSpec) -> CameraGeometry:
+    """``CameraGeometry.from_spec(spec)`` for :func:`render_depth` / :func:`render_rgb`, remembered for
+    the last few cameras (a renderer of frames asks for the same camera at every frame).
+
+    The key is what the geometry depends on, the floats by their exact bits (``float.hex``: -0.0 and 0.0
+    are different keys, as they may give different signs of zero); the arrays are made read-only."""
+    key = (int(spec.width_px), int(spec.height_px), float(spec.hfov_deg).hex(),
+           tuple(float(x).hex() for x in spec.position_body_m), tuple(float(x).hex() for x in spec.orientation_deg))
+    with _GEOMETRY_LOCK:
+        geom = _GEOMETRY_CACHE.get(key)
+        if geom is None:
+            geom = CameraGeometry.from_spec(spec)
+            frozen(geom.directions_body)
+            frozen(geom.axis_cos)
+            if len(_GEOMETRY_CACHE) >= _GEOMETRY_CACHE_SIZE:
+                del _GEOMETRY_CACHE[next(iter(_GEOMETRY_CACHE))]
+            _GEOMETRY_CACHE[key] = geom
+    return geom
 
 
 def _as_spec(camera_cfg: Any, kind: type[DepthCameraSpec] | type[RGBCameraSpec], type_name: str) -> Any:
@@ -137,7 +165,7 @@ def render_depth(raycaster: RayCaster, state: RigidBodyState, camera_cfg: DepthC
     """Render a z-depth image from ``state`` with a DepthCamera config (spec or dict of its fields).
     ``rng`` is used for the noise (none if ``None`` or ``noise_sigma_m`` is 0)."""
     spec = _as_spec(camera_cfg, DepthCameraSpec, "DepthCamera")
-    return _depth(CameraGeometry.from_spec(spec), spec, raycaster, state, rng)
+    return _depth(_cached_geometry(spec), spec, raycaster, state, rng)
 
 
 @dataclass(frozen=True)
@@ -158,12 +186,13 @@ class DepthCamera(Sensor):
     uses_rays = True
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
-        origin, dirs = self.geometry.world_rays(ctx.state)
-        return RayRequest(origin, dirs, self.s.max_range_m)
+        origin, dirs = self.geometry.world_rays(ctx.state, ctx.rotation)
+        return RayRequest(origin, dirs, self.s.max_range_m, surface=False)
 
     def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> DepthCameraReading:
         img = _depth_from_hits(self.geometry, self.s, hits, st.rng)
-        return DepthCameraReading(True, float(ctx.time_s), frozen(img.depth_m), frozen(img.valid.astype(np.int8)))
+        return DepthCameraReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(img.depth_m),
+                                       valid=frozen(img.valid.astype(np.int8)))
 
     def empty(self) -> DepthCameraReading:
         shape = (self.geometry.height_px, self.geometry.width_px)
@@ -224,15 +253,19 @@ def _rgb_from_hits(geom: CameraGeometry, spec: RGBCameraSpec, origin: FloatArray
     cos_lamp = np.clip(-np.einsum("ij,ij->i", n, dirs), 0.0, 1.0)
     shade = (1.0 - f_d) * np.maximum(n @ l_w, 0.0) / cos_zw + f_d * (1.0 - n[:, 2]) / 2.0
 
-    r_hit = np.where(hit, r, 1.0)
-    depth_hit = origin[2] + r_hit * dirs[:, 2]
-    sun = optics.downwelling(depth_hit) * (e0 * shade)[:, None]  # (N, 3)
-    t_d = np.exp(-r_hit[:, None] * optics.beta_d_per_m)  # (N, 3)
-    lamp = (spec.lamp_intensity * cos_lamp / np.maximum(r_hit, MIN_LAMP_RANGE_M) ** 2)[:, None] * t_d
-    j = hits.albedo_rgb / np.pi * (sun + lamp)
+    # The light from the surface, J_c exp(-beta^D_c z), computed for the rays that hit (elsewhere it is 0):
+    # elementwise, so each hit ray's terms are the same floats as computed over all rays
+    r_hit = r[hit]
+    depth_hit = origin[2] + r_hit * dirs[hit, 2]
+    sun = optics.downwelling(depth_hit) * (e0 * shade[hit])[:, None]  # (n_hit, 3)
+    t_d = np.exp(-r_hit[:, None] * optics.beta_d_per_m)  # (n_hit, 3)
+    lamp = (spec.lamp_intensity * cos_lamp[hit] / np.maximum(r_hit, MIN_LAMP_RANGE_M) ** 2)[:, None] * t_d
+    j = hits.albedo_rgb[hit] / np.pi * (sun + lamp)
+    direct = np.zeros((hit.shape[0], 3))
+    direct[hit] = j * t_d
     b_inf = optics.b_inf_per_irradiance * optics.downwelling(origin[2]) * e0  # (3,)
     t_b = np.exp(-r[:, None] * optics.beta_b_per_m)  # 0 where no hit
-    linear = np.where(hit[:, None], j * t_d, 0.0) + b_inf * (1.0 - t_b)
+    linear = direct + b_inf * (1.0 - t_b)
     if rng is not None and spec.noise_sigma > 0:
         linear = linear + rng.standard_normal(linear.shape) * (spec.noise_sigma / spec.exposure)
     display = np.clip(linear * spec.exposure, 0.0, 1.0) ** (1.0 / spec.gamma)
@@ -255,7 +288,7 @@ def render_rgb(raycaster: RayCaster, state: RigidBodyState, camera_cfg: RGBCamer
     (noise-free if ``None``).
     """
     spec = _as_spec(camera_cfg, RGBCameraSpec, "RGBCamera")
-    return _rgb(CameraGeometry.from_spec(spec), spec, raycaster, state, water_type, sun_elevation_deg, rng)
+    return _rgb(_cached_geometry(spec), spec, raycaster, state, water_type, sun_elevation_deg, rng)
 
 
 @dataclass(frozen=True)
@@ -277,13 +310,13 @@ class RGBCamera(Sensor):
     uses_rays = True
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
-        origin, dirs = self.geometry.world_rays(ctx.state)
+        origin, dirs = self.geometry.world_rays(ctx.state, ctx.rotation)
         return RayRequest(origin, dirs, self.s.max_range_m)
 
     def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> RGBReading:
         img = _rgb_from_hits(self.geometry, self.s, req.origins_ned_m, req.directions_ned, hits, ctx.water_type,
                              ctx.sun_elevation_deg, st.rng)
-        return RGBReading(True, float(ctx.time_s), frozen(img.rgb), frozen(img.linear))
+        return RGBReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(img.rgb), linear=frozen(img.linear))
 
     def empty(self) -> RGBReading:
         shape = (self.geometry.height_px, self.geometry.width_px, 3)

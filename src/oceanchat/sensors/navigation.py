@@ -2,15 +2,27 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
 
-from oceanchat.core.frames import wrap_to_pi
 from oceanchat.sensors.base import Reading, Sensor, SensorContext, SensorState, base_space, box, frozen
 from oceanchat.sensors.config import CompassSpec, DepthSensorSpec, GPSSpec, IMUSpec, LocationSpec
+
+
+def _wrap_to_pi(angle_rad: float) -> float:
+    """:func:`~oceanchat.core.frames.wrap_to_pi` of one float, in Python floats: numpy's float64
+    remainder and Python's ``%`` are the same (C ``fmod``, then the result moved to the divisor's sign
+    by adding the divisor once), so it gives the same float."""
+    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
+
+
+# read-only ``fix`` flags that readings share (readings are values: their arrays are never written)
+_FIX = frozen(np.ones(1, dtype=np.int8))
+_NO_FIX = frozen(np.zeros(1, dtype=np.int8))
 
 
 @dataclass(frozen=True)
@@ -23,15 +35,37 @@ class IMUReading(Reading):
     angular_velocity_rad_s: np.ndarray
 
 
+class _Block:
+    """Samples an IMU drew ahead: normals (K, 12) and the biases after each sample (K, 6), read-only;
+    ``i`` the next row to use, ``last`` the bias row handed out last (None before the first)."""
+
+    __slots__ = ("b", "i", "last", "z")
+
+    def __init__(self, z: np.ndarray, b: np.ndarray) -> None:
+        self.z = z
+        self.b = b
+        self.i = 0
+        self.last: np.ndarray | None = None
+
+
 class IMU(Sensor):
     """Strapdown IMU: white noise plus a bias that does a random walk with sigma * sqrt(dt) per sample.
 
     The specific force is ``a_body - R^T g_ned`` with ``a_body`` the state's
     ``acceleration_body_m_s2`` (taken as the inertial acceleration expressed in body axes) and
     ``g_ned = (0, 0, g)``. The lever arm of the mount is ignored (IMU at the centre of the body frame).
+    The biases are ``st.extra["bias"]`` (6,): accelerometer (m/s^2, 3) then gyroscope (rad/s, 3).
+
+    Each sample takes 12 normals from the sensor's generator (accel walk, gyro walk, accel noise, gyro
+    noise, 3 each). They are drawn :data:`BLOCK` samples at a time, with the bias walk of the block
+    (a running sum): the same numbers in the same order, and the same sums, as one sample at a time; the
+    generator is just up to a block ahead. After a bias is set from outside (``st.extra["bias"]``) the
+    rest of the block walks on from it.
     """
 
     kind = "IMUSensor"
+    BLOCK: ClassVar[int] = 64
+    """Samples drawn at once."""
 
     def __init__(self, name: str, spec: IMUSpec, period_steps: int, physics_hz: float) -> None:
         super().__init__(name, spec, period_steps, physics_hz)
@@ -39,11 +73,16 @@ class IMU(Sensor):
         self._r_body_to_sensor = self.mount.sensor_to_body.T
         self._sqdt = np.sqrt(self.period_s)
         self._g_ned = np.array([0.0, 0.0, spec.gravity_m_s2])
+        # per component of [accel, gyro]: the bias walk sigma (times sqrt(dt) after) and the noise sigma
+        a, g = spec.accel_bias_walk_m_s2_sqrt_s, spec.gyro_bias_walk_rad_s_sqrt_s
+        self._walk = np.array([a, a, a, g, g, g])
+        a, g = spec.accel_sigma_m_s2, spec.gyro_sigma_rad_s
+        self._sigma = np.array([a, a, a, g, g, g])
 
     def init_state(self, rng: np.random.Generator) -> SensorState:
         st = super().init_state(rng)
-        st.extra["accel_bias_m_s2"] = np.zeros(3)
-        st.extra["gyro_bias_rad_s"] = np.zeros(3)
+        st.extra["bias"] = np.zeros(6)
+        st.extra["block"] = None
         return st
 
     deferrable = True
@@ -51,35 +90,56 @@ class IMU(Sensor):
     def measure(self, ctx: SensorContext, st: SensorState) -> IMUReading:
         return self.materialize(ctx, st, self.advance(st))
 
-    def advance(self, st: SensorState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The bias random walk and the noise draws of one sample: (normals, accel bias, gyro bias)."""
-        s = self.s
-        sqdt = self._sqdt
-        # one draw of 12 normals is the same stream as four draws of 3 (accel walk, gyro walk, accel
-        # noise, gyro noise, in that order)
-        z = st.rng.standard_normal(12)
-        extra = st.extra
-        ba = extra["accel_bias_m_s2"] + z[0:3] * s.accel_bias_walk_m_s2_sqrt_s * sqdt
-        bg = extra["gyro_bias_rad_s"] + z[3:6] * s.gyro_bias_walk_rad_s_sqrt_s * sqdt
-        extra["accel_bias_m_s2"] = ba
-        extra["gyro_bias_rad_s"] = bg
-        return z, ba, bg
+    def _bias_walk(self, bias: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """The biases after each sample of normals ``z`` (k, 12), from ``bias``: per sample
+        ``bias + (z[0:6] * walk) * sqrt(dt)``, accel and gyro components side by side (elementwise:
+        the same products as per 3-vector); ``np.cumsum`` adds row after row, the same sums as one
+        sample at a time. Read-only (k, 6)."""
+        steps = np.empty((z.shape[0] + 1, 6))
+        steps[0] = bias
+        np.multiply(z[:, 0:6], self._walk, out=steps[1:])
+        steps[1:] *= self._sqdt
+        return frozen(np.cumsum(steps, axis=0)[1:])
 
-    def materialize(self, ctx: SensorContext, st: SensorState, token: tuple[np.ndarray, ...]) -> IMUReading:
-        s = self.s
-        z, ba, bg = token
+    def advance(self, st: SensorState) -> tuple[np.ndarray, np.ndarray]:
+        """The bias random walk and the noise draws of one sample: (normals (12,), biases (6,))."""
+        extra = st.extra
+        blk = extra["block"]
+        if blk is None or blk.i == self.BLOCK:
+            # the stream of BLOCK draws of 12 normals, row after row
+            z = frozen(st.rng.standard_normal((self.BLOCK, 12)))
+            blk = extra["block"] = _Block(z, self._bias_walk(np.asarray(extra["bias"], dtype=float), z))
+        elif extra["bias"] is not blk.last:
+            # the bias was set from outside: the walk of the rest of the block starts from it
+            i = blk.i
+            rest = self._bias_walk(np.asarray(extra["bias"], dtype=float), blk.z[i:])
+            blk.b = frozen(np.concatenate([blk.b[:i], rest]))
+        i = blk.i
+        z = blk.z[i]
+        b = blk.b[i]
+        blk.i = i + 1
+        blk.last = b
+        extra["bias"] = b
+        return z, b
+
+    def materialize(self, ctx: SensorContext, st: SensorState, token: tuple[np.ndarray, np.ndarray]) -> IMUReading:
+        z, b = token
         state = ctx.state
         r = ctx.rotation
         f_body = np.asarray(state.acceleration_body_m_s2, dtype=float) - r.T @ self._g_ned
         w_body = np.asarray(state.angular_velocity_body_rad_s, dtype=float)
-        f = self._r_body_to_sensor @ f_body + ba + z[6:9] * s.accel_sigma_m_s2
-        w = self._r_body_to_sensor @ w_body + bg + z[9:12] * s.gyro_sigma_rad_s
-        return IMUReading(
+        values = np.empty(6)
+        values[0:3] = self._r_body_to_sensor @ f_body
+        values[3:6] = self._r_body_to_sensor @ w_body
+        values += b
+        values += z[6:12] * self._sigma
+        frozen(values)
+        return IMUReading.make(
             fresh=True,
             time_s=float(ctx.time_s),
-            values=frozen(np.concatenate([f, w])),
-            linear_acceleration_m_s2=frozen(f),
-            angular_velocity_rad_s=frozen(w),
+            values=values,
+            linear_acceleration_m_s2=values[0:3],
+            angular_velocity_rad_s=values[3:6],
         )
 
     def empty(self) -> IMUReading:
@@ -116,7 +176,7 @@ class DepthSensor(Sensor):
     def measure(self, ctx: SensorContext, st: SensorState) -> ScalarReading:
         r = ctx.rotation
         depth = float(self.mount.origin_ned_m(ctx.state, r)[2]) + st.rng.standard_normal() * self.sigma_m
-        return ScalarReading(True, float(ctx.time_s), frozen(np.array([depth])))
+        return ScalarReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(np.array([depth])))
 
     def empty(self) -> ScalarReading:
         return ScalarReading(False, -1.0, frozen(np.zeros(1)))
@@ -137,8 +197,8 @@ class Compass(Sensor):
         self.sigma_rad = float(np.radians(spec.sigma_deg))
 
     def measure(self, ctx: SensorContext, st: SensorState) -> ScalarReading:
-        yaw = float(wrap_to_pi(ctx.state.yaw_rad + st.rng.standard_normal() * self.sigma_rad))
-        return ScalarReading(True, float(ctx.time_s), frozen(np.array([yaw])))
+        yaw = _wrap_to_pi(ctx.state.yaw_rad + st.rng.standard_normal() * self.sigma_rad)
+        return ScalarReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(np.array([yaw])))
 
     def empty(self) -> ScalarReading:
         return ScalarReading(False, -1.0, frozen(np.zeros(1)))
@@ -175,8 +235,8 @@ class GPS(Sensor):
         if p[2] > self.max_fix_depth_m:
             last = st.last
             assert isinstance(last, PositionReading)
-            return PositionReading(False, last.time_s, last.values, frozen(np.zeros(1, dtype=np.int8)))
-        return PositionReading(True, float(ctx.time_s), frozen(p + noise), frozen(np.ones(1, dtype=np.int8)))
+            return PositionReading.make(fresh=False, time_s=last.time_s, values=last.values, fix=_NO_FIX)
+        return PositionReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(p + noise), fix=_FIX)
 
     def empty(self) -> PositionReading:
         return PositionReading(False, -1.0, frozen(np.zeros(3)), frozen(np.zeros(1, dtype=np.int8)))
@@ -201,7 +261,7 @@ class Location(Sensor):
     def measure(self, ctx: SensorContext, st: SensorState) -> PositionReading:
         r = ctx.rotation
         p = self.mount.origin_ned_m(ctx.state, r) + st.rng.standard_normal(3) * self.sigma_m
-        return PositionReading(True, float(ctx.time_s), frozen(p), frozen(np.ones(1, dtype=np.int8)))
+        return PositionReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(p), fix=_FIX)
 
     def empty(self) -> PositionReading:
         return PositionReading(False, -1.0, frozen(np.zeros(3)), frozen(np.zeros(1, dtype=np.int8)))

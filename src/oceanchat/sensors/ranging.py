@@ -26,6 +26,11 @@ from oceanchat.world.raycast import RayHits
 NO_HIT = -1.0
 """What a range reads when nothing was hit within range or the beam dropped out (HoloOcean's -1)."""
 
+# read-only constants that readings share (readings are values: their arrays are never written)
+_ZEROS3 = frozen(np.zeros(3))
+_ONE_I8 = frozen(np.ones(1, dtype=np.int8))
+_ZERO_I8 = frozen(np.zeros(1, dtype=np.int8))
+
 
 @dataclass(frozen=True)
 class RangeReading(Reading):
@@ -56,30 +61,43 @@ class RangeFinder(Sensor):
         self.noise_sigma_m = float(spec.noise_sigma_m)
         self.dropout_probability = float(spec.dropout_probability)
         self._max_range = frozen(np.full(len(beams), self.max_range_m))
+        self._n_beams = n = len(beams)
+        # the scalars of measure_hits as arrays of one per beam: the same elementwise operations, without
+        # numpy's conversion of a Python scalar at each call
+        self._sigma_n = np.full(n, self.noise_sigma_m)
+        self._dropout_n = np.full(n, self.dropout_probability)
+        self._no_hit_n = np.full(n, NO_HIT)
 
     @property
     def n_beams(self) -> int:
-        return len(self.beam_names)
+        return self._n_beams
 
     uses_rays = True
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
         r = ctx.rotation
-        return RayRequest(self.mount.origin_ned_m(ctx.state, r), self.directions_body @ r.T, self.max_range_m)
+        return RayRequest(self.mount.origin_ned_m(ctx.state, r), self.directions_body @ r.T, self.max_range_m,
+                          surface=False)
 
     def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> RangeReading:
         origin, dirs = req.origins_ned_m, req.directions_ned
-        n = self.n_beams
-        noise = st.rng.standard_normal(n) * self.noise_sigma_m
-        keep = st.rng.random(n) >= self.dropout_probability
-        valid = hits.hit & keep
-        ranges = np.where(valid, np.clip(hits.distance_m + noise, 0.0, self.max_range_m), NO_HIT)
-        return RangeReading(
+        n = self._n_beams
+        rng = st.rng
+        noise = rng.standard_normal(n)
+        noise *= self._sigma_n
+        u = rng.random(n)
+        # u in [0, 1): with no dropout every beam is kept (u >= 0.0), the draws are made all the same
+        valid = hits.hit & (u >= self._dropout_n) if self.dropout_probability > 0.0 else hits.hit
+        # (scalar bounds: numpy clips -0.0 to -0.0 with those, to 0.0 with arrays of bounds)
+        ranges = np.where(valid, (hits.distance_m + noise).clip(0.0, self.max_range_m), self._no_hit_n)
+        origins = np.empty((n, 3))
+        origins[...] = origin  # origin (3,) on every row, as np.repeat(origin[None, :], n, axis=0)
+        return RangeReading.make(
             fresh=True,
             time_s=float(ctx.time_s),
             values=frozen(ranges),
             valid=frozen(valid.astype(np.int8)),
-            origins_ned_m=frozen(np.repeat(origin[None, :], n, axis=0)),
+            origins_ned_m=frozen(origins),
             directions_ned=frozen(np.ascontiguousarray(dirs)),
             max_range_m=self._max_range,
         )
@@ -150,45 +168,54 @@ class DVL(Sensor):
         self.directions_body: FloatArray = unit_direction(az, el) @ self.mount.sensor_to_body.T
         self.s: DVLSpec = spec
         self._lever_m = tuple(float(x) for x in self.mount.position_body_m)
+        # the sigma of each of the 10 normals of a sample: range (4), velocity (3), water track (3)
+        self._sigmas = np.array([spec.range_sigma_m] * 4 + [spec.velocity_sigma_m_s] * 3
+                                + [spec.water_track_sigma_m_s] * 3)
+        self._min_valid_beams = int(spec.min_valid_beams)
+        self._down_min = np.full(4, 1e-6)  # a beam looks down if its NED z component is above this
+        self._no_hit4 = np.full(4, NO_HIT)
 
     uses_rays = True
 
     def ray_request(self, ctx: SensorContext) -> RayRequest:
         r = ctx.rotation
-        return RayRequest(self.mount.origin_ned_m(ctx.state, r), self.directions_body @ r.T, self.s.max_range_m, r)
+        return RayRequest(self.mount.origin_ned_m(ctx.state, r), self.directions_body @ r.T, self.s.max_range_m, r,
+                          surface=False)
 
     def measure_hits(self, ctx: SensorContext, st: SensorState, req: RayRequest, hits: RayHits) -> DVLReading:
-        s = self.s
         state = ctx.state
         r = req.extra
-        dirs = req.directions_ned
-        # one draw of 10 normals is the same stream as three draws: range (4), velocity (3), water track (3)
-        z = st.rng.standard_normal(10)
-        range_noise = z[0:4] * s.range_sigma_m
-        vel_noise = z[4:7] * s.velocity_sigma_m_s
-        wt_noise = z[7:10] * s.water_track_sigma_m_s
-        beam_valid = hits.hit & (dirs[:, 2] > 1e-6)
-        slant = np.where(beam_valid, np.maximum(hits.distance_m + range_noise, 0.0), NO_HIT)
-        n_valid = int(beam_valid.sum())
-        altitude = float(np.mean(slant[beam_valid] * dirs[beam_valid, 2])) if n_valid else NO_HIT
-        bottom_ok = n_valid >= s.min_valid_beams
+        dz = req.directions_ned[:, 2]
+        # one draw of 10 normals is the same stream as three draws: range (4), velocity (3), water track
+        # (3); each scaled by its own sigma (an elementwise product: the same floats as one per draw)
+        noise = st.rng.standard_normal(10) * self._sigmas
+        beam_valid = hits.hit & (dz > self._down_min)
+        slant = np.where(beam_valid, np.maximum(hits.distance_m + noise[0:4], 0.0), self._no_hit4)
+        n_valid = int(np.count_nonzero(beam_valid))
+        if n_valid:
+            # np.mean of the valid beams' heights is their np.add.reduce over their number (all four:
+            # the same elements in the same order as picking them)
+            heights = slant * dz if n_valid == 4 else slant[beam_valid] * dz[beam_valid]
+            altitude = float(np.add.reduce(heights) / n_valid)
+        else:
+            altitude = NO_HIT
+        bottom_ok = n_valid >= self._min_valid_beams
         # Velocity of the sensor point (lever arm), body frame.
         # omega x lever arm, term by term as np.cross computes it (the same products and differences)
-        o0, o1, o2 = (float(x) for x in state.angular_velocity_body_rad_s)
+        o0, o1, o2 = np.asarray(state.angular_velocity_body_rad_s, dtype=float).tolist()
         p0, p1, p2 = self._lever_m
         lever_v = np.array([o1 * p2 - o2 * p1, o2 * p0 - o0 * p2, o0 * p1 - o1 * p0])
         v_body = np.asarray(state.velocity_body_m_s, dtype=float) + lever_v
         current_body = r.T @ np.asarray(ctx.water_velocity_ned_m_s, dtype=float)
-        bottom = v_body + vel_noise if bottom_ok else np.zeros(3)
-        return DVLReading(
+        return DVLReading.make(
             fresh=True,
             time_s=float(ctx.time_s),
-            values=frozen(bottom),
-            bottom_valid=frozen(np.array([1 if bottom_ok else 0], dtype=np.int8)),
+            values=frozen(v_body + noise[4:7]) if bottom_ok else _ZEROS3,
+            bottom_valid=_ONE_I8 if bottom_ok else _ZERO_I8,
             altitude_m=frozen(np.array([altitude])),
             beam_ranges_m=frozen(slant),
             beam_valid=frozen(beam_valid.astype(np.int8)),
-            water_track_m_s=frozen(v_body - current_body + wt_noise),
+            water_track_m_s=frozen(v_body - current_body + noise[7:10]),
         )
 
     def empty(self) -> DVLReading:
