@@ -64,14 +64,18 @@ def test_deterministic() -> None:
 
 
 def test_planted_obstacle_forces_replan_and_is_avoided() -> None:
-    """A rock on the canyon axis, 300 m in: invisible at the start (beyond the 50 m lasers), seen
-    mid-run; the plan through it must be replaced and the vehicle must not hit it."""
+    """A rock planted on the very line the vehicle flies without it, 300 m in: invisible at the start
+    (beyond the 50 m lasers), seen mid-run; the plans made once it is seen must go round it, and the
+    vehicle must not hit it. (The rock sits on the flown line, not on the canyon axis, which a plan
+    keeping clear of the walls need not follow.)"""
     base = short_canyon(length_m=600.0)
     world = build_world(base, 0)
-    route = np.asarray(world.route_ned_m)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(route[:, :2], axis=0), axis=1))])
-    k = int(np.searchsorted(s, 300.0))
-    p = route[k]
+    free = run_mission(MissionConfig(scenario=base, seed=0, pipeline="ltm"))
+    assert free.summary["outcome"] == "success", free.summary
+    line = free.trajectory_ned_m[:, :2]
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
+    p = line[int(np.searchsorted(s, 300.0))]
+    assert np.linalg.norm(p - line[0]) > 60.0  # beyond the lasers' reach at the start
     rock = LandmarkSpec(id="planted_rock", kind="rock", position_ned_m=(float(p[0]), float(p[1]),
                         float(world.operating_depth_m)), size_m=(14.0, 14.0, 14.0))
     spec = base.model_copy(update={"landmarks": [rock], "id": "canyon-rock-v0"})
@@ -79,10 +83,13 @@ def test_planted_obstacle_forces_replan_and_is_avoided() -> None:
     summ = res.summary
     assert summ["outcome"] == "success", summ
     assert summ["collisions"] == 0
-    seen = [r for r in res.events if r["kind"] in ("obstacle_on_path", "check_failed", "motion_plan_failed")]
-    assert seen, "the rock never disturbed a plan"
     d = np.linalg.norm(res.trajectory_ned_m[:, :2] - p[None, :2], axis=1)
     assert d.min() > 7.0 + 1.0  # half the rock plus some of the margin
+    # the rock changed the plans: some plan after the start differs from the rock-free mission's
+    plans = [r.get("primitives") for r in res.events if r["kind"] == "motion"]
+    free_plans = [r.get("primitives") for r in free.events if r["kind"] == "motion"]
+    first = next(i for i, (a, b) in enumerate(itertools.zip_longest(plans, free_plans)) if a != b)
+    assert first > 0, "the rock changed even the first plan, made before it could be seen"
 
 
 def test_strong_cross_current_is_compensated() -> None:
