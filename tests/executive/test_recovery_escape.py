@@ -71,6 +71,31 @@ def test_escape_needs_room_for_a_turn_to_one_side() -> None:
     assert not pilot._has_escape(ctx, np.array([40.0, 70.0, math.pi / 2]))
 
 
+def test_a_leg_that_would_lose_the_room_to_turn_is_refused() -> None:
+    """The decision before a leg, in the corridor above: from 45 m north, a 40 m leg straight on ends
+    15 m short of the end wall, where neither turn fits any more (refused: recover now); from 20 m north
+    the same leg ends where a turn still fits (flown)."""
+    from oceanchat.motion import MotionPlanResult, MotionStatus
+
+    spec = GridSpec((0.0, 0.0), 2.0, (60, 50))
+    occ = np.zeros(spec.shape, bool)
+    occ[:, :5] = True
+    occ[:, 45:] = True
+    occ[50:, :] = True
+    pilot = LTMPilot(MODEL)
+
+    def decide(north_m: float) -> bool:
+        ctx = _context(occ, spec)
+        ctx.nav = DeadReckoning(np.array([north_m, 50.0, 45.0]), 0.0)
+        path = np.column_stack([north_m + np.arange(0.0, 41.0, 1.0), np.full(41, 50.0)])
+        res = MotionPlanResult(MotionStatus.FOUND, (), (), path, np.array([[north_m, 50.0, 0.0]]), 40.0, 40.0,
+                               40.0, 0, 0, 0.0, 0.0, False, "known_edge", "euclidean")
+        return pilot._gives_up_escape(ctx, res)
+
+    assert decide(45.0)
+    assert not decide(20.0)
+
+
 def test_escape_check_can_be_turned_off() -> None:
     from oceanchat.executive import ExecutiveConfig
 
