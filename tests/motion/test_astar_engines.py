@@ -136,3 +136,24 @@ def test_engine_choice_is_validated_and_custom_heuristics_need_python() -> None:
         grid, start, goal, heuristic=Zero()
     )
     assert auto.heuristic == "zero" and auto.expansions > 0
+
+
+def test_warm_up_compiles_what_the_pipelines_plan_with() -> None:
+    """After warm_up() the compiled search has the signatures a belief-map plan uses (both heuristics,
+    with a current estimate), so a mission's first plan does not compile inside its planning time."""
+    from oceanchat.motion import _astar_kernel, warm_up
+    from oceanchat.perception.current import CurrentEstimate
+
+    warm_up()
+    warm_up()  # once per process
+    before = len(_astar_kernel.search.signatures)
+    assert before >= 2
+    grid = _random_map(11, unknown_frac=0.1)
+    est = CurrentEstimate()
+    est.add(np.array([10.0, 10.0]), np.array([0.2, -0.1]))
+    prims = PrimitiveSet.from_model(MODEL)
+    for h in ("euclidean", "dijkstra"):
+        AStarPlanner(MODEL, prims, AStarConfig(heuristic=h, margin_m=1.0, max_expansions=100)).plan(
+            grid, (5.0, 5.0, 0.0), (80.0, 80.0), current=est
+        )
+    assert len(_astar_kernel.search.signatures) == before

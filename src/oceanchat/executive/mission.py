@@ -193,8 +193,10 @@ class Mission:
 
     def __init__(self, cfg: MissionConfig) -> None:
         from oceanchat.language import scene_from_world
+        from oceanchat.motion import warm_up
         from oceanchat.sim.simulator import Simulator
 
+        warm_up()  # compile the planners' kernels now, not inside the planning time
         self.cfg = cfg
         self.wall0 = time.perf_counter()
         self.sim = Simulator(cfg.scenario, cfg.seed, sensors=cfg.sensors)

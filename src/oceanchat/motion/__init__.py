@@ -1,6 +1,13 @@
 """Low-level motion planning: the paper's unicycle model, motion primitives and A* on the belief map."""
 
-from oceanchat.motion.astar import AStarConfig, AStarPlanner, MotionPlanResult, MotionStatus, plan_motion
+from oceanchat.motion.astar import (
+    AStarConfig,
+    AStarPlanner,
+    MotionPlanResult,
+    MotionStatus,
+    plan_motion,
+    warm_up,
+)
 from oceanchat.motion.heuristics import DijkstraHeuristic, EuclideanHeuristic
 from oceanchat.motion.primitives import (
     MOVE_FORWARD,
@@ -32,4 +39,5 @@ __all__ = [
     "plan_motion",
     "turn_left",
     "turn_right",
+    "warm_up",
 ]

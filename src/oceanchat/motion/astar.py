@@ -792,6 +792,33 @@ class AStarPlanner:
         )
 
 
+_WARM = False
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's disk cache) the compiled search for both heuristics, and the
+    current estimate's kernel regression it samples, on a tiny open map, once per process. A mission
+    calls this before its clock for planning starts, so that compiling (seconds, on the first run of a
+    fresh checkout) is never counted as planning time."""
+    global _WARM
+    if _WARM:
+        return
+    from oceanchat.perception.current import CurrentEstimate
+    from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
+
+    spec = GridSpec((0.0, 0.0), 1.0, (40, 40))
+    grid = OccupancyGrid.from_arrays(spec, np.zeros(spec.shape, bool), np.ones(spec.shape, bool))
+    current = CurrentEstimate()
+    current.add(np.array([5.0, 5.0]), np.array([0.1, 0.0]))
+    model = UnicycleModel(1.0, 5.0)
+    prims = PrimitiveSet.from_model(model, [math.radians(30.0)], [5.0])
+    for heuristic in HEURISTICS:
+        cfg = AStarConfig(horizon_m=20.0, margin_m=1.0, heuristic=heuristic, engine="compiled",
+                          clearance_preference_m=2.0, clearance_weight=0.5, max_expansions=50)
+        AStarPlanner(model, prims, cfg).plan(grid, (5.0, 5.0, 0.0), (35.0, 35.0), current=current)
+    _WARM = True
+
+
 def plan_motion(
     grid: BeliefMap,
     start_pose: ArrayLike,
