@@ -110,16 +110,16 @@ def _heuristic(
 
 @numba.njit(cache=True)
 def _grow(a: np.ndarray, size: int) -> np.ndarray:
-    out = np.empty(size, dtype=a.dtype)
+    """A copy of ``a`` with room for ``size`` entries along its first axis."""
+    out = np.empty((size,) + a.shape[1:], dtype=a.dtype)  # noqa: RUF005 - numba types this, not a starred tuple
     out[: a.shape[0]] = a
     return out
 
 
-@numba.njit(cache=True)
-def _grow_rows(a: np.ndarray, rows: int) -> np.ndarray:
-    out = np.empty((rows, a.shape[1]), dtype=a.dtype)
-    out[: a.shape[0]] = a
-    return out
+@numba.njit(cache=True, inline="always")
+def _key(n: float, e: float, psi: float, pos_inv: float, head_inv: float, n_head: int) -> tuple[int, int, int]:
+    """The closed-set lattice key of a pose (the Python loop's ``key_of``)."""
+    return (int(np.rint(n * pos_inv)), int(np.rint(e * pos_inv)), int(np.rint(psi * head_inv)) % n_head)
 
 
 @numba.njit(cache=True)
@@ -146,6 +146,9 @@ def search(  # one flat signature keeps the compiled call cheap
     east, psi, g, parent, primitive) with the node arrays trimmed to ``n_nodes``."""
     n_prim = base_cost.shape[0]
     n_smp = smp_x.shape[0]
+    stops = np.empty(n_prim, dtype=np.int64)  # end of each primitive's samples (the next one's start)
+    stops[:-1] = starts[1:]
+    stops[-1] = n_smp
     cap = 1024
     node_n = np.empty(cap)
     node_e = np.empty(cap)
@@ -172,7 +175,7 @@ def search(  # one flat signature keeps the compiled call cheap
     off_n = np.empty((slot_cap, n_prim))
     off_e = np.empty((slot_cap, n_prim))
     yaw_end = np.empty((slot_cap, n_prim))
-    k0 = (int(np.rint(sx0 * pos_inv)), int(np.rint(sy0 * pos_inv)), int(np.rint(spsi0 * head_inv)) % n_head)
+    k0 = _key(sx0, sy0, spsi0, pos_inv, head_inv, n_head)
     best_g[k0] = 0.0
     heap = [(h_start, 0.0, 0, 0)]
 
@@ -200,7 +203,7 @@ def search(  # one flat signature keeps the compiled call cheap
             chosen, terminal, status = idx, int(node_term[idx]), STATUS_FOUND
             break
         n, e, psi = node_n[idx], node_e[idx], node_psi[idx]
-        k = (int(np.rint(n * pos_inv)), int(np.rint(e * pos_inv)), int(np.rint(psi * head_inv)) % n_head)
+        k = _key(n, e, psi, pos_inv, head_inv, n_head)
         if k in closed:
             continue
         closed[k] = True
@@ -220,13 +223,13 @@ def search(  # one flat signature keeps the compiled call cheap
         else:
             if slots == slot_cap:
                 slot_cap *= 2
-                rot_n = _grow_rows(rot_n, slot_cap)
-                rot_e = _grow_rows(rot_e, slot_cap)
-                tan_n = _grow_rows(tan_n, slot_cap)
-                tan_e = _grow_rows(tan_e, slot_cap)
-                off_n = _grow_rows(off_n, slot_cap)
-                off_e = _grow_rows(off_e, slot_cap)
-                yaw_end = _grow_rows(yaw_end, slot_cap)
+                rot_n = _grow(rot_n, slot_cap)
+                rot_e = _grow(rot_e, slot_cap)
+                tan_n = _grow(tan_n, slot_cap)
+                tan_e = _grow(tan_e, slot_cap)
+                off_n = _grow(off_n, slot_cap)
+                off_e = _grow(off_e, slot_cap)
+                yaw_end = _grow(yaw_end, slot_cap)
             h = slots
             slots += 1
             heading_slot[hk] = h
@@ -249,7 +252,7 @@ def search(  # one flat signature keeps the compiled call cheap
         all_ok = True
         for p in range(n_prim):
             lo = starts[p]
-            hi = starts[p + 1] if p + 1 < n_prim else n_smp
+            hi = stops[p]
             m = np.inf
             for q in range(lo, hi):
                 v = _cell(clear, c_out, c_n0, c_e0, c_inv, pn[q], pe[q])
@@ -266,7 +269,7 @@ def search(  # one flat signature keeps the compiled call cheap
                 if ok[p]:
                     continue
                 lo = starts[p]
-                hi = starts[p + 1] if p + 1 < n_prim else n_smp
+                hi = stops[p]
                 m = np.inf
                 for q in range(lo, hi):
                     v = _cell(known, k_out, k_n0, k_e0, k_inv, pn[q], pe[q])
@@ -288,13 +291,13 @@ def search(  # one flat signature keeps the compiled call cheap
                 ck = _cell(known, k_out, k_n0, k_e0, k_inv, pn[q], pe[q])
                 buf[q] = max(pref_m - min(ck, pref_m), 0.0) * ds[q]
             for p in range(n_prim):
-                hi = starts[p + 1] if p + 1 < n_prim else n_smp
+                hi = stops[p]
                 step[p] = step[p] + pref_w * _reduceat_sum(buf, starts[p], hi)
         if has_cur:
             size = cur_v.shape[0]
             for p in range(n_prim):
                 lo = starts[p]
-                hi = starts[p + 1] if p + 1 < n_prim else n_smp
+                hi = stops[p]
                 bad_any = False
                 for q in range(lo, hi):
                     ci = int(min(max(np.rint((pn[q] - cur_n0) * cur_inv), 0.0), size - 1.0))
@@ -333,7 +336,7 @@ def search(  # one flat signature keeps the compiled call cheap
                 continue
             en, ee, ep = end_n[p], end_e[p], end_psi[p]
             gn = g + sc
-            kk = (int(np.rint(en * pos_inv)), int(np.rint(ee * pos_inv)), int(np.rint(ep * head_inv)) % n_head)
+            kk = _key(en, ee, ep, pos_inv, head_inv, n_head)
             if kk in closed:
                 continue
             if kk in best_g and best_g[kk] <= gn:
