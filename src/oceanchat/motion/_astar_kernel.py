@@ -132,7 +132,7 @@ def search(  # one flat signature keeps the compiled call cheap
     base_cost: np.ndarray, ds: np.ndarray, lengths: np.ndarray,
     # clearance lookups (value outside the array) and their frames
     clear: np.ndarray, c_out: float, c_n0: float, c_e0: float, c_inv: float,
-    known: np.ndarray, k_out: float, k_n0: float, k_e0: float, k_inv: float, has_known: bool,
+    known: np.ndarray, k_out: float, k_n0: float, k_e0: float, k_inv: float,
     # heuristic (its own goal point and tolerance)
     h_kind: int, h_gx: float, h_gy: float, tol_h: float, h_dist: np.ndarray, h_n0: float, h_e0: float, h_cell: float,
     # current lattice

@@ -349,6 +349,7 @@ class _SearchInput:
     """What both search loops start from (built once per plan)."""
 
     start: FloatArray  # (n, e, psi)
+    psi0: float  # the start yaw wrapped to [-pi, pi)
     goal: FloatArray  # (n, e)
     look: _ClearanceLookup  # clearance under the configured unknown rule
     known: _ClearanceLookup | None  # clearance to known obstacles (edge test, clearance preference)
@@ -357,6 +358,9 @@ class _SearchInput:
     current: _CurrentLattice | None
     edge_test: bool
     deadline: float  # time.perf_counter() value
+    pos_inv: float  # closed-set lattice: 1 / position resolution, 1 / heading resolution, heading bins
+    head_inv: float
+    n_head: int
 
 
 @dataclass(frozen=True)
@@ -522,7 +526,12 @@ class AStarPlanner:
         look_known: _ClearanceLookup | None = None  # clearance to known obstacles, where something uses it
         if edge_test or cfg.clearance_weight > 0.0:
             look_known = _known_obstacle_lookup(grid, start[:2], cfg.horizon_m + reach)
-        search = _SearchInput(start, goal, look, look_known, h_fn, h_start, cur, edge_test, t0 + cfg.time_budget_s)
+        head_inv = 1.0 / cfg.heading_resolution_rad
+        search = _SearchInput(
+            start, float((start[2] + math.pi) % TWO_PI - math.pi), goal, look, look_known, h_fn, h_start, cur,
+            edge_test, t0 + cfg.time_budget_s, 1.0 / cfg.position_resolution_m, head_inv,
+            max(1, round(TWO_PI * head_inv)),
+        )
         compiled = cfg.engine != "python" and isinstance(h_fn, EuclideanHeuristic | DijkstraHeuristic)
         if cfg.engine == "compiled" and not compiled:
             raise ConfigError(
@@ -567,17 +576,16 @@ class AStarPlanner:
         else:
             cur_v, cur_n0, cur_e0, cur_inv = _NO_CURRENT, 0.0, 0.0, 1.0
         out = _kernel.search(
-            float(s.start[0]), float(s.start[1]), float((s.start[2] + math.pi) % TWO_PI - math.pi), s.h_start,
+            float(s.start[0]), float(s.start[1]), s.psi0, s.h_start,
             float(s.goal[0]), float(s.goal[1]),
             self._sx, self._sy, self._sdpsi, self._sample_starts, self._ex, self._ey, self._edpsi,
             self._base_cost, self._ds, self._lengths,
             s.look.c, s.look.outside, s.look.n0, s.look.e0, s.look.inv,
-            k.c, k.outside, k.n0, k.e0, k.inv, s.known is not None,
+            k.c, k.outside, k.n0, k.e0, k.inv,
             h_kind, float(h.goal_ne_m[0]), float(h.goal_ne_m[1]), float(h.goal_tolerance_m), h_dist, h_n0, h_e0,
             h_cell,
             cur_v, cur_n0, cur_e0, cur_inv, s.current is not None, float(cfg.current_weight), self.model.speed_m_s,
-            1.0 / cfg.position_resolution_m, 1.0 / cfg.heading_resolution_rad,
-            max(1, round(TWO_PI / cfg.heading_resolution_rad)), cfg.goal_tolerance_m**2, cfg.horizon_m**2,
+            s.pos_inv, s.head_inv, s.n_head, cfg.goal_tolerance_m**2, cfg.horizon_m**2,
             cfg.margin_m, cfg.clearance_preference_m, cfg.clearance_weight if s.known is not None else 0.0,
             s.edge_test, s.h_start - cfg.min_progress_m, int(cfg.max_expansions), s.deadline,
         )
@@ -593,9 +601,7 @@ class AStarPlanner:
         look, look_known, h_fn, cur, edge_test = s.look, s.known, s.heuristic, s.current, s.edge_test
         start, goal, h_start, deadline = s.start, s.goal, s.h_start, s.deadline
         v = self.model.speed_m_s
-        pos_inv = 1.0 / cfg.position_resolution_m
-        head_inv = 1.0 / cfg.heading_resolution_rad
-        n_head = max(1, round(TWO_PI * head_inv))
+        pos_inv, head_inv, n_head = s.pos_inv, s.head_inv, s.n_head
         tol2 = cfg.goal_tolerance_m**2
         hor2 = cfg.horizon_m**2
         margin = cfg.margin_m
@@ -609,7 +615,7 @@ class AStarPlanner:
         # node storage (parallel lists)
         node_n: list[float] = [sx0]
         node_e: list[float] = [sy0]
-        node_psi: list[float] = [float((start[2] + math.pi) % TWO_PI - math.pi)]
+        node_psi: list[float] = [s.psi0]
         node_g: list[float] = [0.0]
         node_h: list[float] = [h_start]
         node_parent: list[int] = [-1]
