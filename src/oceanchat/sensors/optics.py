@@ -143,3 +143,62 @@ def water_optics(water_type: str) -> WaterOptics:
     for v in arrays:
         v.setflags(write=False)
     return WaterOptics(water_type, *arrays)
+
+
+DEFAULT_CONTRAST_THRESHOLD = 0.02
+"""Koschmieder's contrast threshold (Middleton 1952), the default of :func:`visibility_range_m`."""
+
+
+def visibility_range_m(water_type: str, contrast_threshold: float = DEFAULT_CONTRAST_THRESHOLD) -> float:
+    """Range [m] at which a target's direct-signal contrast against the water falls to a threshold.
+
+    Definition (Koschmieder's law as Duntley applied it under water): the apparent contrast of a
+    target against the background along a horizontal line of sight decays as
+    ``C(z) = C0 exp(-beta z)``. In the Akkaynak–Treibitz model used by the RGB camera,
+    ``I_c - B^inf_c = (J_c - B^inf_c) exp(-beta^D_c z) + B^inf_c (exp(-beta^D_c z) - exp(-beta^B_c z))``,
+    and the second term is negligible here (the band beta^D and beta^B of each water type differ by
+    at most 1.2 % in types II, III and 1C-9C, by 10 % in IB and 20 % in I and IA, where both are
+    small and the backscatter they govern is faint). So a black target (``C0 = -1``, the limiting and
+    conventional case) reaches ``|C| = contrast_threshold`` at::
+
+        z_vis = ln(1 / contrast_threshold) / mean_c(beta^D_c)
+
+    with beta^D the band attenuation coefficients of :func:`water_optics`, averaged over the three
+    camera bands (the photo is judged as a whole, not by its clearest band; the mean is close to the
+    green band, which dominates luminance). A brighter-than-water target of inherent contrast C0
+    stays visible ln(|C0|) / beta further; lamp and sun only change C0, not the decay.
+
+    The default threshold 0.02 is Koschmieder's (Middleton, *Vision through the Atmosphere*, 1952),
+    the meteorological visual range ``3.912 / sigma``. For a camera it is about one grey level of an
+    exposed 8-bit image, the noise floor of :mod:`oceanchat.sensors.cameras`. A human diver sights a
+    black disk horizontally further, at ``4.8 / c`` (Davies-Colley, *Limnol. Oceanogr.* 33, 616, 1988),
+    i.e. a threshold of ``exp(-4.8) ~ 0.008``. References: S. Q. Duntley, "Light in the sea",
+    *J. Opt. Soc. Am.* 53, 214 (1963); Zaneveld & Pegau, *Opt. Express* 11, 2997 (2003).
+
+    Values for the ten Jerlov types at the default threshold (``tests/sensors/test_visibility.py``
+    checks them against this table)::
+
+        type   I     IA    IB    II    III   1C    3C    5C    7C    9C
+        z_vis  65.7  61.9  33.3  8.56  3.48  8.09  3.22  2.57  1.54  1.19   (m)
+
+    Parameters
+    ----------
+    water_type : str
+        A Jerlov type (see :func:`water_optics`).
+    contrast_threshold : float
+        The contrast at which the target is lost, in (0, 1).
+
+    Returns
+    -------
+    float
+        The visibility range in metres.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown water type or a threshold outside (0, 1).
+    """
+    if not 0.0 < float(contrast_threshold) < 1.0:
+        raise ConfigError("contrast_threshold", f"must be in (0, 1), got {contrast_threshold!r}")
+    beta_d = float(np.mean(water_optics(water_type).beta_d_per_m))
+    return float(np.log(1.0 / float(contrast_threshold)) / beta_d)
