@@ -101,7 +101,7 @@ def test_reference_resolution(parser, scene, single_reef_scene) -> None:
     assert parser.parse("go to the reef", single_reef_scene).end_state.landmark_id == "reef_a"  # type: ignore[union-attr]
     assert parser.parse("go there", scene).kind is GoalKind.CLARIFICATION
     assert tasks(parser, scene, "go to the wreck and photograph it") == [
-        {"action": "go_to_landmark", "landmark_id": "wreck_1"}, {"action": "take_photo"}]
+        {"action": "go_to_landmark", "landmark_id": "wreck_1"}, {"action": "take_photo", "landmark_id": "wreck_1"}]
 
 
 def test_compass_uses_running_heading(parser, scene) -> None:

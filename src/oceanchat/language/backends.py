@@ -300,6 +300,9 @@ class ReplayBackend:
             lines = self.path.read_text(encoding="utf-8").splitlines()
         except OSError as exc:
             raise ConfigError("--replay", f"cannot read {self.path} ({exc.strerror})") from exc
+        except UnicodeDecodeError:
+            raise ConfigError("--replay", f"{self.path} is not UTF-8 text: give the JSONL file that "
+                                          "--record wrote") from None
         for n, line in enumerate(lines, 1):
             if not line.strip():
                 continue

@@ -66,9 +66,11 @@ class Check(_Strict):
 
 
 class TakePhoto(_Strict):
-    """Capture one RGB camera image."""
+    """Capture one RGB camera image of ``landmark_id`` (the camera's pan-tilt unit points at it), or
+    straight ahead when None and no landmark was the subject of the task before it."""
 
     action: Literal["take_photo"] = "take_photo"
+    landmark_id: str | None = None
 
 
 class ChangeDepth(_Strict):
@@ -127,6 +129,14 @@ class InspectObject(_Strict):
     landmark_id: str
 
 
+class Circle(_Strict):
+    """Orbit the landmark ``landmark_id`` ``turns`` full times at a standoff distance."""
+
+    action: Literal["circle"] = "circle"
+    landmark_id: str
+    turns: int = Field(default=1, ge=1, le=20)
+
+
 class ReturnHome(_Strict):
     """Go back to the start position."""
 
@@ -147,6 +157,7 @@ Task = Annotated[
     | GoToPosition
     | SurveyArea
     | InspectObject
+    | Circle
     | ReturnHome,
     Field(discriminator="action"),
 ]
@@ -167,6 +178,7 @@ COMPOUND_TASKS: tuple[str, ...] = (
     "go_to_position",
     "survey_area",
     "inspect_object",
+    "circle",
     "return_home",
 )
 #: The paper's action set for navigating the canyon (Fig. 4).

@@ -14,6 +14,7 @@ from typing import Any
 from oceanchat.core.errors import ConfigError
 from oceanchat.language.goal import (
     ChangeDepth,
+    Circle,
     Goal,
     GoalKind,
     GoToLandmark,
@@ -21,6 +22,7 @@ from oceanchat.language.goal import (
     InspectObject,
     MoveForward,
     SurveyArea,
+    TakePhoto,
     TransitCanyon,
 )
 from oceanchat.language.scene import SceneSummary
@@ -67,7 +69,8 @@ def check_references(goal: Goal, scene: SceneSummary) -> None:
     region_ids = {r.id for r in scene.regions}
     known = sorted(landmark_ids | region_ids)
     for i, t in enumerate(goal.tasks):
-        if isinstance(t, GoToLandmark | InspectObject) and t.landmark_id not in landmark_ids:
+        if isinstance(t, GoToLandmark | InspectObject | Circle | TakePhoto) and t.landmark_id is not None \
+                and t.landmark_id not in landmark_ids:
             raise GroundingError(f"tasks[{i}].landmark_id", f"{t.landmark_id!r} is not in the scene; known "
                                                             f"landmarks: {sorted(landmark_ids) or 'none'}")
         if isinstance(t, TransitCanyon):

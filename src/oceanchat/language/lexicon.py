@@ -141,7 +141,7 @@ AREA_NOUNS: Final = frozenset({
 PRONOUNS: Final = frozenset({"it", "there", "that", "this", "them", "those", "here", "yonder"})
 # destinations no underwater vehicle can reach
 IMPOSSIBLE_PLACES: Final = frozenset({
-    "moon", "mars", "space", "sky", "sun", "orbit", "jupiter", "venus", "stars", "star", "clouds",
+    "moon", "mars", "space", "sky", "sun", "jupiter", "venus", "stars", "star", "clouds",
     "cloud", "heaven", "mountain", "mountains", "everest", "airport", "city", "desert", "volcano",
     "paris", "london", "tokyo", "york", "kitchen", "shop", "store", "supermarket", "mall", "office",
     "galaxy", "universe", "planet", "atmosphere", "air", "land", "highway", "road",

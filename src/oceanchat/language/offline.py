@@ -34,6 +34,7 @@ from oceanchat.language.goal import (
     PRIMITIVE_ACTIONS,
     ChangeDepth,
     Check,
+    Circle,
     Constraints,
     EndState,
     Goal,
@@ -476,6 +477,10 @@ class OfflineInterpreter:
     def _v_survey(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         target = _resolve_target(toks, ctx, required=False)
         dims = _survey_dims(toks)
+        orbit = next((w for w in words if w in {"circle", "orbit", "encircle", "round"}), None)
+        if orbit is not None and target.kind == "landmark" and target.landmark is not None:
+            ctx.last_landmark = target.landmark.id
+            return [Circle(landmark_id=target.landmark.id)]
         if target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [SurveyArea.model_validate({"target_id": target.landmark.id, **dims})]
@@ -982,7 +987,7 @@ def _resolve_relative(steps: list[Any], scene: SceneSummary) -> list[Any]:
         elif isinstance(s, MoveForward) and s.distance_m is not None and known_heading:
             rad = math.radians(heading)
             pos = pos + s.distance_m * np.array([math.cos(rad), math.sin(rad), 0.0])
-        elif isinstance(s, GoToLandmark | InspectObject | TransitCanyon | ReturnHome | GoToPosition):
+        elif isinstance(s, GoToLandmark | InspectObject | Circle | TransitCanyon | ReturnHome | GoToPosition):
             dest = _destination(s, scene)
             if dest is not None and np.linalg.norm(dest[:2] - pos[:2]) > 1e-6:
                 heading = _bearing_deg(pos, dest)
@@ -993,7 +998,7 @@ def _resolve_relative(steps: list[Any], scene: SceneSummary) -> list[Any]:
 
 
 def _destination(task: Any, scene: SceneSummary) -> np.ndarray | None:
-    if isinstance(task, GoToLandmark | InspectObject):
+    if isinstance(task, GoToLandmark | InspectObject | Circle):
         lm = scene.landmark(task.landmark_id)
         return None if lm is None else np.array(lm.position_ned_m)
     if isinstance(task, TransitCanyon):
@@ -1006,12 +1011,34 @@ def _destination(task: Any, scene: SceneSummary) -> np.ndarray | None:
     return None
 
 
+def normalise_tasks(tasks: Sequence[Any], scene: SceneSummary) -> list[Any]:
+    """Make implicit references explicit: a photo without a subject is of the landmark the task before
+    it went to (inspected, circled, surveyed), and consecutive orbits of one landmark are one orbit of
+    their summed turns ("circle the glider twice")."""
+    out: list[Any] = []
+    subject: str | None = None
+    for t in tasks:
+        if isinstance(t, TakePhoto) and t.landmark_id is None and subject is not None:
+            t = TakePhoto(landmark_id=subject)
+        if isinstance(t, Circle) and out and isinstance(out[-1], Circle) and out[-1].landmark_id == t.landmark_id:
+            out[-1] = Circle(landmark_id=t.landmark_id, turns=min(out[-1].turns + t.turns, 20))
+            continue
+        if isinstance(t, GoToLandmark | InspectObject | Circle):
+            subject = t.landmark_id
+        elif isinstance(t, SurveyArea):
+            subject = t.target_id if t.target_id and scene.landmark(t.target_id) is not None else None
+        elif isinstance(t, TransitCanyon | ReturnHome | GoToPosition):
+            subject = None
+        out.append(t)
+    return out
+
+
 def derive_end_state(tasks: Sequence[Any], scene: SceneSummary) -> EndState:
     """Where the tasks leave the vehicle: the last task that fixes a place decides (see EndState)."""
     end: EndState = EndState(kind="after_tasks")
     depth: float | None = None
     for t in tasks:
-        if isinstance(t, GoToLandmark | InspectObject):
+        if isinstance(t, GoToLandmark | InspectObject | Circle):
             end, depth = EndState(kind="landmark", landmark_id=t.landmark_id), None
         elif isinstance(t, SurveyArea) and t.target_id and scene.landmark(t.target_id) is not None:
             end, depth = EndState(kind="landmark", landmark_id=t.target_id), None
@@ -1046,12 +1073,15 @@ def derive_end_state(tasks: Sequence[Any], scene: SceneSummary) -> EndState:
 def build_goal(tasks: Sequence[Any], scene: SceneSummary, constraints: Constraints | None = None,
                reasoning: str | None = None) -> Goal:
     """Assemble a Goal (start state from the scene, derived end state, the action set)."""
+    tasks = normalise_tasks(tasks, scene)
     used = {t.action for t in tasks}
     actions: set[str] = {a for a in used if a in PRIMITIVE_ACTIONS}
     if used - set(PRIMITIVE_ACTIONS):
         actions |= set(NAVIGATION_ACTIONS)
     if used & {"inspect_object"}:
         actions |= {"take_photo"}
+    if used & {"circle"}:
+        actions |= {"perception", "move_forward", "turn_left", "turn_right", "check"}
     if used & {"survey_area"}:
         actions |= {"perception", "move_forward", "turn_left", "turn_right", "check"}
     start = StartState(

@@ -17,7 +17,7 @@ ACTION_DOCS: tuple[tuple[str, str], ...] = (
     ("turn_right(angle_deg)", "turn to starboard by angle_deg, default 90"),
     ("move_forward(distance_m)", "move ahead distance_m metres (omit distance_m for one default step)"),
     ("check", "check with the lasers that the way ahead is free"),
-    ("take_photo", "capture one camera image"),
+    ("take_photo(landmark_id?)", "capture one camera image of a listed object (or straight ahead)"),
     ("change_depth(depth_m)", "go to the absolute depth depth_m metres"),
     ("surface", "rise to the surface"),
     ("transit_canyon(region_id)", "compound: navigate through the canyon from its entry to its exit"),
@@ -25,6 +25,7 @@ ACTION_DOCS: tuple[tuple[str, str], ...] = (
     ("go_to_position(position_ned_m)", "compound: go to [north_m, east_m, depth_m]"),
     ("survey_area(target_id?, width_m, length_m, track_spacing_m)", "compound: lawnmower survey"),
     ("inspect_object(landmark_id)", "compound: approach, look at and photograph a listed object"),
+    ("circle(landmark_id, turns)", "compound: orbit a listed object turns full times at a standoff distance"),
     ("return_home", "compound: go back to the start position"),
 )
 

@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 import unicodedata
 from collections.abc import Iterable
@@ -31,7 +32,11 @@ class Tok:
         return self.text in {",", ";", ".", "!", "?", ":"}
 
 
-_TOKEN_RE = re.compile(r"(?<![a-z0-9])-\d+(?:\.\d+)?|\d{1,3}(?:,\d{3})+(?:\.\d+)?|\d+(?:\.\d+)?|\.\d+|[a-z][a-z0-9_']*|[,;.!?:]")
+_EXP = r"(?:e[+-]?\d+)?"  # scientific notation: "1e3 m" is 1000 m, "2.5e-1" is 0.25
+_TOKEN_RE = re.compile(
+    rf"(?<![a-z0-9])-\d+(?:\.\d+)?{_EXP}|\d{{1,3}}(?:,\d{{3}})+(?:\.\d+)?{_EXP}|\d+(?:\.\d+)?{_EXP}|\.\d+{_EXP}"
+    r"|[a-z][a-z0-9_']*|[,;.!?:]"
+)
 _SUBS = (
     (re.compile(r"[\u2018\u2019\u02bc`]"), "'"),
     (re.compile(r"[\u201c\u201d]"), '"'),
@@ -43,7 +48,7 @@ _SUBS = (
     (re.compile(r"&"), " and "),
     (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
     (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # north-east, twenty-five, left-hand
-    (re.compile(r"(?<=\d)(?=[a-z])"), " "),  # 20m, 90deg
+    (re.compile(r"(?<=\d)(?=[a-z])(?!e[+-]?\d)"), " "),  # 20m, 90deg (but not the exponent of 1e3)
 )
 
 
@@ -263,9 +268,13 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
                 raw.append(Tok(piece))
                 continue
             try:
-                raw.append(Tok(piece, float(piece.replace(",", ""))))
+                value = float(piece.replace(",", ""))
             except ValueError:
                 raw.append(Tok(piece))
+                continue
+            # a number too big for a float ("1e999") stays a word: the command then gets a question,
+            # never a silently different number
+            raw.append(Tok(piece, value) if math.isfinite(value) else Tok(piece))
             continue
         if speller and piece.endswith("ing") and piece not in speller.keep and piece not in protected_set:
             piece = _lemma_ing(piece, speller.keep)
