@@ -28,10 +28,10 @@ import functools
 import json
 import time
 import traceback
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import IO, Annotated, Any
+from typing import IO, Annotated, Any, TypeVar
 
 import typer
 
@@ -60,7 +60,8 @@ SUMMARY_FIELDS = (
 # Fields measured on the wall clock: they differ between two runs of the same mission.
 WALL_CLOCK_FIELDS = ("planning_time_s", "wall_time_s", "bench_wall_s")
 
-RunKey = tuple[str, int, str, str]
+# (scenario, seed, pipeline, backend) here; a RunSpec subclass may key its runs by more fields.
+RunKey = tuple[str | int, ...]
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,7 @@ class RunSpec:
 
 
 MissionFn = Callable[[RunSpec], Mapping[str, Any]]
+SpecT = TypeVar("SpecT", bound=RunSpec)
 
 
 def executive_mission(spec: RunSpec) -> dict[str, Any]:
@@ -115,7 +117,7 @@ def executive_margin_m() -> float:
         return 5.0
 
 
-def run_one(mission_fn: MissionFn, spec: RunSpec) -> dict[str, Any]:
+def run_one(mission_fn: Callable[[SpecT], Mapping[str, Any]], spec: SpecT) -> dict[str, Any]:
     """Run one mission and return its record (see the module docstring). An exception of the mission
     function becomes a record with ``status`` "error", ``success`` False and the reason; KeyboardInterrupt
     and SystemExit propagate."""
@@ -159,16 +161,18 @@ class ResultsLog:
     """``results.jsonl``: run records, appended one line per finished run (line buffered + flushed).
 
     :meth:`load` reads the records back, later lines for a key replacing earlier ones; lines that do
-    not parse (a torn last line) are counted in ``bad_lines`` and ignored.
+    not parse (a torn last line) are counted in ``bad_lines`` and ignored. ``key``: a record's run key
+    (default :func:`record_key`).
     """
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, key: Callable[[Mapping[str, Any]], Hashable] = record_key) -> None:
         self.path = Path(path)
+        self.key = key
         self.bad_lines = 0
         self._f: IO[str] | None = None
 
-    def load(self) -> dict[RunKey, dict[str, Any]]:
-        out: dict[RunKey, dict[str, Any]] = {}
+    def load(self) -> dict[Any, dict[str, Any]]:
+        out: dict[Any, dict[str, Any]] = {}
         self.bad_lines = 0
         if not self.path.exists():
             return out
@@ -177,7 +181,7 @@ class ResultsLog:
                 continue
             try:
                 rec = json.loads(line)
-                key = record_key(rec)
+                key = self.key(rec)
             except (json.JSONDecodeError, KeyError, TypeError, ValueError):
                 self.bad_lines += 1
                 continue
@@ -259,20 +263,24 @@ def _progress(enabled: bool, total: int, description: str) -> Any:
 
 
 def run_sweep(
-    specs: Sequence[RunSpec],
+    specs: Sequence[SpecT],
     out_dir: str | Path,
-    mission_fn: MissionFn = executive_mission,
+    mission_fn: Callable[[SpecT], Mapping[str, Any]] = executive_mission,
     executor: Executor | None = None,
     progress: bool = True,
+    key: Callable[[Mapping[str, Any]], Hashable] = record_key,
+    description: str = "canyon runs",
 ) -> SweepResult:
     """Run every spec not already done in ``out_dir/results.jsonl``, appending each record the moment it
     finishes, and return all the requested records (earlier and new).
 
     ``mission_fn`` must be picklable for a multi-process or Ray executor; ``executor`` defaults to one
-    local process (in this process). Interrupting (Ctrl-C) loses only the runs in flight.
+    local process (in this process). Interrupting (Ctrl-C) loses only the runs in flight. ``key`` is a
+    record's run key, equal to its spec's ``key`` (specs of a :class:`RunSpec` subclass with more key
+    fields pass theirs); ``description`` labels the progress bar.
     """
     t0 = time.perf_counter()
-    log = ResultsLog(Path(out_dir) / RESULTS_FILE)
+    log = ResultsLog(Path(out_dir) / RESULTS_FILE, key)
     have = log.load()
     keys = [s.key for s in specs]
     if len(set(keys)) != len(keys):
@@ -280,16 +288,16 @@ def run_sweep(
     todo = [s for s in specs if have.get(s.key, {}).get("status") != "done"]
     ex = executor if executor is not None else make_executor("local", 1)
     fn = functools.partial(run_one, mission_fn)
-    prog, task = _progress(progress, len(specs), "canyon runs")
+    prog, task = _progress(progress, len(specs), description)
     prog.update(task, completed=len(specs) - len(todo))
     errors: list[str] = []
     try:
         with prog:
             for rec in ex.map_unordered(fn, todo, on_worker_death=worker_death_record):
                 log.append(rec)
-                have[record_key(rec)] = rec
+                have[key(rec)] = rec
                 if rec.get("status") == "error":
-                    errors.append(f"{record_key(rec)}: {rec.get('reason')}")
+                    errors.append(f"{key(rec)}: {rec.get('reason')}")
                 prog.advance(task)
                 prog.refresh()
     finally:

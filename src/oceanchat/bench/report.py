@@ -222,6 +222,23 @@ def _fmt(x: Any, spec: str = ".2f") -> str:
     return "-" if x is None else format(float(x), spec)
 
 
+def format_stats(stats: Mapping[str, Any], keys: Sequence[str] = ("mean", "median", "p95"), spec: str = ".2f") -> str:
+    """A :func:`describe` dict's ``keys`` as table text, e.g. ``"0.30 / 0.28 / 0.46"`` (``-`` where None)."""
+    return " / ".join(_fmt(stats.get(k), spec) for k in keys)
+
+
+def format_success(entry: Mapping[str, Any]) -> str:
+    """An entry's success rate and Wilson interval as table text, e.g. ``"97% [92, 99]"``."""
+    lo, hi = entry["success_ci95"]
+    rate = entry["success_rate"]
+    return f"{_fmt(None if rate is None else 100 * rate, '.0f')}% [{100 * lo:.0f}, {100 * hi:.0f}]"
+
+
+def format_collisions(entry: Mapping[str, Any]) -> str:
+    """An entry's collision total and the number of runs with one, e.g. ``"3 (2)"``."""
+    return f"{entry['collisions']['total']:.0f} ({entry['collisions']['runs_with_collisions']})"
+
+
 def render_table(entries: Sequence[Mapping[str, Any]], title: str) -> Any:
     """A rich Table of the per-pipeline entries."""
     from rich.table import Table
@@ -240,18 +257,15 @@ def render_table(entries: Sequence[Mapping[str, Any]], title: str) -> Any:
     for c in cols:
         t.add_column(c, justify="left" if c == "pipeline" else "right")
     for e in entries:
-        lo, hi = e["success_ci95"]
-        pt, mt, pr = e["planning_time_s"], e["mission_time_s"], e["path_length_ratio"]
-        rate = e["success_rate"]
         t.add_row(
             f"{e['pipeline']} ({e['label']})",
             str(e["runs"]),
-            f"{_fmt(None if rate is None else 100 * rate, '.0f')}% [{100 * lo:.0f}, {100 * hi:.0f}]",
-            f"{_fmt(pt['mean'])} / {_fmt(pt['median'])} / {_fmt(pt['p95'])}",
-            f"{_fmt(mt['mean'], '.0f')} / {_fmt(mt['median'], '.0f')}",
-            f"{_fmt(pr['mean'], '.3f')} / {_fmt(pr['p95'], '.3f')}",
+            format_success(e),
+            format_stats(e["planning_time_s"]),
+            format_stats(e["mission_time_s"], ("mean", "median"), ".0f"),
+            format_stats(e["path_length_ratio"], ("mean", "p95"), ".3f"),
             _fmt(e["replans"]["mean"], ".1f"),
-            f"{e['collisions']['total']:.0f} ({e['collisions']['runs_with_collisions']})",
+            format_collisions(e),
         )
     return t
 
