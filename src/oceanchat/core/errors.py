@@ -20,6 +20,19 @@ class ConfigError(OceanChatError, ValueError):
         super().__init__(f"{field}: {message}")
 
 
+def format_number(x: float) -> str:
+    """A number as a message shows it: integers exactly (``4294967296``, not ``4.29497e+09``), other
+    values as the shortest text that reads back as the same float (``0.1``, ``1e-07``)."""
+    if isinstance(x, int) and not isinstance(x, bool):
+        if abs(x) >= 10**18:  # too long to read (and past 4300 digits, str() refuses)
+            return f"{'-' if x < 0 else ''}about 1e{int(abs(x).bit_length() * 0.30103)}"
+        return str(x)
+    v = float(x)
+    if v.is_integer() and abs(v) < 2.0**63:
+        return str(int(v))
+    return repr(v)
+
+
 class ParameterRangeError(ConfigError):
     """A numeric parameter is outside its allowed range."""
 
@@ -36,20 +49,25 @@ class ParameterRangeError(ConfigError):
         self.high = high
         u = f" {unit}" if unit else ""
         if low is not None and high is not None:
-            allowed = f"allowed range is [{low:g}, {high:g}]{u}"
+            allowed = f"allowed range is [{format_number(low)}, {format_number(high)}]{u}"
         elif low is not None:
-            allowed = f"must be at least {low:g}{u}"
+            allowed = f"must be at least {format_number(low)}{u}"
         elif high is not None:
-            allowed = f"must be at most {high:g}{u}"
+            allowed = f"must be at most {format_number(high)}{u}"
         else:
             allowed = "value not allowed"
-        super().__init__(field, f"got {value:g}{u}; {allowed}")
+        super().__init__(field, f"got {format_number(value)}{u}; {allowed}")
 
 
 def check_range(
     field: str, value: float, low: float | None = None, high: float | None = None, unit: str = ""
 ) -> float:
-    """Return ``value`` as a float if ``low <= value <= high`` (and finite), else raise ParameterRangeError."""
+    """Return ``value`` as a float if ``low <= value <= high`` (and finite), else raise ParameterRangeError.
+    An integer is compared exactly (one too big for a float is out of range, not an OverflowError)."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        if (low is not None and value < low) or (high is not None and value > high):
+            raise ParameterRangeError(field, value, low, high, unit)
+        return float(value)
     v = float(value)
     if v != v or v in (float("inf"), float("-inf")):
         raise ConfigError(field, f"got {value!r}; must be a finite number")
