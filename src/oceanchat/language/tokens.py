@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -272,9 +273,9 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
             except ValueError:
                 raw.append(Tok(piece))
                 continue
-            # a number too big for a float ("1e999") stays a word: the command then gets a question,
-            # never a silently different number
-            raw.append(Tok(piece, value) if math.isfinite(value) else Tok(piece))
+            if not math.isfinite(value):  # "1e999": too big for a float, so beyond every range (refused)
+                value = math.copysign(sys.float_info.max, value)
+            raw.append(Tok(piece, value))
             continue
         if speller and piece.endswith("ing") and piece not in speller.keep and piece not in protected_set:
             piece = _lemma_ing(piece, speller.keep)
