@@ -384,6 +384,11 @@ def load_scenario_file(path: str | Path) -> ScenarioSpec:
         raise ScenarioFileError(str(p), "no such file") from None
     except OSError as exc:
         raise ScenarioFileError(str(p), f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioFileError(
+            str(p), f"not UTF-8 text (byte {exc.start} is {exc.object[exc.start:exc.start + 1]!r}): "
+            "save the scenario as UTF-8 TOML"
+        ) from None
     return _parse_text(text, p.name, p.parent)
 
 
