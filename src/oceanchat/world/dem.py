@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike
 from scipy import ndimage, sparse
 from scipy.sparse.csgraph import dijkstra
 
-from oceanchat.core.errors import DEMError, check_range
+from oceanchat.core.errors import ConfigError, DEMError, check_range
 from oceanchat.core.frames import FloatArray
 from oceanchat.world.bathymetry import Bathymetry
 from oceanchat.world.canyon import free_width_m
@@ -213,6 +213,50 @@ def load_dem(
     ``resolution_m`` resamples the grid (bicubic) to that spacing.
     Any problem raises :class:`~oceanchat.core.errors.DEMError` naming it.
     """
+    return _read_grid(source, variable).to_bathymetry(resolution_m, spacing_m, positive)
+
+
+def dem_bounds(
+    source: str | Path | ArrayLike,
+    resolution_m: float | None = None,
+    *,
+    spacing_m: float | tuple[float, float] | None = None,
+    variable: str | None = None,
+) -> tuple[float, float, float, float]:
+    """(n_min, n_max, e_min, e_max) in metres of the grid :func:`load_dem` would build from ``source``
+    (with the same arguments), found without building or resampling the bathymetry."""
+    north, east, _ = _read_grid(source, variable).axes(spacing_m)
+    n0, n1, e0, e1 = float(north[0]), float(north[-1]), float(east[0]), float(east[-1])
+    if resolution_m is not None:  # resample's grid: n0, n0 + r, ... up to n1
+        r = check_range("resolution_m", resolution_m, 0.1, 1e5, "m")
+        n1 = float(np.arange(n0, n1 + 1e-9, r)[-1])
+        e1 = float(np.arange(e0, e1 + 1e-9, r)[-1])
+    return (n0, n1, e0, e1)
+
+
+def check_points_in_dem(
+    source: str | Path | ArrayLike,
+    points_ne_m: dict[str, Any],
+    resolution_m: float | None = None,
+    *,
+    spacing_m: float | tuple[float, float] | None = None,
+    variable: str | None = None,
+) -> None:
+    """Raise :class:`~oceanchat.core.errors.ConfigError` naming the first of ``points_ne_m`` (field name
+    -> [north, east, ...] in metres, None skipped) that lies outside the DEM ``source``. Cheap: meant to
+    run before the slow part of a mission (resampling, meshing, compiling the planners), so that a
+    mistyped entry point is reported at once rather than after a minute."""
+    n0, n1, e0, e1 = dem_bounds(source, resolution_m, spacing_m=spacing_m, variable=variable)
+    for name, pt in points_ne_m.items():
+        if pt is None:
+            continue
+        n, e = float(pt[0]), float(pt[1])
+        if not (n0 <= n <= n1 and e0 <= e <= e1):
+            raise ConfigError(name, f"{[float(x) for x in pt]} is outside the DEM {(n0, n1, e0, e1)}: "
+                                    "give a point inside the grid")
+
+
+def _read_grid(source: str | Path | ArrayLike, variable: str | None) -> _Grid:
     if isinstance(source, str | Path):
         path = Path(source)
         if not path.exists():
@@ -234,7 +278,7 @@ def load_dem(
             raise DEMError(f"{path}: unknown DEM format {suffix!r}; use .npy, .npz, .nc or .tif")
     else:
         grid = _Grid(np.asarray(source), None, None, False, "array", "array")
-    return grid.to_bathymetry(resolution_m, spacing_m, positive)
+    return grid
 
 
 @dataclass
@@ -246,12 +290,8 @@ class _Grid:
     name: str
     where: str
 
-    def to_bathymetry(
-        self,
-        resolution_m: float | None,
-        spacing_m: float | tuple[float, float] | None,
-        positive: Literal["up", "down"] | None,
-    ) -> Bathymetry:
+    def axes(self, spacing_m: float | tuple[float, float] | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(north, east, values) in metres, both axes increasing (values flipped to match)."""
         v = self.values
         if v.ndim == 3 and v.shape[0] == 1:
             v = v[0]
@@ -259,7 +299,6 @@ class _Grid:
             raise DEMError(f"{self.where}: {self.name} must be 2-D (got shape {v.shape})")
         if not np.issubdtype(v.dtype, np.number):
             raise DEMError(f"{self.where}: {self.name} is not numeric (dtype {v.dtype})")
-        v = v.astype(float)
         if v.shape[0] < 2 or v.shape[1] < 2:
             raise DEMError(f"{self.where}: {self.name} needs at least 2x2 values (got {v.shape})")
         if self.north is None or self.east is None:
@@ -287,6 +326,16 @@ class _Grid:
                 lat0 = math.radians(float(north.mean()))
                 north = EARTH_RADIUS_M * np.radians(north - north[0])
                 east = EARTH_RADIUS_M * math.cos(lat0) * np.radians(east - east[0])
+        return north, east, v
+
+    def to_bathymetry(
+        self,
+        resolution_m: float | None,
+        spacing_m: float | tuple[float, float] | None,
+        positive: Literal["up", "down"] | None,
+    ) -> Bathymetry:
+        north, east, v = self.axes(spacing_m)
+        v = v.astype(float)
         if positive is None:
             positive = "down" if self.name.lower() in DEPTH_NAMES else "up"
         depth = -v if positive == "up" else v
