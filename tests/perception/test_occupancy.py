@@ -96,3 +96,94 @@ def test_depth_points_in_the_slice_update_the_map(grid):
     n = grid.update_points(np.array([10.0, 50.0]), pts, slice_depth_m=10.0)
     assert n > 0
     assert grid.log_odds[30, 50] > 0
+
+
+# ----------------------------------------------------------------------------- one clearance function
+# The three distance transforms that clearance_from_states replaced, as they were written (issue 10):
+# the grid's, the executive's local window's and A*'s known-obstacle lookup. Same floats, same dtype.
+def _grid_reference(states, res, unknown_is_obstacle):
+    from scipy import ndimage
+
+    obst = (states == 1) | ((states == -1) if unknown_is_obstacle else False)
+    padded = np.pad(~obst, 1, constant_values=False)
+    dist = ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
+    clear = np.maximum(dist - 0.5, 0.0) * res
+    clear[obst] = 0.0
+    return clear.astype(np.float32)
+
+
+def _window_reference(states, res, unknown_is_obstacle):
+    from scipy import ndimage
+
+    obst = (states == 1) | (states == -1) if unknown_is_obstacle else (states == 1)
+    padded = np.pad(~obst, 1, constant_values=not unknown_is_obstacle)
+    dist = ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
+    clear = np.maximum(dist - 0.5, 0.0) * float(res)
+    clear[obst] = 0.0
+    out = np.zeros(states.shape, dtype=np.float32)
+    out[:] = clear
+    return out
+
+
+def _astar_reference(states, res, sides):
+    from scipy import ndimage
+
+    occ = states == 1
+    free = np.pad(~occ, 1, constant_values=True)
+    if sides[0]:
+        free[0, :] = False
+    if sides[1]:
+        free[-1, :] = False
+    if sides[2]:
+        free[:, 0] = False
+    if sides[3]:
+        free[:, -1] = False
+    dist = ndimage.distance_transform_edt(free)[1:-1, 1:-1]
+    clear = np.maximum(dist - 0.5, 0.0) * res
+    clear[occ] = 0.0
+    return clear
+
+
+def _random_states(seed, shape):
+    rng = np.random.default_rng(seed)
+    return rng.choice(np.array([-1, 0, 1], dtype=np.int8), size=shape, p=[0.3, 0.6, 0.1])
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("unknown_is_obstacle", [True, False])
+def test_clearance_from_states_is_bit_for_bit_the_three_it_replaced(seed, unknown_is_obstacle):
+    from oceanchat.perception import clearance_from_states
+
+    st = _random_states(seed, (37 + seed, 23 + 2 * seed))
+    res = (2.0, 0.5, 1.0, 3, 0.25, 2.0)[seed]
+    got = clearance_from_states(st, res, unknown_is_obstacle)
+    ref = _grid_reference(st, res, unknown_is_obstacle)
+    assert got.dtype == np.float32 and np.array_equal(got, ref)
+    got = clearance_from_states(st, res, unknown_is_obstacle, border_is_obstacle=unknown_is_obstacle)
+    ref = _window_reference(st, res, unknown_is_obstacle)
+    assert got.dtype == np.float32 and np.array_equal(got, ref)
+    sides = tuple(bool(b) for b in np.random.default_rng(seed).integers(0, 2, 4))
+    got = clearance_from_states(st, float(res), False, border_is_obstacle=sides, dtype=np.float64)
+    ref = _astar_reference(st, float(res), sides)
+    assert got.dtype == np.float64 and np.array_equal(got, ref)
+
+
+def test_grid_clearance_is_the_function_on_its_states():
+    from oceanchat.perception import clearance_from_states
+
+    spec = GridSpec((0.0, 0.0), 2.0, (40, 30))
+    st = _random_states(7, spec.shape)
+    g = OccupancyGrid.from_arrays(spec, st == 1, st != -1)
+    assert np.array_equal(g.states(), st)
+    for pessimistic in (True, False):
+        assert np.array_equal(g.clearance_m(pessimistic), clearance_from_states(st, 2.0, pessimistic))
+
+
+def test_clearance_border_sides():
+    from oceanchat.perception import clearance_from_states
+
+    st = np.zeros((5, 7), dtype=np.int8)  # all free
+    c = clearance_from_states(st, 1.0, border_is_obstacle=(True, False, False, False), dtype=np.float64)
+    assert np.allclose(c[:, 3], np.arange(5) + 0.5)  # distance to the north-min edge only
+    with pytest.raises(ConfigError):
+        clearance_from_states(st, 1.0, border_is_obstacle=(True, False))  # type: ignore[arg-type]

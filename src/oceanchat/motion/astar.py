@@ -62,7 +62,6 @@ from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import ndimage
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
@@ -70,6 +69,7 @@ from oceanchat.motion import _astar_kernel as _kernel
 from oceanchat.motion.heuristics import HEURISTICS, DijkstraHeuristic, EuclideanHeuristic, Heuristic
 from oceanchat.motion.primitives import PrimitiveSet
 from oceanchat.motion.unicycle import UnicycleModel
+from oceanchat.perception.occupancy import clearance_from_states
 
 TWO_PI = 2.0 * math.pi
 ENGINES = ("auto", "compiled", "python")
@@ -306,19 +306,10 @@ def _known_obstacle_lookup(grid: BeliefMap, centre_ne: FloatArray, half_width_m:
     cj = math.floor((float(centre_ne[1]) - e0) / res)
     i0, i1 = max(ci - w, 0), min(ci + w + 1, nx)
     j0, j1 = max(cj - w, 0), min(cj + w + 1, ny)
-    occ = np.asarray(grid.states())[i0:i1, j0:j1] == 1  # CellState.OCCUPIED
-    free = np.pad(~occ, 1, constant_values=True)
-    if i0 == 0:
-        free[0, :] = False
-    if i1 == nx:
-        free[-1, :] = False
-    if j0 == 0:
-        free[:, 0] = False
-    if j1 == ny:
-        free[:, -1] = False
-    dist = ndimage.distance_transform_edt(free)[1:-1, 1:-1]
-    clear = np.maximum(dist - 0.5, 0.0) * res
-    clear[occ] = 0.0
+    clear = clearance_from_states(
+        np.asarray(grid.states())[i0:i1, j0:j1], res, unknown_is_obstacle=False,
+        border_is_obstacle=(i0 == 0, i1 == nx, j0 == 0, j1 == ny), dtype=np.float64,
+    )
     return _ClearanceLookup(clear, (n0 + i0 * res, e0 + j0 * res), res, outside=np.inf)
 
 

@@ -9,7 +9,13 @@ from oceanchat.perception.depth_from_rgb import (
     depth_metrics,
     to_z_depth,
 )
-from oceanchat.perception.occupancy import CellState, GridSpec, InverseSensorModel, OccupancyGrid
+from oceanchat.perception.occupancy import (
+    CellState,
+    GridSpec,
+    InverseSensorModel,
+    OccupancyGrid,
+    clearance_from_states,
+)
 
 __all__ = [
     "AttenuationDepthEstimator",
@@ -21,6 +27,7 @@ __all__ = [
     "InverseSensorModel",
     "OccupancyGrid",
     "OnnxDepthEstimator",
+    "clearance_from_states",
     "current_from_dvl",
     "depth_metrics",
     "to_z_depth",

@@ -9,7 +9,9 @@ The vehicle's own position uncertainty is bounded, not ignored: a hit is spread 
 ``position_sigma_m`` of the measured end point, so an uncertain vehicle maps walls as thicker.
 
 Planners ask "is this swept path clear with margin m?" through :meth:`OccupancyGrid.is_path_clear`,
-a lookup into a cached Euclidean distance transform (O(points) per query).
+a lookup into a cached Euclidean distance transform (O(points) per query). That transform is
+:func:`clearance_from_states`, the one clearance computation of the project: the grid, the executive's
+local window (:class:`oceanchat.executive.context.LocalBelief`) and A*'s known-obstacle lookup all call it.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
+from numpy.typing import DTypeLike
 from scipy import ndimage
 
 from oceanchat.core.errors import ConfigError, check_range
@@ -68,6 +71,45 @@ class InverseSensorModel:
     clamp: float = 4.0
     occupied_threshold: float = 0.65  # probability above which a cell counts as occupied
     free_threshold: float = 0.35  # probability below which a cell counts as free
+
+
+def clearance_from_states(
+    states: np.ndarray,
+    resolution_m: float,
+    unknown_is_obstacle: bool = True,
+    *,
+    border_is_obstacle: bool | tuple[bool, bool, bool, bool] = True,
+    dtype: DTypeLike = np.float32,
+) -> np.ndarray:
+    """Distance (m) from each cell centre of ``states`` (an array of :class:`CellState` values) to the
+    edge of the nearest obstacle cell: occupied cells, and unknown ones when ``unknown_is_obstacle``.
+
+    The Euclidean distance transform gives the distance between cell centres; half a cell is taken
+    off (the distance to the obstacle cell's edge, never below 0) and obstacle cells get 0.
+    ``border_is_obstacle`` says what lies just beyond the array: True an obstacle (a map border),
+    False free water; a tuple gives it per side (north-min row, north-max row, east-min column,
+    east-max column), for a window cut out of a larger map that reaches the map border on some
+    sides only. The result has ``dtype`` (float32 for the grids' caches; the distances are computed
+    in float64 and rounded once)."""
+    st = np.asarray(states)
+    occ = CellState.OCCUPIED.value
+    obst = (st == occ) | (st == CellState.UNKNOWN.value) if unknown_is_obstacle else st == occ
+    sides = (border_is_obstacle,) * 4 if isinstance(border_is_obstacle, bool) else tuple(border_is_obstacle)
+    if len(sides) != 4:
+        raise ConfigError("border_is_obstacle", f"must be a bool or four bools, got {border_is_obstacle!r}")
+    free = np.pad(~obst, 1, constant_values=True)
+    if sides[0]:
+        free[0, :] = False
+    if sides[1]:
+        free[-1, :] = False
+    if sides[2]:
+        free[:, 0] = False
+    if sides[3]:
+        free[:, -1] = False
+    dist = ndimage.distance_transform_edt(free)[1:-1, 1:-1]
+    clear = np.maximum(dist - 0.5, 0.0) * float(resolution_m)
+    clear[obst] = 0.0
+    return clear.astype(dtype, copy=False)
 
 
 def _logit(p: float) -> float:
@@ -154,13 +196,8 @@ class OccupancyGrid:
         cached = self._clearance_cache.get(unknown_is_obstacle)
         if cached is not None and cached[0] == self.version:
             return cached[1]
-        obst = self.obstacles(unknown_is_obstacle)
-        padded = np.pad(~obst, 1, constant_values=False)  # the border is an obstacle
-        dist = ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
-        # distance between cell centres minus half a cell: distance to the obstacle cell's edge
-        clear = np.maximum(dist - 0.5, 0.0) * self.spec.resolution_m
-        clear[obst] = 0.0
-        out = clear.astype(np.float32)
+        # the map border is an obstacle
+        out = clearance_from_states(self.states(), self.spec.resolution_m, unknown_is_obstacle)
         self._clearance_cache[unknown_is_obstacle] = (self.version, out)
         return out
 
