@@ -94,3 +94,73 @@ def test_bad_depth_is_a_range_error() -> None:
     with pytest.raises(ParameterRangeError) as e:
         BeliefMapper(spec, -5.0)
     assert e.value.field == "operating_depth_m"
+
+
+# ----------------------------------------------------------------------------- the public beam view
+def _old_range_hits_ne(m: BeliefMapper, obs, pos, yaw):
+    """MissionContext.range_hits_ne as it was written against the mapper's privates."""
+    import math
+
+    r = obs[m.range_sensor]
+    vals = np.asarray(r.values, dtype=float)
+    hit = np.asarray(r.valid, dtype=bool) & (vals >= 0) & m._beam_use
+    if not hit.any():
+        return np.zeros((0, 2))
+    c, s = math.cos(yaw), math.sin(yaw)
+    d = m._beam_dirs_body[hit]
+    d_ne = np.column_stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]])
+    return pos[None, :2] + d_ne * vals[hit, None]
+
+
+def _old_segments(m: BeliefMapper, obs, pos, yaw):
+    """The mission harness's beam segments (executive/mission.py ``_beams``) as they were written."""
+    import math
+
+    r = obs[m.range_sensor]
+    vals = np.asarray(r.values, dtype=float)
+    use = m._beam_use
+    hit = (np.asarray(r.valid, bool) & (vals >= 0))[use]
+    length = np.where(hit, vals[use], np.asarray(r.max_range_m)[use])
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    d = m._beam_dirs_body[use]
+    d_ne = np.column_stack([cy * d[:, 0] - sy * d[:, 1], sy * d[:, 0] + cy * d[:, 1]])
+    p0 = np.repeat(pos[None, :2], len(d), axis=0)
+    return np.stack([p0, p0 + d_ne * length[:, None]], axis=1), hit
+
+
+def test_horizontal_beams_give_the_numbers_the_executive_computed(sim: Simulator) -> None:
+    import math
+
+    from oceanchat.vehicle import AutopilotSetpoint
+
+    m = _mapper(sim)
+    obs = sim.observation
+    for _ in range(400):  # until a wall is in range
+        if (np.asarray(obs[m.range_sensor].values)[m.horizontal_beam_indices] >= 0).any():
+            break
+        obs = sim.step(AutopilotSetpoint(float(sim.vehicle.eta[5]), float(sim.world.operating_depth_m), 1.3)).observation
+    pos = np.array([12.25, -3.5, 30.0])  # any navigation estimate: the view never reads the truth
+    for yaw in (0.3, -2.9, float(sim.vehicle.eta[5])):
+        v = m.horizontal_beams(obs, pos, yaw)
+        assert len(v) == 7 and v.hit.any()
+        assert np.array_equal(v.hit_points_ne(), _old_range_hits_ne(m, obs, pos, yaw))
+        segs, hit = _old_segments(m, obs, pos, yaw)
+        assert np.array_equal(v.segments_ne(), segs) and np.array_equal(v.hit, hit)
+        # the ltm pilot's open-heading scan: values with -1 read as the maximum range, body azimuths
+        r = obs[m.range_sensor]
+        vals = np.where(np.asarray(r.values) < 0, np.asarray(r.max_range_m), np.asarray(r.values))
+        k = np.flatnonzero(m._beam_use)
+        assert np.array_equal(v.lengths_m, vals[k])
+        assert v.azimuths_body_rad() == [math.atan2(d[1], d[0]) for d in m._beam_dirs_body[k]]
+    assert not v.dirs_body.flags.writeable and not m.horizontal_beam_indices.flags.writeable
+
+
+def test_horizontal_beams_are_empty_without_a_reading(sim: Simulator) -> None:
+    m = _mapper(sim)
+    for view in (m.horizontal_beams(None, np.zeros(3), 0.0),
+                 m.horizontal_beams({}, np.zeros(2), 0.0)):
+        assert len(view) == 0 and view.hit_points_ne().shape == (0, 2) and view.segments_ne().shape == (0, 2, 2)
+    w = sim.world
+    spec = BeliefMapper.area_spec(np.asarray(w.entry_ned_m)[:2], np.asarray(w.exit_ned_m)[:2], 100.0, 2.0)
+    blind = BeliefMapper(spec, float(w.operating_depth_m), sensor_config=sim.spec.sensors, range_sensor="none")
+    assert len(blind.horizontal_beams(sim.observation, np.zeros(2), 0.0)) == 0

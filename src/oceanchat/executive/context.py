@@ -23,6 +23,7 @@ from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import DeadReckoning
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper
+from oceanchat.perception.occupancy import clearance_from_states
 from oceanchat.vehicle import LOSGuidance
 
 
@@ -104,21 +105,10 @@ class MissionContext:
         return np.array([float(p[0]), float(p[1]), self.course_rad()])
 
     # ------------------------------------------------------------------ sensing helpers
-    def range_hits_ne(self, max_elevation_rad: float = math.radians(20.0)) -> FloatArray:
-        """Horizontal range-finder hits of the latest reading, in the navigation frame (K, 2)."""
-        obs = self.observation
-        m = self.mapper
-        if obs is None or m.range_sensor not in obs or m._beam_dirs_body is None or m._beam_use is None:
-            return np.zeros((0, 2))
-        r = obs[m.range_sensor]
-        vals = np.asarray(r.values, dtype=float)
-        hit = np.asarray(r.valid, dtype=bool) & (vals >= 0) & m._beam_use
-        if not hit.any():
-            return np.zeros((0, 2))
-        c, s = math.cos(self.nav.yaw_rad), math.sin(self.nav.yaw_rad)
-        d = m._beam_dirs_body[hit]
-        d_ne = np.column_stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]])
-        return self.nav.position_ned_m[None, :2] + d_ne * vals[hit, None]
+    def range_hits_ne(self) -> FloatArray:
+        """Horizontal range-finder hits of the latest reading (the beams the mapper uses), in the
+        navigation frame (K, 2)."""
+        return self.mapper.horizontal_beams(self.observation, self.nav.position_ned_m, self.nav.yaw_rad).hit_points_ne()
 
     def path_blocked(self, path_ne_m: FloatArray, margin_m: float) -> bool:
         """True when a cell believed occupied lies within ``margin_m`` of any point of ``path_ne_m``."""
@@ -235,8 +225,6 @@ class LocalBelief:
     the cost of a full-map distance transform."""
 
     def __init__(self, grid: Any, centre_ne_m: FloatArray, half_width_m: float) -> None:
-        from scipy import ndimage
-
         self.grid = grid
         self.spec = grid.spec
         res = float(grid.spec.resolution_m)
@@ -253,7 +241,6 @@ class LocalBelief:
         st[lo > occ_t] = 1
         st[lo < free_t] = 0
         self._win_states = st
-        self._ndimage = ndimage
         self._cache: dict[bool, np.ndarray] = {}
 
     def states(self) -> np.ndarray:
@@ -265,12 +252,11 @@ class LocalBelief:
         c = self._cache.get(unknown_is_obstacle)
         if c is not None:
             return c
-        st = self._win_states
-        obst = (st == 1) | (st == -1) if unknown_is_obstacle else (st == 1)
-        padded = np.pad(~obst, 1, constant_values=not unknown_is_obstacle)
-        dist = self._ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
-        clear = np.maximum(dist - 0.5, 0.0) * float(self.spec.resolution_m)
-        clear[obst] = 0.0
+        # beyond the window every cell is unknown: an obstacle exactly when unknown is one (so is the map
+        # border where the window reaches it; the full grid's clearance counts the border an obstacle
+        # always, so the two differ there for an optimistic planner only)
+        clear = clearance_from_states(self._win_states, float(self.spec.resolution_m), unknown_is_obstacle,
+                                      border_is_obstacle=unknown_is_obstacle)
         out = np.zeros(self.spec.shape, dtype=np.float32)
         if not unknown_is_obstacle:
             out[:] = np.inf

@@ -133,6 +133,57 @@ def _rot_z(psi: float) -> FloatArray:
 
 
 @dataclass(frozen=True)
+class BeamView:
+    """The horizontal range-finder beams of one reading (the beams the mapper integrates, in the
+    sensor's beam order), seen from a navigation pose. This is what the executive may read of the
+    lasers: no ground truth, only the reading, the sensor's static geometry and the vehicle's estimate.
+
+    ``dirs_body`` (K, 3): unit beam directions in the body frame. ``dirs_ne`` (K, 2): their north and
+    east components rotated by the compass yaw (the vehicle taken level), so ``dirs_ne * range`` is the
+    horizontal offset of a point at that range along the beam (shorter than the range by the cosine of
+    the beam's elevation). ``values_m`` (K,): the reading, metres along the beam, -1 for no hit or a
+    dropout. ``max_range_m`` (K,): each beam's maximum range. ``hit`` (K,): the beam hit something
+    within range (valid and not -1). ``origin_ne_m`` (2,): the navigation position the beams start
+    from (the sensor's mount offset, centimetres, is neglected here). ``fresh``: the reading was taken
+    this control step. With no range finder (or none in the observation) K is 0."""
+
+    dirs_body: FloatArray
+    dirs_ne: FloatArray
+    values_m: FloatArray
+    max_range_m: FloatArray
+    hit: np.ndarray
+    origin_ne_m: FloatArray
+    fresh: bool
+
+    def __len__(self) -> int:
+        return len(self.hit)
+
+    @property
+    def lengths_m(self) -> FloatArray:
+        """Range along each beam to its end: the hit, or the maximum range when it saw free water."""
+        return np.where(self.hit, self.values_m, self.max_range_m)
+
+    def hit_points_ne(self) -> FloatArray:
+        """The hits in the navigation frame (H, 2), north/east metres."""
+        return self.origin_ne_m[None, :] + self.dirs_ne[self.hit] * self.values_m[self.hit, None]
+
+    def segments_ne(self) -> FloatArray:
+        """Every beam as a segment (K, 2, 2) from ``origin_ne_m`` to its end (hit or maximum range)."""
+        p0 = np.repeat(self.origin_ne_m[None, :], len(self.hit), axis=0)
+        return np.stack([p0, p0 + self.dirs_ne * self.lengths_m[:, None]], axis=1)
+
+    def azimuths_body_rad(self) -> list[float]:
+        """Each beam's azimuth in the body frame (rad, clockwise from the bow), ``math.atan2`` of its
+        body direction; add the yaw for a heading."""
+        return [math.atan2(float(d[1]), float(d[0])) for d in self.dirs_body]
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
 class MapperStats:
     """Counters of what has been integrated (for logs and tests)."""
 
@@ -188,6 +239,8 @@ class BeliefMapper:
         self._beam_dirs_body: FloatArray | None = None
         self._beam_use: np.ndarray | None = None
         self._beam_mount: FloatArray = np.zeros(3)
+        self._beam_dirs_used: FloatArray = _frozen(np.zeros((0, 3)))  # the horizontal beams (K, 3)
+        self._beam_index: np.ndarray = _frozen(np.zeros(0, dtype=np.int64))  # their indices in the reading
         rs = specs.get(range_sensor)
         if rs is not None:
             if not isinstance(rs, RangeFinderSpec):
@@ -200,6 +253,8 @@ class BeliefMapper:
             self._beam_dirs_body = d
             self._beam_use = np.abs(np.arcsin(np.clip(d[:, 2], -1.0, 1.0))) <= max_beam_elevation_rad
             self._beam_mount = np.asarray(mount.position_body_m, dtype=float)
+            self._beam_dirs_used = _frozen(d[self._beam_use])
+            self._beam_index = _frozen(np.flatnonzero(self._beam_use))
         # --- depth camera geometry (body frame)
         self._cam_dirs_body: FloatArray | None = None
         self._cam_axis_cos: FloatArray | None = None
@@ -242,6 +297,30 @@ class BeliefMapper:
     @property
     def stats(self) -> MapperStats:
         return MapperStats(self._range_updates, self._camera_updates, self._hits)
+
+    # ------------------------------------------------------------------ reading the lasers
+    @property
+    def horizontal_beam_indices(self) -> np.ndarray:
+        """Indices, in the range reading, of the horizontal beams the mapper uses (read-only)."""
+        return self._beam_index
+
+    def horizontal_beams(self, observation: Any, position_ne_m: FloatArray, yaw_rad: float) -> BeamView:
+        """The horizontal beams of the latest range reading in ``observation`` (fresh or not), seen from
+        the navigation position ``position_ne_m`` (north, east; a longer NED vector is cut to its first
+        two) and compass yaw ``yaw_rad``. Empty when there is no range finder or no reading."""
+        origin = np.asarray(position_ne_m, dtype=float)[:2]
+        d = self._beam_dirs_used
+        if observation is None or self._beam_dirs_body is None or self.range_sensor not in observation:
+            z = np.zeros(0)
+            return BeamView(d[:0], np.zeros((0, 2)), z, z, np.zeros(0, bool), origin, False)
+        r = observation[self.range_sensor]
+        idx = self._beam_index
+        vals = np.asarray(r.values, dtype=float)
+        hit = (np.asarray(r.valid, dtype=bool) & (vals >= 0))[idx]
+        c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+        d_ne = np.column_stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]])
+        max_r = np.broadcast_to(np.asarray(r.max_range_m, dtype=float), vals.shape)[idx]
+        return BeamView(d, d_ne, vals[idx], max_r, hit, origin, bool(r.fresh))
 
     # ------------------------------------------------------------------ update
     def update(self, observation: Any, nav_pose: NavPose) -> int:
