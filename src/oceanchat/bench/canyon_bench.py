@@ -88,19 +88,28 @@ MissionFn = Callable[[RunSpec], Mapping[str, Any]]
 SpecT = TypeVar("SpecT", bound=RunSpec)
 
 
-def executive_mission(spec: RunSpec) -> dict[str, Any]:
-    """The real mission: ``oceanchat.executive.run_mission`` on ``spec`` (no run dir, no frames);
-    returns its ``summary``."""
-    from oceanchat.executive import MissionConfig, run_mission
+def mission_entry() -> tuple[Any, Any]:
+    """``(MissionConfig, run_mission)``: the one mission entry point every bench calls, from
+    ``oceanchat.harness.mission`` (where it is moving) or else ``oceanchat.executive.mission``."""
+    try:
+        from oceanchat.harness.mission import MissionConfig, run_mission
+    except ImportError:
+        from oceanchat.executive.mission import MissionConfig, run_mission
+    return MissionConfig, run_mission
 
-    cfg = MissionConfig(
+
+def executive_mission(spec: RunSpec, run_dir: str | Path | None = None) -> dict[str, Any]:
+    """The real mission: ``run_mission`` (:func:`mission_entry`) on ``spec``, with no animation frames
+    and a run folder only when ``run_dir`` is given; returns its ``summary``."""
+    mission_config, run_mission = mission_entry()
+    cfg = mission_config(
         scenario=spec.scenario,
         seed=int(spec.seed),
         pipeline=spec.pipeline,
         backend=spec.backend,
         command=spec.command,
         max_time_s=float(spec.max_time_s),
-        run_dir=None,
+        run_dir=run_dir,
         record_frames=False,
     )
     return dict(run_mission(cfg).summary)

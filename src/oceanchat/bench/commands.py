@@ -19,6 +19,9 @@ def register(app: typer.Typer) -> None:
     from oceanchat.bench.canyon_bench import canyon_command
 
     bench.command("canyon")(canyon_command)
+    from oceanchat.bench.missions_bench import missions_command
+
+    bench.command("missions")(missions_command)
     app.add_typer(bench, name="bench")
 
 
