@@ -63,15 +63,19 @@ class VehicleEnvelope:
 
 @dataclass(frozen=True)
 class Landmark:
-    """A named object the operator can refer to. ``position_ned_m`` is (north, east, down) in metres."""
+    """A named object the operator can refer to. ``position_ned_m`` is (north, east, down) in metres;
+    ``radius_m`` its horizontal extent from that point (half its charted length; 0 when unknown), which
+    sets the standoff distance of an approach or an orbit."""
 
     id: str
     kind: str
     position_ned_m: FloatArray
     description: str = ""
+    radius_m: float = 0.0
 
     def __post_init__(self) -> None:
         _check_id(f"objects[{self.id!r}].id", self.id)
+        check_range(f"objects[{self.id!r}].radius_m", float(self.radius_m), 0.0, 10_000.0, "m")
         object.__setattr__(self, "position_ned_m", _vec3(f"objects[{self.id!r}].position_m", self.position_ned_m))
 
 
@@ -214,6 +218,7 @@ def scene_from_dict(data: Any, envelope: VehicleEnvelope | None = None) -> Scene
                     kind=str(obj.get("kind", "object")),
                     position_ned_m=obj["position_m"],
                     description=str(obj.get("description", "")),
+                    radius_m=float(obj.get("radius_m", 0.0)),
                 )
             )
         regions = []
@@ -279,6 +284,7 @@ def scene_to_dict(scene: SceneSummary) -> dict[str, Any]:
         "envelope": {k: getattr(env, k) for k in VehicleEnvelope.__dataclass_fields__},
         "objects": [
             {"id": lm.id, "kind": lm.kind, "position_m": v(lm.position_ned_m), "description": lm.description}
+            | ({"radius_m": round(float(lm.radius_m), 3)} if lm.radius_m > 0.0 else {})
             for lm in scene.landmarks
         ],
         "regions": [
@@ -315,7 +321,8 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
     world has no exit, i.e. open water), and the start pose. Bathymetry is deliberately left out."""
     landmarks = tuple(
         Landmark(id=str(lm.id), kind=str(lm.kind), position_ned_m=lm.position_ned_m,
-                 description=str(getattr(lm, "description", "") or ""))
+                 description=str(getattr(lm, "description", "") or ""),
+                 radius_m=0.5 * float(np.hypot(*np.asarray(getattr(lm, "size_m", (0.0, 0.0, 0.0)), float)[:2])))
         for lm in getattr(world, "landmarks", ())
     )
     regions: tuple[Region, ...] = ()

@@ -44,6 +44,9 @@ PREDICATES = {
     "survey_end": "?a - area ?p - place",
     "submerged": "",
     "surfaced": "",
+    "orbit_next": "?l - landmark ?a - place ?b - place",
+    "orbit_start": "?l - landmark ?p - place",
+    "fixed": "",
 }
 
 OPERATORS = [
@@ -104,6 +107,18 @@ OPERATORS = [
     Operator.make(
         "surface", "", pre=["submerged"], add=["surfaced"], delete=["submerged"], doc="come up to the surface"
     ),
+    Operator.make(
+        "orbit_arc",
+        "?l - landmark ?a - place ?b - place",
+        pre=["at ?a", "orbit_next ?l ?a ?b", "submerged"],
+        add=["at ?b", "visited ?b", "observed ?b"],
+        delete=["at ?a"],
+        continuous=["arc_deg"],
+        doc="fly an arc of the orbit around the object, at the standoff radius, watching it",
+    ),
+    Operator.make(
+        "get_fix", "", pre=["surfaced"], add=["fixed"], doc="wait at the surface for a GPS fix; reset dead reckoning"
+    ),
 ]
 
 TASKS = [
@@ -116,6 +131,22 @@ TASKS = [
     CompoundTask("survey_area", (("?r", "area"),), "lawn-mower survey of an area"),
     CompoundTask("sweep", (("?r", "area"),), "fly the survey lanes in order"),
     CompoundTask("return_home", (), "go back to the start"),
+    CompoundTask("orbit", (("?l", "landmark"),), "fly the orbit's arcs around an object"),
+    CompoundTask("orbit_photos", (("?l", "landmark"),), "fly the orbit's arcs, photographing the object after each"),
+    # one task per kind of goal task (oceanchat.tasks.missions maps a Goal onto these)
+    CompoundTask("g_transit", (), "the goal's transit_canyon"),
+    CompoundTask("g_go", (("?g", "place"),), "the goal's go_to_landmark / go_to_position / return_home"),
+    CompoundTask("g_photo", (("?l", "landmark"), ("?p", "place")), "the goal's take_photo"),
+    CompoundTask("g_inspect", (("?l", "landmark"), ("?o", "place")), "the goal's inspect_object: orbit with photos"),
+    CompoundTask("g_circle", (("?l", "landmark"), ("?o", "place")), "the goal's circle: orbit N times"),
+    CompoundTask("g_survey", (("?r", "area"),), "the goal's survey_area"),
+    CompoundTask("g_depth", (), "the goal's change_depth"),
+    CompoundTask("g_surface", (), "the goal's surface: come up and get a GPS fix"),
+    CompoundTask("g_turn_left", (("?p", "place"),), "the operator's literal turn to port"),
+    CompoundTask("g_turn_right", (("?p", "place"),), "the operator's literal turn to starboard"),
+    CompoundTask("g_forward", (("?a", "place"), ("?b", "place")), "the operator's literal move forward"),
+    CompoundTask("g_look", (("?p", "place"),), "the operator's literal perception"),
+    CompoundTask("g_check", (("?p", "place"),), "the operator's literal check"),
 ]
 
 METHODS = [
@@ -239,6 +270,35 @@ METHODS = [
     Method.make(
         "return_home_travel", "return_home", "?h - place", ["home ?h"], ["travel ?h"], "home is the start"
     ),
+    Method.make("orbit_arc_next", "orbit ?l", "?l - landmark ?a - place ?b - place",
+                ["at ?a", "orbit_next ?l ?a ?b"], ["orbit_arc ?l ?a ?b", "orbit ?l"], "one more arc"),
+    Method.make("orbit_done", "orbit ?l", "?l - landmark", [], [], "no arc left from here"),
+    Method.make("orbit_photos_next", "orbit_photos ?l", "?l - landmark ?a - place ?b - place",
+                ["at ?a", "orbit_next ?l ?a ?b"], ["orbit_arc ?l ?a ?b", "take_photo ?l ?b", "orbit_photos ?l"],
+                "one more arc, then a photo from the new bearing"),
+    Method.make("orbit_photos_done", "orbit_photos ?l", "?l - landmark", [], [], "the orbit is closed"),
+    Method.make("g_transit_canyon", "g_transit", "", [], ["transit_canyon"], "the canyon transit"),
+    Method.make("g_go_travel", "g_go ?g", "?g - place", [], ["travel ?g"], "reach the place"),
+    Method.make("g_photo_here", "g_photo ?l ?p", "?l - landmark ?p - place", ["at ?p", "landmark_at ?l ?p"],
+                ["perception ?p", "take_photo ?l ?p"], "in view from here: look, photograph"),
+    Method.make("g_photo_approach", "g_photo ?l ?p", "?l - landmark ?p - place", ["landmark_at ?l ?p"],
+                ["travel ?p", "perception ?p", "take_photo ?l ?p"], "approach, look, photograph"),
+    Method.make("g_inspect_orbit", "g_inspect ?l ?o", "?l - landmark ?o - place", ["orbit_start ?l ?o"],
+                ["travel ?o", "perception ?o", "orbit_photos ?l"], "approach the orbit, fly it photographing"),
+    Method.make("g_circle_orbit", "g_circle ?l ?o", "?l - landmark ?o - place", ["orbit_start ?l ?o"],
+                ["travel ?o", "perception ?o", "orbit ?l"], "approach the orbit, fly it"),
+    Method.make("g_survey_area", "g_survey ?r", "?r - area", [], ["survey_area ?r"], "the lawnmower survey"),
+    Method.make("g_depth_change", "g_depth", "", [], ["change_depth"], "one depth change"),
+    Method.make("g_surface_fix", "g_surface", "", ["submerged"], ["surface", "get_fix"], "come up, get a fix"),
+    Method.make("g_surface_already", "g_surface", "", ["surfaced"], ["get_fix"], "already up: get a fix"),
+    Method.make("g_turn_left_checked", "g_turn_left ?p", "?p - place", ["at ?p"],
+                ["perception ?p", "check ?p", "turn_left ?p"], "look, check, turn"),
+    Method.make("g_turn_right_checked", "g_turn_right ?p", "?p - place", ["at ?p"],
+                ["perception ?p", "check ?p", "turn_right ?p"], "look, check, turn"),
+    Method.make("g_forward_checked", "g_forward ?a ?b", "?a - place ?b - place", ["at ?a", "connected ?a ?b"],
+                ["perception ?a", "check ?a", "move_forward ?a ?b"], "look, check, move"),
+    Method.make("g_look_here", "g_look ?p", "?p - place", ["at ?p"], ["perception ?p"], "sense"),
+    Method.make("g_check_here", "g_check ?p", "?p - place", ["at ?p"], ["check ?p"], "verify the way ahead"),
 ]
 
 
