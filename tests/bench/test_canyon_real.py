@@ -1,4 +1,4 @@
-"""`bench canyon` with the real executive (``oceanchat.executive.run_mission``) on a small sweep of
+"""`bench canyon` with the real executive (``oceanchat.harness.run_mission``) on a small sweep of
 canyon-easy-v0: the command's JSON, the files it writes, and the same records from local worker
 processes and from Ray.
 

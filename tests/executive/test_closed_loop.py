@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from oceanchat.core.errors import ConfigError, ParameterRangeError
-from oceanchat.executive import PIPELINES, MissionConfig, run_mission
+from oceanchat.executive import PIPELINES
+from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.world import build_world, get_scenario
 from oceanchat.world.scenario import LandmarkSpec
 

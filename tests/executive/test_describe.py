@@ -44,7 +44,7 @@ def test_plan_previews_differ_by_pipeline() -> None:
 
 
 def test_the_task_list_counts_legs_on_across_a_task_level_replan() -> None:
-    from oceanchat.executive import Mission, MissionConfig
+    from oceanchat.harness import Mission, MissionConfig
 
     m = Mission(MissionConfig(scenario="canyon-short-v0"))
     m.interpret()

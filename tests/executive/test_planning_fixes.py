@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from oceanchat.core.errors import ParameterRangeError
-from oceanchat.executive import MissionConfig, run_mission
+from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.executive.navigation import DeadReckoning
 from oceanchat.executive.pipelines import LMPilot, LTMPilot
 from oceanchat.motion import AStarConfig, AStarPlanner, PrimitiveSet, UnicycleModel

@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from oceanchat.executive import MissionConfig, run_mission
+from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.executive.context import MissionContext, SafetyEnvelope
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import DeadReckoning

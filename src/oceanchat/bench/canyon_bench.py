@@ -89,12 +89,10 @@ SpecT = TypeVar("SpecT", bound=RunSpec)
 
 
 def mission_entry() -> tuple[Any, Any]:
-    """``(MissionConfig, run_mission)``: the one mission entry point every bench calls, from
-    ``oceanchat.harness.mission`` (where it is moving) or else ``oceanchat.executive.mission``."""
-    try:
-        from oceanchat.harness.mission import MissionConfig, run_mission
-    except ImportError:
-        from oceanchat.executive.mission import MissionConfig, run_mission
+    """``(MissionConfig, run_mission)``: the one mission entry point every bench calls
+    (:mod:`oceanchat.harness.mission`)."""
+    from oceanchat.harness.mission import MissionConfig, run_mission
+
     return MissionConfig, run_mission
 
 

@@ -1,29 +1,12 @@
-"""The executive: the act-monitor-replan loop and the three planning pipelines of the paper.
+"""The executive: the act-monitor-replan loop and the three planning pipelines of the paper. It sees
+the vehicle's observations, its belief and the scene summary, never ground truth. The harness
+(:mod:`oceanchat.harness`) runs it against the simulator:
 
-    from oceanchat.executive import run_mission, MissionConfig, PIPELINES
+    from oceanchat.harness import run_mission, MissionConfig
     res = run_mission(MissionConfig(scenario="canyon-v0", seed=0, pipeline="ltm"))
     res.summary["outcome"]
 """
 
-from oceanchat.executive.mission import (
-    BACKENDS,
-    OUTCOMES,
-    Frame,
-    Mission,
-    MissionConfig,
-    MissionResult,
-    run_mission,
-)
 from oceanchat.executive.pipelines import PIPELINES, ExecutiveConfig
 
-__all__ = [
-    "BACKENDS",
-    "OUTCOMES",
-    "PIPELINES",
-    "ExecutiveConfig",
-    "Frame",
-    "Mission",
-    "MissionConfig",
-    "MissionResult",
-    "run_mission",
-]
+__all__ = ["PIPELINES", "ExecutiveConfig"]

@@ -36,7 +36,7 @@ def pilot(
     from rich.live import Live
     from rich.table import Table
 
-    from oceanchat.executive.mission import MissionConfig, run_mission
+    from oceanchat.harness.mission import MissionConfig, run_mission
     from oceanchat.sim.recording import new_run_dir, write_json
 
     console = Console(stderr=True)

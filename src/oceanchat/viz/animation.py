@@ -169,7 +169,7 @@ def write_animation(
     rgb_width_px: int = 128,
     panel_px: int = 200,
 ) -> Path:
-    """Write ``frames`` (executive :class:`~oceanchat.executive.Frame`) as a GIF. With a ``raycaster``
+    """Write ``frames`` (executive :class:`~oceanchat.harness.Frame`) as a GIF. With a ``raycaster``
     (the world's, for the picture only) each frame gets an agent-view RGB image rendered from the true
     pose at ``rgb_width_px`` x 3/4 of it."""
     import imageio.v2 as imageio

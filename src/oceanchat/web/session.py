@@ -1,6 +1,6 @@
 """One browser session: its own world and mission, run in a worker thread off the event loop.
 
-The worker steps the :class:`~oceanchat.executive.mission.Mission` (paced to the chosen speed, or as
+The worker steps the :class:`~oceanchat.harness.mission.Mission` (paced to the chosen speed, or as
 fast as the machine goes), keeps the latest telemetry snapshot and posts events, task lists, belief
 maps, camera pictures and the outcome to an outbox. The event loop sends the outbox as it fills and a
 telemetry message at a steady rate (``telemetry_hz``), whatever the simulation speed. The operator's
@@ -137,7 +137,7 @@ class WebSession:
         return msg
 
     def hello(self) -> dict[str, Any]:
-        from oceanchat.executive.mission import BACKENDS
+        from oceanchat.harness.mission import BACKENDS
         from oceanchat.executive.pipelines import PIPELINES
 
         return {
@@ -215,7 +215,7 @@ class WebSession:
 
     async def _interpret(self, command: str, fresh: bool) -> None:
         """Build the world (fresh) and interpret ``command`` in a thread; reply with the outcome."""
-        from oceanchat.executive.mission import Mission, MissionConfig
+        from oceanchat.harness.mission import Mission, MissionConfig
 
         req = self.pending
         assert req is not None
