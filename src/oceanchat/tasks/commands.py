@@ -23,9 +23,14 @@ def register(app: typer.Typer) -> None:
     app.add_typer(tasks, name="tasks")
 
 
+MAX_SIZE = 100  # canyon legs or survey lanes: a 100-lane survey plans in ~3 s, 200 lanes time out
+
+
 def _problem(mission: Mission, size: int, landmarks: list[str], surfaced: bool):
+    from oceanchat.core.errors import check_range
     from oceanchat.tasks import canyon_transit_problem, inspect_problem, survey_problem
 
+    check_range("--size", size, 1, MAX_SIZE)
     if mission is Mission.canyon:
         return canyon_transit_problem(size, surfaced=surfaced)
     if mission is Mission.survey:
