@@ -381,7 +381,8 @@ def load_scenario_file(path: str | Path) -> ScenarioSpec:
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ScenarioFileError(str(p), "no such file") from None
+        raise ScenarioFileError(str(p), "no such file: give a registered scenario id (see `oceanchat scenarios`) "
+                                        "or the path of a scenario TOML file") from None
     except OSError as exc:
         raise ScenarioFileError(str(p), f"cannot read: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
