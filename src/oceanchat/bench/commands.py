@@ -156,27 +156,41 @@ def motion(
     c.print(p)
 
 
-def parse_seeds(text: str) -> list[int]:
-    """'0-99' -> [0..99]; '1,4,7' -> [1, 4, 7]. Bad text is a ConfigError."""
+MAX_SEED = 2**32 - 1  # the range of a world seed (MissionConfig, the web app)
+MAX_SEEDS = 10_000  # per sweep: the paper's experiment is 100 seeds; 10,000 missions is days of CPU
+
+
+def parse_seeds(text: str, max_count: int = MAX_SEEDS) -> list[int]:
+    """'0-99' -> [0..99]; '1,4,7' -> [1, 4, 7]; each seed in [0, 2**32 - 1], a seed listed twice kept
+    once, at most ``max_count`` seeds. Bad text is a ConfigError (checked before anything is listed)."""
+    import re
+
     from oceanchat.core.errors import ConfigError
 
-    seeds: list[int] = []
-    try:
-        for part in text.split(","):
-            part = part.strip()
-            if "-" in part:
-                a, b = part.split("-", 1)
-                lo, hi = int(a), int(b)
-                if hi < lo:
-                    raise ValueError
-                seeds.extend(range(lo, hi + 1))
-            elif part:
-                seeds.append(int(part))
-    except ValueError:
-        raise ConfigError("--seeds", f"{text!r} is not a seed list; write e.g. 0-99 or 1,4,7") from None
-    if not seeds:
-        raise ConfigError("--seeds", "no seeds given")
-    return seeds
+    shown = repr(text if len(text) <= 40 else text[:37] + "...")
+    parts: list[tuple[int, int]] = []
+    for part in text.split(","):
+        if not part.strip():
+            continue
+        m = re.fullmatch(r"\s*(-?\d{1,20})\s*(?:-\s*(-?\d{1,20})\s*)?", part)  # (int() of 5,000 digits raises)
+        if m is None:
+            raise ConfigError("--seeds", f"{shown} is not a seed list; write e.g. 0-99 or 1,4,7")
+        lo = int(m.group(1))
+        hi = int(m.group(2)) if m.group(2) is not None else lo
+        if hi < lo:
+            raise ConfigError("--seeds", f"{part.strip()!r} runs backwards; write the smaller seed first, e.g. 0-99")
+        parts.append((lo, hi))
+    if not parts:
+        raise ConfigError("--seeds", "no seeds given; write e.g. 0-99 or 1,4,7")
+    for lo, hi in parts:
+        for v in (lo, hi):
+            if not 0 <= v <= MAX_SEED:
+                raise ConfigError("--seeds", f"seed {v} is outside [0, {MAX_SEED}]")
+    count = sum(hi - lo + 1 for lo, hi in parts)
+    if count > max_count:
+        raise ConfigError("--seeds", f"{shown} lists {count} seeds; at most {max_count} per sweep (a sweep "
+                                     "resumes in the same --out, so run it in parts, e.g. 0-999 then 1000-1999)")
+    return list(dict.fromkeys(s for lo, hi in parts for s in range(lo, hi + 1)))
 
 
 def depth(
