@@ -447,6 +447,50 @@ def parse_pipelines(text: str) -> list[str]:
     return names
 
 
+BENCH_BACKENDS = ("offline", "openai")  # `replay` needs a recorded file, which the bench does not take
+
+
+def check_bench_scenario(scenario: str) -> None:
+    """A registered scenario the bench can fly: a world with a canyon entry and exit to transit (the
+    schema's rule for `vehicle.start = "entry"`). Raises ConfigError before any run."""
+    from oceanchat.world.scenario import DemFileWorld, get_scenario, list_scenarios
+
+    def has_route(spec: Any) -> bool:
+        w = spec.world
+        return w.kind in ("procedural_canyon", "real_bathymetry") or (
+            isinstance(w, DemFileWorld) and w.entry_ne_m is not None
+        )
+
+    spec = get_scenario(scenario)  # an unknown id: ScenarioNotFoundError, listing the known ones
+    if not has_route(spec):
+        flyable = ", ".join(s.id for s in list_scenarios() if has_route(s))
+        raise ConfigError("--scenario", f"{scenario} ({spec.world.kind} world) has no canyon entry and exit to "
+                                        f"fly between; the bench flies canyon transits: pick one of {flyable}")
+
+
+def write_interrupted_report(out: Path, scenario: str, seeds: Sequence[int], pipelines: Sequence[str],
+                             backend: str, command: str, max_time_s: float) -> tuple[int, Path]:
+    """After Ctrl-C: ``report.json`` over the runs of this sweep finished so far (``interrupted``: true,
+    no oracle path lengths). Returns (finished runs, report path)."""
+    specs = sweep_specs(scenario, seeds, list(dict.fromkeys(pipelines)), backend, command, max_time_s)
+    log = ResultsLog(out / RESULTS_FILE)
+    have = log.load()
+    records = [have[s.key] for s in specs if s.key in have and have[s.key].get("status") == "done"]
+    report = {
+        "interrupted": True,
+        "settings": {"scenario": scenario, "seeds": [int(x) for x in seeds], "pipelines": list(pipelines),
+                     "backend": backend, "command": command, "max_time_s": max_time_s},
+        "runs_done": len(records),
+        "runs_requested": len(specs),
+        "pipelines": aggregate(records, list(dict.fromkeys(pipelines)), {}),
+        "results_bad_lines": log.bad_lines,
+        "files": {"results": str(out / RESULTS_FILE), "report": str(out / REPORT_FILE)},
+    }
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / REPORT_FILE, json_safe(report))
+    return len(records), out / REPORT_FILE
+
+
 def canyon_command(
     scenario: Annotated[str, typer.Option(help="Canyon scenario id.")] = "canyon-v0",
     seeds: Annotated[str, typer.Option(help="World seeds, e.g. 0-99 or 1,4,7.")] = "0-99",
@@ -488,9 +532,11 @@ def canyon_command(
 
     seed_list = parse_seeds(seeds)
     pipes = parse_pipelines(pipelines)
-    from oceanchat.world.scenario import get_scenario
-
-    get_scenario(scenario)  # an unknown id fails here, before any worker starts
+    if backend not in BENCH_BACKENDS:
+        raise ConfigError("--backend", f"got {backend!r}; the bench takes {' or '.join(BENCH_BACKENDS)}")
+    if not command.strip():
+        raise ConfigError("--command", "is empty: give the operator's command, e.g. " + repr(DEFAULT_COMMAND))
+    check_bench_scenario(scenario)  # everything is checked here, before any worker starts or run is recorded
     ex = make_executor(executor, workers, address)
     err = Console(stderr=True)
     try:
@@ -508,10 +554,10 @@ def canyon_command(
             progress=True,
         )
     except KeyboardInterrupt:
-        done = len(ResultsLog(out / RESULTS_FILE).load())
+        done, report_path = write_interrupted_report(out, scenario, seed_list, pipes, backend, command, max_time_s)
         err.print(
-            f"interrupted: {done} finished runs are kept in {out / RESULTS_FILE}; "
-            f"run the same command again to resume."
+            f"interrupted: {done} finished runs are kept in {out / RESULTS_FILE} (partial report: "
+            f"{report_path}); run the same command again to resume."
         )
         raise typer.Exit(130) from None
     finally:
