@@ -42,6 +42,27 @@ class SafetyEnvelope:
 
 
 @dataclass
+class TaskRecord:
+    """What the executive claims about one goal task, judged from its own belief: ``status`` is
+    ``pending``, ``active``, ``done``, ``failed`` or ``skipped``; ``evidence`` holds what it measured (the
+    believed distance, the photos taken, the angle swept...); times are mission seconds."""
+
+    index: int
+    action: str
+    target: str | None = None
+    status: str = "pending"
+    started_s: float | None = None
+    ended_s: float | None = None
+    reason: str | None = None
+    evidence: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"index": self.index, "action": self.action, "target": self.target, "status": self.status,
+                "started_s": self.started_s, "ended_s": self.ended_s, "reason": self.reason,
+                "evidence": dict(self.evidence)}
+
+
+@dataclass
 class MissionContext:
     """The executive's changing state during one mission (no ground truth in here)."""
 
@@ -65,8 +86,44 @@ class MissionContext:
     outcome: str | None = None
     reason: str | None = None
     question: str | None = None
+    tasks: list[TaskRecord] = field(default_factory=list)
+    photo_requests: list[Any] = field(default_factory=list)  # core.requests.PhotoRequest, for the harness
+    photos: list[str] = field(default_factory=list)  # the harness's acknowledgements: file names
     _current_here: FloatArray | None = None
     _current_at_s: float = -math.inf
+
+    # ------------------------------------------------------------------ the goal's tasks
+    def begin_task(self, index: int) -> TaskRecord | None:
+        """Mark goal task ``index`` active (no-op when there is no such record)."""
+        if not 0 <= index < len(self.tasks):
+            return None
+        rec = self.tasks[index]
+        if rec.status == "pending":
+            rec.status, rec.started_s = "active", self.time_s
+            self.log.decision(self.time_s, "task_begin", index=index, action=rec.action, target=rec.target)
+        return rec
+
+    def end_task(self, index: int, status: str, reason: str | None = None, **evidence: Any) -> None:
+        """Close goal task ``index`` with ``status`` (``done`` | ``failed`` | ``skipped``)."""
+        if not 0 <= index < len(self.tasks):
+            return
+        rec = self.tasks[index]
+        if rec.status in ("done", "failed", "skipped"):
+            return
+        if rec.started_s is None:
+            rec.started_s = self.time_s
+        rec.status, rec.ended_s, rec.reason = status, self.time_s, reason
+        rec.evidence.update(evidence)
+        self.log.decision(self.time_s, "task_end", index=index, action=rec.action, status=status, reason=reason,
+                          evidence=rec.evidence)
+
+    def skip_open_tasks(self, reason: str) -> None:
+        """Close every task not yet ended: the active one failed, the pending ones skipped."""
+        for rec in self.tasks:
+            if rec.status == "active":
+                self.end_task(rec.index, "failed", reason)
+            elif rec.status == "pending":
+                self.end_task(rec.index, "skipped", reason)
 
     @contextmanager
     def planning(self) -> Iterator[None]:

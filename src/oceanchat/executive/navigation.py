@@ -49,6 +49,7 @@ class DeadReckoning:
         self.drift_fraction = check_range("drift_fraction", drift_fraction, 0.0, 1.0)
         self.sigma0_m = check_range("sigma0_m", sigma0_m, 0.0, 1e4, "m")
         self.distance_m = 0.0
+        self._fix_at_m = 0.0  # odometer reading at the last GPS fix
         self.local_window_m = check_range("local_window_m", local_window_m, 0.0, 1e7, "m")
         self.altitude_m = math.nan
         self.velocity_ne_m_s = np.zeros(2)
@@ -59,12 +60,30 @@ class DeadReckoning:
 
     @property
     def sigma_m(self) -> float:
-        return self.sigma0_m + self.drift_fraction * self.distance_m
+        return self.sigma0_m + self.drift_fraction * (self.distance_m - self._fix_at_m)
 
     @property
     def local_sigma_m(self) -> float:
         """1-sigma error (m) relative to what was seen within the last ``local_window_m`` of flight."""
-        return self.sigma0_m + self.drift_fraction * min(self.distance_m, self.local_window_m)
+        return self.sigma0_m + self.drift_fraction * min(self.distance_m - self._fix_at_m, self.local_window_m)
+
+    def gps_fix(self, observation: Any, sensor: str = "gps") -> FloatArray | None:
+        """The GPS position (NED m) of ``observation`` when it holds a fresh fix, else None."""
+        if sensor not in observation:
+            return None
+        r = observation[sensor]
+        if not r.fresh or not bool(np.asarray(getattr(r, "fix", [1])).reshape(-1)[0]):
+            return None
+        return np.asarray(r.values, dtype=float).copy()
+
+    def reset_to_fix(self, fix_ned_m: FloatArray) -> float:
+        """Reset the horizontal estimate to a GPS fix; the drift accumulated so far is forgiven (the
+        uncertainty restarts). Returns how far (m) the estimate was from the fix."""
+        fix = np.asarray(fix_ned_m, dtype=float)
+        err = float(np.hypot(*(self.position_ned_m[:2] - fix[:2])))
+        self.position_ned_m[:2] = fix[:2]
+        self._fix_at_m = self.distance_m
+        return err
 
     def pose(self) -> NavPose:
         """The pose handed to the mapper, with the local uncertainty (see the module docstring)."""

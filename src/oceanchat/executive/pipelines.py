@@ -80,14 +80,24 @@ LTM_CURRENT_GRID_M = 20.0
 @dataclass(frozen=True)
 class OpenLoopAction:
     """One concrete action of an open-loop sequence: ``turn`` (signed angle, rad, + to starboard),
-    ``forward`` (distance, m), ``depth`` (absolute depth, m)."""
+    ``forward`` (distance, m), ``depth`` (absolute depth, m), ``photo`` (``value`` the camera pan, rad,
+    ``tilt_rad`` its tilt, ``target_id`` what the plan expects in view). ``task_index``: the goal task
+    the action serves (-1: none)."""
 
     kind: str
     value: float
     label: str
+    task_index: int = -1
+    tilt_rad: float = 0.0
+    target_id: str | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {"kind": self.kind, "value": self.value, "label": self.label}
+        out: dict[str, Any] = {"kind": self.kind, "value": self.value, "label": self.label}
+        if self.task_index >= 0:
+            out["task_index"] = self.task_index
+        if self.kind == "photo":
+            out |= {"tilt_rad": self.tilt_rad, "target_id": self.target_id}
+        return out
 
 
 def compose_straight_line(
@@ -146,6 +156,8 @@ class SequencePilot:
         self._heading = 0.0
         self._depth = 0.0
         self._start_dist = 0.0
+        self._current_task = -1
+        self._photos_before = 0
 
     def start(self, ctx: MissionContext) -> None:
         self._heading = float(ctx.nav.yaw_rad)
@@ -154,12 +166,25 @@ class SequencePilot:
                      actions=[a.to_json() for a in self.actions])
 
     def _next(self, ctx: MissionContext) -> None:
+        prev = self._current_task
         self._current = self.actions.popleft() if self.actions else None
+        nxt = self._current.task_index if self._current is not None else -1
+        if prev >= 0 and nxt != prev:
+            ctx.end_task(prev, "done", None, claim="the open-loop actions were flown")
         if self._current is None:
             return
+        self._current_task = nxt
+        if nxt >= 0:
+            ctx.begin_task(nxt)
         a = self._current
         ctx.task = a.label
         ctx.log.decision(ctx.time_s, "execute", action=a.label)
+        if a.kind == "photo":
+            from oceanchat.core.requests import PhotoRequest
+
+            self._photos_before = len(ctx.photos)
+            ctx.photo_requests.append(PhotoRequest(max(nxt, 0), a.target_id, a.value, a.tilt_rad, ctx.time_s,
+                                                   a.target_id or "ahead"))
         if a.kind == "turn":
             self._heading = float(wrap_to_pi(self._heading + a.value))
         elif a.kind == "forward":
@@ -192,6 +217,8 @@ class SequencePilot:
         elif a.kind == "depth":
             if abs(ctx.nav.position_ned_m[2] - self._depth) < 1.0:
                 self._current = None
+        elif a.kind == "photo" and len(ctx.photos) > self._photos_before:
+            self._current = None
         return AutopilotSetpoint(heading_rad=self._heading, depth_m=self._depth, speed_m_s=ctx.speed_m_s)
 
 
@@ -268,6 +295,16 @@ class _PlannedPilot:
         self._dropout = False
         self._speed = 0.0
         self._planners: dict[AStarConfig, AStarPlanner] = {}
+        #: False when the pilot is one task's navigation: arriving then ends the task, not the mission
+        self.finish_on_arrival = True
+        self.arrived = False
+        self.arrive_m = cfg.arrive_m
+
+    def _arrive(self, ctx: MissionContext) -> None:
+        if self.finish_on_arrival:
+            ctx.finish("arrived")
+        else:
+            self.arrived = True
 
     # -------------------------------------------------------------- motion planning
     def _run_astar(self, ctx: MissionContext, config: AStarConfig) -> MotionPlanResult:
@@ -366,7 +403,7 @@ class _PlannedPilot:
         return ok
 
     def _arrived(self, ctx: MissionContext) -> bool:
-        return ctx.distance_to_go_m() <= self.cfg.arrive_m
+        return ctx.distance_to_go_m() <= self.arrive_m
 
     def _setpoint(self, ctx: MissionContext) -> AutopilotSetpoint:
         assert self.tracker is not None
@@ -579,7 +616,7 @@ class LTMPilot(_PlannedPilot):
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         self._step += 1
         if self._arrived(ctx):
-            ctx.finish("arrived")
+            self._arrive(ctx)
             return None
         if self._recovering(ctx):
             # the recovery manoeuvre bypasses the plan monitor, not the safety envelope
@@ -687,7 +724,7 @@ class LMPilot(_PlannedPilot):
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         self._step += 1
         if self._arrived(ctx):
-            ctx.finish("arrived")
+            self._arrive(ctx)
             return None
         why = self._monitor(ctx)
         if ctx.done:

@@ -25,23 +25,23 @@ import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
-from oceanchat.executive.context import MissionContext, SafetyEnvelope
+from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import DeadReckoning
+from oceanchat.executive.pilots.goal_pilot import GoalPilot, target_of
+from oceanchat.executive.pilots.open_loop import compose_open_loop
 from oceanchat.executive.pipelines import (
     PIPELINES,
     ExecutiveConfig,
     SequencePilot,
-    actions_from_goal_tasks,
-    compose_straight_line,
-    make_pilot,
 )
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper
 from oceanchat.perception.occupancy import OccupancyGrid
+from oceanchat.sensors.swath import SurveySwath
 
 BACKENDS: tuple[str, ...] = ("offline", "openai", "replay")
-OUTCOMES: tuple[str, ...] = ("success", "collision", "timeout", "aborted", "infeasible")
+OUTCOMES: tuple[str, ...] = ("success", "task_failed", "collision", "timeout", "aborted", "infeasible")
 
 
 @dataclass(frozen=True)
@@ -117,29 +117,38 @@ class MissionResult:
 
 
 def _target(goal: Any, scene: Any) -> tuple[str, FloatArray | None, str | None]:
-    """(mode, target_ne_m, problem): mode ``goto`` (a target point) or ``sequence`` (explicit manoeuvres)."""
-    actions = [t.action for t in goal.tasks]
-    end = goal.end_state
-    if "transit_canyon" in actions or (end is not None and end.kind == "canyon_exit"):
-        rid = next((t.region_id for t in goal.tasks if t.action == "transit_canyon"), None)
-        region = scene.region(rid) if rid else None
-        region = region or (scene.canyons()[0] if scene.canyons() else None)
-        if region is None or region.exit_ned_m is None:
-            return "none", None, "the scene has no canyon exit to go to"
-        return "goto", np.asarray(region.exit_ned_m, dtype=float)[:2], None
-    if end is not None and end.kind == "position" and end.position_ned_m is not None:
-        return "goto", np.asarray(end.position_ned_m, dtype=float)[:2], None
-    for t in goal.tasks:
-        if t.action == "go_to_position":
-            return "goto", np.asarray(t.position_ned_m, dtype=float)[:2], None
-        if t.action == "go_to_landmark":
+    """(mode, target_ne_m, problem): mode ``goal`` (every task can be flown; ``target_ne_m`` is the last
+    place a task leads to, None when no task moves the vehicle to a place) or ``none`` (``problem`` says
+    why not). Positions come from the scene summary."""
+    last: FloatArray | None = None
+    for i, t in enumerate(goal.tasks):
+        a = t.action
+        if a == "transit_canyon":
+            region = scene.region(t.region_id) or (scene.canyons()[0] if scene.canyons() else None)
+            if region is None or region.exit_ned_m is None:
+                return "none", None, "the scene has no canyon exit to go to"
+            last = np.asarray(region.exit_ned_m, dtype=float)[:2]
+        elif a == "go_to_position":
+            last = np.asarray(t.position_ned_m, dtype=float)[:2]
+        elif a == "return_home":
+            last = np.asarray(scene.position_ned_m, dtype=float)[:2]
+        elif a in ("go_to_landmark", "inspect_object", "circle", "take_photo") and getattr(t, "landmark_id", None):
             lm = scene.landmark(t.landmark_id)
             if lm is None:
-                return "none", None, f"unknown landmark {t.landmark_id!r}"
-            return "goto", np.asarray(lm.position_ned_m, dtype=float)[:2], None
-    if actions_from_goal_tasks(list(goal.tasks)) is not None:
-        return "sequence", None, None
-    return "none", None, f"the executive cannot fly the tasks {actions} yet"
+                return "none", None, f"unknown landmark {t.landmark_id!r} (task {i + 1})"
+            last = np.asarray(lm.position_ned_m, dtype=float)[:2]
+        elif a == "survey_area" and t.target_id is not None:
+            if scene.landmark(t.target_id) is None and scene.region(t.target_id) is None:
+                return "none", None, f"unknown survey target {t.target_id!r} (task {i + 1})"
+    return "goal", last, None
+
+
+def _start_altitude(obs: Any) -> float | None:
+    """The DVL's altitude in the first observation (m), None without bottom lock."""
+    if obs is None or "dvl" not in obs:
+        return None
+    alt = float(np.asarray(obs["dvl"].altitude_m).reshape(-1)[0])
+    return alt if alt >= 0 else None
 
 
 def _beams(ctx: MissionContext, obs: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -303,6 +312,28 @@ class Mission:
         mode, target, why_not = _target(goal, scene)
         if mode == "none":
             return self._early("infeasible", why_not or "no target", goal_kind="goal")
+        model = UnicycleModel.from_vehicle(sim.spec.vehicle.preset)
+        steps: list[Any] = []
+        if cfg.pipeline == "ltm":
+            from oceanchat.tasks.missions import plan_goal
+
+            t_plan = time.perf_counter()
+            swath = SurveySwath()
+            alt0 = _start_altitude(sim.observation)
+            mplan = plan_goal(goal, scene, leg_m=(cfg.executive or ExecutiveConfig()).leg_m,
+                              lanes_for=lambda t: GoalPilot.lanes_at(t, alt0, swath))
+            self.planning_s += time.perf_counter() - t_plan
+            if not mplan.found:
+                return self._early("infeasible", f"the task planner found no plan ({mplan.result.status})",
+                                   goal_kind="goal")
+            steps = list(mplan.steps)
+            self.log.plan(0.0, "task", pipeline="ltm", reason="goal", status=str(mplan.result.status),
+                          tasks=[str(c) for c in mplan.problem.tasks], actions=[str(a) for a in mplan.result.plan],
+                          plan_time_ms=round(1e3 * mplan.result.time_s, 2))
+        elif cfg.pipeline == "lm":
+            from oceanchat.tasks.missions import MissionStep
+
+            steps = [MissionStep(i, t, ()) for i, t in enumerate(goal.tasks)]
         self._open_run_dir()
 
         # ------------------------------------------------------------ the belief and the vehicle's state
@@ -310,7 +341,8 @@ class Mission:
         depth_m = float(world.operating_depth_m)
         if goal.constraints.max_depth_m is not None:
             depth_m = min(depth_m, float(goal.constraints.max_depth_m))
-        corners = [start_ned[:2]] + ([target] if target is not None else [])
+        corners = [start_ned[:2]] + ([target] if target is not None else []) + [
+            np.asarray(lm.position_ned_m, float)[:2] for lm in scene.landmarks]
         for reg in scene.canyons():
             for p in (reg.entry_ned_m, reg.exit_ned_m):
                 if p is not None:
@@ -339,20 +371,17 @@ class Mission:
         mapper.update(obs, nav.pose())
 
         self.guarded = cfg.pipeline != "llm"
-        if cfg.pipeline == "llm" or mode == "sequence":
-            if mode == "sequence":
-                actions = actions_from_goal_tasks(list(goal.tasks)) or []
-            else:
-                assert target is not None
-                t1 = time.perf_counter()
-                actions = compose_straight_line(start_ned[:2], float(scene.heading_rad), target)
-                ctx.planning_time_s += time.perf_counter() - t1
-            pilot: Any = SequencePilot(actions, guarded=self.guarded, name=cfg.pipeline)
+        if cfg.pipeline == "llm":
+            t1 = time.perf_counter()
+            actions = compose_open_loop(goal, scene, depth_m, model.min_turn_radius_m)
+            ctx.planning_time_s += time.perf_counter() - t1
+            ctx.tasks = [TaskRecord(i, t.action, target_of(t)) for i, t in enumerate(goal.tasks)]
+            pilot: Any = SequencePilot(actions, guarded=False, name=cfg.pipeline)
         else:
-            model = UnicycleModel.from_vehicle(sim.spec.vehicle.preset)
-            pilot = make_pilot(cfg.pipeline, model, cfg.executive)
+            pilot = GoalPilot(cfg.pipeline, model, cfg.executive, goal, scene, steps)
         pilot.start(ctx)
         self.ctx, self.pilot, self.target_ne_m = ctx, pilot, target
+        self.photo_records: list[Any] = []
 
         # ------------------------------------------------------------ the record of the run
         self._traj_w = JsonlWriter(self.run_dir / "trajectory.jsonl") if self.run_dir else None
@@ -392,6 +421,8 @@ class Mission:
             self.log.event(ctx.time_s, "timeout", max_time_s=cfg.max_time_s)
             return False
         sp = pilot.step(ctx)
+        if ctx.photo_requests:
+            self._service_photos(ctx)
         if ctx.task != self._last_task:
             self.task_history.append(self._last_task)
             self._last_task = ctx.task
@@ -441,6 +472,29 @@ class Mission:
                       f"simulator ended the episode: {', '.join(kinds) or 'terminated'}")
             return False
         return True
+
+    def _verify(self, ctx: MissionContext, true_ned_m: np.ndarray, times_s: np.ndarray) -> list[dict[str, Any]]:
+        """Every goal task's claim (``ctx.tasks``) checked against truth (:mod:`oceanchat.harness.verify`)."""
+        from oceanchat.harness.verify import verify_tasks
+
+        records = [r.to_json() for r in ctx.tasks]
+        return verify_tasks(self.world, self.goal, records, self.photo_records, true_ned_m, times_s,
+                            run_dir=self.run_dir, arrival_m=self.cfg.success_radius_m)
+
+    def _service_photos(self, ctx: MissionContext) -> None:
+        """Take the photos the executive asked for, from the true pose (the payload is real), and
+        acknowledge each with its file name."""
+        from oceanchat.harness.photos import take_photo
+
+        for req in ctx.photo_requests:
+            k = len(self.photo_records)
+            rec, _ = take_photo(self.sim, req, ctx.nav.position_ned_m, ctx.nav.yaw_rad, self.run_dir, k,
+                                rng=np.random.default_rng([self.cfg.seed, 7, k]))
+            self.photo_records.append(rec)
+            ctx.photos.append(rec.file)
+            self.log.event(ctx.time_s, "photo", file=rec.file, target=req.target_id, task_index=req.task_index,
+                           pan_deg=round(math.degrees(req.pan_rad), 1), tilt_deg=round(math.degrees(req.tilt_rad), 1))
+        ctx.photo_requests.clear()
 
     def _end(self, outcome: str | None, reason: str | None) -> None:
         self._running = False
@@ -575,7 +629,7 @@ class Mission:
             raise ConfigError("mission", "finish() before begin()")
         if self.running:
             self.stop("finished before the mission ended")
-        ctx, cfg, sim, world = self.ctx, self.cfg, self.sim, self.world
+        ctx, sim, world = self.ctx, self.sim, self.world
         assert ctx is not None
         target = self.target_ne_m
         outcome, reason = self._outcome, self._reason
@@ -584,25 +638,31 @@ class Mission:
         final_dist = (float(np.hypot(*(true_final[:2] - np.asarray(exit_true)[:2])))
                       if exit_true is not None else math.nan)
         goal_dist = float(np.hypot(*(true_final[:2] - target))) if target is not None else math.nan
+        tt = np.asarray(self.true_traj)
+        nt = np.asarray(self.nav_traj)
+        times = np.asarray(self.times)
+        length = float(np.linalg.norm(np.diff(tt[:, :2], axis=0), axis=1).sum()) if len(tt) > 1 else 0.0
+        if outcome is not None or ctx.outcome not in (None, "completed", "arrived"):
+            ctx.skip_open_tasks(reason or ctx.reason or str(ctx.outcome))
+        tasks = self._verify(ctx, tt, times)
+        failed = next((k for k, t in enumerate(tasks) if not (t["status"] == "done" and t["verified"])), None)
         if self.collisions:
             outcome = "collision"
             reason = reason or "the vehicle hit the seabed or a wall"
         elif outcome is None:
             o = ctx.outcome
-            if o == "arrived" or (o == "completed" and target is not None):
-                if goal_dist <= cfg.success_radius_m:
-                    outcome, reason = "success", None
-                else:
-                    outcome = "aborted"
-                    reason = (f"the {'plan' if o == 'completed' else 'vehicle'} ended {goal_dist:.0f} m from the "
-                              f"goal (success radius {cfg.success_radius_m:g} m)")
-            elif o == "completed":
+            if o in ("arrived", "completed") and failed is None:
                 outcome, reason = "success", None
+            elif o in ("arrived", "completed"):
+                assert failed is not None
+                t = tasks[failed]
+                outcome = "task_failed"
+                if t["status"] == "done":
+                    reason = f"task {failed + 1} ({t['action']}) was done but not verified: {t.get('verification')}"
+                else:
+                    reason = f"task {failed + 1} ({t['action']}) {t['status']}: {t['reason']}"
             else:
                 outcome, reason = (o or "aborted"), ctx.reason
-        tt = np.asarray(self.true_traj)
-        nt = np.asarray(self.nav_traj)
-        length = float(np.linalg.norm(np.diff(tt[:, :2], axis=0), axis=1).sum()) if len(tt) > 1 else 0.0
         summary = self.base_summary | {
             "outcome": outcome,
             "success": outcome == "success",
@@ -623,6 +683,10 @@ class Mission:
             "navigation_error_m": float(np.hypot(*(nt[-1, :2] - tt[-1, :2]))),
             "min_clearance_m": float(self.min_clear),
             "known_fraction": float(ctx.mapper.grid.known_fraction()),
+            "tasks": tasks,
+            "failed_task": failed,
+            "photos": [p.file for p in self.photo_records],
+            "final_distance_to_start_m": float(np.hypot(*(true_final[:2] - np.asarray(world.start_position_ned_m)[:2]))),
         }
         self.log.write(ctx.time_s, "outcome", str(outcome), reason=reason, success=summary["success"])
         self.log.close()

@@ -1,0 +1,614 @@
+"""Fly any goal, task by task: the ``ltm`` and ``lm`` executives.
+
+:class:`GoalPilot` takes the goal's tasks in order. For ``ltm`` each task comes with its share of the HTN
+plan (:func:`oceanchat.tasks.missions.plan_goal`) and the executive dispatches those primitives: the
+navigation legs (perception, turn_left, turn_right, move_forward, check) go to the short-horizon
+navigator (:class:`~oceanchat.executive.pipelines.LTMPilot`), ``take_photo`` to the camera, ``orbit_arc``
+to the orbit tracker, ``change_depth`` / ``surface`` / ``get_fix`` to the depth autopilot and the GPS.
+For ``lm`` there is no task planner: each goal task goes straight to the long-horizon motion planner
+(:class:`~oceanchat.executive.pipelines.LMPilot`) and the same payload and tracking skills.
+
+Each task ends with a status judged from the vehicle's own belief (its navigation estimate, the map, the
+photos the camera acknowledged), recorded in ``ctx.tasks``; the harness verifies every claim against
+truth independently. A task that fails is logged and the next task is tried; a safety abort ends the
+mission (the open tasks are then ``failed`` / ``skipped``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from oceanchat.core.frames import FloatArray, wrap_to_pi
+from oceanchat.core.requests import PhotoRequest
+from oceanchat.executive.context import MissionContext, PathTracker, TaskRecord
+from oceanchat.executive.pilots.geometry import lawnmower, orbit_path, standoff_point
+from oceanchat.executive.pipelines import ExecutiveConfig, LMPilot, LTMPilot
+from oceanchat.motion import UnicycleModel
+from oceanchat.sensors.swath import SurveySwath
+from oceanchat.vehicle import AutopilotSetpoint
+
+#: Distance kept from an object's charted extent when approaching it (m).
+STANDOFF_M = 10.0
+#: Orbit radius: at least this multiple of the vehicle's minimum turning radius.
+ORBIT_RADIUS_FACTOR = 1.5
+#: A depth is reached when held within this (m) for this long (s).
+DEPTH_TOLERANCE_M = 1.0
+DEPTH_HOLD_S = 10.0
+#: The surface: depth at most this (m).
+SURFACE_DEPTH_M = 0.5
+#: Photos of an inspection, one per quarter of the orbit.
+INSPECT_PHOTOS = 4
+
+
+def _bearing(a: FloatArray, b: FloatArray) -> float:
+    d = np.asarray(b, float)[:2] - np.asarray(a, float)[:2]
+    return math.atan2(float(d[1]), float(d[0]))
+
+
+def point_camera(nav_position_ned_m: FloatArray, nav_yaw_rad: float, target_ned_m: FloatArray) -> tuple[float, float]:
+    """(pan_rad, tilt_rad) that point the camera from the believed pose at ``target_ned_m``."""
+    p, t = np.asarray(nav_position_ned_m, float), np.asarray(target_ned_m, float)
+    pan = float(wrap_to_pi(_bearing(p, t) - nav_yaw_rad))
+    h = float(np.hypot(*(t[:2] - p[:2])))
+    tilt = -math.atan2(float(t[2] - p[2]), max(h, 1e-6))
+    return pan, tilt
+
+
+class _Skill:
+    """One goal task's behaviour. :meth:`step` returns a setpoint while it runs and None once it has
+    ended, with ``status`` (``done`` / ``failed``), ``reason`` and ``evidence`` set."""
+
+    status = "active"
+    reason: str | None = None
+
+    def __init__(self) -> None:
+        self.evidence: dict[str, Any] = {}
+
+    def end(self, status: str, reason: str | None = None, **evidence: Any) -> None:
+        self.status, self.reason = status, reason
+        self.evidence.update(evidence)
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        raise NotImplementedError
+
+    @staticmethod
+    def hold(ctx: MissionContext, heading_rad: float | None = None, depth_m: float | None = None,
+             speed: float | None = None) -> AutopilotSetpoint:
+        return AutopilotSetpoint(heading_rad=ctx.nav.yaw_rad if heading_rad is None else heading_rad,
+                                 depth_m=ctx.operating_depth_m if depth_m is None else depth_m,
+                                 speed_m_s=ctx.speed_m_s if speed is None else speed)
+
+
+class _Navigate(_Skill):
+    """Reach a point (computed from the belief when the skill starts) with the pipeline's navigator."""
+
+    def __init__(self, owner: GoalPilot, target_fn: Any, arrive_m: float, legs: Sequence[Any] = ()) -> None:
+        super().__init__()
+        self.owner, self.target_fn, self.arrive_m, self.legs = owner, target_fn, arrive_m, list(legs)
+        self.engine: LTMPilot | LMPilot | None = None
+        self.target: FloatArray | None = None
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.engine is None:
+            self.target = np.asarray(self.target_fn(ctx), float)[:2]
+            ctx.goal_ne_m = self.target
+            self.engine = self.owner.navigator()
+            self.engine.finish_on_arrival = False
+            self.engine.arrive_m = self.arrive_m
+            self.evidence["target_ne_m"] = [round(float(x), 2) for x in self.target]
+            if isinstance(self.engine, LTMPilot) and self.legs:
+                self.engine.queue = deque(self.legs)
+            else:
+                self.engine.start(ctx)
+        sp = self.engine.step(ctx)
+        if self.engine.arrived:
+            self.end("done", None, believed_distance_m=round(ctx.distance_to_go_m(), 2))
+            return None
+        if ctx.done:
+            self.end("failed", ctx.reason, believed_distance_m=round(ctx.distance_to_go_m(), 2))
+            return None
+        return sp
+
+
+class _Photo(_Skill):
+    def __init__(self, index: int, target_id: str | None, target_ned_m: FloatArray | None) -> None:
+        super().__init__()
+        self.index, self.target_id, self.target_ned_m = index, target_id, target_ned_m
+        self.asked = -1
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.asked < 0:
+            pan, tilt = (0.0, 0.0) if self.target_ned_m is None else point_camera(
+                ctx.nav.position_ned_m, ctx.nav.yaw_rad, self.target_ned_m)
+            self.asked = len(ctx.photos)
+            ctx.photo_requests.append(PhotoRequest(self.index, self.target_id, pan, tilt, ctx.time_s,
+                                                   self.target_id or "ahead"))
+            self.evidence |= {"pan_deg": round(math.degrees(pan), 1), "tilt_deg": round(math.degrees(tilt), 1)}
+            return self.hold(ctx)
+        if len(ctx.photos) > self.asked:
+            self.end("done", None, photo=ctx.photos[self.asked])
+            return None
+        return self.hold(ctx)
+
+
+class _Track(_Skill):
+    """Fly a fixed path (an orbit, a lawnmower) with LOS tracking, the safety clearance and a look-out
+    for mapped obstacles on the path ahead."""
+
+    def __init__(self, owner: GoalPilot, approach: _Navigate | None) -> None:
+        super().__init__()
+        self.owner, self.approach = owner, approach
+        self.tracker: PathTracker | None = None
+        self.started_s = 0.0
+        self.expected_s = 0.0
+
+    def build(self, ctx: MissionContext) -> FloatArray:
+        raise NotImplementedError
+
+    def progress(self, ctx: MissionContext) -> bool:
+        """Update what was flown; True once the path's purpose is achieved."""
+        raise NotImplementedError
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.approach is not None and self.approach.status == "active":
+            sp = self.approach.step(ctx)
+            if self.approach.status == "active":
+                return sp
+            if self.approach.status == "failed":
+                self.end("failed", f"could not reach the start: {self.approach.reason}")
+                return None
+        if ctx.done:
+            self.end("failed", ctx.reason)
+            return None
+        if self.tracker is None:
+            path = self.build(ctx)
+            self.tracker = PathTracker(path, ctx.operating_depth_m, lookahead_m=self.owner.cfg.lookahead_m)
+            self.started_s = ctx.time_s
+            self.expected_s = self.tracker.length_m / max(ctx.speed_m_s, 0.1)
+            ctx.planned_paths.append(np.asarray(path, float).copy())
+        if not self.owner.clearance_ok(ctx):
+            self.end("failed", ctx.reason)
+            return None
+        if self.progress(ctx):
+            return None
+        pos = ctx.position_ne_m
+        ahead = self.tracker.remaining(pos, 40.0)
+        if ctx.path_blocked(ahead, self.owner.cfg.margin_m - 1.5):
+            ctx.log.event(ctx.time_s, "obstacle_on_path", position_ne_m=pos)
+            self.end("failed", "a mapped obstacle lies on the planned track ahead")
+            return None
+        if ctx.time_s - self.started_s > 2.0 * self.expected_s + 60.0:
+            self.end("failed", f"the track took over {ctx.time_s - self.started_s:.0f} s")
+            return None
+        heading, depth, _ = self.tracker.update(ctx)
+        return AutopilotSetpoint(heading_rad=heading, depth_m=depth, speed_m_s=ctx.speed_m_s)
+
+
+class _Orbit(_Track):
+    """Orbit a landmark ``turns`` times (clockwise, the object to starboard); with ``photos`` one photo
+    per quarter, the camera panned at the object."""
+
+    def __init__(self, owner: GoalPilot, index: int, landmark: Any, turns: int, photos: bool,
+                 legs: Sequence[Any], arcs: Sequence[Any]) -> None:
+        self.centre = np.asarray(landmark.position_ned_m, float)
+        self.radius_m = max(ORBIT_RADIUS_FACTOR * owner.model.min_turn_radius_m,
+                            float(landmark.radius_m) + STANDOFF_M)
+        approach = _Navigate(owner, lambda ctx: standoff_point(self.centre, ctx.position_ne_m, self.radius_m),
+                             owner.cfg.arrive_m, legs)
+        super().__init__(owner, approach)
+        self.index, self.landmark_id, self.turns, self.photos = index, landmark.id, int(turns), photos
+        self.arcs = list(arcs)
+        self.swept = 0.0
+        self._last_angle: float | None = None
+        self.shots: list[str] = []
+        self._asked = -1
+
+    def _angle(self, ctx: MissionContext) -> float:
+        d = ctx.position_ne_m - self.centre[:2]
+        return math.atan2(float(d[1]), float(d[0]))
+
+    def build(self, ctx: MissionContext) -> FloatArray:
+        self._last_angle = self._angle(ctx)
+        self.evidence |= {"orbit_started_s": round(ctx.time_s, 2), "radius_m": round(self.radius_m, 1), "centre_ne_m": [float(x) for x in self.centre[:2]]}
+        return orbit_path(self.centre, self.radius_m, self._last_angle, 2 * math.pi * self.turns + math.radians(30))
+
+    def progress(self, ctx: MissionContext) -> bool:
+        a = self._angle(ctx)
+        if self._last_angle is not None:
+            self.swept += float(wrap_to_pi(a - self._last_angle))
+        self._last_angle = a
+        k = int(max(self.swept, 0.0) // (math.pi / 2))
+        if self.arcs:
+            ctx.task = str(self.arcs[min(k, len(self.arcs) - 1)])
+        if self.photos:
+            if self._asked >= 0 and len(ctx.photos) > self._asked:
+                self.shots.append(ctx.photos[self._asked])
+                self._asked = -1
+            if self._asked < 0 and len(self.shots) < min(k, INSPECT_PHOTOS):
+                pan, tilt = point_camera(ctx.nav.position_ned_m, ctx.nav.yaw_rad, self.centre)
+                self._asked = len(ctx.photos)
+                ctx.photo_requests.append(PhotoRequest(self.index, self.landmark_id, pan, tilt, ctx.time_s,
+                                                       f"{self.landmark_id}-{len(self.shots) + 1}"))
+        enough = not self.photos or len(self.shots) >= INSPECT_PHOTOS
+        if self.swept >= 2 * math.pi * self.turns and enough:
+            self.end("done", None, swept_deg=round(math.degrees(self.swept), 1), photos=list(self.shots))
+            return True
+        self.evidence["swept_deg"] = round(math.degrees(self.swept), 1)
+        return False
+
+
+class _Survey(_Track):
+    """A lawnmower over the area, lanes spaced by the survey sensor's swath at the believed altitude."""
+
+    def __init__(self, owner: GoalPilot, task: Any, centre_ne_m: FloatArray, legs: Sequence[Any]) -> None:
+        self.task, self.centre = task, np.asarray(centre_ne_m, float)[:2]
+        self.ends: FloatArray | None = None
+        self.path: FloatArray | None = None
+        approach = _Navigate(owner, self._first_end, owner.cfg.arrive_m, legs)
+        super().__init__(owner, approach)
+
+    def _layout(self, ctx: MissionContext) -> None:
+        alt = ctx.nav.altitude_m if math.isfinite(ctx.nav.altitude_m) else None
+        lanes, spacing, swath = self.owner.survey_lanes(self.task, alt)
+        yaw = _bearing(ctx.position_ne_m, self.centre) if float(np.hypot(*(self.centre - ctx.position_ne_m))) > 1.0 \
+            else float(ctx.nav.yaw_rad)
+        r = self.owner.model.min_turn_radius_m * 1.2
+        self.path, self.ends = lawnmower(self.centre, float(self.task.width_m), float(self.task.length_m), yaw,
+                                         lanes, r)
+        self.evidence |= {"area": {"centre_ne_m": [float(x) for x in self.centre], "width_m": float(self.task.width_m),
+                                   "length_m": float(self.task.length_m), "yaw_rad": round(yaw, 4)},
+                          "lanes": lanes, "track_spacing_m": round(spacing, 2), "swath_m": round(swath, 2),
+                          "altitude_estimate_m": None if alt is None else round(alt, 1)}
+
+    def _first_end(self, ctx: MissionContext) -> FloatArray:
+        self._layout(ctx)
+        assert self.ends is not None
+        return self.ends[0]
+
+    def build(self, ctx: MissionContext) -> FloatArray:
+        if self.path is None:
+            self._layout(ctx)
+        assert self.path is not None
+        return self.path
+
+    def progress(self, ctx: MissionContext) -> bool:
+        assert self.tracker is not None
+        done_m = self.tracker.progress_m(ctx.position_ne_m)
+        self.evidence["flown_fraction"] = round(done_m / max(self.tracker.length_m, 1e-6), 3)
+        if done_m >= self.tracker.length_m - 3.0 or self.tracker.los.done:
+            self.end("done", None)
+            return True
+        return False
+
+
+class _Depth(_Skill):
+    """Change depth at a safe pitch (the depth autopilot's), heading held, the floor kept below."""
+
+    def __init__(self, depth_m: float) -> None:
+        super().__init__()
+        self.depth_m = float(depth_m)
+        self.heading: float | None = None
+        self.held_since: float | None = None
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.heading is None:
+            self.heading = float(ctx.nav.yaw_rad)
+        z = float(ctx.nav.position_ned_m[2])
+        alt = ctx.nav.altitude_m
+        deeper = self.depth_m > z + DEPTH_TOLERANCE_M
+        if deeper and math.isfinite(alt) and alt < ctx.safety.min_altitude_m + 3.0:
+            self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of reach",
+                     depth_m=round(z, 2))
+            return None
+        if abs(z - self.depth_m) <= DEPTH_TOLERANCE_M:
+            self.held_since = ctx.time_s if self.held_since is None else self.held_since
+            if ctx.time_s - self.held_since >= DEPTH_HOLD_S:
+                ctx.operating_depth_m = self.depth_m
+                self.end("done", None, depth_m=round(z, 2))
+                return None
+        else:
+            self.held_since = None
+        return self.hold(ctx, self.heading, self.depth_m)
+
+
+class _Surface(_Skill):
+    """Come up slowly; at the surface wait for a GPS fix and reset dead reckoning to it."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.heading: float | None = None
+        self.surfaced_s: float | None = None
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.heading is None:
+            self.heading = float(ctx.nav.yaw_rad)
+        z = float(ctx.nav.position_ned_m[2])
+        if z <= SURFACE_DEPTH_M:
+            self.surfaced_s = ctx.time_s if self.surfaced_s is None else self.surfaced_s
+            fix = ctx.nav.gps_fix(ctx.observation) if ctx.observation is not None else None
+            if fix is not None:
+                err = ctx.nav.reset_to_fix(fix)
+                ctx.log.event(ctx.time_s, "gps_fix", position_ned_m=fix, correction_m=round(err, 2))
+                self.end("done", None, depth_m=round(z, 2), fix_ne_m=[round(float(x), 2) for x in fix[:2]],
+                         correction_m=round(err, 2))
+                return None
+            if ctx.time_s - self.surfaced_s > 120.0:
+                self.end("failed", "no GPS fix after 120 s at the surface", depth_m=round(z, 2))
+                return None
+        return self.hold(ctx, self.heading, 0.0, min(0.8, ctx.speed_m_s))
+
+
+class _Turn(_Skill):
+    """The operator's literal turn by an angle (+ to starboard), refused if the turn circle would cross
+    mapped terrain."""
+
+    def __init__(self, owner: GoalPilot, angle_rad: float) -> None:
+        super().__init__()
+        self.owner, self.angle = owner, float(angle_rad)
+        self.turned = 0.0
+        self.last: float | None = None
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        yaw = float(ctx.nav.yaw_rad)
+        if self.last is None:
+            r = self.owner.model.min_turn_radius_m * 1.2
+            side = 1.0 if self.angle > 0 else -1.0
+            arc = self.owner.ltm_engine()._escape_arc(ctx.planning_pose(), side) if r > 0 else np.zeros((0, 2))
+            if len(arc) and ctx.path_blocked(arc, ctx.safety.min_clearance_m):
+                self.end("failed", "refused before motion: the turn would cross mapped terrain")
+                return None
+            self.last = yaw
+        self.turned += float(wrap_to_pi(yaw - self.last))
+        self.last = yaw
+        remaining = abs(self.angle) - abs(self.turned)
+        if remaining <= math.radians(3.0):
+            self.end("done", None, turned_deg=round(math.degrees(self.turned), 1))
+            return None
+        if not self.owner.clearance_ok(ctx):
+            self.end("failed", ctx.reason)
+            return None
+        step = math.copysign(min(remaining, math.radians(45.0)), self.angle)
+        return self.hold(ctx, float(wrap_to_pi(yaw + step)))
+
+
+class _Forward(_Skill):
+    """The operator's literal move forward, refused if the straight line crosses mapped terrain."""
+
+    def __init__(self, owner: GoalPilot, distance_m: float) -> None:
+        super().__init__()
+        self.owner, self.distance_m = owner, float(distance_m)
+        self.start_m: float | None = None
+        self.heading = 0.0
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.start_m is None:
+            self.heading = float(ctx.nav.yaw_rad)
+            u = np.array([math.cos(self.heading), math.sin(self.heading)])
+            line = ctx.position_ne_m[None, :] + np.linspace(0.0, self.distance_m, 20)[:, None] * u[None, :]
+            if ctx.path_blocked(line, ctx.safety.min_clearance_m + 1.0):
+                self.end("failed", "refused before motion: mapped terrain lies on the line ahead")
+                return None
+            self.start_m = ctx.nav.distance_m
+        flown = ctx.nav.distance_m - self.start_m
+        if flown >= self.distance_m:
+            self.end("done", None, distance_m=round(flown, 2))
+            return None
+        if not self.owner.clearance_ok(ctx):
+            self.end("failed", ctx.reason)
+            return None
+        return self.hold(ctx, self.heading)
+
+
+class _Instant(_Skill):
+    """perception / check: sensing is continuous; check reports what the lasers see ahead."""
+
+    def __init__(self, action: str) -> None:
+        super().__init__()
+        self.action = action
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        hits = ctx.range_hits_ne()
+        near = int(np.sum(np.linalg.norm(hits - ctx.position_ne_m[None, :], axis=1) < 20.0)) if len(hits) else 0
+        self.end("done", None, hits_within_20m=near)
+        return None
+
+
+class GoalPilot:
+    """The ``ltm`` / ``lm`` executive for any goal (see the module docstring). ``steps`` are the goal's
+    tasks with their HTN actions (``ltm``) or without (``lm``)."""
+
+    def __init__(self, pipeline: str, model: UnicycleModel, cfg: ExecutiveConfig | None, goal: Any, scene: Any,
+                 steps: Sequence[Any], swath: SurveySwath | None = None) -> None:
+        self.name = pipeline
+        self.model = model
+        self.base_cfg = cfg
+        self.cfg = cfg or ExecutiveConfig()
+        self.goal, self.scene = goal, scene
+        self.steps = list(steps)
+        self.swath = swath or SurveySwath()
+        self.k = -1
+        self.skill: _Skill | None = None
+        self._ltm: LTMPilot | None = None
+        self.cruise_depth_m = math.nan
+
+    # ---------------------------------------------------------------- shared pieces
+    def navigator(self) -> LTMPilot | LMPilot:
+        return LTMPilot(self.model, self.base_cfg) if self.name == "ltm" else LMPilot(self.model, self.base_cfg)
+
+    def ltm_engine(self) -> LTMPilot:
+        if self._ltm is None:
+            self._ltm = LTMPilot(self.model, self.base_cfg)
+        return self._ltm
+
+    def clearance_ok(self, ctx: MissionContext) -> bool:
+        return self.ltm_engine()._clearance_ok(ctx)
+
+    def survey_lanes(self, task: Any, altitude_m: float | None) -> tuple[int, float, float]:
+        return self.survey_layout(task, altitude_m, self.swath)
+
+    @staticmethod
+    def survey_layout(task: Any, altitude_m: float | None, swath: SurveySwath) -> tuple[int, float, float]:
+        """(lanes, spacing_m, swath_m) of a survey at the believed altitude (20 m when unknown): the
+        spacing is the task's, or the swath's (with overlap) where that is narrower."""
+        alt = 20.0 if altitude_m is None or not math.isfinite(altitude_m) else float(altitude_m)
+        width = float(swath.width_m(alt))
+        spacing = min(float(task.track_spacing_m), float(swath.track_spacing_m(alt)))
+        lanes = max(2, math.ceil(float(task.width_m) / max(spacing, 0.5)) + 1)
+        return lanes, spacing, width
+
+    @staticmethod
+    def lanes_at(task: Any, altitude_m: float | None, swath: SurveySwath) -> int:
+        return GoalPilot.survey_layout(task, altitude_m, swath)[0]
+
+    # ---------------------------------------------------------------- the task sequence
+    def start(self, ctx: MissionContext) -> None:
+        self.cruise_depth_m = ctx.operating_depth_m
+        ctx.tasks = [TaskRecord(i, t.action, target_of(t)) for i, t in enumerate(self.goal.tasks)]
+        ctx.log.plan(ctx.time_s, "goal_tasks", pipeline=self.name,
+                     tasks=[{"action": r.action, "target": r.target} for r in ctx.tasks],
+                     actions=[[str(a) for a in getattr(s, "actions", ())] for s in self.steps])
+
+    def _make(self, ctx: MissionContext, step: Any) -> _Skill:
+        t, i = step.task, step.index
+        acts = list(getattr(step, "actions", ()))
+        legs = [a for a in acts if a.name in ("perception", "turn_left", "turn_right", "move_forward", "check")]
+        a = t.action
+        if a == "transit_canyon":
+            region = self.scene.region(t.region_id) or self.scene.canyons()[0]
+            ext = np.asarray(region.exit_ned_m, float)
+            return _Navigate(self, lambda c: ext, self.cfg.arrive_m, legs)
+        if a == "go_to_position":
+            pos = np.asarray(t.position_ned_m, float)
+            return _Navigate(self, lambda c: pos, self.cfg.arrive_m, legs)
+        if a == "return_home":
+            home = np.asarray(self.scene.position_ned_m, float)
+            return _Navigate(self, lambda c: home, self.cfg.arrive_m, legs)
+        if a == "go_to_landmark":
+            lm = self.scene.landmark(t.landmark_id)
+            d = float(lm.radius_m) + STANDOFF_M
+            return _Navigate(self, lambda c: standoff_point(lm.position_ned_m, c.position_ne_m, d),
+                             self.cfg.arrive_m, legs)
+        if a == "take_photo":
+            lm = self.scene.landmark(t.landmark_id) if t.landmark_id else None
+            photo = _Photo(i, t.landmark_id, None if lm is None else lm.position_ned_m)
+            if lm is not None and any(x.name == "move_forward" for x in legs):
+                d = float(lm.radius_m) + STANDOFF_M
+                return _Sequence([_Navigate(self, lambda c: standoff_point(lm.position_ned_m, c.position_ne_m, d),
+                                            self.cfg.arrive_m, legs), photo])
+            return photo
+        if a in ("inspect_object", "circle"):
+            lm = self.scene.landmark(t.landmark_id)
+            arcs = [x for x in acts if x.name == "orbit_arc"]
+            return _Orbit(self, i, lm, int(getattr(t, "turns", 1)), a == "inspect_object", legs, arcs)
+        if a == "survey_area":
+            centre = _survey_centre(t, self.scene, ctx)
+            lane_legs = _until_first_lane(acts)
+            return _Survey(self, t, centre, lane_legs)
+        if a == "change_depth":
+            return _Depth(float(t.depth_m))
+        if a == "surface":
+            return _Surface()
+        if a in ("turn_left", "turn_right"):
+            return _Turn(self, math.radians(float(t.angle_deg)) * (1.0 if a == "turn_right" else -1.0))
+        if a == "move_forward":
+            return _Forward(self, float(t.distance_m) if t.distance_m is not None else self.cfg.leg_m)
+        return _Instant(a)
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        while True:
+            if self.skill is None:
+                self.k += 1
+                if self.k >= len(self.steps):
+                    ctx.finish("completed")
+                    return None
+                step = self.steps[self.k]
+                if self._needs_dive(ctx, step):
+                    self.skill = _Sequence([_Depth(self.cruise_depth_m), self._make(ctx, step)])
+                else:
+                    self.skill = self._make(ctx, step)
+                ctx.begin_task(step.index)
+                if not isinstance(self.skill, _Navigate | _Track | _Sequence):
+                    ctx.task = f"{step.task.action}"
+            sp = self.skill.step(ctx)
+            if sp is not None and self.skill.status == "active":
+                return sp
+            idx = self.steps[self.k].index
+            if self.skill.status == "active":  # a navigator holding without a setpoint (ctx.done)
+                self.skill.end("failed", ctx.reason or "the navigator stopped")
+            ctx.end_task(idx, self.skill.status, self.skill.reason, **self.skill.evidence)
+            if self.skill.status == "failed":
+                ctx.log.decision(ctx.time_s, "task_failed", index=idx, reason=self.skill.reason)
+            self.skill = None
+            if ctx.done:
+                ctx.skip_open_tasks(ctx.reason or "the mission ended")
+                return None
+
+    def _needs_dive(self, ctx: MissionContext, step: Any) -> bool:
+        """After surfacing, a task that moves the vehicle first dives back to the cruise depth."""
+        if step.task.action in ("surface", "change_depth", "take_photo", "perception", "check"):
+            return False
+        return float(ctx.nav.position_ned_m[2]) < self.cruise_depth_m - 3.0 and math.isfinite(self.cruise_depth_m)
+
+
+class _Sequence(_Skill):
+    """Skills one after another (an approach, then a photo; a dive, then the task)."""
+
+    def __init__(self, parts: list[_Skill]) -> None:
+        super().__init__()
+        self.parts = parts
+        self.i = 0
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        while self.i < len(self.parts):
+            part = self.parts[self.i]
+            sp = part.step(ctx)
+            if sp is not None and part.status == "active":
+                return sp
+            self.evidence.update(part.evidence)
+            if part.status != "done":
+                self.end("failed", part.reason or ctx.reason)
+                return None
+            self.i += 1
+        self.end("done", None)
+        return None
+
+
+def target_of(t: Any) -> str | None:
+    for name in ("landmark_id", "region_id", "target_id"):
+        v = getattr(t, name, None)
+        if v:
+            return str(v)
+    if getattr(t, "position_ned_m", None) is not None:
+        return ",".join(f"{x:g}" for x in t.position_ned_m)
+    if t.action == "return_home":
+        return "start"
+    if t.action == "change_depth":
+        return f"{t.depth_m:g} m"
+    return None
+
+
+def _survey_centre(t: Any, scene: Any, ctx: MissionContext) -> FloatArray:
+    if t.target_id is not None:
+        lm, reg = scene.landmark(t.target_id), scene.region(t.target_id)
+        c = lm.position_ned_m if lm is not None else reg.center_ned_m
+        return np.asarray(c, float)[:2]
+    if t.center_ned_m is not None:
+        return np.asarray(t.center_ned_m, float)[:2]
+    return np.asarray(scene.position_ned_m, float)[:2]
+
+
+def _until_first_lane(acts: Sequence[Any]) -> list[Any]:
+    """The approach legs of a survey's plan: the navigation actions before the sweep's lanes (the
+    lanes themselves are flown as one tracked path)."""
+    out = []
+    for a in acts:
+        out.append(a)
+        if a.name == "check" and len(out) >= 5 and out[-2].name == "move_forward":
+            pass
+    # the sweep's legs come after the travel's; the travel ends at the first lane end (survey_start)
+    return [a for a in out if a.name in ("perception", "turn_left", "turn_right", "move_forward", "check")]

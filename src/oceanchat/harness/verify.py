@@ -1,0 +1,159 @@
+"""Verify every task of a goal against ground truth, independently of what the executive claims.
+
+:func:`verify_tasks` takes the executive's task records (status judged from its belief), the photos the
+harness took, the true trajectory and the world, and returns one JSON-able entry per goal task:
+``action``, ``target``, ``status`` (the executive's), ``reason``, ``evidence`` (the executive's and the
+evaluator's), ``verified`` (the evaluator's verdict; only a ``done`` task can be verified).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from oceanchat.harness.evaluator import (
+    SurveyArea,
+    distinct_bearings,
+    photo_bearings_deg,
+    survey_coverage,
+    verify_orbits,
+    verify_photo,
+    verify_survey,
+)
+
+#: Horizontal distance (m) within which an arrival at a point is verified.
+ARRIVAL_TOLERANCE_M = 25.0
+#: An approach to a landmark is verified within its charted radius plus standoff plus this (m).
+LANDMARK_TOLERANCE_M = 25.0
+
+
+def _window(times_s: np.ndarray, rec: Any) -> slice:
+    t0 = rec.get("started_s")
+    t1 = rec.get("ended_s")
+    i0 = int(np.searchsorted(times_s, t0 if t0 is not None else 0.0, side="left"))
+    i1 = int(np.searchsorted(times_s, t1 if t1 is not None else times_s[-1], side="right"))
+    return slice(i0, max(i1, i0 + 1))
+
+
+def verify_tasks(world: Any, goal: Any, records: list[dict[str, Any]], photos: list[Any], true_ned_m: np.ndarray,
+                 times_s: np.ndarray, *, run_dir: Path | None = None, visibility_m: float | None = None,
+                 standoff_m: float = 10.0, arrival_m: float = ARRIVAL_TOLERANCE_M) -> list[dict[str, Any]]:
+    """One entry per goal task (see the module docstring). ``arrival_m``: the true distance within which
+    an arrival at a point (canyon exit, position, home) is verified."""
+    out: list[dict[str, Any]] = []
+    by_task: dict[int, list[Any]] = {}
+    for p in photos:
+        by_task.setdefault(int(p.task_index), []).append(p)
+    for i, task in enumerate(goal.tasks):
+        rec = records[i] if i < len(records) else {"status": "skipped", "reason": "never started", "evidence": {}}
+        entry = {"action": task.action, "target": rec.get("target"), "status": rec.get("status", "skipped"),
+                 "reason": rec.get("reason"), "evidence": dict(rec.get("evidence") or {}), "verified": False}
+        if entry["status"] == "done":
+            ok, why, ev = _verify_one(world, task, rec, by_task.get(i, []), true_ned_m, times_s, run_dir,
+                                      visibility_m, standoff_m, arrival_m)
+            entry["verified"] = bool(ok)
+            entry["evidence"].update(ev)
+            entry["verification"] = why
+        else:
+            entry["verification"] = "not verified: the task was not done"
+        out.append(entry)
+    return out
+
+
+def _verify_one(world: Any, task: Any, rec: dict[str, Any], photos: list[Any], true_ned_m: np.ndarray,
+                times_s: np.ndarray, run_dir: Path | None, visibility_m: float | None,
+                standoff_m: float, arrival_m: float) -> tuple[bool, str, dict[str, Any]]:
+    a = task.action
+    win = _window(times_s, rec)
+    end_p = true_ned_m[min(win.stop, len(true_ned_m)) - 1]
+    if a in ("transit_canyon", "go_to_position", "return_home"):
+        if a == "transit_canyon":
+            goal_p = np.asarray(world.exit_ned_m, float)
+        elif a == "go_to_position":
+            goal_p = np.asarray(task.position_ned_m, float)
+        else:
+            goal_p = np.asarray(world.start_position_ned_m, float)
+        d = float(np.hypot(*(end_p[:2] - goal_p[:2])))
+        ok = d <= arrival_m
+        return ok, f"truly {d:.1f} m from the goal (tolerance {arrival_m:g} m)", {"distance_m": round(d, 2)}
+    if a == "go_to_landmark":
+        lm = world.landmark(task.landmark_id)
+        d = float(np.hypot(*(end_p[:2] - np.asarray(lm.position_ned_m, float)[:2])))
+        r = 0.5 * float(np.hypot(*np.asarray(lm.size_m, float)[:2]))
+        lim = r + standoff_m + LANDMARK_TOLERANCE_M
+        return d <= lim, f"truly {d:.1f} m from {lm.id}'s centre (at most {lim:.0f} m)", {"distance_m": round(d, 2)}
+    if a == "take_photo":
+        if not photos:
+            return False, "no photo was taken", {}
+        v = verify_photo(world, photos[-1], visibility_m=visibility_m, run_dir=run_dir)
+        return v.verified, v.reason, {"photo": photos[-1].file, "photo_check": v.evidence}
+    if a in ("inspect_object", "circle"):
+        lm = world.landmark(task.landmark_id)
+        centre = np.asarray(lm.position_ned_m, float)[:2]
+        t_orbit = (rec.get("evidence") or {}).get("orbit_started_s")
+        seg = true_ned_m[win, :2]
+        if t_orbit is not None:
+            i0 = int(np.searchsorted(times_s, t_orbit))
+            seg = true_ned_m[i0:win.stop, :2]
+        turns = int(getattr(task, "turns", 1))
+        vo = verify_orbits(seg, centre, turns, tolerance_deg=30.0)
+        ev: dict[str, Any] = {"true_swept_deg": round(vo.evidence["swept_deg"], 1)}
+        if a == "circle":
+            return vo.verified, vo.reason, ev
+        bearings = photo_bearings_deg(world, photos, lm.id, visibility_m=visibility_m, run_dir=run_dir)
+        n = distinct_bearings(bearings, 45.0)
+        ev |= {"verified_photos": len(bearings), "distinct_bearings": n, "photos": [p.file for p in photos]}
+        ok = vo.verified and n >= 4
+        why = vo.reason + f"; {len(bearings)} photos show {lm.id}, from {n} distinct bearings (4 needed)"
+        return ok, why, ev
+    if a == "survey_area":
+        area_d = (rec.get("evidence") or {}).get("area")
+        if not area_d:
+            return False, "the executive recorded no survey area", {}
+        area = SurveyArea(tuple(area_d["centre_ne_m"]), float(area_d["width_m"]), float(area_d["length_m"]),
+                          float(area_d["yaw_rad"]))
+        cov = survey_coverage(true_ned_m[win], area, world=world)
+        v = verify_survey(cov)
+        return v.verified, v.reason, {"coverage": round(cov, 3)}
+    if a == "change_depth":
+        t1 = rec.get("ended_s") or times_s[-1]
+        sel = (times_s >= t1 - 10.0) & (times_s <= t1)
+        z = true_ned_m[sel, 2] if sel.any() else true_ned_m[-1:, 2]
+        err = float(np.max(np.abs(z - float(task.depth_m))))
+        return err <= 1.0, f"true depth within {err:.2f} m of {task.depth_m:g} m over the last 10 s", {
+            "true_depth_m": round(float(z[-1]), 2)}
+    if a == "surface":
+        z = float(end_p[2])
+        fixed = "fix_ne_m" in (rec.get("evidence") or {})
+        ok = z <= 0.5 and fixed
+        return ok, f"true depth {z:.2f} m, GPS fix {'received' if fixed else 'missing'}", {"true_depth_m": round(z, 2)}
+    if a in ("turn_left", "turn_right"):
+        seg = true_ned_m[win]
+        yaw = _true_yaws(seg)
+        turned = float(np.sum(np.diff(np.unwrap(yaw)))) if len(yaw) > 1 else 0.0
+        want = math.radians(float(task.angle_deg)) * (1 if a == "turn_right" else -1)
+        err = abs(math.degrees(turned - want))
+        return err <= 20.0, f"the track turned {math.degrees(turned):.0f} deg ({math.degrees(want):.0f} asked)", {
+            "true_turn_deg": round(math.degrees(turned), 1)}
+    if a == "move_forward":
+        seg = true_ned_m[win, :2]
+        d = float(np.linalg.norm(np.diff(seg, axis=0), axis=1).sum()) if len(seg) > 1 else 0.0
+        want = float(task.distance_m) if task.distance_m is not None else d
+        return d >= 0.9 * want, f"flew {d:.1f} m ({want:g} m asked)", {"true_distance_flown_m": round(d, 2)}
+    return True, "nothing in the world to verify (sensing)", {}
+
+
+def _true_yaws(seg: np.ndarray) -> np.ndarray:
+    """Course over ground along a true track (rad), from successive points more than 0.5 m apart."""
+    pts = [seg[0, :2]]
+    for p in seg[1:, :2]:
+        if float(np.hypot(*(p - pts[-1]))) > 0.5:
+            pts.append(p)
+    arr = np.asarray(pts)
+    if len(arr) < 2:
+        return np.zeros(0)
+    d = np.diff(arr, axis=0)
+    return np.arctan2(d[:, 1], d[:, 0])
