@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from oceanchat.core.requests import PhotoRequest
-from oceanchat.harness.photos import PhotoRecord, photo_camera_spec, pointed_spec, take_photo
+from oceanchat.harness.photos import PhotoRecord, pointed_spec, simulator_camera_spec, take_photo
 from oceanchat.sensors.cameras import CameraGeometry
 from oceanchat.sim.simulator import Simulator
 from oceanchat.world import get_scenario
@@ -61,8 +61,8 @@ class Site:
 
     def object_index_image(self, record: PhotoRecord) -> np.ndarray:
         """(H, W) object index of the first hit of each pixel of the photo (-1 terrain, -2 nothing)."""
-        spec = pointed_spec(photo_camera_spec(self.sim.spec.sensors, width_px=record.width_px,
-                                              height_px=record.height_px), record.pan_rad, record.tilt_rad)
+        spec = pointed_spec(simulator_camera_spec(self.sim, width_px=record.width_px, height_px=record.height_px),
+                            record.pan_rad, record.tilt_rad)
         geom = CameraGeometry.from_spec(spec)
         origin, dirs = geom.world_rays(self.sim.vehicle.rigid_body())
         hits = self.sim.world.raycaster.cast(origin, dirs, spec.max_range_m)

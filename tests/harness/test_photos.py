@@ -35,6 +35,7 @@ from oceanchat.harness.photos import (
 from oceanchat.sensors.config import RGBCameraSpec
 from oceanchat.sensors.optics import visibility_range_m
 from oceanchat.sim.recording import read_jsonl
+from oceanchat.sim.simulator import Simulator
 
 SHOWS_MIN_LEVELS = 10.0
 SHOWS_MIN_SIGMAS = 5.0
@@ -184,6 +185,15 @@ def test_camera_spec_is_the_scenarios_even_when_disabled():
     assert spec.orientation_deg == (0.0, -20.0, 0.0) and spec.hfov_deg == 70.0 and spec.width_px == 64
     named = photo_camera_spec({"sensors": {"cam": {"type": "RGBCamera", "lamp_intensity": 3.0}}})
     assert named.lamp_intensity == 3.0
+
+
+def test_a_running_rgb_camera_is_the_one_used():
+    cfg = {"rgb": {"enabled": True, "hfov_deg": 60.0, "orientation_deg": (0.0, -15.0, 0.0)},
+           "depth": {"type": "DepthSensor"}}
+    sim = Simulator("reef-survey-v0", seed=0, sensors=cfg)
+    rec, rgb = take_photo(sim, PhotoRequest(0, None, 0.0, 0.0, 0.0), np.zeros(3), 0.0, None, 0)
+    assert rec.hfov_rad == pytest.approx(math.radians(60.0)) and rgb.shape == (240, 320, 3)
+    assert rec.mount_rpy_rad == pytest.approx((0.0, math.radians(-15.0), 0.0))
 
 
 def test_pointing_adds_pan_to_yaw_and_tilt_to_pitch():

@@ -6,8 +6,9 @@ harness calls :func:`take_photo` with them and files the result.
 
 Camera
 ------
-The scenario's RGB camera spec (its mount, field of view, lamp, gamma and noise; the sensor may be
-disabled in the periodic suite, photos are taken on demand) at the photo resolution
+The simulator's RGB camera spec (its mount, field of view, lamp, gamma and noise: the running suite's
+RGB camera, else the scenario's, which is disabled in the default periodic suite; photos are taken on
+demand, :func:`simulator_camera_spec`) at the photo resolution
 (:data:`PHOTO_WIDTH_PX` x :data:`PHOTO_HEIGHT_PX`, a modest machine-vision resolution that renders in
 about 40 ms here), on a pan-tilt unit: the camera frame is
 ``R_body_to_ned @ R(mount_roll, mount_pitch + tilt, mount_yaw + pan)`` (ZYX Euler angles). With the
@@ -155,6 +156,17 @@ def photo_camera_spec(sensor_config: dict[str, Any] | None, *, width_px: int = P
     return spec.model_copy(update={"width_px": int(width_px), "height_px": int(height_px)})
 
 
+def simulator_camera_spec(sim: Simulator, *, width_px: int = PHOTO_WIDTH_PX,
+                          height_px: int = PHOTO_HEIGHT_PX) -> RGBCameraSpec:
+    """The camera a photo from ``sim`` is taken with: the suite's RGB camera if one is running (the
+    simulator may have been given its own sensor config), else the scenario's
+    (:func:`photo_camera_spec`), at the photo resolution."""
+    for sensor in sim.sensors.sensors.values():
+        if isinstance(sensor.spec, RGBCameraSpec):
+            return sensor.spec.model_copy(update={"width_px": int(width_px), "height_px": int(height_px)})
+    return photo_camera_spec(sim.spec.sensors, width_px=width_px, height_px=height_px)
+
+
 def pointed_spec(spec: RGBCameraSpec, pan_rad: float, tilt_rad: float) -> RGBCameraSpec:
     """``spec`` with its mount turned by the pan-tilt unit: yaw + pan, pitch + tilt (degrees in the spec)."""
     r0, p0, y0 = spec.orientation_deg
@@ -253,7 +265,7 @@ def take_photo(sim: Simulator, request: PhotoRequest, nav_position_ned_m: FloatA
     state = sim.vehicle.rigid_body()
     water_type = sim.world.water_type
     raycaster = sim.world.raycaster
-    base = photo_camera_spec(sim.spec.sensors, width_px=width_px, height_px=height_px)
+    base = simulator_camera_spec(sim, width_px=width_px, height_px=height_px)
     aimed = pointed_spec(base, float(request.pan_rad), float(request.tilt_rad))
     meter_h = max(1, round(METER_WIDTH_PX * height_px / width_px))
     meter = render_rgb(raycaster, state, aimed.model_copy(update={"width_px": METER_WIDTH_PX, "height_px": meter_h}),
