@@ -212,14 +212,13 @@ def select_missions(
 
 
 def parse_seed_list(text: str) -> list[int]:
-    """``--seeds`` text (``0-19``, ``1,4,7``) as seeds, each in [0, 2**32 - 1], none twice."""
+    """``--seeds`` text (``0-19``, ``1,4,7``) as seeds (:func:`oceanchat.bench.commands.parse_seeds`),
+    each in [0, 2**32 - 1]."""
     from oceanchat.bench.commands import parse_seeds
 
     seeds = parse_seeds(text)
     for s in seeds:
         check_range("--seeds", s, 0, MAX_SEED)
-    if len(set(seeds)) != len(seeds):
-        raise ConfigError("--seeds", f"{text!r} lists a seed twice")
     return seeds
 
 
@@ -386,7 +385,7 @@ def render_missions_table(entries: Sequence[Mapping[str, Any]], title: str) -> A
         "failure causes",
     )
     for c in cols:
-        t.add_column(c, justify="left" if c in ("mission", "pipeline", cols[-1]) else "right")
+        t.add_column(c, justify="left" if c in ("mission", "pipeline", cols[-1]) else "right", no_wrap=c == "mission")
     for e in entries:
         t.add_row(
             e["mission"],
