@@ -30,8 +30,10 @@ from oceanchat.harness.photos import (
     photo_file_name,
     pointed_spec,
     rgb_std,
+    simulator_camera_spec,
     take_photo,
 )
+from oceanchat.sensors.cameras import render_rgb
 from oceanchat.sensors.config import RGBCameraSpec
 from oceanchat.sensors.optics import visibility_range_m
 from oceanchat.sim.recording import read_jsonl
@@ -72,6 +74,24 @@ def test_photo_of_the_wreck_at_6_m_in_1c_shows_it(reef, bearing_deg):
     assert share > 0.1
     assert diff >= SHOWS_MIN_LEVELS and diff > SHOWS_MIN_SIGMAS * noise, (diff, noise)
     assert rec.rgb_std > 5.0  # an open-water frame is about 0.7 (noise only), see below
+
+
+def test_the_fixed_exposure_of_the_agent_view_is_what_hides_it(reef):
+    # issue 14: the periodic camera's fixed exposure (20, set for daylight near the surface) puts this
+    # whole scene, 31 m deep in coastal water, into the lowest grey levels: the wreck at 6 m differs from
+    # the water by a few levels only. The same radiance metered as a camera does stands out clearly.
+    reef.face("wreck", 6.0, math.radians(125.0))
+    state = reef.sim.vehicle.rigid_body()
+    spec = simulator_camera_spec(reef.sim)
+    fixed = render_rgb(reef.sim.world.raycaster, state, spec, "1C", np.random.default_rng(0))
+    rec, rgb = reef.photo("wreck")
+    idx = reef.object_index_image(rec)
+    target, water = idx == reef.index_of("wreck"), idx == -2
+    dark = fixed.rgb.astype(float)
+    assert dark.max() < 60  # the brightest pixel of the fixed-exposure frame
+    assert np.abs(dark[target].mean(axis=0) - dark[water].mean(axis=0)).max() < 5.0
+    assert rec.exposure > 100 * spec.exposure
+    assert np.abs(rgb[target].mean(axis=0) - rgb[water].mean(axis=0).astype(float)).max() >= SHOWS_MIN_LEVELS
 
 
 def test_photo_of_the_wreck_from_15_m_in_clear_water_shows_it(reef_clear):

@@ -9,8 +9,9 @@ Camera
 The simulator's RGB camera spec (its mount, field of view, lamp, gamma and noise: the running suite's
 RGB camera, else the scenario's, which is disabled in the default periodic suite; photos are taken on
 demand, :func:`simulator_camera_spec`) at the photo resolution
-(:data:`PHOTO_WIDTH_PX` x :data:`PHOTO_HEIGHT_PX`, a modest machine-vision resolution that renders in
-about 40 ms here), on a pan-tilt unit: the camera frame is
+(:data:`PHOTO_WIDTH_PX` x :data:`PHOTO_HEIGHT_PX`, a modest machine-vision resolution: with the metering
+frame a photo costs about 0.1 s of CPU on these machines, ``tests/harness/test_photos.py`` holds it under
+0.2 s), on a pan-tilt unit: the camera frame is
 ``R_body_to_ned @ R(mount_roll, mount_pitch + tilt, mount_yaw + pan)`` (ZYX Euler angles). With the
 mount's roll at 0 (every scenario so far) this is exactly a pan about the body z axis followed by a
 tilt about the panned camera's y axis; with a rolled mount the pan is about the mount's z instead.
