@@ -19,14 +19,15 @@ def free_port() -> int:
 
 
 class LiveServer:
-    def __init__(self, runs_dir: Path, telemetry_hz: float = 10.0, max_sessions: int = 8) -> None:
+    def __init__(self, runs_dir: Path, telemetry_hz: float = 10.0, max_sessions: int = 8, **config: Any) -> None:
         import uvicorn
 
         from oceanchat.web.app import ServerConfig, create_app
 
         self.port = free_port()
         self.runs_dir = runs_dir
-        app = create_app(ServerConfig(runs_dir=runs_dir, telemetry_hz=telemetry_hz, max_sessions=max_sessions))
+        app = create_app(ServerConfig(runs_dir=runs_dir, telemetry_hz=telemetry_hz, max_sessions=max_sessions,
+                                      **config))
         config = uvicorn.Config(app, host="127.0.0.1", port=self.port, log_level="warning", ws_max_size=64 * 1024,
                                 lifespan="off")
         self.server = uvicorn.Server(config)
