@@ -6,13 +6,21 @@ maps, camera pictures and the outcome to an outbox. The event loop sends the out
 telemetry message at a steady rate (``telemetry_hz``), whatever the simulation speed. The operator's
 messages are validated (:mod:`oceanchat.web.protocol`) and rate-limited; a bad one gets an ``error``
 reply and the session goes on.
+
+Threads: ``state``, ``mission`` and ``pending`` belong to the event loop; the worker never writes them.
+It reads its mission (passed in), ``speed`` (a float the loop replaces whole) and the ``_stop`` event,
+writes the telemetry snapshot and trail under ``_lock``, posts messages with ``loop.call_soon_threadsafe``,
+and hands its end back the same way (:meth:`WebSession._hand_back`), so the loop sees the session idle
+only after every message the worker posted, and never half-way.
 """
 
 from __future__ import annotations
 
 import asyncio
 import json
+import logging
 import math
+import re
 import threading
 import time
 import uuid
@@ -22,12 +30,16 @@ from pathlib import Path
 from typing import Any
 
 from pydantic import ValidationError
+from pydantic_core import from_json
 
 from oceanchat.core.errors import OceanChatError
 from oceanchat.core.jsonsafe import json_safe
 from oceanchat.web import protocol as P
 
 Send = Callable[[dict[str, Any]], Awaitable[None]]
+
+_log = logging.getLogger("oceanchat.web")
+_SCENARIO_ID = re.compile(r"[A-Za-z0-9_.\-]{1,100}")  # a registered id's shape (no path)
 
 #: log records the page is sent (the rest stay in the run folder)
 _QUIET_KINDS = frozenset({"task"})
@@ -137,12 +149,12 @@ class WebSession:
         return msg
 
     def hello(self) -> dict[str, Any]:
-        from oceanchat.harness.mission import BACKENDS
         from oceanchat.executive.pipelines import PIPELINES
+        from oceanchat.harness.mission import BACKENDS
 
         return {
             "type": "hello", "session_id": self.id, "scenarios": self.scenarios, "pipelines": list(PIPELINES),
-            "backends": [b for b in BACKENDS if b != "replay"], "runs": list_runs(self.runs_dir),
+            "backends": [b for b in BACKENDS if b != "replay"], "runs": self._runs(),
             "telemetry_hz": self.telemetry_hz,
             "limits": {"max_message_bytes": P.MAX_MESSAGE_BYTES, "max_messages_per_s": P.MAX_MESSAGES_PER_S},
         }
@@ -167,6 +179,10 @@ class WebSession:
             await self._dispatch(msg)
         except OceanChatError as exc:
             self.post({"type": "error", "message": str(exc)})
+        except Exception as exc:  # a bug must not end the session: say so, keep the traceback in the log
+            _log.exception("session %s: %s message failed", self.id, msg.type)
+            self.post({"type": "error", "message": f"the server failed on that {msg.type!r} message "
+                                                   f"({type(exc).__name__}); the session goes on"})
 
     async def _dispatch(self, msg: Any) -> None:
         if isinstance(msg, P.Ping):
@@ -348,10 +364,7 @@ class WebSession:
             except Exception:
                 pass
         finally:
-            self.state = "idle"
-            self.mission, self.pending = None, None
-            self.post({"type": "mission", "state": "finished", "run": run_dir.name, "replay": False,
-                       "runs": list_runs(self.runs_dir)})
+            self._hand_back(run_dir.name, replay=False)
 
     def _snapshot(self, mission: Any) -> None:
         snap = mission.telemetry()
@@ -374,8 +387,8 @@ class WebSession:
 
     # ---------------------------------------------------------------- replay
     def _start_replay(self, run: str) -> None:
-        folder = (self.runs_dir / run).resolve()
-        if folder.parent != self.runs_dir.resolve() or not (folder / "summary.json").is_file():
+        folder = self.runs_dir / run
+        if not _is_run_folder(folder, self.runs_dir):
             self.post({"type": "error", "message": f"no finished run called {run!r}: pick one from the list"})
             return
         self.state = "replay"
@@ -391,13 +404,11 @@ class WebSession:
         from oceanchat.web.views import world_message
 
         try:
-            summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
-            traj = _read_jsonl(folder / "trajectory.jsonl")
-            events = _read_jsonl(folder / "events.jsonl")
+            summary, traj, events = load_run(folder, frozenset(sc["id"] for sc in self.scenarios) or None)
             sim = Simulator(summary["scenario"], int(summary["seed"]))
             self.post(world_message(sim, scene_from_world(sim.world, sim.params)))
             self.post({"type": "mission", "state": "running", "run": folder.name, "replay": True})
-            ev = deque(e for e in events if e.get("category") != "outcome")
+            ev = deque(e for e in events if e.get("category") != "outcome")  # time_s checked by load_run
             wall0 = time.perf_counter()
             last_t = 0.0
             done: list[str] = []
@@ -431,10 +442,33 @@ class WebSession:
                                                                 "replay_wall_s": time.perf_counter() - wall0}})
         except (OSError, ValueError, KeyError, OceanChatError) as exc:
             self.post({"type": "error", "message": f"cannot replay {folder.name}: {exc}"})
+        except Exception as exc:  # the session must live on; say what happened
+            _log.exception("session %s: replay of %s failed", self.id, folder.name)
+            self.post({"type": "error", "message": f"cannot replay {folder.name}: internal error {exc!r}"})
         finally:
+            self._hand_back(folder.name, replay=True)
+
+    def _hand_back(self, run: str, replay: bool) -> None:
+        """(Worker thread.) End the mission or replay on the event loop: it sets the session idle and
+        sends "finished" after every message the worker posted before (one FIFO of callbacks)."""
+        runs = self._runs()  # reads the disk here, not on the loop
+
+        def ended() -> None:
             self.state = "idle"
-            self.post({"type": "mission", "state": "finished", "run": folder.name, "replay": True,
-                       "runs": list_runs(self.runs_dir)})
+            if not replay:
+                self.mission, self.pending = None, None
+            self.post({"type": "mission", "state": "finished", "run": run, "replay": replay, "runs": runs})
+
+        loop = self.loop
+        if loop is None:
+            return
+        try:
+            loop.call_soon_threadsafe(ended)
+        except RuntimeError:  # the loop has closed: the session is gone, nobody is left to tell
+            pass
+
+    def _runs(self) -> list[str]:
+        return list_runs(self.runs_dir, scenario_ids=frozenset(sc["id"] for sc in self.scenarios) or None)
 
     # ---------------------------------------------------------------- end
     def close(self) -> None:
@@ -446,33 +480,147 @@ class WebSession:
             w.join(timeout=10.0)
 
 
-def _read_jsonl(path: Path) -> list[dict[str, Any]]:
-    out: list[dict[str, Any]] = []
+def _read_jsonl(path: Path) -> list[tuple[int, Any]]:
+    """(line number, value) of each JSON line; a line that does not parse ends the file (a run cut off
+    mid-line keeps what is whole)."""
+    out: list[tuple[int, Any]] = []
     if not path.is_file():
         return out
-    for line in path.read_text(encoding="utf-8").splitlines():
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         line = line.strip()
         if line:
             try:
-                out.append(json.loads(line))
-            except json.JSONDecodeError:
-                break  # a run cut off mid-line: keep what is whole
+                out.append((n, from_json(line)))
+            except ValueError:
+                break
     return out
 
 
-def list_runs(runs_dir: Path, limit: int = 50) -> list[str]:
-    """Finished run folders under ``runs_dir`` (newest first) that can be replayed."""
+class RunFileError(OceanChatError):
+    """A run folder's file does not hold what a replay needs; the message names the file and field."""
+
+
+def _is_run_folder(folder: Path, runs_dir: Path) -> bool:
+    """A real folder directly inside ``runs_dir`` (no symlink out of it), with regular summary.json and
+    trajectory.jsonl files (not symlinks either)."""
+    try:
+        if folder.is_symlink() or not folder.is_dir() or folder.resolve().parent != runs_dir.resolve():
+            return False
+        return all((folder / f).is_file() and not (folder / f).is_symlink()
+                   for f in ("summary.json", "trajectory.jsonl"))
+    except OSError:
+        return False
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _vector(value: Any, n: int = 3) -> bool:
+    return isinstance(value, list) and len(value) == n and all(_number(x) for x in value)
+
+
+def _shown(value: Any) -> str:
+    text = json.dumps(value) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _read_summary(folder: Path, scenario_ids: frozenset[str] | None) -> dict[str, Any]:
+    where = f"{folder.name}/summary.json"
+    try:
+        summary = from_json((folder / "summary.json").read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise RunFileError(f"{where} is not UTF-8 text") from None
+    except ValueError as exc:
+        raise RunFileError(f"{where} is not JSON ({exc})") from None
+    if not isinstance(summary, dict):
+        raise RunFileError(f"{where} must hold a JSON object (got {type(summary).__name__})")
+    sc = summary.get("scenario")
+    if not isinstance(sc, str) or not _SCENARIO_ID.fullmatch(sc):
+        raise RunFileError(f"{where}: scenario must be a scenario id (got {_shown(sc)})")
+    if scenario_ids is not None and sc not in scenario_ids:
+        raise RunFileError(f"{where}: scenario {sc!r} is not registered on this server")
+    seed = summary.get("seed")
+    if not (isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed <= 2**32 - 1):
+        raise RunFileError(f"{where}: seed must be an integer in [0, 4294967295] (got {_shown(seed)})")
+    return summary
+
+
+def load_run(folder: Path, scenario_ids: frozenset[str] | None = None
+             ) -> tuple[dict[str, Any], list[dict[str, Any]], list[dict[str, Any]]]:
+    """(summary, trajectory records, events) of a run folder, checked so that a replay cannot trip on
+    them: summary.json an object with a (registered) scenario id and a seed; each trajectory record an
+    object with a number time_s, position_ned_m (and nav_position_ned_m if given) three numbers, yaw a
+    number; each event an object with a number time_s. Raises :class:`RunFileError` naming the file,
+    line and field."""
+    summary = _read_summary(folder, scenario_ids)
+    traj: list[dict[str, Any]] = []
+    try:
+        lines = _read_jsonl(folder / "trajectory.jsonl")
+    except UnicodeDecodeError:
+        raise RunFileError(f"{folder.name}/trajectory.jsonl is not UTF-8 text") from None
+    for n, rec in lines:
+        where = f"{folder.name}/trajectory.jsonl line {n}"
+        if not isinstance(rec, dict):
+            raise RunFileError(f"{where}: a record must be a JSON object (got {_shown(rec)})")
+        if not _number(rec.get("time_s")):
+            raise RunFileError(f"{where}: time_s must be a number (got {_shown(rec.get('time_s'))})")
+        if not _vector(rec.get("position_ned_m")):
+            raise RunFileError(f"{where}: position_ned_m must be three numbers (got {_shown(rec.get('position_ned_m'))})")
+        nav = rec.get("nav_position_ned_m", rec["position_ned_m"])
+        if not _vector(nav):
+            raise RunFileError(f"{where}: nav_position_ned_m must be three numbers (got {_shown(nav)})")
+        for key in ("nav_yaw_rad", "yaw_rad"):
+            if key in rec and not _number(rec[key]):
+                raise RunFileError(f"{where}: {key} must be a number (got {_shown(rec[key])})")
+        traj.append(rec | {"nav_position_ned_m": nav})
+    if not traj:
+        raise RunFileError(f"{folder.name}/trajectory.jsonl has no records to replay")
+    events: list[dict[str, Any]] = []
+    try:
+        ev_lines = _read_jsonl(folder / "events.jsonl")
+    except UnicodeDecodeError:
+        raise RunFileError(f"{folder.name}/events.jsonl is not UTF-8 text") from None
+    for n, ev in ev_lines:
+        where = f"{folder.name}/events.jsonl line {n}"
+        if not isinstance(ev, dict):
+            raise RunFileError(f"{where}: an event must be a JSON object (got {_shown(ev)})")
+        if not _number(ev.get("time_s", 0.0)):
+            raise RunFileError(f"{where}: time_s must be a number (got {_shown(ev.get('time_s'))})")
+        events.append(ev)
+    return summary, traj, events
+
+
+def list_runs(runs_dir: Path, limit: int = 50, scenario_ids: frozenset[str] | None = None) -> list[str]:
+    """Finished run folders under ``runs_dir`` (newest first) that can be replayed: real folders with
+    their files (see :func:`_is_run_folder`) whose summary names a (registered) scenario and a seed."""
     if not runs_dir.is_dir():
         return []
-    runs = [p for p in runs_dir.iterdir() if (p / "summary.json").is_file() and (p / "trajectory.jsonl").is_file()]
-    runs.sort(key=lambda p: p.name, reverse=True)
-    return [p.name for p in runs[:limit]]
+    out: list[str] = []
+    for p in sorted(runs_dir.iterdir(), key=lambda p: p.name, reverse=True):
+        if not _is_run_folder(p, runs_dir):
+            continue
+        try:
+            _read_summary(p, scenario_ids)
+        except (OSError, RunFileError):
+            continue
+        out.append(p.name)
+        if len(out) >= limit:
+            break
+    return out
 
 
 def _validation_message(exc: ValidationError, text: str) -> str:
+    """What was wrong with a frame, in one line. Never raises: a frame too deep or a number too long for
+    a JSON parser is "not JSON" (pydantic's parser says so, and its verdict is reused)."""
+    bad_json = next((e for e in exc.errors() if e.get("type") == "json_invalid"), None)
+    if bad_json is not None:
+        reason = str((bad_json.get("ctx") or {}).get("error", "")).strip()
+        return ("not JSON" + (f" ({reason[:80]})" if reason else "")
+                + ": send one JSON object such as {\"type\": \"start\", \"command\": \"...\"}")
     try:
-        obj = json.loads(text)
-    except json.JSONDecodeError:
+        obj = from_json(text)
+    except ValueError:  # (pydantic parsed it, so this does not happen; but never raise from here)
         return "not JSON: send one JSON object such as {\"type\": \"start\", \"command\": \"...\"}"
     if not isinstance(obj, dict) or "type" not in obj:
         return "a message is a JSON object with a \"type\" (start, answer, confirm, cancel, stop, speed, replay, ping)"
@@ -481,4 +629,4 @@ def _validation_message(exc: ValidationError, text: str) -> str:
     for e in errs[:3]:
         loc = ".".join(str(x) for x in e.get("loc", ())[1:]) or str(obj.get("type"))
         parts.append(f"{loc}: {e.get('msg')}")
-    return f"bad {obj.get('type')!r} message: " + "; ".join(parts)
+    return f"bad {_shown(obj.get('type'))} message: " + "; ".join(parts)
