@@ -72,9 +72,11 @@ class Landmark:
     position_ned_m: FloatArray
     description: str = ""
     radius_m: float = 0.0
+    height_m: float = 0.0
 
     def __post_init__(self) -> None:
         _check_id(f"objects[{self.id!r}].id", self.id)
+        check_range(f"objects[{self.id!r}].height_m", float(self.height_m), 0.0, 10_000.0, "m")
         check_range(f"objects[{self.id!r}].radius_m", float(self.radius_m), 0.0, 10_000.0, "m")
         object.__setattr__(self, "position_ned_m", _vec3(f"objects[{self.id!r}].position_m", self.position_ned_m))
 
@@ -116,6 +118,8 @@ class SceneSummary:
     regions: tuple[Region, ...] = ()
     envelope: VehicleEnvelope = field(default_factory=VehicleEnvelope)
     scenario_id: str | None = None
+    #: How far the camera sees in this water (m), from the site's declared water type; None: unknown.
+    visibility_m: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "position_ned_m", _vec3("vehicle.position_m", self.position_ned_m))
@@ -219,6 +223,7 @@ def scene_from_dict(data: Any, envelope: VehicleEnvelope | None = None) -> Scene
                     position_ned_m=obj["position_m"],
                     description=str(obj.get("description", "")),
                     radius_m=float(obj.get("radius_m", 0.0)),
+                    height_m=float(obj.get("height_m", 0.0)),
                 )
             )
         regions = []
@@ -285,6 +290,7 @@ def scene_to_dict(scene: SceneSummary) -> dict[str, Any]:
         "objects": [
             {"id": lm.id, "kind": lm.kind, "position_m": v(lm.position_ned_m), "description": lm.description}
             | ({"radius_m": round(float(lm.radius_m), 3)} if lm.radius_m > 0.0 else {})
+            | ({"height_m": round(float(lm.height_m), 3)} if lm.height_m > 0.0 else {})
             for lm in scene.landmarks
         ],
         "regions": [
@@ -322,7 +328,8 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
     landmarks = tuple(
         Landmark(id=str(lm.id), kind=str(lm.kind), position_ned_m=lm.position_ned_m,
                  description=str(getattr(lm, "description", "") or ""),
-                 radius_m=0.5 * float(np.hypot(*np.asarray(getattr(lm, "size_m", (0.0, 0.0, 0.0)), float)[:2])))
+                 radius_m=0.5 * float(np.hypot(*np.asarray(getattr(lm, "size_m", (0.0, 0.0, 0.0)), float)[:2])),
+                 height_m=float(np.asarray(getattr(lm, "size_m", (0.0, 0.0, 0.0)), float)[2]))
         for lm in getattr(world, "landmarks", ())
     )
     regions: tuple[Region, ...] = ()
@@ -338,7 +345,17 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
         regions=regions,
         envelope=envelope_from_vehicle_params(vehicle_params),
         scenario_id=getattr(world, "scenario_id", None),
+        visibility_m=_visibility(getattr(world, "water_type", None)),
     )
+
+
+def _visibility(water_type: str | None) -> float | None:
+    """The camera's visibility range in the declared water type (None when unknown)."""
+    if not water_type:
+        return None
+    from oceanchat.sensors.optics import visibility_range_m
+
+    return float(visibility_range_m(str(water_type)))
 
 
 def scene_from_scenario(scenario_id: str, preset: str = "ecomapper") -> SceneSummary:

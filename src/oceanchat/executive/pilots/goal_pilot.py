@@ -136,6 +136,74 @@ class _Photo(_Skill):
         return self.hold(ctx)
 
 
+class _PhotoPass(_Skill):
+    """Photograph a landmark from within the camera's visibility range: approach a run-in point, then
+    fly over the object's centre a few metres above its top (the depth autopilot brings the vehicle
+    down on the run-in) and take the photo, the camera pointed at the centre, where the vehicle
+    believes it passes closest. With no visibility figure, or already close enough, it shoots at once."""
+
+    def __init__(self, owner: GoalPilot, index: int, landmark: Any, visibility_m: float | None,
+                 legs: Sequence[Any]) -> None:
+        super().__init__()
+        self.owner, self.index, self.lm, self.vis = owner, index, landmark, visibility_m
+        self.centre = np.asarray(landmark.position_ned_m, float)
+        top = float(self.centre[2]) - 0.5 * float(landmark.height_m)
+        above = 4.0 if visibility_m is None else min(4.0, 0.5 * visibility_m)
+        self.photo_depth_m = max(1.0, top - above)
+        self.run_in_m = float(landmark.radius_m) + 60.0
+        self.approach = _Navigate(owner, lambda c: standoff_point(self.centre, c.position_ne_m, self.run_in_m),
+                                  owner.cfg.arrive_m, legs)
+        self.photo: _Photo | None = None
+        self.phase = "start"
+        self.best_h = math.inf
+
+    def _surface_distance(self, ctx: MissionContext) -> float:
+        p = ctx.nav.position_ned_m
+        h = max(float(np.hypot(*(p[:2] - self.centre[:2]))) - float(self.lm.radius_m), 0.0)
+        top = float(self.centre[2]) - 0.5 * float(self.lm.height_m)
+        dz = max(top - float(p[2]), float(p[2]) - (float(self.centre[2]) + 0.5 * float(self.lm.height_m)), 0.0)
+        return float(math.hypot(h, dz))
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if self.phase == "start":
+            close = self.vis is None or self._surface_distance(ctx) <= 0.6 * self.vis
+            far = float(np.hypot(*(ctx.position_ne_m - self.centre[:2]))) > self.run_in_m + 10.0
+            self.phase = "shoot" if close else ("approach" if far else "run")
+        if self.phase == "approach":
+            sp = self.approach.step(ctx)
+            if self.approach.status == "active":
+                return sp
+            if self.approach.status == "failed":
+                self.end("failed", f"could not reach the run-in point: {self.approach.reason}")
+                return None
+            self.phase = "run"
+        if self.phase == "run":
+            if not self.owner.clearance_ok(ctx):
+                self.end("failed", ctx.reason)
+                return None
+            h = float(np.hypot(*(ctx.position_ne_m - self.centre[:2])))
+            if h <= 3.0 or h > self.best_h + 1.0:
+                self.phase = "shoot"
+            else:
+                self.best_h = min(self.best_h, h)
+                course = _bearing(ctx.position_ne_m, self.centre)
+                speed = min(1.0, ctx.speed_m_s)
+                ctx.task = f"take_photo({self.lm.id}): run in over it"
+                return AutopilotSetpoint(heading_rad=ctx.heading_for_course(course, speed),
+                                         depth_m=self.photo_depth_m, speed_m_s=speed)
+        if self.photo is None:
+            self.photo = _Photo(self.index, self.lm.id, self.centre)
+            self.evidence["believed_surface_distance_m"] = round(self._surface_distance(ctx), 2)
+        sp = self.photo.step(ctx)
+        if self.photo.status != "active":
+            self.evidence.update(self.photo.evidence)
+            self.end(self.photo.status, self.photo.reason)
+            return None
+        return AutopilotSetpoint(heading_rad=sp.heading_rad if sp is not None else ctx.nav.yaw_rad,
+                                 depth_m=self.photo_depth_m if self.phase != "shoot" or self.vis else
+                                 ctx.operating_depth_m, speed_m_s=min(1.0, ctx.speed_m_s))
+
+
 class _Track(_Skill):
     """Fly a fixed path (an orbit, a lawnmower) with LOS tracking, the safety clearance and a look-out
     for mapped obstacles on the path ahead."""
@@ -495,12 +563,9 @@ class GoalPilot:
                              self.cfg.arrive_m, legs)
         if a == "take_photo":
             lm = self.scene.landmark(t.landmark_id) if t.landmark_id else None
-            photo = _Photo(i, t.landmark_id, None if lm is None else lm.position_ned_m)
-            if lm is not None and any(x.name == "move_forward" for x in legs):
-                d = float(lm.radius_m) + STANDOFF_M
-                return _Sequence([_Navigate(self, lambda c: standoff_point(lm.position_ned_m, c.position_ne_m, d),
-                                            self.cfg.arrive_m, legs), photo])
-            return photo
+            if lm is None:
+                return _Photo(i, None, None)
+            return _PhotoPass(self, i, lm, getattr(self.scene, "visibility_m", None), legs)
         if a in ("inspect_object", "circle"):
             lm = self.scene.landmark(t.landmark_id)
             arcs = [x for x in acts if x.name == "orbit_arc"]
