@@ -12,9 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from oceanchat.core.errors import ParameterRangeError
-from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.executive.navigation import DeadReckoning
 from oceanchat.executive.pipelines import LMPilot, LTMPilot
+from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.motion import AStarConfig, AStarPlanner, PrimitiveSet, UnicycleModel
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.occupancy import GridSpec, OccupancyGrid

@@ -15,11 +15,11 @@ import math
 import numpy as np
 import pytest
 
-from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.executive.context import MissionContext, SafetyEnvelope
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import DeadReckoning
 from oceanchat.executive.pipelines import LTMPilot
+from oceanchat.harness import MissionConfig, run_mission
 from oceanchat.motion import UnicycleModel
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper

@@ -48,8 +48,9 @@ def verify_tasks(world: Any, goal: Any, records: list[dict[str, Any]], photos: l
     for p in photos:
         by_task.setdefault(int(p.task_index), []).append(p)
     for i, task in enumerate(goal.tasks):
-        rec = records[i] if i < len(records) else {"status": "skipped", "reason": "never started", "evidence": {}}
-        entry = {"action": task.action, "target": rec.get("target"), "status": rec.get("status", "skipped"),
+        rec: dict[str, Any] = records[i] if i < len(records) else {"status": "skipped", "reason": "never started",
+                                                                   "evidence": {}}
+        entry: dict[str, Any] = {"action": task.action, "target": rec.get("target"), "status": rec.get("status", "skipped"),
                  "reason": rec.get("reason"), "evidence": dict(rec.get("evidence") or {}), "verified": False}
         if entry["status"] == "done":
             ok, why, ev = _verify_one(world, task, rec, by_task.get(i, []), true_ned_m, times_s, run_dir,

@@ -106,7 +106,9 @@ def compose_open_loop(goal: Any, scene: Any, depth_m: float, min_turn_radius_m: 
             v = np.array([-u[1], u[0]])
             first = c - 0.5 * float(t.length_m) * u - 0.5 * float(t.width_m) * v
             out += me.goto(first, i)
-            out.append(me.turn(float(wrap_to_pi(yaw - me.h)), i)) if abs(wrap_to_pi(yaw - me.h)) > 1e-3 else None
+            align = float(wrap_to_pi(yaw - me.h))
+            if abs(align) > 1e-3:
+                out.append(me.turn(align, i))
             spacing = float(t.width_m) / (lanes - 1)
             for k in range(lanes):
                 out.append(me.forward(float(t.length_m), i))
