@@ -524,15 +524,17 @@ class Mission:
             return [a.label for a in actions]
         return ["reach the goal"] if self.running else []
 
-    def task_key(self) -> tuple[str, int, int]:
+    def task_key(self) -> tuple[str, int, int, int]:
         """Changes whenever :meth:`task_view` would (cheap: for deciding when to send it)."""
         if self.ctx is None:
-            return ("", 0, 0)
+            return ("", 0, 0, 0)
         p = self.pilot
         q: Any = getattr(p, "queue", None)
         if q is None:
             q = getattr(p, "actions", ())
-        return (self.ctx.task, len(self.task_history), len(q))
+        progress = sum(("pending", "active").index(r.status) + 1 if r.status in ("pending", "active") else 3
+                       for r in self.ctx.tasks)
+        return (self.ctx.task, len(self.task_history), len(q), progress)
 
     def task_view(self, before: int = 4, after: int = 12) -> dict[str, Any]:
         """The task list around the active task: ``items`` [{label, status}], ``done_count``,
@@ -550,7 +552,9 @@ class Mission:
         items.append({"label": task_label(self.ctx.task, current), "status": "done" if finished else "active"})
         items += [{"label": t, "status": "pending"} for t in pending[:after]]
         return {"items": items, "done_count": len(self.task_history) + (1 if finished else 0),
-                "pending_count": len(pending)}
+                "pending_count": len(pending),
+                "goal_tasks": [{"label": f"{r.action}" + (f" {r.target}" if r.target else ""), "status": r.status}
+                               for r in self.ctx.tasks]}
 
     def _leg_offsets(self) -> tuple[list[int], int, int]:
         """Leg numbering across task-level replans: each new HTN plan starts again at ``p0`` where the
