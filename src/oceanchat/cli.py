@@ -27,41 +27,78 @@ EXIT_INTERRUPTED = 130  # Ctrl-C
 STOPPED_BY_OPERATOR = "stopped by the operator"
 PILOT_BACKENDS = ("offline", "openai")  # `replay` needs a recorded file, which pilot does not take
 
+def _root() -> None:
+    """(A callback keeps `oceanchat` a group of commands even when only one is registered: typer runs a
+    lone command as the app itself, which would read `oceanchat pilot ...` as pilot's argument.)"""
+
+
 app = typer.Typer(
     name="oceanchat",
     help="Pilot an autonomous underwater vehicle in natural language, in a simulated ocean.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    callback=_root,
 )
 
 
-def _register() -> None:
-    """Attach each layer's commands (imported lazily so `--help` stays fast)."""
+COMMAND_MODULES = (
+    "oceanchat.world.commands",
+    "oceanchat.vehicle.commands",
+    "oceanchat.sim.commands",
+    "oceanchat.tasks.commands",
+    "oceanchat.language.commands",
+    "oceanchat.bench.commands",
+    "oceanchat.web.commands",
+)
+# which module holds a top-level command, so that `oceanchat pilot ...` does not import every layer
+# (a second or two); a name missing here, or a stale entry, falls back to registering them all
+_COMMAND_HOME = {
+    "scenarios": "oceanchat.world.commands", "scenario": "oceanchat.world.commands",
+    "vehicle": "oceanchat.vehicle.commands", "simulate": "oceanchat.sim.commands",
+    "plot": "oceanchat.sim.commands", "tasks": "oceanchat.tasks.commands",
+    "interpret": "oceanchat.language.commands", "eval": "oceanchat.language.commands",
+    "bench": "oceanchat.bench.commands", "serve": "oceanchat.web.commands",
+}
+
+
+def _register(argv: list[str] | None = None) -> None:
+    """Attach the commands: ``pilot`` (here) and each layer's, imported lazily so that `--help` and a
+    single command stay fast (only the layer of the command named in ``argv`` is imported)."""
+    app.command("pilot")(pilot)
+    args = sys.argv[1:] if argv is None else argv
+    name = args[0] if args and not args[0].startswith("-") else None
+    if name == "pilot":
+        return
+    home = _COMMAND_HOME.get(name or "")
+    if home is not None:
+        _register_module(home)
+        if name in _registered_names():
+            return
+    for module_name in COMMAND_MODULES:
+        _register_module(module_name)
+
+
+def _register_module(module_name: str) -> None:
     import importlib
 
-    app.command("pilot")(pilot)
-    for module_name in (
-        "oceanchat.world.commands",
-        "oceanchat.vehicle.commands",
-        "oceanchat.sim.commands",
-        "oceanchat.tasks.commands",
-        "oceanchat.language.commands",
-        "oceanchat.bench.commands",
-        "oceanchat.web.commands",
-    ):
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError as exc:
-            if exc.name == module_name:
-                continue  # that layer has no commands yet
-            raise
-        module.register(app)
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        if exc.name == module_name:
+            return  # that layer has no commands yet
+        raise
+    module.register(app)
+
+
+def _registered_names() -> set[str]:
+    names = {c.name for c in app.registered_commands} | {g.name for g in app.registered_groups}
+    return {n for n in names if n}
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the `oceanchat` script: the command's exit code (see the module docstring)."""
-    _register()
+    _register(argv)
     try:
         rv = app(args=argv, standalone_mode=False)  # returns the exit code of typer.Exit / Ctrl-C
     except OceanChatError as exc:
