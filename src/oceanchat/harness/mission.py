@@ -28,12 +28,12 @@ from oceanchat.core.frames import FloatArray
 from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import DeadReckoning
+from oceanchat.executive.pilots import REGISTRY, build_pilot
 from oceanchat.executive.pilots.goal_pilot import GoalPilot, target_of
 from oceanchat.executive.pilots.open_loop import compose_open_loop
 from oceanchat.executive.pipelines import (
     PIPELINES,
     ExecutiveConfig,
-    SequencePilot,
 )
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper
@@ -371,14 +371,18 @@ class Mission:
         mapper.update(obs, nav.pose())
 
         self.guarded = cfg.pipeline != "llm"
-        if cfg.pipeline == "llm":
+        if not REGISTRY[cfg.pipeline].closed_loop:
+            ctx.tasks = [TaskRecord(i, t.action, target_of(t)) for i, t in enumerate(goal.tasks)]
+
+        def open_loop() -> list[Any]:
             t1 = time.perf_counter()
             actions = compose_open_loop(goal, scene, depth_m, model.min_turn_radius_m)
+            assert ctx is not None
             ctx.planning_time_s += time.perf_counter() - t1
-            ctx.tasks = [TaskRecord(i, t.action, target_of(t)) for i, t in enumerate(goal.tasks)]
-            pilot: Any = SequencePilot(actions, guarded=False, name=cfg.pipeline)
-        else:
-            pilot = GoalPilot(cfg.pipeline, model, cfg.executive, goal, scene, steps)
+            return actions
+
+        pilot = build_pilot(cfg.pipeline, model=model, cfg=cfg.executive, goal=goal, scene=scene, steps=steps,
+                            open_loop=open_loop)
         pilot.start(ctx)
         self.ctx, self.pilot, self.target_ne_m = ctx, pilot, target
         self.photo_records: list[Any] = []
