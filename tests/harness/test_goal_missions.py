@@ -1,0 +1,376 @@
+"""Issue 10: every goal is flown task by task, and the summary's outcome is honest.
+
+Two halves:
+
+* real missions on ``reef-survey-v0`` (``@pytest.mark.slow``, 10-40 s each): one module-scoped result per
+  command, shared by several asserts;
+* the evaluator's refusals, without flying (fast): :func:`oceanchat.harness.verify.verify_tasks` on
+  constructed task records and true trajectories over the real world, each with a positive control so
+  that the checks can fail both ways.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import pytest
+
+from oceanchat.harness.mission import MissionConfig, run_mission
+from oceanchat.harness.verify import verify_tasks
+from oceanchat.language.goal import ChangeDepth, Circle, ReturnHome, Surface, TakePhoto
+from oceanchat.language.goal import SurveyArea as SurveyTask
+from oceanchat.sensors.swath import SurveySwath
+from oceanchat.world import build_world, get_scenario
+
+SCENARIO = "reef-survey-v0"
+
+# --------------------------------------------------------------------------------------------- missions
+
+_RUNS: dict[tuple[str, int, str], Any] = {}
+
+
+def _mission(tmp_path_factory: pytest.TempPathFactory, command: str, seed: int = 0, pipeline: str = "ltm") -> Any:
+    key = (command, seed, pipeline)
+    if key not in _RUNS:
+        run_dir = tmp_path_factory.mktemp("mission")
+        _RUNS[key] = run_mission(MissionConfig(scenario=SCENARIO, seed=seed, pipeline=pipeline, command=command,
+                                               run_dir=run_dir))
+    return _RUNS[key]
+
+
+def _tasks(result: Any) -> list[dict[str, Any]]:
+    return result.summary["tasks"]
+
+
+def _honest(result: Any) -> None:
+    """``success`` is claimed exactly when every task is done and verified; ``failed_task`` points at
+    the first that is not."""
+    s = result.summary
+    tasks = s["tasks"]
+    assert tasks, s
+    every = all(t["status"] == "done" and t["verified"] for t in tasks)
+    assert s["success"] == every, s
+    assert (s["outcome"] == "success") == s["success"], s
+    first_bad = next((k for k, t in enumerate(tasks) if not (t["status"] == "done" and t["verified"])), None)
+    assert s["failed_task"] == first_bad, s
+    for t in tasks:
+        assert t["status"] in ("done", "failed", "skipped"), t
+        assert isinstance(t["verified"], bool), t
+        if t["status"] != "done":
+            assert t["verified"] is False, t
+
+
+def _by_action(result: Any, action: str) -> dict[str, Any]:
+    hits = [t for t in _tasks(result) if t["action"] == action]
+    assert hits, [t["action"] for t in _tasks(result)]
+    return hits[0]
+
+
+@pytest.fixture(scope="module")
+def wreck_and_home(tmp_path_factory):
+    return _mission(tmp_path_factory, "photograph the shipwreck then come home", seed=1)
+
+
+@pytest.fixture(scope="module")
+def glider_sequence(tmp_path_factory):
+    return _mission(tmp_path_factory, "go to the glider, take a photo of it, then return home", seed=2)
+
+
+@pytest.fixture(scope="module")
+def circle_glider(tmp_path_factory):
+    return _mission(tmp_path_factory, "circle the glider twice")
+
+
+@pytest.fixture(scope="module")
+def survey_north(tmp_path_factory):
+    return _mission(tmp_path_factory, "survey the northern coral reef")
+
+
+@pytest.fixture(scope="module")
+def dive_surface(tmp_path_factory):
+    return _mission(tmp_path_factory, "dive to 20 m then surface")
+
+
+@pytest.fixture(scope="module")
+def turn_move(tmp_path_factory):
+    return _mission(tmp_path_factory, "turn right 90 degrees and move forward 30 metres")
+
+
+@pytest.fixture(scope="module")
+def wreck_and_home_llm(tmp_path_factory):
+    return _mission(tmp_path_factory, "photograph the shipwreck then come home", seed=1, pipeline="llm")
+
+
+@pytest.mark.slow
+def test_photograph_the_wreck_then_come_home_succeeds(wreck_and_home):
+    s = wreck_and_home.summary
+    tasks = _tasks(wreck_and_home)
+    assert [t["action"] for t in tasks] == ["go_to_landmark", "take_photo", "return_home"], tasks
+    assert all(t["status"] == "done" and t["verified"] for t in tasks), tasks
+    assert s["success"] is True and s["outcome"] == "success" and s["failed_task"] is None, s
+    assert s["final_distance_to_start_m"] < 25.0, s
+
+
+@pytest.mark.slow
+def test_the_wrecks_photo_is_a_png_in_the_run_folder(wreck_and_home):
+    s = wreck_and_home.summary
+    run_dir = Path(wreck_and_home.run_dir)
+    assert s["photos"], s
+    for name in s["photos"]:
+        p = run_dir / name
+        assert p.is_file() and p.suffix == ".png", p
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    photo = _by_action(wreck_and_home, "take_photo")
+    assert photo["evidence"]["photo"] in s["photos"], photo
+    assert (run_dir / photo["evidence"]["photo"]).is_file()
+
+
+@pytest.mark.slow
+def test_wreck_and_home_is_honest(wreck_and_home):
+    _honest(wreck_and_home)
+
+
+@pytest.mark.slow
+def test_a_sequence_of_three_tasks_reports_each(glider_sequence):
+    tasks = _tasks(glider_sequence)
+    assert len(tasks) == 3, tasks
+    assert [t["action"] for t in tasks] == ["go_to_landmark", "take_photo", "return_home"], tasks
+    for t in tasks:
+        assert t["status"] in ("done", "failed", "skipped"), t
+        assert isinstance(t["verified"], bool), t
+        assert "verification" in t and "evidence" in t, t
+    _honest(glider_sequence)
+
+
+@pytest.mark.slow
+def test_circle_the_glider_twice(circle_glider):
+    t = _by_action(circle_glider, "circle")
+    assert t["status"] == "done" and t["verified"] is True, t
+    assert t["evidence"]["true_swept_deg"] >= 690.0, t
+    _honest(circle_glider)
+
+
+@pytest.mark.slow
+def test_survey_the_northern_reef(survey_north):
+    t = _by_action(survey_north, "survey_area")
+    assert t["status"] == "done" and t["verified"] is True, t
+    assert t["evidence"]["coverage"] >= 0.9, t
+    _honest(survey_north)
+
+
+@pytest.mark.slow
+def test_dive_to_20_m_then_surface(dive_surface):
+    dive = _by_action(dive_surface, "change_depth")
+    up = _by_action(dive_surface, "surface")
+    assert dive["status"] == "done" and dive["verified"] is True, dive
+    assert abs(dive["evidence"]["true_depth_m"] - 20.0) <= 1.0, dive
+    assert up["status"] == "done" and up["verified"] is True, up
+    assert "fix_ne_m" in up["evidence"], up
+    assert up["evidence"]["true_depth_m"] <= 0.5, up
+    _honest(dive_surface)
+
+
+@pytest.mark.slow
+def test_turn_right_and_move_forward(turn_move):
+    turn = _by_action(turn_move, "turn_right")
+    fwd = _by_action(turn_move, "move_forward")
+    assert turn["status"] == "done" and turn["verified"] is True, turn
+    assert fwd["status"] == "done" and fwd["verified"] is True, fwd
+    _honest(turn_move)
+
+
+@pytest.mark.slow
+def test_llm_pipeline_never_claims_more_than_verified(wreck_and_home_llm):
+    s = wreck_and_home_llm.summary
+    tasks = s["tasks"]
+    assert s["success"] == all(t["status"] == "done" and t["verified"] for t in tasks), s
+    _honest(wreck_and_home_llm)
+
+
+# ------------------------------------------------------------------------- verification without flying
+
+
+@pytest.fixture(scope="module")
+def world():
+    return build_world(get_scenario(SCENARIO), seed=0)
+
+
+def _done(t_end: float, **evidence: Any) -> dict[str, Any]:
+    return {"status": "done", "reason": None, "started_s": 0.0, "ended_s": t_end, "evidence": evidence}
+
+
+def _verify(world, task, track_ned_m, evidence=None, photos=(), record=None, run_dir=None) -> dict[str, Any]:
+    track = np.asarray(track_ned_m, dtype=float)
+    times = np.arange(len(track), dtype=float)
+    rec = record if record is not None else _done(float(times[-1]), **(evidence or {}))
+    out = verify_tasks(world, SimpleNamespace(tasks=[task]), [rec], list(photos), track, times, run_dir=run_dir)
+    assert len(out) == 1
+    return out[0]
+
+
+def _line(a_ne, b_ne, depth_m: float, n: int = 200) -> np.ndarray:
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    ne = (1.0 - s) * np.asarray(a_ne, float) + s * np.asarray(b_ne, float)
+    return np.column_stack([ne, np.full(n, depth_m)])
+
+
+def test_return_home_200_m_from_the_start_is_refused(world):
+    start = np.asarray(world.start_position_ned_m, float)
+    away = start[:2] + np.array([200.0, 0.0])
+    v = _verify(world, ReturnHome(), _line(away + np.array([50.0, 0.0]), away, 10.0))
+    assert v["status"] == "done" and v["verified"] is False, v
+    assert v["evidence"]["distance_m"] == pytest.approx(200.0, abs=0.5)
+
+
+def test_return_home_at_the_start_is_verified(world):
+    start = np.asarray(world.start_position_ned_m, float)
+    v = _verify(world, ReturnHome(), _line(start[:2] + np.array([200.0, 0.0]), start[:2] + np.array([3.0, 0.0]), 10.0))
+    assert v["verified"] is True, v
+
+
+def test_a_task_not_done_is_never_verified(world):
+    start = np.asarray(world.start_position_ned_m, float)
+    rec = {"status": "failed", "reason": "gave up", "evidence": {}}
+    v = _verify(world, ReturnHome(), _line(start[:2], start[:2], 10.0), record=rec)
+    assert v["status"] == "failed" and v["verified"] is False, v
+
+
+def _arc(world, landmark_id: str, radius_m: float, sweep_deg: float, depth_m: float = 10.0, n: int = 400):
+    c = np.asarray(world.landmark(landmark_id).position_ned_m, float)
+    th = np.radians(np.linspace(0.0, sweep_deg, n))
+    return np.column_stack([c[0] + radius_m * np.cos(th), c[1] + radius_m * np.sin(th), np.full(n, depth_m)])
+
+
+def test_a_circle_of_only_180_deg_is_refused(world):
+    v = _verify(world, Circle(landmark_id="glider", turns=1), _arc(world, "glider", 15.0, 180.0))
+    assert v["verified"] is False, v
+    assert v["evidence"]["true_swept_deg"] == pytest.approx(180.0, abs=1.0)
+
+
+def test_a_full_circle_is_verified_and_two_turns_need_two(world):
+    one = _verify(world, Circle(landmark_id="glider", turns=1), _arc(world, "glider", 15.0, 360.0))
+    assert one["verified"] is True, one
+    two = _verify(world, Circle(landmark_id="glider", turns=2), _arc(world, "glider", 15.0, 360.0))
+    assert two["verified"] is False, two
+    two_ok = _verify(world, Circle(landmark_id="glider", turns=2), _arc(world, "glider", 15.0, 720.0, n=800))
+    assert two_ok["verified"] is True and two_ok["evidence"]["true_swept_deg"] >= 690.0, two_ok
+
+
+SURVEY_CENTRE_NE = (0.0, 0.0)
+SURVEY_SIDE_M = 60.0
+SURVEY_ALTITUDE_M = 8.0
+
+
+def _lawnmower(world, n_tracks_flown: int | None = None) -> np.ndarray:
+    """A north-south lawnmower over the survey square at a constant true altitude; only the first
+    ``n_tracks_flown`` tracks (west first) when given."""
+    swath = float(SurveySwath().width_m(SURVEY_ALTITUDE_M))
+    assert swath > 1.0
+    spacing = 0.7 * swath
+    half = 0.5 * SURVEY_SIDE_M
+    easts = np.arange(-half + 0.5 * spacing, half + 0.5 * spacing, spacing)
+    easts = np.append(easts[easts < half], half - 0.25 * spacing)
+    if n_tracks_flown is not None:
+        easts = easts[:n_tracks_flown]
+    pts = []
+    for k, e in enumerate(easts):
+        ns = np.linspace(-half - 2.0, half + 2.0, 120)
+        if k % 2:
+            ns = ns[::-1]
+        pts.append(np.column_stack([SURVEY_CENTRE_NE[0] + ns, np.full_like(ns, SURVEY_CENTRE_NE[1] + e)]))
+    ne = np.vstack(pts)
+    z = world.bathymetry.seabed_depth_at(ne[:, 0], ne[:, 1], outside="nan") - SURVEY_ALTITUDE_M
+    assert np.isfinite(z).all()
+    return np.column_stack([ne, z])
+
+
+def _survey_evidence() -> dict[str, Any]:
+    return {"area": {"centre_ne_m": list(SURVEY_CENTRE_NE), "width_m": SURVEY_SIDE_M, "length_m": SURVEY_SIDE_M,
+                     "yaw_rad": 0.0}}
+
+
+def test_a_survey_over_half_the_area_is_refused(world):
+    full = _lawnmower(world)
+    n_tracks = len(np.unique(np.round(full[:, 1], 6)))
+    half = _lawnmower(world, n_tracks // 2)
+    v = _verify(world, SurveyTask(width_m=SURVEY_SIDE_M, length_m=SURVEY_SIDE_M), half, evidence=_survey_evidence())
+    assert v["verified"] is False, v
+    assert 0.3 < v["evidence"]["coverage"] < 0.75, v
+
+
+def test_a_full_survey_is_verified(world):
+    v = _verify(world, SurveyTask(width_m=SURVEY_SIDE_M, length_m=SURVEY_SIDE_M), _lawnmower(world),
+                evidence=_survey_evidence())
+    assert v["verified"] is True and v["evidence"]["coverage"] >= 0.9, v
+
+
+def test_a_survey_without_a_recorded_area_is_refused(world):
+    v = _verify(world, SurveyTask(), _lawnmower(world))
+    assert v["verified"] is False, v
+
+
+def test_a_depth_change_5_m_off_is_refused(world):
+    start = np.asarray(world.start_position_ned_m, float)[:2]
+    v = _verify(world, ChangeDepth(depth_m=20.0), _line(start, start + np.array([30.0, 0.0]), 25.0, n=60))
+    assert v["verified"] is False, v
+    assert v["evidence"]["true_depth_m"] == pytest.approx(25.0)
+
+
+def test_a_depth_change_held_is_verified(world):
+    start = np.asarray(world.start_position_ned_m, float)[:2]
+    track = _line(start, start + np.array([30.0, 0.0]), 20.0, n=60)
+    track[:, 2] += 0.3 * np.sin(np.arange(len(track)))  # within the +-1 m band
+    v = _verify(world, ChangeDepth(depth_m=20.0), track)
+    assert v["verified"] is True, v
+
+
+def test_surfacing_at_3_m_is_refused_even_with_a_fix(world):
+    start = np.asarray(world.start_position_ned_m, float)[:2]
+    track = _line(start, start + np.array([10.0, 0.0]), 3.0, n=30)
+    v = _verify(world, Surface(), track, evidence={"fix_ne_m": [float(start[0]) + 10.0, float(start[1])]})
+    assert v["verified"] is False, v
+    assert v["evidence"]["true_depth_m"] == pytest.approx(3.0)
+
+
+def test_surfacing_needs_the_surface_and_a_fix(world):
+    start = np.asarray(world.start_position_ned_m, float)[:2]
+    track = _line(start, start + np.array([10.0, 0.0]), 0.2, n=30)
+    with_fix = _verify(world, Surface(), track, evidence={"fix_ne_m": [float(start[0]) + 10.0, float(start[1])]})
+    assert with_fix["verified"] is True, with_fix
+    without = _verify(world, Surface(), track)
+    assert without["verified"] is False, without
+
+
+def test_a_photo_facing_away_from_the_wreck_is_refused(reef):
+    reef.face("wreck", 6.0, math.radians(125.0))
+    away, _ = reef.photo("wreck", pan_rad=math.pi)
+    pos = np.asarray(reef.sim.vehicle.eta[:3], float)
+    v = _verify(reef.sim.world, TakePhoto(landmark_id="wreck"), np.vstack([pos, pos]), photos=[away])
+    assert v["verified"] is False, v
+
+
+def test_a_photo_facing_the_wreck_is_verified(reef):
+    reef.face("wreck", 6.0, math.radians(125.0))
+    ahead, _ = reef.photo("wreck", pan_rad=0.0)
+    pos = np.asarray(reef.sim.vehicle.eta[:3], float)
+    v = _verify(reef.sim.world, TakePhoto(landmark_id="wreck"), np.vstack([pos, pos]), photos=[ahead])
+    assert v["verified"] is True, v
+
+
+def test_a_photo_task_without_a_photo_is_refused(world):
+    start = np.asarray(world.start_position_ned_m, float)
+    v = _verify(world, TakePhoto(landmark_id="wreck"), np.vstack([start, start]))
+    assert v["verified"] is False, v
+
+
+def test_a_photo_whose_file_is_missing_is_refused(reef, tmp_path):
+    reef.face("wreck", 6.0, math.radians(125.0))
+    ahead, _ = reef.photo("wreck", pan_rad=0.0)  # no run folder: no file written
+    pos = np.asarray(reef.sim.vehicle.eta[:3], float)
+    v = _verify(reef.sim.world, TakePhoto(landmark_id="wreck"), np.vstack([pos, pos]), photos=[ahead],
+                run_dir=tmp_path)
+    assert v["verified"] is False, v
