@@ -182,12 +182,20 @@ class _PhotoPass(_Skill):
                 self.end("failed", ctx.reason)
                 return None
             h = float(np.hypot(*(ctx.position_ne_m - self.centre[:2])))
-            if h <= 3.0 or h > self.best_h + 1.0:
+            passing = self.best_h < float(self.lm.radius_m) + 0.5 * (self.vis or 8.0)
+            if h <= 3.0 or (passing and h > self.best_h + 1.0):
                 self.phase = "shoot"
             else:
-                self.best_h = min(self.best_h, h)
                 course = _bearing(ctx.position_ne_m, self.centre)
                 speed = min(1.0, ctx.speed_m_s)
+                off_depth = abs(float(ctx.nav.position_ned_m[2]) - self.photo_depth_m) > 1.5
+                if off_depth and h < float(self.lm.radius_m) + 25.0:
+                    # not at the photo depth yet: hold off (circle away) rather than run in at the object
+                    ctx.task = f"take_photo({self.lm.id}): reaching {self.photo_depth_m:.0f} m before the run-in"
+                    self.best_h = math.inf
+                    return AutopilotSetpoint(heading_rad=float(wrap_to_pi(course + math.pi / 2)),
+                                             depth_m=self.photo_depth_m, speed_m_s=speed)
+                self.best_h = min(self.best_h, h)
                 ctx.task = f"take_photo({self.lm.id}): run in over it"
                 return AutopilotSetpoint(heading_rad=ctx.heading_for_course(course, speed),
                                          depth_m=self.photo_depth_m, speed_m_s=speed)
