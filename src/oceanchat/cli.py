@@ -143,8 +143,10 @@ def _click_exceptions() -> tuple[type[Exception], ...]:
 def _usage_error(exc: Exception) -> int:
     """A usage error as one line, with where to read the usage ('no arguments' shows the help)."""
     ctx = getattr(exc, "ctx", None)
-    if type(exc).__name__ == "NoArgsIsHelpError" and ctx is not None:
-        typer.echo(ctx.get_help(), err=True)
+    if type(exc).__name__ == "NoArgsIsHelpError":
+        text = str(exc).strip()  # the help (empty when rich has printed it already)
+        if text:
+            typer.echo(text, err=True)
         return EXIT_BAD_INPUT
     fmt = getattr(exc, "format_message", None)
     message = str(fmt() if callable(fmt) else exc).replace("Value error, ", "")

@@ -183,6 +183,19 @@ def test_a_malformed_run_folder_is_an_error_naming_file_and_field(server: LiveSe
     c.close()
 
 
+@pytest.mark.parametrize("broken", ["summary.json", "trajectory.jsonl", "events.jsonl"])
+def test_a_run_file_that_is_not_utf8_is_named(server: LiveServer, broken: str) -> None:
+    run = _run(server.runs_dir, "20260101T000000Z-latin1", GOOD_SUMMARY, [GOOD_RECORD])
+    (run / broken).write_bytes(b"\xff\xfe{}\n")
+    c = Client(server.ws_url)
+    c.wait_for("hello")
+    c.send({"type": "replay", "run": run.name})
+    assert f"{broken} is not UTF-8 text" in c.wait_for("error", timeout_s=30)["message"]
+    c.send({"type": "ping"})
+    c.wait_for("pong", timeout_s=20)
+    c.close()
+
+
 def test_the_runs_list_holds_only_what_can_be_replayed(server: LiveServer, tmp_path: Path) -> None:
     runs = server.runs_dir
     _run(runs, "20260101T000003Z-good", GOOD_SUMMARY, [GOOD_RECORD])
