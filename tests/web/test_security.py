@@ -137,11 +137,12 @@ def test_deep_or_huge_frames_get_an_error_and_the_session_lives_on(server: LiveS
 
 
 # ------------------------------------------------------------------------ run folders a replay trips on
-def _run(runs: Path, name: str, summary: Any, traj: list[Any], events: list[Any] | None = None) -> Path:
+def _run(runs: Path, name: str, summary: Any, traj: list[Any] | str, events: list[Any] | None = None) -> Path:
     d = runs / name
     d.mkdir(parents=True)
     (d / "summary.json").write_text(json.dumps(summary))
-    (d / "trajectory.jsonl").write_text("".join(json.dumps(r) + "\n" for r in traj))
+    text = traj if isinstance(traj, str) else "".join(json.dumps(r) + "\n" for r in traj)
+    (d / "trajectory.jsonl").write_text(text)
     (d / "events.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events or []))
     return d
 
@@ -164,19 +165,22 @@ GOOD_RECORD = {"time_s": 0.0, "position_ned_m": [0, 0, 10], "nav_position_ned_m"
         (GOOD_SUMMARY, [GOOD_RECORD | {"position_ned_m": [1, 2]}], [], "position_ned_m must be three numbers"),
         (GOOD_SUMMARY, [GOOD_RECORD | {"nav_yaw_rad": "north"}], [], "nav_yaw_rad must be a number"),
         (GOOD_SUMMARY, [[1, 2, 3]], [], "must be a JSON object"),
-        (GOOD_SUMMARY, [], [], "no records"),
+        (GOOD_SUMMARY, '{"time_s": 0.0, "posi', [], "no records"),  # only a torn line
+        (GOOD_SUMMARY, "", [], "no finished run"),  # an empty trajectory is no run
         (GOOD_SUMMARY, [GOOD_RECORD], [{"time_s": "soon", "kind": "x"}], "events.jsonl line 1: time_s"),
     ],
 )
-def test_a_malformed_run_folder_is_an_error_naming_file_and_field(server: LiveServer, summary: Any, traj: list[Any],
-                                                                   events: list[Any], says: str) -> None:
+def test_a_malformed_run_folder_is_an_error_naming_file_and_field(server: LiveServer, summary: Any,
+                                                                   traj: list[Any] | str, events: list[Any],
+                                                                   says: str) -> None:
     run = _run(server.runs_dir, "20260101T000000Z-bad", summary, traj, events)
     c = Client(server.ws_url)
     c.wait_for("hello")
     c.send({"type": "replay", "run": run.name})
     err = c.wait_for("error", timeout_s=30)
     assert says in err["message"] and run.name in err["message"], err
-    assert c.wait_for("mission", timeout_s=30, where=lambda m: m["state"] == "finished")["replay"]
+    if says != "no finished run":  # (refused before any replay started)
+        assert c.wait_for("mission", timeout_s=30, where=lambda m: m["state"] == "finished")["replay"]
     assert not c.of("world")  # nothing was replayed
     c.send({"type": "ping"})
     c.wait_for("pong", timeout_s=20)

@@ -15,7 +15,7 @@ def test_the_worker_hands_its_end_to_the_event_loop(tmp_path: Path) -> None:
     run = runs / "20260101T000000Z-bad"
     run.mkdir(parents=True)
     (run / "summary.json").write_text("[]")  # the replay fails at once, in the worker
-    (run / "trajectory.jsonl").write_text("")
+    (run / "trajectory.jsonl").write_text('{"time_s": 0.0, "position_ned_m": [0, 0, 10]}\n')
 
     async def scenario() -> tuple[str, str, list[dict[str, Any]]]:
         sent: list[dict[str, Any]] = []

@@ -501,13 +501,13 @@ class RunFileError(OceanChatError):
 
 
 def _is_run_folder(folder: Path, runs_dir: Path) -> bool:
-    """A real folder directly inside ``runs_dir`` (no symlink out of it), with regular summary.json and
-    trajectory.jsonl files (not symlinks either)."""
+    """A real folder directly inside ``runs_dir`` (no symlink out of it), with regular, non-empty
+    summary.json and trajectory.jsonl files (not symlinks either)."""
     try:
         if folder.is_symlink() or not folder.is_dir() or folder.resolve().parent != runs_dir.resolve():
             return False
-        return all((folder / f).is_file() and not (folder / f).is_symlink()
-                   for f in ("summary.json", "trajectory.jsonl"))
+        files = [folder / f for f in ("summary.json", "trajectory.jsonl")]
+        return all(f.is_file() and not f.is_symlink() and f.stat().st_size > 0 for f in files)
     except OSError:
         return False
 
