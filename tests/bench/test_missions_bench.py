@@ -146,6 +146,28 @@ def test_specs_are_seed_major_and_keyed_by_mission(tmp_path: Path) -> None:
     assert {s.max_time_s for s in suite_specs(suite, [0], ["ltm"], tmp_path, max_time_s=77.0)} == {77.0}
 
 
+def test_every_run_flies_with_a_run_folder_kept_only_when_asked(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import oceanchat.bench.missions_bench as mb
+
+    seen: list[tuple[Path, bool]] = []
+
+    def fake(spec: Any, run_dir: Any = None) -> dict[str, Any]:
+        Path(run_dir).mkdir(parents=True, exist_ok=True)
+        (Path(run_dir) / "summary.json").write_text("{}")
+        seen.append((Path(run_dir), Path(run_dir).is_dir()))
+        return {"outcome": "success", "success": True}
+
+    monkeypatch.setattr(mb, "executive_mission", fake)
+    suite = select_missions(load_suite(), missions=TINY)
+    temp, kept = suite_specs(suite, [0], ["ltm"], tmp_path)[0], suite_specs(suite, [0], ["ltm"], tmp_path, True)[0]
+    mb.suite_mission(temp)
+    mb.suite_mission(kept)
+    assert seen[0][1] and not seen[0][0].exists()  # a temporary folder during the run, gone after it
+    assert seen[1] == (Path(str(kept.run_dir)), True) and (Path(str(kept.run_dir)) / "summary.json").is_file()
+
+
 # --- the sweep and its report, with a stand-in mission function --------------------------------------
 
 MISSIONS = [
@@ -156,16 +178,17 @@ MISSIONS = [
 
 
 def standin(spec: MissionRunSpec) -> dict[str, Any]:
-    """photo-home: seeds 0, 1 succeed with every task verified; seed 2's photo is not verified (but the
-    run claims success: a dishonest summary), seed 3 fails the photo and skips return_home; seed 4
-    raises. old-style: summaries without ``tasks`` (the executive before issue 10), odd seeds infeasible."""
+    """photo-home: seed 0 succeeds with every task verified; the photos of seeds 1 and 2 are not verified
+    (but the runs claim success: dishonest summaries), seed 3 fails the photo and skips return_home; seed
+    4 raises. old-style: summaries without ``tasks`` (the executive before issue 10), odd seeds infeasible."""
     if spec.mission == "photo-home":
         if spec.seed == 4:
             raise RuntimeError("the harness exploded")
         ok = {"status": "done", "verified": True, "reason": None}
         photo = dict(ok)
-        if spec.seed == 2:
-            photo = {"status": "done", "verified": False, "reason": "target not in view"}
+        if spec.seed in (1, 2):  # the evaluator's reason, with a number that differs between the seeds
+            photo = {"status": "done", "verified": False, "reason": None,
+                     "verification": f"wreck {10 * spec.seed + 0.5} deg outside the field of view"}
         if spec.seed == 3:
             photo = {"status": "failed", "verified": False, "reason": "camera fault"}
         home = {"status": "skipped", "verified": False, "reason": None} if spec.seed == 3 else dict(ok)
@@ -208,11 +231,12 @@ def test_report_per_mission_and_pipeline_with_task_failure_causes(tmp_path: Path
     assert (e["runs"], e["successes"], e["errors"], e["runs_with_tasks"]) == (5, 3, 1, 4)
     assert e["success_rate"] == pytest.approx(0.6)
     assert 0.0 < e["success_ci95"][0] < 0.6 < e["success_ci95"][1] < 1.0
-    assert e["success_unverified"] == 1  # seed 2 claims success with an unverified photo
+    assert e["success_unverified"] == 2  # seeds 1 and 2 claim success with an unverified photo
     causes = {(f["index"], f["action"], f["cause"], f["reason"]): f["count"] for f in e["task_failures"]}
-    assert causes == {(1, "take_photo", "not verified", "target not in view"): 1,
+    assert causes == {(1, "take_photo", "not verified", "wreck # deg outside the field of view"): 2,
                       (1, "take_photo", "failed", "camera fault"): 1,
                       (2, "return_home", "skipped", ""): 1}
+    assert e["task_failures"][0]["example"] == "wreck 10.5 deg outside the field of view"
     assert e["run_failures"] == {"error: RuntimeError: the harness exploded": 1, "failed:take_photo: camera fault": 1}
     assert e["mission_time_s"]["n"] == 3 and e["mission_time_s"]["mean"] == pytest.approx(101.0)
     assert e["planning_time_s"]["n"] == 4 and e["planning_time_s"]["p95"] is not None
@@ -249,7 +273,7 @@ def test_ctrl_c_keeps_finished_runs_writes_the_report_and_resumes(tmp_path: Path
 def test_task_failures_of_summaries_without_tasks_or_with_odd_ones() -> None:
     assert task_failures([{"success": False}, {"tasks": None}, {"tasks": "?"}]) == []
     assert task_failures([{"tasks": [{"action": "surface", "status": "done"}, 3]}]) == [
-        {"index": 0, "action": "surface", "cause": "not verified", "reason": "", "count": 1}]
+        {"index": 0, "action": "surface", "cause": "not verified", "reason": "", "example": "", "count": 1}]
 
 
 # --- the command, through the real entry point -------------------------------------------------------

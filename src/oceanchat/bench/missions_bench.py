@@ -10,8 +10,10 @@ The sweep machinery is ``bench canyon``'s (:func:`oceanchat.bench.canyon_bench.r
 its ``tasks`` included, plus ``mission``, ``scenario``, ``seed``, ``pipeline``, ``backend``, ``command``,
 ``status``), a re-run skips every (mission, scenario, seed, pipeline, backend) already done, and a run
 that raises is recorded with ``status`` "error" (and retried next time). ``report.json`` is written at
-the end, and also after Ctrl-C (with ``"interrupted": true``). A run folder per run only with
-``--keep-runs`` (``runs/<mission>/<scenario>-seed<seed>-<pipeline>``); animation frames never.
+the end, and also after Ctrl-C (with ``"interrupted": true``). Each run flies with a run folder (the
+evaluator looks for the photos there), kept only with ``--keep-runs``
+(``runs/<mission>/<scenario>-seed<seed>-<pipeline>``), else a temporary one removed after the run;
+animation frames never.
 
 Per (mission, pipeline) the report gives the statistics of :func:`oceanchat.bench.report.aggregate`
 (runs, success rate with its 95 % Wilson interval, collisions, mission time and path length over the
@@ -19,8 +21,9 @@ successful runs, planning time mean / median / p95 over all runs), and:
 
 * ``task_failures``: per goal task that was not done or not verified (``summary["tasks"][i]``), counts
   of (index, action, cause, reason); the cause is the task's ``status`` (``failed``, ``skipped``) or
-  ``not verified`` for a task done but refused by the evaluator. Runs whose summary has no ``tasks``
-  contribute none (``runs_with_tasks`` says how many had them);
+  ``not verified`` for a task done but refused by the evaluator, the reason its ``reason`` (or the
+  evaluator's ``verification``) with numbers as ``#``. Runs whose summary has no ``tasks`` contribute
+  none (``runs_with_tasks`` says how many had them);
 * ``run_failures``: counts of ``"outcome: reason"`` over the runs that did not succeed;
 * ``success_unverified``: runs that claim success although a task is not done and verified (must be 0).
 """
@@ -29,6 +32,7 @@ from __future__ import annotations
 
 import json
 import re
+import tempfile
 import time
 import tomllib
 from collections import Counter
@@ -241,8 +245,13 @@ def mission_record_key(rec: Mapping[str, Any]) -> RunKey:
 
 
 def suite_mission(spec: MissionRunSpec) -> dict[str, Any]:
-    """The real mission function of the sweep: the command flown by ``run_mission``."""
-    return executive_mission(spec, run_dir=spec.run_dir)
+    """The real mission function of the sweep: the command flown by ``run_mission``, always with a run
+    folder (the evaluator finds the photos there: a photo with no target verifies only by its file):
+    ``spec.run_dir``, or a temporary one removed after the run."""
+    if spec.run_dir is not None:
+        return executive_mission(spec, run_dir=spec.run_dir)
+    with tempfile.TemporaryDirectory(prefix="oceanchat-bench-") as tmp:
+        return executive_mission(spec, run_dir=Path(tmp) / "run")
 
 
 def suite_specs(
@@ -287,19 +296,34 @@ def _task_ok(task: Mapping[str, Any]) -> bool:
     return task.get("status") == "done" and task.get("verified") is True
 
 
+_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
+
+
+def _reason_pattern(text: str) -> str:
+    """A reason with its numbers as ``#``, so that one cause over many seeds counts as one."""
+    return _NUMBER.sub("#", text)
+
+
 def task_failures(records: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Counts of the goal tasks not done or not verified over ``records`` (see the module docstring),
-    most frequent first: entries with ``index``, ``action``, ``cause``, ``reason`` and ``count``."""
+    most frequent first: entries with ``index``, ``action``, ``cause``, ``reason`` (the task's
+    ``reason``, or for a done task the evaluator's ``verification``, numbers as ``#``), ``example`` (one
+    such reason as written) and ``count``."""
     c: Counter[tuple[int, str, str, str]] = Counter()
+    example: dict[tuple[int, str, str, str], str] = {}
     for rec in records:
         for i, t in enumerate(_tasks(rec) or []):
             if _task_ok(t):
                 continue
             status = t.get("status")
             cause = "not verified" if status == "done" else str(status)
-            c[(i, str(t.get("action")), cause, str(t.get("reason") or ""))] += 1
+            why = str(t.get("reason") or (t.get("verification") if status == "done" else "") or "")
+            k = (i, str(t.get("action")), cause, _reason_pattern(why))
+            c[k] += 1
+            example.setdefault(k, why)
     return [
-        {"index": i, "action": a, "cause": cause, "reason": reason, "count": n}
+        {"index": i, "action": a, "cause": cause, "reason": reason, "example": example[(i, a, cause, reason)],
+         "count": n}
         for (i, a, cause, reason), n in sorted(c.items(), key=lambda kv: (-kv[1], kv[0]))
     ]
 
@@ -354,7 +378,7 @@ def _causes(e: Mapping[str, Any], top: int = 2, width: int = 70) -> str:
     reported tasks, else the runs' outcomes and reasons)."""
     if e["task_failures"]:
         parts = [
-            f"{f['count']}x {f['action']}[{f['index']}] {f['cause']}" + (f": {f['reason']}" if f["reason"] else "")
+            f"{f['count']}x {f['action']}[{f['index']}] {f['cause']}" + (f": {f['example']}" if f["example"] else "")
             for f in e["task_failures"][:top]
         ]
         more = len(e["task_failures"]) - top
@@ -481,7 +505,7 @@ def missions_command(
         Path, typer.Option(help="Out directory (results.jsonl, report.json, runs/); resumable.")
     ] = DEFAULT_OUT,
     keep_runs: Annotated[
-        bool, typer.Option("--keep-runs", help="Keep a run folder per run (summary, events, map) under runs/.")
+        bool, typer.Option("--keep-runs", help="Keep each run's folder (summary, events, trajectory, photos) under runs/.")
     ] = False,
     max_time_s: Annotated[
         float | None, typer.Option(help="Simulated time limit per run (s); default: each mission's own.")
