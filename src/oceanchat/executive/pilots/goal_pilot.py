@@ -362,11 +362,32 @@ class _Survey(_Track):
         return False
 
 
-class _Depth(_Skill):
-    """Change depth at a safe pitch (the depth autopilot's), heading held, the floor kept below."""
+class _Loiter(_Skill):
+    """A skill that stays where it is while the depth changes: it circles at the turning radius to the
+    side where the turn stays clear of the walls already mapped (straight on when neither does)."""
 
-    def __init__(self, depth_m: float) -> None:
+    def __init__(self, owner: GoalPilot) -> None:
         super().__init__()
+        self.owner = owner
+        self.side: float | None = None
+
+    def loiter_heading(self, ctx: MissionContext) -> float:
+        yaw = float(ctx.nav.yaw_rad)
+        if self.side is None:
+            eng = self.owner.ltm_engine()
+            pose = ctx.planning_pose()
+            free = [sd for sd in (1.0, -1.0)
+                    if not ctx.path_blocked(eng._escape_arc(pose, sd), ctx.safety.min_clearance_m + 2.0)]
+            self.side = free[0] if free else 0.0
+            ctx.log.decision(ctx.time_s, "loiter", side={1.0: "starboard", -1.0: "port", 0.0: "none"}[self.side])
+        return float(wrap_to_pi(yaw + self.side * math.radians(35.0)))
+
+
+class _Depth(_Loiter):
+    """Change depth at a safe pitch (the depth autopilot's), circling in place, the floor kept below."""
+
+    def __init__(self, owner: GoalPilot, depth_m: float) -> None:
+        super().__init__(owner)
         self.depth_m = float(depth_m)
         self.heading: float | None = None
         self.held_since: float | None = None
@@ -374,6 +395,9 @@ class _Depth(_Skill):
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         if self.heading is None:
             self.heading = float(ctx.nav.yaw_rad)
+        if not self.owner.clearance_ok(ctx):
+            self.end("failed", ctx.reason)
+            return None
         z = float(ctx.nav.position_ned_m[2])
         alt = ctx.nav.altitude_m
         deeper = self.depth_m > z + DEPTH_TOLERANCE_M
@@ -389,14 +413,15 @@ class _Depth(_Skill):
                 return None
         else:
             self.held_since = None
-        return self.hold(ctx, self.heading, self.depth_m)
+        return self.hold(ctx, self.loiter_heading(ctx), self.depth_m)
 
 
-class _Surface(_Skill):
-    """Come up slowly; at the surface wait for a GPS fix and reset dead reckoning to it."""
+class _Surface(_Loiter):
+    """Come up slowly, circling in place; at the surface wait for a GPS fix and reset dead reckoning
+    to it."""
 
-    def __init__(self) -> None:
-        super().__init__()
+    def __init__(self, owner: GoalPilot) -> None:
+        super().__init__(owner)
         self.heading: float | None = None
         self.surfaced_s: float | None = None
 
@@ -416,7 +441,7 @@ class _Surface(_Skill):
             if ctx.time_s - self.surfaced_s > 120.0:
                 self.end("failed", "no GPS fix after 120 s at the surface", depth_m=round(z, 2))
                 return None
-        return self.hold(ctx, self.heading, 0.0, min(0.8, ctx.speed_m_s))
+        return self.hold(ctx, self.loiter_heading(ctx), 0.0, min(0.8, ctx.speed_m_s))
 
 
 class _Turn(_Skill):
@@ -583,9 +608,9 @@ class GoalPilot:
             lane_legs = _until_first_lane(acts)
             return _Survey(self, t, centre, lane_legs)
         if a == "change_depth":
-            return _Depth(float(t.depth_m))
+            return _Depth(self, float(t.depth_m))
         if a == "surface":
-            return _Surface()
+            return _Surface(self)
         if a in ("turn_left", "turn_right"):
             return _Turn(self, math.radians(float(t.angle_deg)) * (1.0 if a == "turn_right" else -1.0))
         if a == "move_forward":
@@ -601,7 +626,7 @@ class GoalPilot:
                     return None
                 step = self.steps[self.k]
                 if self._needs_dive(ctx, step):
-                    self.skill = _Sequence([_Depth(self.cruise_depth_m), self._make(ctx, step)])
+                    self.skill = _Sequence([_Depth(self, self.cruise_depth_m), self._make(ctx, step)])
                 else:
                     self.skill = self._make(ctx, step)
                 ctx.begin_task(step.index)
