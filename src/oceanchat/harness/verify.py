@@ -107,8 +107,10 @@ def _verify_one(world: Any, task: Any, rec: dict[str, Any], photos: list[Any], t
         bearings = photo_bearings_deg(world, photos, lm.id, visibility_m=visibility_m, run_dir=run_dir)
         n = distinct_bearings(bearings, 45.0)
         ev |= {"verified_photos": len(bearings), "distinct_bearings": n, "photos": [p.file for p in photos]}
-        ok = vo.verified and n >= 4
-        why = vo.reason + f"; {len(bearings)} photos show {lm.id}, from {n} distinct bearings (4 needed)"
+        passes = (rec.get("evidence") or {}).get("mode") == "passes"
+        ok = (passes or vo.verified) and n >= 4
+        why = ("photo passes over it" if passes else vo.reason) + \
+            f"; {len(bearings)} photos show {lm.id}, from {n} distinct bearings (4 needed)"
         return ok, why, ev
     if a == "survey_area":
         area_d = (rec.get("evidence") or {}).get("area")

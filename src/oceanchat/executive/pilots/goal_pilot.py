@@ -116,9 +116,11 @@ class _Navigate(_Skill):
 
 
 class _Photo(_Skill):
-    def __init__(self, index: int, target_id: str | None, target_ned_m: FloatArray | None) -> None:
+    def __init__(self, index: int, target_id: str | None, target_ned_m: FloatArray | None,
+                 label: str | None = None) -> None:
         super().__init__()
         self.index, self.target_id, self.target_ned_m = index, target_id, target_ned_m
+        self.label = label or target_id or "ahead"
         self.asked = -1
 
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
@@ -126,8 +128,7 @@ class _Photo(_Skill):
             pan, tilt = (0.0, 0.0) if self.target_ned_m is None else point_camera(
                 ctx.nav.position_ned_m, ctx.nav.yaw_rad, self.target_ned_m)
             self.asked = len(ctx.photos)
-            ctx.photo_requests.append(PhotoRequest(self.index, self.target_id, pan, tilt, ctx.time_s,
-                                                   self.target_id or "ahead"))
+            ctx.photo_requests.append(PhotoRequest(self.index, self.target_id, pan, tilt, ctx.time_s, self.label))
             self.evidence |= {"pan_deg": round(math.degrees(pan), 1), "tilt_deg": round(math.degrees(tilt), 1)}
             return self.hold(ctx)
         if len(ctx.photos) > self.asked:
@@ -143,19 +144,25 @@ class _PhotoPass(_Skill):
     believes it passes closest. With no visibility figure, or already close enough, it shoots at once."""
 
     def __init__(self, owner: GoalPilot, index: int, landmark: Any, visibility_m: float | None,
-                 legs: Sequence[Any]) -> None:
+                 legs: Sequence[Any], from_bearing_rad: float | None = None, label: str | None = None) -> None:
         super().__init__()
         self.owner, self.index, self.lm, self.vis = owner, index, landmark, visibility_m
+        self.from_bearing, self.label = from_bearing_rad, label or landmark.id
         self.centre = np.asarray(landmark.position_ned_m, float)
         top = float(self.centre[2]) - 0.5 * float(landmark.height_m)
         above = 4.0 if visibility_m is None else min(4.0, 0.5 * visibility_m)
         self.photo_depth_m = max(1.0, top - above)
         self.run_in_m = float(landmark.radius_m) + 60.0
-        self.approach = _Navigate(owner, lambda c: standoff_point(self.centre, c.position_ne_m, self.run_in_m),
-                                  owner.cfg.arrive_m, legs)
+        self.approach = _Navigate(owner, self._run_in_point, owner.cfg.arrive_m, legs)
         self.photo: _Photo | None = None
         self.phase = "start"
         self.best_h = math.inf
+
+    def _run_in_point(self, ctx: MissionContext) -> FloatArray:
+        if self.from_bearing is None:
+            return standoff_point(self.centre, ctx.position_ne_m, self.run_in_m)
+        b = self.from_bearing
+        return self.centre[:2] + self.run_in_m * np.array([math.cos(b), math.sin(b)])
 
     def _surface_distance(self, ctx: MissionContext) -> float:
         p = ctx.nav.position_ned_m
@@ -166,9 +173,13 @@ class _PhotoPass(_Skill):
 
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         if self.phase == "start":
-            close = self.vis is None or self._surface_distance(ctx) <= 0.6 * self.vis
-            far = float(np.hypot(*(ctx.position_ne_m - self.centre[:2]))) > self.run_in_m + 10.0
-            self.phase = "shoot" if close else ("approach" if far else "run")
+            if self.from_bearing is not None:
+                near_run_in = float(np.hypot(*(ctx.position_ne_m - self._run_in_point(ctx)))) < self.owner.cfg.arrive_m
+                self.phase = "run" if near_run_in else "approach"
+            else:
+                close = self.vis is None or self._surface_distance(ctx) <= 0.6 * self.vis
+                far = float(np.hypot(*(ctx.position_ne_m - self.centre[:2]))) > self.run_in_m + 10.0
+                self.phase = "shoot" if close else ("approach" if far else "run")
         if self.phase == "approach":
             sp = self.approach.step(ctx)
             if self.approach.status == "active":
@@ -183,7 +194,7 @@ class _PhotoPass(_Skill):
                 return None
             h = float(np.hypot(*(ctx.position_ne_m - self.centre[:2])))
             passing = self.best_h < float(self.lm.radius_m) + 0.5 * (self.vis or 8.0)
-            if h <= 3.0 or (passing and h > self.best_h + 1.0):
+            if h <= 4.0 or (passing and h > self.best_h + 1.0):
                 self.phase = "shoot"
             else:
                 course = _bearing(ctx.position_ne_m, self.centre)
@@ -200,7 +211,7 @@ class _PhotoPass(_Skill):
                 return AutopilotSetpoint(heading_rad=ctx.heading_for_course(course, speed),
                                          depth_m=self.photo_depth_m, speed_m_s=speed)
         if self.photo is None:
-            self.photo = _Photo(self.index, self.lm.id, self.centre)
+            self.photo = _Photo(self.index, self.lm.id, self.centre, self.label)
             self.evidence["believed_surface_distance_m"] = round(self._surface_distance(ctx), 2)
         sp = self.photo.step(ctx)
         if self.photo.status != "active":
@@ -210,6 +221,42 @@ class _PhotoPass(_Skill):
         return AutopilotSetpoint(heading_rad=sp.heading_rad if sp is not None else ctx.nav.yaw_rad,
                                  depth_m=self.photo_depth_m if self.phase != "shoot" or self.vis else
                                  ctx.operating_depth_m, speed_m_s=min(1.0, ctx.speed_m_s))
+
+
+class _Passes(_Skill):
+    """An inspection where the water is too murky for an orbit the vehicle can turn: a cloverleaf of
+    ``INSPECT_PHOTOS`` photo passes over the object, each run in from a bearing a quarter turn on from
+    the last (the first from where the vehicle is), so the photos see it from distinct sides."""
+
+    def __init__(self, owner: GoalPilot, index: int, landmark: Any, visibility_m: float | None,
+                 legs: Sequence[Any]) -> None:
+        super().__init__()
+        self.owner, self.index, self.lm, self.vis, self.legs = owner, index, landmark, visibility_m, list(legs)
+        self.passes: list[_PhotoPass] = []
+        self.k = 0
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        if not self.passes:
+            c = np.asarray(self.lm.position_ned_m, float)[:2]
+            b0 = _bearing(c, ctx.position_ne_m)
+            self.passes = [_PhotoPass(self.owner, self.index, self.lm, self.vis, self.legs if k == 0 else (),
+                                      b0 + k * math.pi / 2, f"{self.lm.id}-{k + 1}") for k in range(INSPECT_PHOTOS)]
+            self.evidence |= {"mode": "passes", "pass_bearings_deg": [round(math.degrees(b0 + k * math.pi / 2) % 360, 1)
+                                                                       for k in range(INSPECT_PHOTOS)]}
+        while self.k < len(self.passes):
+            p = self.passes[self.k]
+            sp = p.step(ctx)
+            if sp is not None and p.status == "active":
+                return sp
+            if p.status != "done":
+                self.end("failed", f"photo pass {self.k + 1}: {p.reason}", photos=self._photos())
+                return None
+            self.k += 1
+        self.end("done", None, photos=self._photos())
+        return None
+
+    def _photos(self) -> list[str]:
+        return [str(p.evidence["photo"]) for p in self.passes if "photo" in p.evidence]
 
 
 class _Track(_Skill):
@@ -602,6 +649,10 @@ class GoalPilot:
         if a in ("inspect_object", "circle"):
             lm = self.scene.landmark(t.landmark_id)
             arcs = [x for x in acts if x.name == "orbit_arc"]
+            vis = getattr(self.scene, "visibility_m", None)
+            radius = max(ORBIT_RADIUS_FACTOR * self.model.min_turn_radius_m, float(lm.radius_m) + STANDOFF_M)
+            if a == "inspect_object" and vis is not None and radius - float(lm.radius_m) > 0.6 * vis:
+                return _Passes(self, i, lm, vis, legs)
             return _Orbit(self, i, lm, int(getattr(t, "turns", 1)), a == "inspect_object", legs, arcs)
         if a == "survey_area":
             centre = _survey_centre(t, self.scene, ctx)
