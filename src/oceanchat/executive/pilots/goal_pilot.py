@@ -376,7 +376,9 @@ class _Survey(_Track):
         super().__init__(owner, approach)
 
     def _layout(self, ctx: MissionContext) -> None:
-        alt = ctx.nav.altitude_m if math.isfinite(ctx.nav.altitude_m) else None
+        # the altitude the lanes will be flown at: the DVL's now, moved to the operating depth
+        alt = (ctx.nav.altitude_m + float(ctx.nav.position_ned_m[2]) - ctx.operating_depth_m
+               if math.isfinite(ctx.nav.altitude_m) else None)
         lanes, spacing, swath = self.owner.survey_lanes(self.task, alt)
         yaw = _bearing(ctx.position_ne_m, self.centre) if float(np.hypot(*(self.centre - ctx.position_ne_m))) > 1.0 \
             else float(ctx.nav.yaw_rad)
