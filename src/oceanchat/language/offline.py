@@ -481,6 +481,8 @@ class OfflineInterpreter:
         if orbit is not None and target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [Circle(landmark_id=target.landmark.id)]
+        if orbit is not None and target.kind not in {"canyon"} and words[0] in {"circle", "orbit", "encircle"}:
+            raise _Clarify(f"Which object should the vehicle circle? Known objects: {_object_list(ctx.scene)}")
         if target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [SurveyArea.model_validate({"target_id": target.landmark.id, **dims})]
