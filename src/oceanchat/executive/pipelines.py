@@ -495,12 +495,9 @@ class LTMPilot(_PlannedPilot):
 
     def _open_heading(self, ctx: MissionContext) -> float:
         obs = ctx.observation
-        m = ctx.mapper
-        if obs is None or m._beam_dirs_body is None or m._beam_use is None:
+        v = ctx.mapper.horizontal_beams(obs, ctx.nav.position_ned_m, ctx.nav.yaw_rad)
+        if obs is None or len(v) == 0:
             return float(ctx.nav.yaw_rad)
-        r = obs[m.range_sensor]
-        vals = np.where(np.asarray(r.values) < 0, np.asarray(r.max_range_m), np.asarray(r.values))
-        use = m._beam_use
         goal_dir = math.atan2(*(ctx.goal_ne_m - ctx.position_ne_m)[::-1]) if ctx.goal_ne_m is not None else 0.0
         # away from the nearest wall seen, when it is close (escape before the safety clearance)
         hits = ctx.range_hits_ne()
@@ -513,10 +510,9 @@ class LTMPilot(_PlannedPilot):
                 away = math.atan2(dv[i, 1], dv[i, 0])
                 near_w = 20.0
         best, best_score = float(ctx.nav.yaw_rad), -math.inf
-        for k in np.flatnonzero(use):
-            d = m._beam_dirs_body[k]
-            h = float(wrap_to_pi(ctx.nav.yaw_rad + math.atan2(d[1], d[0])))
-            score = float(vals[k]) + 10.0 * math.cos(float(wrap_to_pi(h - goal_dir)))
+        for az, length in zip(v.azimuths_body_rad(), v.lengths_m, strict=True):
+            h = float(wrap_to_pi(ctx.nav.yaw_rad + az))
+            score = float(length) + 10.0 * math.cos(float(wrap_to_pi(h - goal_dir)))
             score += near_w * math.cos(float(wrap_to_pi(h - away)))
             if score > best_score:
                 best, best_score = h, score

@@ -153,21 +153,8 @@ def _start_altitude(obs: Any) -> float | None:
 
 def _beams(ctx: MissionContext, obs: Any) -> tuple[np.ndarray, np.ndarray]:
     """The horizontal range-finder beams as segments (K, 2, 2) in the navigation frame, and hit flags."""
-    m = ctx.mapper
-    segs = np.zeros((0, 2, 2))
-    hit = np.zeros(0, bool)
-    if m._beam_dirs_body is not None and m._beam_use is not None and m.range_sensor in obs:
-        r = obs[m.range_sensor]
-        vals = np.asarray(r.values, dtype=float)
-        use = m._beam_use
-        hit = (np.asarray(r.valid, bool) & (vals >= 0))[use]
-        length = np.where(hit, vals[use], np.asarray(r.max_range_m)[use])
-        cy, sy = math.cos(ctx.nav.yaw_rad), math.sin(ctx.nav.yaw_rad)
-        d = m._beam_dirs_body[use]
-        d_ne = np.column_stack([cy * d[:, 0] - sy * d[:, 1], sy * d[:, 0] + cy * d[:, 1]])
-        p0 = np.repeat(ctx.position_ne_m[None, :], len(d), axis=0)
-        segs = np.stack([p0, p0 + d_ne * length[:, None]], axis=1)
-    return segs, hit
+    v = ctx.mapper.horizontal_beams(obs, ctx.nav.position_ned_m, ctx.nav.yaw_rad)
+    return v.segments_ne(), v.hit
 
 
 def _frame(sim: Any, ctx: MissionContext, obs: Any, half_m: float = 120.0) -> Frame:
