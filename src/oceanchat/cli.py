@@ -227,6 +227,8 @@ def pilot(
         )
         if s.get("reason"):
             console.print(f"reason: {s['reason']}")
+        if s.get("tasks"):
+            console.print(_task_table(s["tasks"], Table))
         console.print(f"run folder: {run_dir}")
     if interrupted:
         raise typer.Exit(EXIT_INTERRUPTED)
@@ -234,6 +236,20 @@ def pilot(
         if not as_json:
             console.print(f"[yellow]the language layer needs the operator:[/] {s['reason']}")
         raise typer.Exit(EXIT_NEEDS_OPERATOR)
+
+
+def _task_table(tasks: list[dict[str, Any]], table_cls: Any) -> Any:
+    """The goal's tasks as the vehicle judged them and as the evaluator verified them."""
+    t = table_cls(title="tasks", show_lines=False)
+    for col in ("#", "task", "vehicle says", "verified", "evidence"):
+        t.add_column(col)
+    for k, task in enumerate(tasks, 1):
+        status = task.get("status", "?")
+        ok = bool(task.get("verified"))
+        why = task.get("verification") if status == "done" else task.get("reason")
+        label = task.get("action", "?") + (f" {task['target']}" if task.get("target") else "")
+        t.add_row(str(k), label, status, "[green]yes[/]" if ok else "[red]no[/]", str(why or ""))
+    return t
 
 
 def _pilot_config(command: str, scenario: str, seed: int, pipeline: str, backend: str, max_time: float,

@@ -475,9 +475,10 @@ class OfflineInterpreter:
         return _modified(shots, words)
 
     def _v_survey(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
-        target = _resolve_target(toks, ctx, required=False)
-        dims = _survey_dims(toks)
         orbit = next((w for w in words if w in {"circle", "orbit", "encircle", "round"}), None)
+        target = _resolve_target(toks, ctx, required=orbit is not None and words[0] in {"circle", "orbit", "encircle"}
+                                 and any(w in lx.PRONOUNS for w in words))
+        dims = _survey_dims(toks)
         if orbit is not None and target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [Circle(landmark_id=target.landmark.id)]
