@@ -52,7 +52,6 @@ COMPUTED = "<computed>"  # an import_module / __import__ whose name is not a str
 # the truth side, and needs no entry.)
 ALLOWED: dict[str, tuple[str, ...]] = {
     "executive/log.py": ("oceanchat.sim.recording",),  # the crash-safe JSON-lines writer only
-    "executive/commands.py": GROUND_TRUTH,  # the CLI: builds the scenario, runs the mission
     # the scene summary = what the operator is told (landmarks, canyon entry and exit), built from the
     # world lazily, inside scene_from_world / scene_from_scenario
     "language/scene.py": ("oceanchat.world",),

@@ -143,34 +143,29 @@ def test_ltm_full_canyons(scenario: str, seed: int) -> None:
 
 
 def test_pilot_cli_json_and_clarification(tmp_path) -> None:
+    """The real entry point in a subprocess: the JSON summary with its tasks, the run folder, exit 3."""
     import json
+    import subprocess
+    import sys
 
-    import typer
-    from typer.testing import CliRunner
+    def pilot(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run([sys.executable, "-m", "oceanchat", "pilot", *args, "--out", str(tmp_path), "--json"],
+                              capture_output=True, text=True, timeout=600)
 
-    from oceanchat.executive.commands import register
-
-    app = typer.Typer()
-    register(app)
-
-    @app.command("noop")
-    def _noop() -> None:  # a second command keeps typer's sub-command layout
-        pass
-
-    runner = CliRunner()
-    r = runner.invoke(app, ["pilot", "--scenario", "canyon-hard-v0", "--pipeline", "llm", "--out", str(tmp_path),
-                            "--json", "--no-animation"])
-    assert r.exit_code == 0, r.output
+    r = pilot("--scenario", "canyon-hard-v0", "--pipeline", "llm", "--no-animation")
+    assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout.strip().splitlines()[-1])
     for k in ("outcome", "success", "pipeline", "planning_time_s", "sim_time_s", "path_length_m", "replans",
-              "collisions"):
+              "collisions", "tasks", "photos", "final_distance_to_start_m"):
         assert k in s
-    assert s["outcome"] == "collision" and s["pipeline"] == "llm"
+    assert s["outcome"] == "collision" and s["pipeline"] == "llm" and not s["success"]
+    assert s["tasks"][0]["action"] == "transit_canyon" and not s["tasks"][0]["verified"]
     run = next(tmp_path.iterdir())
     for f in ("events.jsonl", "trajectory.jsonl", "summary.json", "map.png"):
         assert (run / f).exists(), f
-    r = runner.invoke(app, ["pilot", "blow up the reef", "--out", str(tmp_path), "--json"])
-    assert r.exit_code == 3
+    r = pilot("blow up the reef")
+    assert r.returncode == 3
+    assert "Traceback" not in r.stderr
 
 
 def test_animation_frames(tmp_path) -> None:
