@@ -269,6 +269,7 @@ class _Track(_Skill):
         self.tracker: PathTracker | None = None
         self.started_s = 0.0
         self.expected_s = 0.0
+        self._steps = 0
 
     def build(self, ctx: MissionContext) -> FloatArray:
         raise NotImplementedError
@@ -299,9 +300,11 @@ class _Track(_Skill):
             return None
         if self.progress(ctx):
             return None
+        self._steps += 1
         pos = ctx.position_ne_m
-        ahead = self.tracker.remaining(pos, 40.0)
-        if ctx.path_blocked(ahead, self.owner.cfg.margin_m - 1.5):
+        # the look-out on the monitoring period, as the navigators' (the clearance above every step)
+        ahead = self.tracker.remaining(pos, 40.0) if self._steps % self.owner.cfg.check_period_steps == 0 else None
+        if ahead is not None and ctx.path_blocked(ahead, self.owner.cfg.margin_m - 1.5):
             ctx.log.event(ctx.time_s, "obstacle_on_path", position_ne_m=pos)
             self.end("failed", "a mapped obstacle lies on the planned track ahead")
             return None
