@@ -147,3 +147,24 @@ def test_the_3d_view_renders_and_toggles_between_known_and_true(page: Any) -> No
 def _artifact(name: str) -> Path:
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     return ARTIFACTS / name
+
+
+@pytest.mark.slow
+def test_photos_appear_in_the_chat_and_the_operators_tasks_in_the_panel(page: Any) -> None:
+    page.select_option("#scenario-select", "reef-survey-v0")
+    page.fill("#seed-input", "0")
+    page.select_option("#pipeline-select", "ltm")
+    page.select_option("#speed-select", "0")
+    _send_command(page, "take a photo, then turn right 90 degrees")
+    page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
+    page.click("#confirm-btn")
+    page.wait_for_selector("#chat-log .msg.photo img.chat-photo", timeout=120_000)
+    ok = page.evaluate("""() => { const i = document.querySelector('#chat-log img.chat-photo');
+        return i.complete && i.naturalWidth > 0 ? i.naturalWidth : 0; }""")
+    assert ok == 320, ok
+    page.wait_for_selector("#outcome[data-outcome]", timeout=300_000)
+    goal = page.locator("#task-list li.goal-task")
+    assert goal.count() == 2
+    assert [goal.nth(k).get_attribute("data-status") for k in range(2)] == ["done", "done"]
+    assert page.get_attribute("#outcome", "data-outcome") == "success"
+    page.screenshot(path=str(_artifact("photo-in-chat.png")))

@@ -186,7 +186,17 @@ export function createChat(app, pickers) {
       clearPending();
     },
 
-    /** `error` {message}: shown; the session continues (pending state kept). */
+    /** `photo` {time_s, file, target, png_b64}: the photo the vehicle just took, in the chat. */
+    photo(m) {
+      const img = document.createElement("img");
+      img.className = "chat-photo";
+      img.alt = `photo of ${m.target || "the view ahead"}`;
+      img.src = `data:image/png;base64,${m.png_b64 || ""}`;
+      const what = m.target ? `the ${m.target}` : "the view ahead";
+      add("bot photo", `Photo of ${what} (${m.file || "photo"})`, img);
+    },
+
+        /** `error` {message}: shown; the session continues (pending state kept). */
     error(m) {
       add("error", m.message || "The server reported an error.");
     },

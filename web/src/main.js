@@ -160,6 +160,7 @@ const handlers = {
   question: (m) => chat.question(m),
   refusal: (m) => chat.refusal(m),
   error: (m) => chat.error(m),
+  photo: (m) => chat.photo(m),
 
   mission(m) {
     app.state.mission = m;

@@ -201,7 +201,16 @@ export function createTasks() {
     update(m) {
       list.textContent = "";
       let active = null;
-      for (const it of m.items || []) {
+      // the operator's tasks (from the goal) first, with their status; the planner's actions beneath
+      const goalTasks = Array.isArray(m.goal_tasks) ? m.goal_tasks : [];
+      for (const gt of goalTasks) {
+        const status = ["done", "active", "pending", "failed", "skipped"].includes(gt.status) ? gt.status : "pending";
+        const li = el("li", "goal-task", `${words(String(gt.label ?? ""))} — ${status}`);
+        li.dataset.status = status;
+        list.appendChild(li);
+      }
+      const items = goalTasks.length ? (m.items || []).filter((it) => it.status === "active") : m.items || [];
+      for (const it of items) {
         const status = ["done", "active", "pending"].includes(it.status) ? it.status : "pending";
         const raw = String(it.label ?? "");
         // plain words from the server; raw planner actions ("move_forward(p0, p1)") made readable
@@ -210,8 +219,10 @@ export function createTasks() {
         list.appendChild(li);
         if (status === "active") active = li;
       }
-      const done = isNum(m.done_count) ? m.done_count : 0;
-      const pending = isNum(m.pending_count) ? m.pending_count : 0;
+      const done = goalTasks.length ? goalTasks.filter((t) => t.status === "done").length
+        : isNum(m.done_count) ? m.done_count : 0;
+      const pending = goalTasks.length ? goalTasks.filter((t) => t.status === "pending" || t.status === "active").length
+        : isNum(m.pending_count) ? m.pending_count : 0;
       counts.textContent = `${done} done / ${pending} pending`;
       counts.dataset.done = String(done);
       counts.dataset.pending = String(pending);

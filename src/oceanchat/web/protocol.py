@@ -38,7 +38,10 @@ Server -> page
                         since the previous telemetry), beams: [[n0, e0, n1, e1, hit(0|1)], ...],
                         plan_id, planned_path_ne_m (only when plan_id changed, else omitted)}
     ``tasks``          {items: [{label, status: "done" | "active" | "pending"}], done_count,
-                        pending_count} (a window around the active task; sent when it changes)
+                        pending_count, goal_tasks: [{label, status: "pending" | "active" | "done" |
+                        "failed" | "skipped"}]} (the operator's tasks, and a window of the planner's
+                        actions around the active one; sent when it changes)
+    ``photo``          {time_s, file, target, task_index, png_b64}: a photo the vehicle just took
     ``belief``         {origin_ne_m (the corner of cell (0, 0)), resolution_m (one number: square
                         cells), shape: [nx, ny], states_b64: base64 of int8 row-major (-1 unknown,
                         0 free, 1 occupied), known_fraction} about every 2 s

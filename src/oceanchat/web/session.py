@@ -77,6 +77,7 @@ class WebSession:
         self.scenarios = scenarios or []
         self.loop: asyncio.AbstractEventLoop | None = None
         self.outbox: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=2_000)
+        self._photo_dir: Path | None = None  # the flying mission's run folder (its photos go to the chat)
         self.limiter = RateLimiter(P.MAX_MESSAGES_PER_S, 2 * P.MAX_MESSAGES_PER_S)
         self.mission: Any = None  # the interpreted (pending) or running mission
         self.pending: P.Start | None = None  # the start request whose goal awaits confirm / an answer
@@ -309,6 +310,7 @@ class WebSession:
         from oceanchat.web.views import belief_message, camera_message
 
         try:
+            self._photo_dir = run_dir
             mission.log.listeners.append(self._on_record)
             early = mission.begin(run_dir=run_dir)
             self.post({"type": "mission", "state": "running", "run": run_dir.name, "replay": False})
@@ -379,11 +381,24 @@ class WebSession:
             self._latest, self._latest_seq = snap, self._latest_seq + 1
 
     def _on_record(self, rec: dict[str, Any]) -> None:
+        if rec.get("kind") == "photo" and self._photo_dir is not None:
+            self._post_photo(rec, self._photo_dir)
         if rec.get("category") == "outcome" or rec.get("kind") in _QUIET_KINDS:
             return
         data = {k: v for k, v in rec.items() if k not in ("time_s", "wall_s", "category", "kind")}
         self.post({"type": "event", "time_s": rec.get("time_s", 0.0), "kind": rec.get("category"),
                    "name": rec.get("kind"), "data": data})
+
+    def _post_photo(self, rec: dict[str, Any], run_dir: Path) -> None:
+        """A photo the vehicle took (the harness wrote the PNG before logging it), for the chat."""
+        import base64
+
+        name = str(rec.get("file") or "")
+        path = (run_dir / name).resolve()
+        if not name or run_dir.resolve() not in path.parents or not path.is_file():
+            return
+        self.post({"type": "photo", "time_s": rec.get("time_s", 0.0), "file": name, "target": rec.get("target"),
+                   "task_index": rec.get("task_index"), "png_b64": base64.b64encode(path.read_bytes()).decode()})
 
     # ---------------------------------------------------------------- replay
     def _start_replay(self, run: str) -> None:

@@ -704,8 +704,9 @@ class GoalPilot:
 
     def _needs_dive(self, ctx: MissionContext, step: Any) -> bool:
         """After surfacing, a task that moves the vehicle first dives back to the cruise depth."""
-        if step.task.action in ("surface", "change_depth", "take_photo", "perception", "check"):
-            return False
+        if step.task.action in ("surface", "change_depth", "take_photo", "perception", "check", "turn_left",
+                                "turn_right", "move_forward"):
+            return False  # a literal manoeuvre is flown as said (its depth setpoint is the cruise depth)
         return float(ctx.nav.position_ned_m[2]) < self.cruise_depth_m - 3.0 and math.isfinite(self.cruise_depth_m)
 
 
