@@ -286,7 +286,7 @@ class Mission:
         self._started = True
         if run_dir is not None:
             self.run_dir = Path(run_dir)
-        cfg, sim, scene, world, goal = self.cfg, self.sim, self.scene, self.world, self.goal
+        cfg, sim, scene, goal = self.cfg, self.sim, self.scene, self.goal  # no world: what plans sees the scene
         ires = self.interpretation
         if goal is None:
             return self._early("aborted", "the language layer gave no goal: " + "; ".join(ires.errors),
@@ -325,7 +325,11 @@ class Mission:
 
         # ------------------------------------------------------------ the belief and the vehicle's state
         start_ned = np.asarray(scene.position_ned_m, dtype=float)
-        depth_m = float(world.operating_depth_m)
+        if scene.operating_depth_m is None and goal.constraints.max_depth_m is None:
+            return self._early("infeasible", "the scene summary gives no operating depth: say one (e.g. 'at 30 m')",
+                               goal_kind="goal")
+        depth_m = float(scene.operating_depth_m if scene.operating_depth_m is not None
+                        else goal.constraints.max_depth_m)
         if goal.constraints.max_depth_m is not None:
             depth_m = min(depth_m, float(goal.constraints.max_depth_m))
         corners = [start_ned[:2]] + ([target] if target is not None else []) + [

@@ -120,6 +120,8 @@ class SceneSummary:
     scenario_id: str | None = None
     #: How far the camera sees in this water (m), from the site's declared water type; None: unknown.
     visibility_m: float | None = None
+    #: The depth the operator plans the vehicle to work at (m), from the mission brief; None: not given.
+    operating_depth_m: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "position_ned_m", _vec3("vehicle.position_m", self.position_ned_m))
@@ -346,6 +348,8 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
         envelope=envelope_from_vehicle_params(vehicle_params),
         scenario_id=getattr(world, "scenario_id", None),
         visibility_m=_visibility(getattr(world, "water_type", None)),
+        operating_depth_m=(float(world.operating_depth_m) if getattr(world, "operating_depth_m", None) is not None
+                           else None),
     )
 
 
