@@ -39,8 +39,10 @@ def test_plan_previews_differ_by_pipeline() -> None:
     assert len(llm) <= 13
     lm = plan_preview("lm", g, start, 0.0, target)
     assert "A*" in lm[0] and "2000 m" in lm[0]
-    explicit = _goal([{"action": "turn_right", "angle_deg": 90.0}])
-    assert plan_preview("ltm", explicit, start, 0.0, None) == ["turn_right(90 deg)"]
+    explicit = _goal([{"action": "take_photo"}, {"action": "turn_right", "angle_deg": 90.0}])
+    preview = plan_preview("ltm", explicit, start, 0.0, None)
+    assert preview[1:3] == ["1. take a photo ahead", "2. turn right 90 degrees"]
+    assert "HTN" in preview[0] and "open-loop" in plan_preview("llm", explicit, start, 0.0, None)[0]
 
 
 def test_the_task_list_counts_legs_on_across_a_task_level_replan() -> None:

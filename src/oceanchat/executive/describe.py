@@ -38,7 +38,18 @@ def _task_words(t: Any) -> str:
     if a == "change_depth":
         return f"change depth to {t.depth_m:g} m"
     if a == "inspect_object":
-        return f"inspect {getattr(t, 'landmark_id', 'the object')}"
+        return f"inspect {getattr(t, 'landmark_id', 'the object')} (photos from four sides)"
+    if a == "take_photo":
+        return f"photograph {t.landmark_id}" if getattr(t, "landmark_id", None) else "take a photo ahead"
+    if a == "circle":
+        return f"circle {t.landmark_id} {'once' if t.turns == 1 else f'{t.turns} times'}"
+    if a == "survey_area":
+        where = f" around {t.target_id}" if t.target_id else ""
+        return f"survey {t.width_m:g} x {t.length_m:g} m{where} in lanes"
+    if a == "return_home":
+        return "return to the start"
+    if a == "surface":
+        return "surface and get a GPS fix"
     return a.replace("_", " ")
 
 
@@ -106,13 +117,22 @@ def plan_preview(pipeline: str, goal: Any, start_ne_m: FloatArray, heading_rad: 
     """How ``pipeline`` will fly ``goal``, in words, before anything moves."""
     import numpy as np
 
-    from oceanchat.executive.pipelines import actions_from_goal_tasks, compose_straight_line
+    from oceanchat.executive.pipelines import compose_straight_line
 
-    explicit = actions_from_goal_tasks(list(goal.tasks)) if goal.kind.value == "goal" else None
-    if explicit is not None and target_ne_m is None:
-        return [a.label for a in explicit][:max_items] or ["nothing to fly"]
-    if target_ne_m is None:
+    if goal.kind.value != "goal" or not goal.tasks:
         return ["nothing to fly"]
+    single_leg = len(goal.tasks) == 1 and goal.tasks[0].action in (
+        "transit_canyon", "go_to_landmark", "go_to_position", "return_home")
+    if not single_leg or target_ne_m is None:
+        from oceanchat.executive.pilots import REGISTRY
+
+        info = REGISTRY.get(pipeline)
+        lines = [f"{k}. {_task_words(t)}" for k, t in enumerate(goal.tasks, 1)]
+        if len(lines) > max_items:
+            lines = [*lines[: max_items - 1], f"... {len(lines) - max_items + 1} more"]
+        how = info.description if info is not None else pipeline
+        return [f"the tasks, in order ({how}):", *lines,
+                "each task is checked by the vehicle and verified independently when the mission ends"]
     dist = float(np.hypot(*(np.asarray(target_ne_m) - np.asarray(start_ne_m)[:2])))
     if pipeline == "llm":
         acts = compose_straight_line(start_ne_m, heading_rad, target_ne_m)
