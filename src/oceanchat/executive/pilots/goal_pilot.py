@@ -36,13 +36,19 @@ from oceanchat.vehicle import AutopilotSetpoint
 STANDOFF_M = 10.0
 #: Orbit radius: at least this multiple of the vehicle's minimum turning radius.
 ORBIT_RADIUS_FACTOR = 1.5
-#: A depth is reached when held within this (m) for this long (s).
-DEPTH_TOLERANCE_M = 1.0
+#: A depth is reached when held within this (m) for this long (s): half the verification's tolerance, so
+#: that the vehicle's own claim has room for its pressure sensor's error.
+DEPTH_TOLERANCE_M = 0.5
 DEPTH_HOLD_S = 10.0
 #: The surface: depth at most this (m).
 SURFACE_DEPTH_M = 0.5
 #: Photos of an inspection, one per quarter of the orbit.
 INSPECT_PHOTOS = 4
+#: A photo pass shoots within this horizontal distance of the object's centre (m), or on the way out
+#: when it came this close; a pass that came no closer is flown again, at most PASS_TRIES times.
+PASS_HIT_M = 4.0
+PASS_CLOSE_M = 6.0
+PASS_TRIES = 3
 
 
 def _bearing(a: FloatArray, b: FloatArray) -> float:
@@ -157,6 +163,7 @@ class _PhotoPass(_Skill):
         self.photo: _Photo | None = None
         self.phase = "start"
         self.best_h = math.inf
+        self.tries = 0
 
     def _run_in_point(self, ctx: MissionContext) -> FloatArray:
         if self.from_bearing is None:
@@ -193,9 +200,20 @@ class _PhotoPass(_Skill):
                 self.end("failed", ctx.reason)
                 return None
             h = float(np.hypot(*(ctx.position_ne_m - self.centre[:2])))
-            passing = self.best_h < float(self.lm.radius_m) + 0.5 * (self.vis or 8.0)
-            if h <= 4.0 or (passing and h > self.best_h + 1.0):
+            receding = h > self.best_h + 1.0
+            if h <= PASS_HIT_M or (receding and self.best_h <= PASS_CLOSE_M):
                 self.phase = "shoot"
+            elif receding and self.best_h < float(self.lm.radius_m) + 30.0:
+                # the pass missed the object (a turn too wide, a current): a new run-in from further out
+                self.tries += 1
+                ctx.log.event(ctx.time_s, "photo_pass_missed", target=self.lm.id,
+                              closest_m=round(self.best_h, 1), attempt=self.tries)
+                if self.tries >= PASS_TRIES:
+                    self.end("failed", f"{PASS_TRIES} run-ins passed {self.lm.id} at {self.best_h:.0f} m at best")
+                    return None
+                self.approach = _Navigate(self.owner, self._run_in_point, self.owner.cfg.arrive_m)
+                self.phase, self.best_h = "approach", math.inf
+                return self.step(ctx)
             else:
                 course = _bearing(ctx.position_ne_m, self.centre)
                 speed = min(1.0, ctx.speed_m_s)
