@@ -183,6 +183,21 @@ class MissionContext:
         thr = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
         return bool(np.any(g.log_odds[ii[ok], jj[ok]] > thr))
 
+    def believed_free_m(self, heading_rad: float, max_m: float, step_m: float = 2.0) -> float:
+        """How far (m, up to ``max_m``) the belief map has no occupied cell straight along ``heading_rad``
+        from the vehicle."""
+        g = self.mapper.grid
+        d = np.arange(step_m, max(max_m, step_m) + 1e-9, step_m)
+        pts = self.nav.position_ned_m[None, :2] + d[:, None] * np.array([math.cos(heading_rad), math.sin(heading_rad)])
+        cells = g.cell_of(pts)
+        nx, ny = g.spec.shape
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < nx) & (cells[:, 1] >= 0) & (cells[:, 1] < ny)
+        thr = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
+        occ = np.ones(len(d), bool)
+        occ[inside] = g.log_odds[cells[inside, 0], cells[inside, 1]] > thr
+        k = np.flatnonzero(occ)
+        return float(max_m) if len(k) == 0 else float(d[k[0]] - step_m)
+
     def hits_near_path(self, path_ne_m: FloatArray, margin_m: float) -> int:
         """How many of the latest range-finder hits lie within ``margin_m`` of ``path_ne_m``."""
         hits = self.range_hits_ne()

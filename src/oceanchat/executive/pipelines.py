@@ -512,6 +512,8 @@ class LTMPilot(_PlannedPilot):
         best, best_score = float(ctx.nav.yaw_rad), -math.inf
         for az, length in zip(v.azimuths_body_rad(), v.lengths_m, strict=True):
             h = float(wrap_to_pi(ctx.nav.yaw_rad + az))
+            # open as far as the beam saw and the belief agrees (the operator's fence, walls mapped before)
+            length = min(float(length), ctx.believed_free_m(h, float(length)))
             score = float(length) + 10.0 * math.cos(float(wrap_to_pi(h - goal_dir)))
             score += near_w * math.cos(float(wrap_to_pi(h - away)))
             if score > best_score:

@@ -37,7 +37,7 @@ from oceanchat.executive.pipelines import (
 )
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper
-from oceanchat.perception.occupancy import OccupancyGrid
+from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
 from oceanchat.sensors.swath import SurveySwath
 
 BACKENDS: tuple[str, ...] = ("offline", "openai", "replay")
@@ -340,12 +340,27 @@ class Mission:
                     corners.append(np.asarray(p, float)[:2])
         pts = np.asarray(corners)
         spec = BeliefMapper.area_spec(pts.min(axis=0), pts.max(axis=0), margin_m=300.0, resolution_m=2.0)
+        area = scene.operating_area_ne_m
+        if area is not None:
+            # the belief covers the whole operating area too (a route may go where the box around the
+            # known points does not); the grid is unchanged when the area lies inside that box
+            n0, n1, e0, e1 = spec.extent_ne_m
+            if area[0] < n0 or area[1] > n1 or area[2] < e0 or area[3] > e1:
+                res = spec.resolution_m
+                n0 = n0 - res * math.ceil(max(n0 - area[0], 0.0) / res)
+                e0 = e0 - res * math.ceil(max(e0 - area[2], 0.0) / res)
+                spec = GridSpec.covering(n0, max(n1, area[1]), e0, max(e1, area[3]), res)
         mapper = BeliefMapper(spec, depth_m,
                               sensor_config=cfg.sensors if cfg.sensors is not None else sim.spec.sensors,
                               self_free_radius_m=8.0)
         nav = DeadReckoning(start_ned, float(scene.heading_rad))
         current = CurrentEstimate()
         ext = spec.extent_ne_m
+        if scene.operating_area_ne_m is not None:
+            fence_inset_m = 10.0
+            mapper.set_fence(scene.operating_area_ne_m, inset_m=fence_inset_m)
+            a = scene.operating_area_ne_m
+            ext = (max(ext[0], a[0]), min(ext[1], a[1]), max(ext[2], a[2]), min(ext[3], a[3]))
         safety = SafetyEnvelope(
             max_depth_m=min(float(scene.envelope.depth_rating_m) - 5.0,
                             float(goal.constraints.max_depth_m or 1e9) + 5.0),

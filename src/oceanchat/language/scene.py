@@ -122,6 +122,8 @@ class SceneSummary:
     visibility_m: float | None = None
     #: The depth the operator plans the vehicle to work at (m), from the mission brief; None: not given.
     operating_depth_m: float | None = None
+    #: The operating area (n_min, n_max, e_min, e_max) in metres: where the vehicle may go; None: unbounded.
+    operating_area_ne_m: tuple[float, float, float, float] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "position_ned_m", _vec3("vehicle.position_m", self.position_ned_m))
@@ -350,7 +352,17 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
         visibility_m=_visibility(getattr(world, "water_type", None)),
         operating_depth_m=(float(world.operating_depth_m) if getattr(world, "operating_depth_m", None) is not None
                            else None),
+        operating_area_ne_m=_area(world),
     )
+
+
+def _area(world: Any) -> tuple[float, float, float, float] | None:
+    """The operating area of a site: the extent of its chart (the bathymetry's bounds)."""
+    b = getattr(world, "bathymetry", None)
+    if b is None or not hasattr(b, "bounds"):
+        return None
+    n0, n1, e0, e1 = b.bounds
+    return (float(n0), float(n1), float(e0), float(e1))
 
 
 def _visibility(water_type: str | None) -> float | None:

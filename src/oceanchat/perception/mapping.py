@@ -236,6 +236,7 @@ class BeliefMapper:
         self.camera_sensor = camera_sensor
         specs = parse_suite_config(sensor_config)
         # --- range finder geometry (body frame)
+        self._fence: np.ndarray | None = None  # flat indices of the cells outside the operating area
         self._beam_dirs_body: FloatArray | None = None
         self._beam_use: np.ndarray | None = None
         self._beam_mount: FloatArray = np.zeros(3)
@@ -340,7 +341,27 @@ class BeliefMapper:
                 touched += self._update_camera(c, pos, rot, sigma)
         if touched:
             touched += self._free_around(pos[:2])
+            if self._fence is not None:
+                self.grid.log_odds.flat[self._fence] = self.grid.model.clamp
         return touched
+
+    def set_fence(self, area_ne_m: tuple[float, float, float, float], inset_m: float = 10.0) -> int:
+        """Believe every cell outside the operating area (n_min, n_max, e_min, e_max), shrunk by
+        ``inset_m``, occupied, for good: the operator's fence is a wall to every planner and every
+        check, whatever the lasers see beyond it. Returns the number of fenced cells."""
+        n0, n1, e0, e1 = (float(x) for x in area_ne_m)
+        spec = self.grid.spec
+        res = spec.resolution_m
+        cn = spec.origin_ne_m[0] + (np.arange(spec.shape[0]) + 0.5) * res
+        ce = spec.origin_ne_m[1] + (np.arange(spec.shape[1]) + 0.5) * res
+        out_n = (cn < n0 + inset_m) | (cn > n1 - inset_m)
+        out_e = (ce < e0 + inset_m) | (ce > e1 - inset_m)
+        mask = out_n[:, None] | out_e[None, :]
+        idx = np.flatnonzero(mask)
+        self._fence = idx if len(idx) else None
+        if self._fence is not None:
+            self.grid.log_odds.flat[self._fence] = self.grid.model.clamp
+        return len(idx)
 
     def _update_range(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
         assert self._beam_dirs_body is not None and self._beam_use is not None
