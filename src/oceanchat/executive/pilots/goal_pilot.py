@@ -440,17 +440,37 @@ class _Loiter(_Skill):
         super().__init__()
         self.owner = owner
         self.side: float | None = None
+        self._flipped_s = -math.inf
 
     def loiter_heading(self, ctx: MissionContext) -> float:
         yaw = float(ctx.nav.yaw_rad)
-        if self.side is None:
+        alt = ctx.nav.altitude_m
+        low = math.isfinite(alt) and alt < ctx.safety.min_altitude_m + 3.0
+        if self.side is None or (low and ctx.time_s - self._flipped_s > 20.0):
             eng = self.owner.ltm_engine()
             pose = ctx.planning_pose()
             free = [sd for sd in (1.0, -1.0)
                     if not ctx.path_blocked(eng._escape_arc(pose, sd), ctx.safety.min_clearance_m + 2.0)]
-            self.side = free[0] if free else 0.0
-            ctx.log.decision(ctx.time_s, "loiter", side={1.0: "starboard", -1.0: "port", 0.0: "none"}[self.side])
+            if low and self.side is not None:
+                self.side, self._flipped_s = -self.side, ctx.time_s  # the floor rises on this side: the other
+            elif len(free) == 2:
+                self.side = self._more_open_side(ctx)
+            else:
+                self.side = free[0] if free else 0.0
+            ctx.log.decision(ctx.time_s, "loiter", side={1.0: "starboard", -1.0: "port", 0.0: "none"}[self.side],
+                             low_altitude=low)
         return float(wrap_to_pi(yaw + self.side * math.radians(35.0)))
+
+    @staticmethod
+    def _more_open_side(ctx: MissionContext) -> float:
+        """+1 (starboard) or -1 (port): the side whose horizontal beams see further, the belief agreeing."""
+        v = ctx.mapper.horizontal_beams(ctx.observation, ctx.nav.position_ned_m, ctx.nav.yaw_rad)
+        score = 0.0
+        for az, length in zip(v.azimuths_body_rad(), v.lengths_m, strict=True):
+            if abs(math.sin(az)) > 0.3:
+                h = float(wrap_to_pi(ctx.nav.yaw_rad + az))
+                score += math.copysign(min(float(length), ctx.believed_free_m(h, float(length))), math.sin(az))
+        return 1.0 if score >= 0.0 else -1.0
 
 
 class _Depth(_Loiter):
@@ -487,7 +507,7 @@ class _Depth(_Loiter):
 
 
 class _Surface(_Loiter):
-    """Come up slowly, circling in place; at the surface wait for a GPS fix and reset dead reckoning
+    """Come up, circling in place; at the surface wait for a GPS fix and reset dead reckoning
     to it."""
 
     def __init__(self, owner: GoalPilot) -> None:
@@ -511,7 +531,7 @@ class _Surface(_Loiter):
             if ctx.time_s - self.surfaced_s > 120.0:
                 self.end("failed", "no GPS fix after 120 s at the surface", depth_m=round(z, 2))
                 return None
-        return self.hold(ctx, self.loiter_heading(ctx), 0.0, min(0.8, ctx.speed_m_s))
+        return self.hold(ctx, self.loiter_heading(ctx), 0.0)  # cruise speed: the fins need it to climb
 
 
 class _Turn(_Skill):
