@@ -81,7 +81,7 @@ def vehicle_only_cli(monkeypatch: pytest.MonkeyPatch) -> None:
     app = typer.Typer(pretty_exceptions_enable=False, no_args_is_help=True)
     register(app)
     monkeypatch.setattr(cli, "app", app)
-    monkeypatch.setattr(cli, "_register", lambda: None)
+    monkeypatch.setattr(cli, "_register", lambda argv=None: None)
 
 
 def test_cli_maneuver_json(vehicle_only_cli: None, capsys: pytest.CaptureFixture[str]) -> None:
