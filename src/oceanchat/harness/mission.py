@@ -382,9 +382,12 @@ class Mission:
 
         def open_loop() -> list[Any]:
             t1 = time.perf_counter()
-            actions = compose_open_loop(goal, scene, depth_m, model.min_turn_radius_m)
+            areas: dict[int, dict[str, Any]] = {}
+            actions = compose_open_loop(goal, scene, depth_m, model.min_turn_radius_m, areas)
             assert ctx is not None
             ctx.planning_time_s += time.perf_counter() - t1
+            for k, area in areas.items():
+                ctx.tasks[k].evidence["area"] = area
             return actions
 
         pilot = build_pilot(cfg.pipeline, model=model, cfg=cfg.executive, goal=goal, scene=scene, steps=steps,

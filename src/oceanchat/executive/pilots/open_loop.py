@@ -55,8 +55,11 @@ class _Dead:
         return OpenLoopAction("photo", pan, f"take_photo({target_id or 'ahead'})", i, tilt, target_id)
 
 
-def compose_open_loop(goal: Any, scene: Any, depth_m: float, min_turn_radius_m: float) -> list[OpenLoopAction]:
-    """The ``llm`` pipeline's whole sequence for ``goal`` (see the module docstring)."""
+def compose_open_loop(goal: Any, scene: Any, depth_m: float, min_turn_radius_m: float,
+                      areas: dict[int, dict[str, Any]] | None = None) -> list[OpenLoopAction]:
+    """The ``llm`` pipeline's whole sequence for ``goal`` (see the module docstring). ``areas``, when
+    given, receives the rectangle each survey task's lanes cover (task index -> centre, size, yaw), the
+    claim the evaluator checks."""
     tasks = list(goal.tasks)
     if len(tasks) == 1 and tasks[0].action == "transit_canyon":
         region = scene.region(tasks[0].region_id) or scene.canyons()[0]
@@ -102,6 +105,9 @@ def compose_open_loop(goal: Any, scene: Any, depth_m: float, min_turn_radius_m: 
                 c = np.asarray(scene.position_ned_m, float)[:2]
             lanes = max(2, math.ceil(float(t.width_m) / float(t.track_spacing_m)) + 1)
             yaw = math.atan2(c[1] - me.p[1], c[0] - me.p[0])
+            if areas is not None:
+                areas[i] = {"centre_ne_m": [float(c[0]), float(c[1])], "width_m": float(t.width_m),
+                            "length_m": float(t.length_m), "yaw_rad": round(yaw, 4)}
             u = np.array([math.cos(yaw), math.sin(yaw)])
             v = np.array([-u[1], u[0]])
             first = c - 0.5 * float(t.length_m) * u - 0.5 * float(t.width_m) * v
