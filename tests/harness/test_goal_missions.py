@@ -374,3 +374,60 @@ def test_a_photo_whose_file_is_missing_is_refused(reef, tmp_path):
     v = _verify(reef.sim.world, TakePhoto(landmark_id="wreck"), np.vstack([pos, pos]), photos=[ahead],
                 run_dir=tmp_path)
     assert v["verified"] is False, v
+
+
+# --- the remaining kinds: a claim the truth does not back is refused, one it backs verified ------------------
+def test_go_to_landmark_far_from_it_is_refused_and_near_it_verified(world):
+    from oceanchat.language.goal import GoToLandmark
+
+    c = np.asarray(world.landmark("wreck").position_ned_m, float)[:2]
+    far = _verify(world, GoToLandmark(landmark_id="wreck"), _line(c + [300.0, 0.0], c + [150.0, 0.0], 15.0))
+    near = _verify(world, GoToLandmark(landmark_id="wreck"), _line(c + [300.0, 0.0], c + [30.0, 0.0], 15.0))
+    assert far["verified"] is False and near["verified"] is True, (far, near)
+
+
+def test_go_to_position_and_transit_are_judged_by_the_true_end(world):
+    from oceanchat.language.goal import GoToPosition
+
+    goal_p = np.array([100.0, 50.0])
+    off = _verify(world, GoToPosition(position_ned_m=[100.0, 50.0, 15.0]), _line(goal_p - 200, goal_p + [40.0, 0.0], 15.0))
+    on = _verify(world, GoToPosition(position_ned_m=[100.0, 50.0, 15.0]), _line(goal_p - 200, goal_p + [5.0, 0.0], 15.0))
+    assert off["verified"] is False and on["verified"] is True, (off, on)
+
+
+def test_a_move_forward_not_flown_is_refused(world):
+    from oceanchat.language.goal import MoveForward
+
+    short = _verify(world, MoveForward(distance_m=30.0), _line([0.0, 0.0], [10.0, 0.0], 15.0))
+    full = _verify(world, MoveForward(distance_m=30.0), _line([0.0, 0.0], [30.5, 0.0], 15.0))
+    assert short["verified"] is False and full["verified"] is True, (short, full)
+
+
+def test_a_turn_to_the_wrong_side_is_refused(world):
+    from oceanchat.language.goal import TurnLeft, TurnRight
+
+    th = np.radians(np.linspace(0.0, 90.0, 200))  # a quarter circle turning clockwise (to starboard) from north
+    track = np.column_stack([25.0 * np.sin(th), 25.0 * (1 - np.cos(th)), np.full(200, 15.0)])
+    assert _verify(world, TurnRight(angle_deg=90.0), track)["verified"] is True
+    assert _verify(world, TurnLeft(angle_deg=90.0), track)["verified"] is False
+
+
+def test_an_inspection_without_four_bearings_is_refused(reef):
+    """Photos that show the wreck but all from one side do not make an inspection (distinct bearings);
+    the same four from four sides do."""
+    from oceanchat.language.goal import InspectObject
+
+    w = reef.sim.world
+    c = np.asarray(w.landmark("wreck").position_ned_m, float)
+    track = _line(c[:2] - [60.0, 0.0], c[:2], 20.0)
+    one_side, four_sides = [], []
+    for k in range(4):
+        reef.face("wreck", 6.0, math.radians(125.0))
+        one_side.append(reef.photo("wreck", index=k, label=f"same-{k}")[0])
+        reef.face("wreck", 6.0, math.radians(125.0 + 90.0 * k))
+        four_sides.append(reef.photo("wreck", index=4 + k, label=f"side-{k}")[0])
+    ev = {"mode": "passes"}
+    bad = _verify(w, InspectObject(landmark_id="wreck"), track, evidence=ev, photos=one_side)
+    good = _verify(w, InspectObject(landmark_id="wreck"), track, evidence=ev, photos=four_sides)
+    assert bad["verified"] is False and bad["evidence"]["distinct_bearings"] == 1, bad
+    assert good["verified"] is True and good["evidence"]["distinct_bearings"] == 4, good
