@@ -381,8 +381,8 @@ def test_go_to_landmark_far_from_it_is_refused_and_near_it_verified(world):
     from oceanchat.language.goal import GoToLandmark
 
     c = np.asarray(world.landmark("wreck").position_ned_m, float)[:2]
-    far = _verify(world, GoToLandmark(landmark_id="wreck"), _line(c + [300.0, 0.0], c + [150.0, 0.0], 15.0))
-    near = _verify(world, GoToLandmark(landmark_id="wreck"), _line(c + [300.0, 0.0], c + [30.0, 0.0], 15.0))
+    far = _verify(world, GoToLandmark(landmark_id="wreck"), _line(c + np.array([300.0, 0.0]), c + np.array([150.0, 0.0]), 15.0))
+    near = _verify(world, GoToLandmark(landmark_id="wreck"), _line(c + np.array([300.0, 0.0]), c + np.array([30.0, 0.0]), 15.0))
     assert far["verified"] is False and near["verified"] is True, (far, near)
 
 
@@ -390,8 +390,8 @@ def test_go_to_position_and_transit_are_judged_by_the_true_end(world):
     from oceanchat.language.goal import GoToPosition
 
     goal_p = np.array([100.0, 50.0])
-    off = _verify(world, GoToPosition(position_ned_m=[100.0, 50.0, 15.0]), _line(goal_p - 200, goal_p + [40.0, 0.0], 15.0))
-    on = _verify(world, GoToPosition(position_ned_m=[100.0, 50.0, 15.0]), _line(goal_p - 200, goal_p + [5.0, 0.0], 15.0))
+    off = _verify(world, GoToPosition(position_ned_m=[100.0, 50.0, 15.0]), _line(goal_p - 200, goal_p + np.array([40.0, 0.0]), 15.0))
+    on = _verify(world, GoToPosition(position_ned_m=[100.0, 50.0, 15.0]), _line(goal_p - 200, goal_p + np.array([5.0, 0.0]), 15.0))
     assert off["verified"] is False and on["verified"] is True, (off, on)
 
 
