@@ -796,12 +796,7 @@ def _survey_centre(t: Any, scene: Any, ctx: MissionContext) -> FloatArray:
 
 
 def _until_first_lane(acts: Sequence[Any]) -> list[Any]:
-    """The approach legs of a survey's plan: the navigation actions before the sweep's lanes (the
-    lanes themselves are flown as one tracked path)."""
-    out = []
-    for a in acts:
-        out.append(a)
-        if a.name == "check" and len(out) >= 5 and out[-2].name == "move_forward":
-            pass
-    # the sweep's legs come after the travel's; the travel ends at the first lane end (survey_start)
-    return [a for a in out if a.name in ("perception", "turn_left", "turn_right", "move_forward", "check")]
+    """The navigation legs of a survey's plan, for its approach: the navigator flies them in order until it
+    arrives at the first lane end (the travel's legs come first; the sweep's lanes after them are then
+    left to the coverage path, which flies all lanes as one tracked path)."""
+    return [a for a in acts if a.name in ("perception", "turn_left", "turn_right", "move_forward", "check")]
