@@ -40,6 +40,8 @@ ORBIT_RADIUS_FACTOR = 1.5
 #: that the vehicle's own claim has room for its pressure sensor's error.
 DEPTH_TOLERANCE_M = 0.5
 DEPTH_HOLD_S = 10.0
+#: Altitude (m) above the safety envelope's minimum below which the depth setpoint rises with the floor.
+ALTITUDE_FLOOR_M = 4.0
 #: The surface: depth at most this (m).
 SURFACE_DEPTH_M = 0.5
 #: Photos of an inspection, one per quarter of the orbit.
@@ -626,6 +628,7 @@ class GoalPilot:
         self.skill: _Skill | None = None
         self._ltm: LTMPilot | None = None
         self.cruise_depth_m = math.nan
+        self._rising = False
 
     # ---------------------------------------------------------------- shared pieces
     def navigator(self) -> LTMPilot | LMPilot:
@@ -728,7 +731,7 @@ class GoalPilot:
                     ctx.task = f"{step.task.action}"
             sp = self.skill.step(ctx)
             if sp is not None and self.skill.status == "active":
-                return sp
+                return self._keep_altitude(ctx, sp)
             idx = self.steps[self.k].index
             if self.skill.status == "active":  # a navigator holding without a setpoint (ctx.done)
                 self.skill.end("failed", ctx.reason or "the navigator stopped")
@@ -739,6 +742,23 @@ class GoalPilot:
             if ctx.done:
                 ctx.skip_open_tasks(ctx.reason or "the mission ended")
                 return None
+
+    def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
+        """Terrain following's floor: where the DVL sees the seabed closer than ``ALTITUDE_FLOOR_M`` above
+        the safety envelope's minimum, the depth setpoint is raised by the shortfall (a rising floor
+        under the vehicle is invisible to the horizontal lasers until it reaches their plane)."""
+        alt = ctx.nav.altitude_m
+        want = ctx.safety.min_altitude_m + ALTITUDE_FLOOR_M
+        if not math.isfinite(alt) or alt >= want:
+            return sp
+        z = float(ctx.nav.position_ned_m[2])
+        limit = max(0.0, z - (want - alt))
+        if sp.depth_m <= limit:
+            return sp
+        if not self._rising:
+            ctx.log.event(ctx.time_s, "terrain_floor", altitude_m=round(alt, 2), depth_limit_m=round(limit, 2))
+        self._rising = True
+        return AutopilotSetpoint(heading_rad=sp.heading_rad, depth_m=limit, speed_m_s=sp.speed_m_s)
 
     def _needs_dive(self, ctx: MissionContext, step: Any) -> bool:
         """After surfacing, a task that moves the vehicle first dives back to the cruise depth."""
