@@ -58,6 +58,12 @@ def _bearing(a: FloatArray, b: FloatArray) -> float:
     return math.atan2(float(d[1]), float(d[0]))
 
 
+def orbit_radius_m(min_turn_radius_m: float, landmark: Any) -> float:
+    """The radius of an orbit around ``landmark``: clear of its charted extent by the standoff, and wide
+    enough for the vehicle to turn."""
+    return max(ORBIT_RADIUS_FACTOR * min_turn_radius_m, float(landmark.radius_m) + STANDOFF_M)
+
+
 def point_camera(nav_position_ned_m: FloatArray, nav_yaw_rad: float, target_ned_m: FloatArray) -> tuple[float, float]:
     """(pan_rad, tilt_rad) that point the camera from the believed pose at ``target_ned_m``."""
     p, t = np.asarray(nav_position_ned_m, float), np.asarray(target_ned_m, float)
@@ -342,8 +348,7 @@ class _Orbit(_Track):
     def __init__(self, owner: GoalPilot, index: int, landmark: Any, turns: int, photos: bool,
                  legs: Sequence[Any], arcs: Sequence[Any]) -> None:
         self.centre = np.asarray(landmark.position_ned_m, float)
-        self.radius_m = max(ORBIT_RADIUS_FACTOR * owner.model.min_turn_radius_m,
-                            float(landmark.radius_m) + STANDOFF_M)
+        self.radius_m = orbit_radius_m(owner.model.min_turn_radius_m, landmark)
         approach = _Navigate(owner, lambda ctx: standoff_point(self.centre, ctx.position_ne_m, self.radius_m),
                              owner.cfg.arrive_m, legs)
         super().__init__(owner, approach)
@@ -696,12 +701,12 @@ class GoalPilot:
             lm = self.scene.landmark(t.landmark_id)
             arcs = [x for x in acts if x.name == "orbit_arc"]
             vis = getattr(self.scene, "visibility_m", None)
-            radius = max(ORBIT_RADIUS_FACTOR * self.model.min_turn_radius_m, float(lm.radius_m) + STANDOFF_M)
+            radius = orbit_radius_m(self.model.min_turn_radius_m, lm)
             if a == "inspect_object" and vis is not None and radius - float(lm.radius_m) > 0.6 * vis:
                 return _Passes(self, i, lm, vis, legs)
             return _Orbit(self, i, lm, int(getattr(t, "turns", 1)), a == "inspect_object", legs, arcs)
         if a == "survey_area":
-            centre = _survey_centre(t, self.scene, ctx)
+            centre = survey_centre(t, self.scene)
             lane_legs = _until_first_lane(acts)
             return _Survey(self, t, centre, lane_legs)
         if a == "change_depth":
@@ -805,7 +810,8 @@ def target_of(t: Any) -> str | None:
     return None
 
 
-def _survey_centre(t: Any, scene: Any, ctx: MissionContext) -> FloatArray:
+def survey_centre(t: Any, scene: Any) -> FloatArray:
+    """The centre (north, east) of a survey task's area: its target's, its own, or the start's."""
     if t.target_id is not None:
         lm, reg = scene.landmark(t.target_id), scene.region(t.target_id)
         c = lm.position_ned_m if lm is not None else reg.center_ned_m

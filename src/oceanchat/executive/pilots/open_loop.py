@@ -13,9 +13,10 @@ import numpy as np
 
 from oceanchat.core.frames import FloatArray, wrap_to_pi
 from oceanchat.executive.pilots.geometry import standoff_point
+from oceanchat.executive.pilots.goal_pilot import STANDOFF_M, orbit_radius_m, survey_centre
 from oceanchat.executive.pipelines import OpenLoopAction, actions_from_goal_tasks, compose_straight_line
+from oceanchat.tasks.missions import default_lanes
 
-STANDOFF_M = 10.0
 ORBIT_CHORDS = 12  # per full orbit
 
 
@@ -85,7 +86,7 @@ def compose_open_loop(goal: Any, scene: Any, depth_m: float, min_turn_radius_m: 
         elif a in ("inspect_object", "circle"):
             lm = scene.landmark(t.landmark_id)
             c = np.asarray(lm.position_ned_m, float)
-            r = max(1.5 * min_turn_radius_m, float(lm.radius_m) + STANDOFF_M)
+            r = orbit_radius_m(min_turn_radius_m, lm)
             out += me.goto(standoff_point(c, me.p, r), i)
             out.append(me.turn(math.pi / 2, i))  # onto the tangent, the object to starboard
             turns = int(getattr(t, "turns", 1))
@@ -96,14 +97,8 @@ def compose_open_loop(goal: Any, scene: Any, depth_m: float, min_turn_radius_m: 
                 if a == "inspect_object" and k % (ORBIT_CHORDS // 4) == ORBIT_CHORDS // 4 - 1 and k < ORBIT_CHORDS:
                     out.append(me.photo(lm.id, c, i))
         elif a == "survey_area":
-            if t.target_id is not None:
-                lm, reg = scene.landmark(t.target_id), scene.region(t.target_id)
-                c = np.asarray(lm.position_ned_m if lm is not None else reg.center_ned_m, float)[:2]
-            elif t.center_ned_m is not None:
-                c = np.asarray(t.center_ned_m, float)[:2]
-            else:
-                c = np.asarray(scene.position_ned_m, float)[:2]
-            lanes = max(2, math.ceil(float(t.width_m) / float(t.track_spacing_m)) + 1)
+            c = survey_centre(t, scene)
+            lanes = default_lanes(t)
             yaw = math.atan2(c[1] - me.p[1], c[0] - me.p[0])
             if areas is not None:
                 areas[i] = {"centre_ne_m": [float(c[0]), float(c[1])], "width_m": float(t.width_m),
