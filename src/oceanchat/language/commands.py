@@ -89,13 +89,14 @@ def register(app: typer.Typer) -> None:
             typer.echo(json.dumps(report))
             return
         typer.echo(f"{report['n']} commands from {report['path']} ({report['backend']} backend)")
-        typer.echo(f"exact match: {report['exact_match']:.1%}")
+        typer.echo(f"exact match (kind + facts): {report['exact_match']:.1%}, kind: {report['per_field']['kind']:.1%}")
+        typer.echo(f"  {'class':20s} {'kind':>7s} {'exact':>7s}")
         for cat, v in report["per_category"].items():
-            typer.echo(f"  {cat:20s} {v['exact_match']:7.1%}  (n={v['n']})")
+            typer.echo(f"  {cat:20s} {v['kind']:7.1%} {v['exact_match']:7.1%}  (n={v['n']})")
         typer.echo("per field: " + ", ".join(f"{f} {a:.1%}" for f, a in report["per_field"].items()))
         lat = report["latency_ms"]
         typer.echo(f"latency: median {lat['median']:.2f} ms, p95 {lat['p95']:.2f} ms, max {lat['max']:.2f} ms")
         for f in report["failures"][:show_failures]:
-            typer.echo(f"  FAIL [{f['category']}] {f['command']!r}")
+            typer.echo(f"  FAIL [{f['category']}] {f['command']!r}: wrong {', '.join(f['wrong'])}")
 
     app.add_typer(eval_app, name="eval")
