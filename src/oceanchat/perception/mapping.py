@@ -236,7 +236,8 @@ class BeliefMapper:
         self.camera_sensor = camera_sensor
         specs = parse_suite_config(sensor_config)
         # --- range finder geometry (body frame)
-        self._fence: np.ndarray | None = None  # flat indices of the cells outside the operating area
+        self._fence: np.ndarray | None = None  # the cells outside the operating area (a boolean grid)
+        self._dirty: list[tuple[int, int, int, int]] = []  # cell boxes (i0, i1, j0, j1) the update changed
         self._beam_dirs_body: FloatArray | None = None
         self._beam_use: np.ndarray | None = None
         self._beam_mount: FloatArray = np.zeros(3)
@@ -341,9 +342,32 @@ class BeliefMapper:
                 touched += self._update_camera(c, pos, rot, sigma)
         if touched:
             touched += self._free_around(pos[:2])
-            if self._fence is not None:
-                self.grid.log_odds.flat[self._fence] = self.grid.model.clamp
+            self._refence()
+        self._dirty.clear()
         return touched
+
+    def _refence(self) -> None:
+        """Put the fence back where this update may have lowered it: only inside the boxes the beams
+        and the free disc touched (re-writing the whole fence every step cost half a mission's time)."""
+        if self._fence is None:
+            return
+        lo = self.grid.log_odds
+        clamp = self.grid.model.clamp
+        for i0, i1, j0, j1 in self._dirty:
+            block = lo[i0:i1, j0:j1]
+            block[self._fence[i0:i1, j0:j1]] = clamp
+
+    def _mark_dirty(self, centre_ne: FloatArray, radius_m: float) -> None:
+        """Record that cells within ``radius_m`` of ``centre_ne`` (a square around it) may have changed."""
+        spec = self.grid.spec
+        res = spec.resolution_m
+        nx, ny = spec.shape
+        i0 = max(math.floor((centre_ne[0] - radius_m - spec.origin_ne_m[0]) / res) - 1, 0)
+        i1 = min(math.floor((centre_ne[0] + radius_m - spec.origin_ne_m[0]) / res) + 2, nx)
+        j0 = max(math.floor((centre_ne[1] - radius_m - spec.origin_ne_m[1]) / res) - 1, 0)
+        j1 = min(math.floor((centre_ne[1] + radius_m - spec.origin_ne_m[1]) / res) + 2, ny)
+        if i0 < i1 and j0 < j1:
+            self._dirty.append((i0, i1, j0, j1))
 
     def set_fence(self, area_ne_m: tuple[float, float, float, float], inset_m: float = 10.0) -> int:
         """Believe every cell outside the operating area (n_min, n_max, e_min, e_max), shrunk by
@@ -357,11 +381,11 @@ class BeliefMapper:
         out_n = (cn < n0 + inset_m) | (cn > n1 - inset_m)
         out_e = (ce < e0 + inset_m) | (ce > e1 - inset_m)
         mask = out_n[:, None] | out_e[None, :]
-        idx = np.flatnonzero(mask)
-        self._fence = idx if len(idx) else None
+        count = int(mask.sum())
+        self._fence = mask if count else None
         if self._fence is not None:
-            self.grid.log_odds.flat[self._fence] = self.grid.model.clamp
-        return len(idx)
+            self.grid.log_odds[self._fence] = self.grid.model.clamp
+        return count
 
     def _update_range(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
         assert self._beam_dirs_body is not None and self._beam_use is not None
@@ -421,6 +445,10 @@ class BeliefMapper:
         if kern is None:
             kern = _hit_kernel(key * res, res)
             self._kernels[key] = kern
+        reach = ranges_m[np.isfinite(ranges_m) & (ranges_m >= 0.0)]
+        if len(reach):
+            kern_rad = float(np.abs(kern[0]).max()) * res if len(kern[0]) else 0.0
+            self._mark_dirty(origin_ne, float(reach.max()) + kern_rad + res)
         m = g.model
         n = _integrate_beams(
             g.log_odds, float(g.spec.origin_ne_m[0]), float(g.spec.origin_ne_m[1]), float(res),
@@ -460,6 +488,7 @@ class BeliefMapper:
         # column: the disc test broadcasts them instead of building every (i, j) pair
         rows, cols = self._cell_centres()
         inside = np.hypot(rows[i0:i1, None] - centre_ne[0], cols[None, j0:j1] - centre_ne[1]) <= rad
+        self._dirty.append((i0, i1, j0, j1))
         block = g.log_odds[i0:i1, j0:j1]  # a view: updated in place
         occ_lo = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
         sel = inside & (block < occ_lo)
