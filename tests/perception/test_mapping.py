@@ -164,3 +164,23 @@ def test_horizontal_beams_are_empty_without_a_reading(sim: Simulator) -> None:
     spec = BeliefMapper.area_spec(np.asarray(w.entry_ned_m)[:2], np.asarray(w.exit_ned_m)[:2], 100.0, 2.0)
     blind = BeliefMapper(spec, float(w.operating_depth_m), sensor_config=sim.spec.sensors, range_sensor="none")
     assert len(blind.horizontal_beams(sim.observation, np.zeros(2), 0.0)) == 0
+
+
+def test_the_fence_stays_occupied_where_the_lasers_see_through_it(sim: Simulator) -> None:
+    """The operator's fence is a wall to the belief whatever the beams report: free-space updates that
+    cross it (the fence re-applied only where an update wrote) leave every fenced cell occupied."""
+    m = _mapper(sim)
+    from oceanchat.vehicle import AutopilotSetpoint
+
+    pose = _true_pose(sim)
+    n, e = float(pose.position_ned_m[0]), float(pose.position_ned_m[1])
+    # a fence 20 m around the vehicle: the lasers (tens of metres) reach far past it
+    fenced = m.set_fence((n - 30.0, n + 30.0, e - 30.0, e + 30.0), inset_m=10.0)
+    mask = m.grid.log_odds >= m.grid.model.clamp
+    assert fenced > 0 and int(mask.sum()) == fenced
+    for _ in range(100):
+        r = sim.step(AutopilotSetpoint(float(sim.vehicle.eta[5]) + 0.3, float(sim.world.operating_depth_m), 1.0))
+        m.update(r.observation, _true_pose(sim))
+    assert np.all(m.grid.log_odds[mask] == m.grid.model.clamp)
+    inside = ~mask
+    assert np.any(m.grid.log_odds[inside] < 0.0)  # the water inside the fence was mapped free
