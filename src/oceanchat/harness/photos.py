@@ -42,32 +42,39 @@ from typing import Any
 
 import numpy as np
 
-from oceanchat.core.errors import ConfigError
 from oceanchat.core.frames import FloatArray
 from oceanchat.core.requests import PhotoRequest
-from oceanchat.sensors.cameras import render_rgb
+
+# the exposure meter lives with the camera (the agent view and snapshots meter too); re-exported here
+from oceanchat.sensors.cameras import (
+    MAX_INTEGRATION_GAIN,
+    MAX_SENSOR_GAIN,
+    METER_HIGHLIGHT,
+    METER_MEAN_GREY,
+    METER_SIGMA_FRACTION,
+    MIN_EXPOSURE_FACTOR,
+    REC709_LUMA,
+    exposed_spec,
+    metered_exposure,
+    metering_weights,
+    render_rgb,
+    rgb_std,
+)
 from oceanchat.sensors.config import RGBCameraSpec, default_sensor_config, parse_suite_config
 from oceanchat.sim.recording import JsonlWriter
 from oceanchat.sim.simulator import Simulator
+
+__all__ = [
+    "MAX_INTEGRATION_GAIN", "MAX_SENSOR_GAIN", "METER_HIGHLIGHT", "METER_MEAN_GREY", "METER_SIGMA_FRACTION",
+    "METER_WIDTH_PX", "MIN_EXPOSURE_FACTOR", "PHOTOS_DIR", "PHOTOS_JSONL", "PHOTO_HEIGHT_PX", "PHOTO_WIDTH_PX",
+    "REC709_LUMA", "PhotoRecord", "exposed_spec", "metered_exposure", "metering_weights", "photo_camera_spec",
+    "photo_file_name", "pointed_spec", "rgb_std", "simulator_camera_spec", "take_photo",
+]
 
 PHOTO_WIDTH_PX = 320
 PHOTO_HEIGHT_PX = 240
 METER_WIDTH_PX = 80
 """Width of the metering frame (height in the photo's aspect)."""
-METER_MEAN_GREY = 0.18
-"""Linear display value the mean luminance is exposed to (the photographic mid grey)."""
-METER_HIGHLIGHT = 0.95
-"""Linear display value the 99.5th-percentile channel value of the central half of the frame may reach
-at most (the subject's highlights kept)."""
-METER_SIGMA_FRACTION = 0.2
-"""Width of the centre-weighted metering Gaussian, as a fraction of the frame's width."""
-MIN_EXPOSURE_FACTOR = 1.0 / 64.0
-"""Shortest integration relative to the spec's base exposure (bright scenes near the surface)."""
-MAX_INTEGRATION_GAIN = 64.0
-"""Longest integration relative to the base exposure (about 1/1000 s -> 1/15 s)."""
-MAX_SENSOR_GAIN = 64.0
-"""Largest analogue gain on top of the longest integration (about ISO 100 -> 6400); it amplifies the noise."""
-REC709_LUMA = np.array([0.2126, 0.7152, 0.0722])
 PHOTOS_DIR = "photos"
 PHOTOS_JSONL = "photos.jsonl"
 
@@ -126,12 +133,6 @@ def _vec3(v: Any) -> tuple[float, float, float]:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def rgb_std(rgb: np.ndarray) -> float:
-    """Per-channel standard deviation of the 0-255 pixel values, averaged over the channels."""
-    x = np.asarray(rgb, dtype=float).reshape(-1, 3)
-    return float(np.mean(x.std(axis=0)))
-
-
 def photo_camera_spec(sensor_config: dict[str, Any] | None, *, width_px: int = PHOTO_WIDTH_PX,
                       height_px: int = PHOTO_HEIGHT_PX) -> RGBCameraSpec:
     """The scenario's RGB camera (the first ``RGBCamera`` of ``sensor_config``, enabled or not; the
@@ -173,47 +174,6 @@ def pointed_spec(spec: RGBCameraSpec, pan_rad: float, tilt_rad: float) -> RGBCam
     r0, p0, y0 = spec.orientation_deg
     return spec.model_copy(update={"orientation_deg": (float(r0), float(p0) + math.degrees(tilt_rad),
                                                        float(y0) + math.degrees(pan_rad))})
-
-
-def metering_weights(height_px: int, width_px: int) -> np.ndarray:
-    """Centre-weighted metering (H, W), summing to 1: a Gaussian of :data:`METER_SIGMA_FRACTION` of the
-    frame's width about the centre, where the pan-tilt unit puts the subject."""
-    y = (np.arange(height_px) + 0.5 - height_px / 2) / width_px
-    x = (np.arange(width_px) + 0.5 - width_px / 2) / width_px
-    w = np.exp(-0.5 * (y[:, None] ** 2 + x[None, :] ** 2) / METER_SIGMA_FRACTION**2)
-    return np.asarray(w / w.sum())
-
-
-def metered_exposure(linear: np.ndarray, base_exposure: float) -> float:
-    """The exposure a metering camera picks for a scene of linear radiance ``linear`` (H, W, 3).
-
-    Centre-weighted (:func:`metering_weights`): ``min(METER_MEAN_GREY / weighted mean luminance,
-    METER_HIGHLIGHT / 99.5th percentile of the channels in the central half of the frame)``, clipped to
-    ``base_exposure * [MIN_EXPOSURE_FACTOR, MAX_INTEGRATION_GAIN * MAX_SENSOR_GAIN]``. The subject
-    sets the exposure; bright surroundings at the edges (sunlit sand below a dark hull) may clip, as
-    in any centre-weighted photograph. A black scene gets the longest exposure.
-    """
-    x = np.asarray(linear, dtype=float)
-    if x.ndim != 3 or x.shape[2] != 3:
-        raise ConfigError("linear", f"must be an (H, W, 3) image, got shape {x.shape}")
-    h, w = x.shape[:2]
-    lo = base_exposure * MIN_EXPOSURE_FACTOR
-    hi = base_exposure * MAX_INTEGRATION_GAIN * MAX_SENSOR_GAIN
-    mean_y = float(np.sum((x @ REC709_LUMA) * metering_weights(h, w)))
-    centre = x[h // 4: h - h // 4 or None, w // 4: w - w // 4 or None]
-    peak = float(np.percentile(centre if centre.size else x, 99.5))
-    candidates = [hi]
-    if mean_y > 0.0:
-        candidates.append(METER_MEAN_GREY / mean_y)
-    if peak > 0.0:
-        candidates.append(METER_HIGHLIGHT / peak)
-    return float(np.clip(min(candidates), lo, hi))
-
-
-def exposed_spec(spec: RGBCameraSpec, exposure: float) -> RGBCameraSpec:
-    """``spec`` at ``exposure``; beyond the longest integration the analogue gain amplifies the noise."""
-    gain = max(1.0, exposure / (spec.exposure * MAX_INTEGRATION_GAIN))
-    return spec.model_copy(update={"exposure": float(exposure), "noise_sigma": float(spec.noise_sigma) * gain})
 
 
 _SLUG = re.compile(r"[^A-Za-z0-9_-]+")

@@ -265,7 +265,12 @@ def _rgb_from_hits(geom: CameraGeometry, spec: RGBCameraSpec, origin: FloatArray
     direct[hit] = j * t_d
     b_inf = optics.b_inf_per_irradiance * optics.downwelling(origin[2]) * e0  # (3,)
     t_b = np.exp(-r[:, None] * optics.beta_b_per_m)  # 0 where no hit
-    linear = direct + b_inf * (1.0 - t_b)
+    return _develop(geom, spec, direct + b_inf * (1.0 - t_b), r, hit, rng)
+
+
+def _develop(geom: CameraGeometry, spec: RGBCameraSpec, linear: FloatArray, r: FloatArray, hit: np.ndarray,
+             rng: np.random.Generator | None) -> RGBImage:
+    """The sensor: noise on the linear radiance (in display units), the exposure, clipping, gamma, 8 bits."""
     if rng is not None and spec.noise_sigma > 0:
         linear = linear + rng.standard_normal(linear.shape) * (spec.noise_sigma / spec.exposure)
     display = np.clip(linear * spec.exposure, 0.0, 1.0) ** (1.0 / spec.gamma)
@@ -289,6 +294,124 @@ def render_rgb(raycaster: RayCaster, state: RigidBodyState, camera_cfg: RGBCamer
     """
     spec = _as_spec(camera_cfg, RGBCameraSpec, "RGBCamera")
     return _rgb(_cached_geometry(spec), spec, raycaster, state, water_type, sun_elevation_deg, rng)
+
+
+# ------------------------------------------------------------------------------------- auto-exposure
+
+METER_MEAN_GREY = 0.18
+"""Linear display value the mean luminance is exposed to (the photographic mid grey)."""
+METER_HIGHLIGHT = 0.95
+"""Linear display value the 99.5th-percentile channel value of the central half of the frame may reach
+at most (the subject's highlights kept)."""
+METER_SIGMA_FRACTION = 0.2
+"""Width of the centre-weighted metering Gaussian, as a fraction of the frame's width."""
+MIN_EXPOSURE_FACTOR = 1.0 / 64.0
+"""Shortest integration relative to the spec's base exposure (bright scenes near the surface)."""
+MAX_INTEGRATION_GAIN = 64.0
+"""Longest integration relative to the base exposure (about 1/1000 s -> 1/15 s)."""
+MAX_SENSOR_GAIN = 64.0
+"""Largest analogue gain on top of the longest integration (about ISO 100 -> 6400); it amplifies the noise."""
+REC709_LUMA = np.array([0.2126, 0.7152, 0.0722])
+
+
+def metering_weights(height_px: int, width_px: int) -> np.ndarray:
+    """Centre-weighted metering (H, W), summing to 1: a Gaussian of :data:`METER_SIGMA_FRACTION` of the
+    frame's width about the centre, where the pan-tilt unit puts the subject."""
+    y = (np.arange(height_px) + 0.5 - height_px / 2) / width_px
+    x = (np.arange(width_px) + 0.5 - width_px / 2) / width_px
+    w = np.exp(-0.5 * (y[:, None] ** 2 + x[None, :] ** 2) / METER_SIGMA_FRACTION**2)
+    return np.asarray(w / w.sum())
+
+
+def metered_exposure(linear: np.ndarray, base_exposure: float) -> float:
+    """The exposure a metering camera picks for a scene of linear radiance ``linear`` (H, W, 3).
+
+    Centre-weighted (:func:`metering_weights`): ``min(METER_MEAN_GREY / weighted mean luminance,
+    METER_HIGHLIGHT / 99.5th percentile of the channels in the central half of the frame)``, clipped to
+    ``base_exposure * [MIN_EXPOSURE_FACTOR, MAX_INTEGRATION_GAIN * MAX_SENSOR_GAIN]``. The subject
+    sets the exposure; bright surroundings at the edges (sunlit sand below a dark hull) may clip, as
+    in any centre-weighted photograph. A black scene gets the longest exposure.
+    """
+    x = np.asarray(linear, dtype=float)
+    if x.ndim != 3 or x.shape[2] != 3:
+        raise ConfigError("linear", f"must be an (H, W, 3) image, got shape {x.shape}")
+    h, w = x.shape[:2]
+    lo = base_exposure * MIN_EXPOSURE_FACTOR
+    hi = base_exposure * MAX_INTEGRATION_GAIN * MAX_SENSOR_GAIN
+    mean_y = float(np.sum((x @ REC709_LUMA) * metering_weights(h, w)))
+    centre = x[h // 4: h - h // 4 or None, w // 4: w - w // 4 or None]
+    peak = float(np.percentile(centre if centre.size else x, 99.5))
+    candidates = [hi]
+    if mean_y > 0.0:
+        candidates.append(METER_MEAN_GREY / mean_y)
+    if peak > 0.0:
+        candidates.append(METER_HIGHLIGHT / peak)
+    return float(np.clip(min(candidates), lo, hi))
+
+
+def exposed_spec(spec: RGBCameraSpec, exposure: float) -> RGBCameraSpec:
+    """``spec`` at ``exposure``; beyond the longest integration the analogue gain amplifies the noise."""
+    gain = max(1.0, exposure / (spec.exposure * MAX_INTEGRATION_GAIN))
+    return spec.model_copy(update={"exposure": float(exposure), "noise_sigma": float(spec.noise_sigma) * gain})
+
+
+
+
+def rgb_std(rgb: np.ndarray) -> float:
+    """Per-channel standard deviation of the 0-255 pixel values, averaged over the channels."""
+    x = np.asarray(rgb, dtype=float).reshape(-1, 3)
+    return float(np.mean(x.std(axis=0)))
+
+
+@dataclass(frozen=True)
+class MeteredImage:
+    """An auto-exposed frame: ``image`` (its ``rgb`` is what the camera delivered), the metered
+    ``exposure`` (gain from linear radiance to display units), the ``base_exposure`` of the camera's
+    spec, and ``spec``, the spec the frame was developed with (exposure and noise as used)."""
+
+    image: RGBImage
+    exposure: float
+    base_exposure: float
+    spec: RGBCameraSpec
+    noise_free_rgb: np.ndarray
+    """The same radiance developed at the same exposure without sensor noise (H, W, 3) uint8: what the
+    scene itself contributes to the picture (for figures: ``rgb_std`` of it is the scene's contrast)."""
+
+    @property
+    def exposure_factor(self) -> float:
+        """The metered exposure relative to the base (fixed) exposure."""
+        return self.exposure / self.base_exposure
+
+    @property
+    def analogue_gain(self) -> float:
+        """The share of the exposure made by amplification beyond the longest integration (>= 1)."""
+        return max(1.0, self.exposure / (self.base_exposure * MAX_INTEGRATION_GAIN))
+
+
+def render_rgb_metered(raycaster: RayCaster, state: RigidBodyState, camera_cfg: RGBCameraSpec | Mapping[str, Any],
+                       water_type: str, rng: np.random.Generator | None = None, *,
+                       sun_elevation_deg: float = 60.0) -> MeteredImage:
+    """Render like :func:`render_rgb` with the exposure metered first, as an auto-exposing camera does.
+
+    The scene's noise-free linear radiance is metered (:func:`metered_exposure`, the same meter as the
+    photo payload's), then the sensor develops the *same* radiance at that exposure: noise (amplified
+    by any analogue gain beyond the longest integration, :func:`exposed_spec`), clipping, gamma and
+    8-bit quantisation. Nothing is stretched after the fact, so a frame of open water stays a frame of
+    veiling light and noise, and ``linear = (pixel / 255) ** gamma / exposure`` recovers the radiance.
+    One ray cast per frame (the metering reuses it).
+    """
+    spec = _as_spec(camera_cfg, RGBCameraSpec, "RGBCamera")
+    geom = _cached_geometry(spec)
+    origin, dirs = geom.world_rays(state)
+    hits = raycaster.cast(origin, dirs, spec.max_range_m)
+    clean = _rgb_from_hits(geom, spec, origin, dirs, hits, water_type, sun_elevation_deg, None)
+    exposure = metered_exposure(clean.linear, spec.exposure)
+    exposed = exposed_spec(spec, exposure)
+    r = np.where(hits.hit, hits.distance_m, np.inf)
+    linear = clean.linear.reshape(-1, 3).astype(float)
+    img = _develop(geom, exposed, linear, r, hits.hit, rng)
+    noise_free = img if rng is None else _develop(geom, exposed, linear, r, hits.hit, None)
+    return MeteredImage(img, exposure, float(spec.exposure), exposed, noise_free.rgb)
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,5 @@
-"""CLI commands of the world layer: ``oceanchat scenarios`` and ``oceanchat scenario show ID``."""
+"""CLI commands of the world layer: ``oceanchat scenarios``, ``oceanchat scenario show ID`` and (from
+:mod:`oceanchat.viz.commands`) ``oceanchat scenario snapshot ID``."""
 
 from __future__ import annotations
 
@@ -62,4 +63,7 @@ def register(app: typer.Typer) -> None:
             params = {k: v for k, v in c.model_dump(mode="json").items() if k != "kind" and v is not None}
             typer.echo(f"  current:  {c.kind} {params}")
 
+    from oceanchat.viz.commands import snapshot_cmd
+
+    scenario_app.command("snapshot")(snapshot_cmd)
     app.add_typer(scenario_app, name="scenario")
