@@ -509,6 +509,19 @@ class LTMPilot(_PlannedPilot):
             if dist[i] < self.cfg.margin_m + 5.0:
                 away = math.atan2(dv[i, 1], dv[i, 0])
                 near_w = 20.0
+        else:
+            dist = np.zeros(0)
+        # ... or from the nearest believed wall (the operator's fence, walls mapped earlier) when that is
+        # nearer than any wall the lasers see now
+        near_m = float(dist.min()) if len(dist) else math.inf
+        reach_m = self.cfg.margin_m + 5.0
+        if near_m >= reach_m:
+            around = np.radians(np.arange(0.0, 360.0, 15.0))
+            free = np.array([ctx.believed_free_m(float(h), reach_m, step_m=1.0) for h in around])
+            k = int(np.argmin(free))
+            if free[k] < min(near_m, reach_m) - 1.0:
+                away = float(wrap_to_pi(around[k] + math.pi))
+                near_w = 20.0
         best, best_score = float(ctx.nav.yaw_rad), -math.inf
         for az, length in zip(v.azimuths_body_rad(), v.lengths_m, strict=True):
             h = float(wrap_to_pi(ctx.nav.yaw_rad + az))
