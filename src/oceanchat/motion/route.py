@@ -128,7 +128,7 @@ def plan_route(grid: OccupancyGrid, start_ne_m: FloatArray, goal_ne_m: FloatArra
     if not all(0 <= c[0] < nx and 0 <= c[1] < ny for c in cells):
         return Route("outside", np.zeros((0, 2)), math.inf)
     clear = grid.clearance_m(unknown_is_obstacle=True)
-    passable = clear >= margin_m
+    passable = (clear >= margin_m) & (clear > 0.0)  # an obstacle cell has clearance 0
     rows = spec.origin_ne_m[0] + (np.arange(nx) + 0.5) * res
     cols = spec.origin_ne_m[1] + (np.arange(ny) + 0.5) * res
     occupied = grid.obstacles(unknown_is_obstacle=False)
