@@ -22,9 +22,12 @@ import numba
 import numpy as np
 
 from oceanchat.core.frames import FloatArray
+from oceanchat.perception.occupancy import CellState, clearance_from_states
 
-if TYPE_CHECKING:  # the grid is read through its public API only; motion does not import perception
+if TYPE_CHECKING:
     from oceanchat.perception.occupancy import OccupancyGrid
+
+_FREE, _OCCUPIED, _UNKNOWN = CellState.FREE.value, CellState.OCCUPIED.value, CellState.UNKNOWN.value
 
 _SQRT2 = math.sqrt(2.0)
 
@@ -127,24 +130,38 @@ def plan_route(grid: OccupancyGrid, start_ne_m: FloatArray, goal_ne_m: FloatArra
     nx, ny = spec.shape
     if not all(0 <= c[0] < nx and 0 <= c[1] < ny for c in cells):
         return Route("outside", np.zeros((0, 2)), math.inf)
-    clear = grid.clearance_m(unknown_is_obstacle=True)
+    states = grid.states()
+    if states[cells[1, 0], cells[1, 1]] != _FREE:
+        # the goal lies in water never seen (or in a wall): no route through seen water reaches it
+        return Route("no_route", np.zeros((0, 2)), math.inf)
+    # search the box around the water seen (and the two ends): everything outside it is unknown, a
+    # wall to the route, so the clearance computed in the box (its border a wall) is the grid's own
+    seen = states != _UNKNOWN
+    rows_any, cols_any = np.flatnonzero(seen.any(axis=1)), np.flatnonzero(seen.any(axis=0))
+    k = math.ceil(free_radius_m / res) + 1
+    r0 = max(min(int(rows_any[0]), int(cells[:, 0].min()) - k), 0)
+    r1 = min(max(int(rows_any[-1]), int(cells[:, 0].max()) + k) + 1, nx)
+    c0 = max(min(int(cols_any[0]), int(cells[:, 1].min()) - k), 0)
+    c1 = min(max(int(cols_any[-1]), int(cells[:, 1].max()) + k) + 1, ny)
+    box = states[r0:r1, c0:c1]
+    clear = clearance_from_states(box, res, unknown_is_obstacle=True, border_is_obstacle=True)
     passable = (clear >= margin_m) & (clear > 0.0)  # an obstacle cell has clearance 0
-    rows = spec.origin_ne_m[0] + (np.arange(nx) + 0.5) * res
-    cols = spec.origin_ne_m[1] + (np.arange(ny) + 0.5) * res
-    occupied = grid.obstacles(unknown_is_obstacle=False)
-    for p in (a, b):
-        k = math.ceil(free_radius_m / res)
-        c = grid.cell_of(p[None, :])[0]
-        i0, i1 = max(c[0] - k, 0), min(c[0] + k + 1, nx)
-        j0, j1 = max(c[1] - k, 0), min(c[1] + k + 1, ny)
+    rows = spec.origin_ne_m[0] + (np.arange(r0, r1) + 0.5) * res
+    cols = spec.origin_ne_m[1] + (np.arange(c0, c1) + 0.5) * res
+    occupied = box == _OCCUPIED
+    local = cells - np.array([r0, c0])
+    bn, bm = box.shape
+    for p, c in zip((a, b), local, strict=True):
+        i0, i1 = max(c[0] - k, 0), min(c[0] + k + 1, bn)
+        j0, j1 = max(c[1] - k, 0), min(c[1] + k + 1, bm)
         disc = np.hypot(rows[i0:i1, None] - p[0], cols[None, j0:j1] - p[1]) <= free_radius_m
         passable[i0:i1, j0:j1] |= disc & ~occupied[i0:i1, j0:j1]
     extra = (weight * np.clip(1.0 - clear / max(prefer_m, 1e-6), 0.0, 1.0)).astype(np.float64)
-    path = _astar_cells(passable, extra, int(cells[0, 0]), int(cells[0, 1]), int(cells[1, 0]),
-                        int(cells[1, 1]), int(max_expansions))
+    path = _astar_cells(passable, extra, int(local[0, 0]), int(local[0, 1]), int(local[1, 0]),
+                        int(local[1, 1]), int(max_expansions))
     if len(path) == 0:
         return Route("no_route", np.zeros((0, 2)), math.inf)
-    pts = grid.center_of(path)
+    pts = grid.center_of(path + np.array([r0, c0]))
     pts[0], pts[-1] = a, b
     length = float(np.sum(np.hypot(*np.diff(pts, axis=0).T))) if len(pts) > 1 else 0.0
     return Route("found", pts, length)
