@@ -5,8 +5,10 @@ Each layer contributes its commands from its own ``commands.py``; this module as
 :class:`~oceanchat.core.errors.OceanChatError`, a usage error (an unknown option or command, a value of
 the wrong type, a missing option), a file that is not UTF-8.
 
-Exit codes: 0 done; 1 a command's own failure (``tasks plan`` finding no plan); 2 bad input;
-3 the language layer needs the operator (``pilot``: a clarification or a refusal); 130 interrupted.
+Exit codes: 0 done; 1 a command's own failure (``tasks plan`` finding no plan; ``pilot``: the mission
+was flown but did not succeed - a task failed or was not verified, a collision, an abort, the time
+limit); 2 bad input; 3 the language layer needs the operator (``pilot``: a clarification or a
+refusal); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import typer
 
 from oceanchat.core.errors import ConfigError, OceanChatError
 
+EXIT_MISSION_FAILED = 1  # pilot: flown, but not a success (the summary says why)
 EXIT_BAD_INPUT = 2
 EXIT_NEEDS_OPERATOR = 3  # a clarification or refusal from the language layer
 EXIT_INTERRUPTED = 130  # Ctrl-C
@@ -169,8 +172,9 @@ def pilot(
     """Pilot the vehicle: command -> goal -> task plan -> motion plans -> autopilots, with replanning.
 
     Writes a run folder with events.jsonl (as it goes), trajectory.jsonl, summary.json, map.png (the
-    belief map with planned and flown paths) and animation.gif. Exit code 3 when the language layer
-    asks a question or refuses. Ctrl-C stops the mission: summary.json says outcome "aborted", reason
+    belief map with planned and flown paths) and animation.gif. Exit code 0 when every task was done
+    and verified, 1 when the mission was flown but did not succeed, 3 when the language layer asks a
+    question or refuses. Ctrl-C stops the mission: summary.json says outcome "aborted", reason
     "stopped by the operator"; exit code 130.
     """
     import json
@@ -236,6 +240,8 @@ def pilot(
         if not as_json:
             console.print(f"[yellow]the language layer needs the operator:[/] {s['reason']}")
         raise typer.Exit(EXIT_NEEDS_OPERATOR)
+    if not s.get("success"):
+        raise typer.Exit(EXIT_MISSION_FAILED)
 
 
 def _task_table(tasks: list[dict[str, Any]], table_cls: Any) -> Any:

@@ -153,7 +153,7 @@ def test_pilot_cli_json_and_clarification(tmp_path) -> None:
                               capture_output=True, text=True, timeout=600)
 
     r = pilot("--scenario", "canyon-hard-v0", "--pipeline", "llm", "--no-animation")
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 1, r.stderr  # flown, not a success: a script can tell from the exit code
     s = json.loads(r.stdout.strip().splitlines()[-1])
     for k in ("outcome", "success", "pipeline", "planning_time_s", "sim_time_s", "path_length_m", "replans",
               "collisions", "tasks", "photos", "final_distance_to_start_m"):
