@@ -151,3 +151,19 @@ def test_juan_de_fuca_is_deterministic(jdf) -> None:  # type: ignore[no-untyped-
     again = juan_de_fuca(np.random.default_rng(0))
     assert np.array_equal(jdf.bathymetry.seabed_depth_m, again.bathymetry.seabed_depth_m)
     assert np.array_equal(jdf.route_ned_m, again.route_ned_m)
+
+
+def test_the_scenario_declares_the_operating_depth_and_the_world_checks_it() -> None:
+    """The planners' operating depth is the scenario's declared one (read from the scene summary), the
+    same whatever the seed; a declared depth the seabed does not allow is refused, naming the deepest."""
+    from oceanchat.language.scene import scene_from_world
+    from oceanchat.sim import Simulator
+    from oceanchat.world.scenario import get_scenario
+
+    declared = get_scenario("juan-de-fuca-v0").world.operating_depth_m  # type: ignore[union-attr]
+    for seed in (0, 3):
+        sim = Simulator("juan-de-fuca-v0", seed)
+        assert scene_from_world(sim.world, sim.params).operating_depth_m == declared
+    rng = np.random.default_rng(np.random.SeedSequence(0))
+    with pytest.raises(DEMError, match=r"world.operating_depth_m = 80 m .* at most 4\d m does"):
+        juan_de_fuca(rng, operating_depth_m=80.0)

@@ -67,8 +67,14 @@ def juan_de_fuca(
     max_depth_m: float = 90.0,
     detail_amplitude_m: float = 1.0,
     min_width_m: float = 60.0,
+    operating_depth_m: float | None = None,
 ) -> RealWorldParts:
-    """The Strait of Juan de Fuca shrunk to AUV scale (see the module docstring for every step)."""
+    """The Strait of Juan de Fuca shrunk to AUV scale (see the module docstring for every step).
+
+    ``operating_depth_m``: the depth the scenario declares for the transit (what the planners are told);
+    it must leave ``min_width_m`` of free width and 8 m above the seabed along the route, or a
+    DEMError names the deepest depth that does. None: that deepest depth (a suggestion for a scenario's
+    author; the scenario files declare theirs)."""
     check_range("extent_east_m", extent_east_m, 1000.0, 6000.0, "m")
     check_range("resolution_m", resolution_m, 2.0, 10.0, "m")
     check_range("max_depth_m", max_depth_m, 20.0, 100.0, "m")
@@ -110,7 +116,15 @@ def juan_de_fuca(
     bathy = Bathymetry(north, east, depth)
 
     route = _deep_path(bathy, stride_m=20.0)
-    op = _choose_operating_depth(bathy, route, min_width_m, floor_clearance_m=8.0)
+    deepest_ok = _choose_operating_depth(bathy, route, min_width_m, floor_clearance_m=8.0)
+    op = deepest_ok
+    if operating_depth_m is not None:
+        op = float(check_range("operating_depth_m", operating_depth_m, 1.0, 100.0, "m"))
+        if op > deepest_ok:
+            raise DEMError(
+                f"world.operating_depth_m = {op:g} m leaves less than {min_width_m:g} m of free width or 8 m "
+                f"above the seabed somewhere along the route; at most {deepest_ok:g} m does"
+            )
     route = np.column_stack([route[:, :2], np.full(route.shape[0], op)])
     return RealWorldParts(
         bathymetry=bathy,

@@ -84,6 +84,9 @@ class RealBathymetryWorld(_Model):
     max_depth_m: float = Field(90.0, ge=20.0, le=100.0)
     detail_amplitude_m: float = Field(1.0, ge=0.0, le=5.0)
     min_width_m: float = Field(60.0, ge=60.0, le=300.0)
+    #: The depth the transit is flown at, declared as an operator picks it from the chart (the planners
+    #: read it from the scene summary); the world checks it against the seabed when it is built.
+    operating_depth_m: float = Field(..., ge=1.0, le=100.0)
 
 
 class OpenWaterWorld(_Model):
