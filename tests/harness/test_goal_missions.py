@@ -191,6 +191,27 @@ def test_llm_pipeline_never_claims_more_than_verified(wreck_and_home_llm):
     _honest(wreck_and_home_llm)
 
 
+@pytest.mark.slow
+def test_back_through_the_canyon_to_its_entrance(tmp_path: Path) -> None:
+    """After the transit the way back to the entrance lies through the canyon just flown, not across the
+    basin beside its exit: the ltm vehicle follows the belief route back (seed 1 used to turn into the
+    basin at the exit and hit the geofence)."""
+    import json
+
+    res = run_mission(MissionConfig(scenario="canyon-short-v0", seed=1, pipeline="ltm", run_dir=tmp_path / "run",
+                                    command="navigate through the canyon, then go to the canyon entrance"))
+    _honest(res)
+    s = res.summary
+    assert s["success"], s
+    assert [t["action"] for t in s["tasks"]] == ["transit_canyon", "go_to_position"]
+    assert s["final_distance_to_start_m"] < 25.0
+    events = [json.loads(line) for line in (tmp_path / "run" / "events.jsonl").read_text().splitlines()]
+    routes = [e for e in events if e.get("kind") == "route"]
+    assert routes and routes[0]["status"] == "following", routes
+    # the route is the canyon: barely longer than the straight line back
+    assert routes[0]["length_m"] < 1.3 * routes[0]["straight_m"]
+
+
 # ------------------------------------------------------------------------- verification without flying
 
 
