@@ -168,7 +168,8 @@ class _Navigate(_Skill):
             self._aim(ctx)
         assert self.target is not None
         sp = self.engine.step(ctx)
-        following = self.route is not None and not np.array_equal(ctx.goal_ne_m, self.target)
+        aim = ctx.goal_ne_m
+        following = self.route is not None and aim is not None and not np.array_equal(aim, self.target)
         ctx.goal_ne_m = self.target
         if self.engine.arrived or (following and ctx.distance_to_go_m() <= self.arrive_m):
             self.end("done", None, believed_distance_m=round(ctx.distance_to_go_m(), 2))
