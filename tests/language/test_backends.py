@@ -43,6 +43,9 @@ class ScriptedServer:
 
             def do_POST(self) -> None:
                 body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
+                if not self.path.endswith("/chat/completions"):  # not a llama.cpp server: no /extras/...
+                    self.send_error(404)
+                    return
                 outer.requests.append(body)
                 rf = body.get("response_format") or {}
                 if outer.reject_json_schema and rf.get("type") == "json_schema":

@@ -50,23 +50,54 @@ def register(app: typer.Typer) -> None:
         backend: Annotated[str, typer.Option("--backend", help="offline | openai | replay")] = "offline",
         replay: Annotated[Path | None, typer.Option("--replay", help="recorded JSONL for --backend replay")] = None,
         record: Annotated[Path | None, typer.Option("--record", help="append the answer to this JSONL file")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="print the Goal as one JSON object")] = False,
+        as_json: Annotated[bool, typer.Option("--json", help="print the Goal as one JSON object, with "
+                                              "backend_used, status and fallback_reason")] = False,
+        llm_url: Annotated[str | None, typer.Option("--llm-url", help="openai: server base URL, e.g. "
+                                                    "http://127.0.0.1:8080/v1 (env OCEANCHAT_LLM_BASE_URL)")] = None,
+        llm_model: Annotated[str | None, typer.Option("--llm-model", help="openai: model name "
+                                                      "(env OCEANCHAT_LLM_MODEL)")] = None,
+        context_tokens: Annotated[int | None, typer.Option("--context-tokens", help="openai: the server's context "
+                                                           "size (env OCEANCHAT_LLM_CONTEXT_TOKENS; default: "
+                                                           "ask the server)")] = None,
+        max_tokens: Annotated[int | None, typer.Option("--max-tokens", help="openai: answer budget in tokens "
+                                                       "(env OCEANCHAT_LLM_MAX_TOKENS)")] = None,
+        examples: Annotated[int | None, typer.Option("--examples", help="openai: few-shot examples at most "
+                                                     "(env OCEANCHAT_LLM_EXAMPLES)")] = None,
+        schema_in_prompt: Annotated[bool | None, typer.Option("--schema-in-prompt/--no-schema-in-prompt",
+                                                              help="openai: put the JSON Schema text in the prompt "
+                                                              "(env OCEANCHAT_LLM_SCHEMA_IN_PROMPT)")] = None,
+        structured_output: Annotated[str | None, typer.Option("--structured-output", help="openai: auto | grammar | "
+                                                              "json_schema | json_object | none (env "
+                                                              "OCEANCHAT_LLM_STRUCTURED_OUTPUT)")] = None,
+        fallback: Annotated[str | None, typer.Option("--fallback", help="openai: offline | error, when the LLM "
+                                                     "gives no valid goal (env OCEANCHAT_LLM_FALLBACK)")] = None,
     ) -> None:
         """Translate a natural-language command into a goal (or a clarification / refusal)."""
         from oceanchat.language.backends import InterpretStatus, RecordingBackend, interpret, make_backend
+        from oceanchat.language.llm_eval import llm_config
 
         sc = _scene(scene, scenario)
-        be: Any = make_backend(backend, replay_path=replay)
+        llm_opts: dict[str, Any] = {"url": llm_url, "model": llm_model, "context_tokens": context_tokens, "max_tokens": max_tokens,
+                    "examples": examples, "schema_in_prompt": schema_in_prompt,
+                    "structured_output": structured_output, "fallback": fallback}
+        given = [k for k, v in llm_opts.items() if v is not None]
+        if given and backend != "openai":
+            raise ConfigError("--backend", f"the LLM options ({', '.join(given)}) need --backend openai")
+        be: Any = make_backend(backend, replay_path=replay,
+                               config=llm_config(**llm_opts) if backend == "openai" else None)
         if record is not None:
             be = RecordingBackend(be, record)
         result = interpret(command, sc, be)
         if result.goal is None or result.status is InterpretStatus.FAILED:
             raise OceanChatError(f"the {backend} backend gave no valid goal: " + "; ".join(result.errors))
         if result.status is InterpretStatus.FALLBACK:
-            typer.secho("note: the LLM backend failed (" + "; ".join(result.errors)[:300]
-                        + "); the offline interpreter answered", err=True)
+            typer.secho(f"note: the LLM gave no valid goal ({(result.fallback_reason or '')[:300]}); "
+                        "the offline interpreter answered", err=True)
+        elif backend == "openai":
+            typer.secho(f"note: the LLM answered ({len(result.attempts)} request(s), {result.latency_s:.1f} s)",
+                        err=True)
         if as_json:
-            typer.echo(result.goal.to_json())
+            typer.echo(json.dumps(result.to_json_dict()))
         else:
             typer.echo(_summary(result.goal))
 
@@ -99,4 +130,7 @@ def register(app: typer.Typer) -> None:
         for f in report["failures"][:show_failures]:
             typer.echo(f"  FAIL [{f['category']}] {f['command']!r}: wrong {', '.join(f['wrong'])}")
 
+    from oceanchat.language.llm_eval import register_eval_llm
+
+    register_eval_llm(eval_app)
     app.add_typer(eval_app, name="eval")

@@ -1,15 +1,17 @@
 """Prompts for LLM backends: a system prompt built from the scene summary (capabilities, limits,
-pose, objects, regions: the paper's "symbolic understanding of the underwater scene"), the Goal
-schema, and few-shot examples produced by the offline interpreter against the same scene (so every
-example is valid for it)."""
+pose, objects, regions: the paper's "symbolic understanding of the underwater scene"), optionally the
+scene's exact answer schema (:mod:`oceanchat.language.schema`), and few-shot examples produced by the
+offline interpreter against the same scene, written in the schema's canonical form (so every example is
+valid for it and shows the shape decoding will enforce). ``examples`` picks how many (the backend trims
+them to fit the server's context)."""
 
 from __future__ import annotations
 
 import json
 from typing import Any
 
-from oceanchat.language.goal import goal_json_schema
 from oceanchat.language.scene import SceneSummary
+from oceanchat.language.schema import canonical_goal_json, goal_schema_for_scene
 
 ACTION_DOCS: tuple[tuple[str, str], ...] = (
     ("perception", "sense the surroundings (depth map and laser ranges)"),
@@ -29,12 +31,13 @@ ACTION_DOCS: tuple[tuple[str, str], ...] = (
     ("return_home", "compound: go back to the start position"),
 )
 
+#: Few-shot commands, most useful first (the backend drops them from the end to fit the context).
 FEW_SHOT_COMMANDS: tuple[str, ...] = (
     "navigate through the canyon",
     "turn left 30 degrees then move forward 20 m twice",
-    "dive to 500 m",
     "make me a sandwich",
     "go there",
+    "dive to 500 m",
 )
 
 
@@ -45,10 +48,10 @@ def system_prompt(scene: SceneSummary, schema_in_prompt: bool = True) -> str:
         "underwater vehicle into a goal: a starting state, an ending state and an ordered list of tasks.",
         "Answer with ONE JSON object and nothing else. Fields: kind ('goal', 'clarification' or 'refusal'); "
         "for a goal: end_state {kind: landmark|canyon_exit|canyon_entry|start|surface|position|after_tasks, "
-        "landmark_id?, region_id?, position_ned_m?, depth_m?}, tasks [{action, ...parameters}], "
-        "available_actions (primitive actions the task planner may use), constraints {max_depth_m?, "
-        "min_altitude_m?, speed_m_s?, no_go_ids[]}; question for a clarification; reason for a refusal; "
-        "reasoning: one short sentence of step-by-step thinking.",
+        "with landmark_id, region_id or position_ned_m as the kind needs, depth_m}, tasks [{action, "
+        "...parameters}], available_actions (primitive actions the task planner may use), constraints "
+        "{max_depth_m, min_depth_m, min_altitude_m, speed_m_s, no_go_ids, no_go_areas}; question for a "
+        "clarification; reason for a refusal. Write every field of an object; null where a value is not given.",
         "Refuse (kind 'refusal') commands outside the vehicle's limits, impossible ones and off-topic ones. "
         "Ask (kind 'clarification') when a reference is ambiguous or unknown. Use only the ids listed below. "
         "Every number carries its unit in its name: angle_deg, distance_m, depth_m.",
@@ -71,7 +74,7 @@ def system_prompt(scene: SceneSummary, schema_in_prompt: bool = True) -> str:
         ],
     ]
     if schema_in_prompt:
-        lines += ["", "JSON Schema of the answer:", json.dumps(goal_json_schema(), separators=(",", ":"))]
+        lines += ["", "JSON Schema of the answer:", json.dumps(goal_schema_for_scene(scene), separators=(",", ":"))]
     return "\n".join(lines)
 
 
@@ -80,7 +83,9 @@ def _v(a: Any) -> str:
 
 
 def few_shot_messages(scene: SceneSummary, commands: tuple[str, ...] = FEW_SHOT_COMMANDS) -> list[dict[str, str]]:
-    """User / assistant pairs; the answers come from the offline interpreter on this scene."""
+    """User / assistant pairs; the answers come from the offline interpreter on this scene (grounded),
+    in the schema's canonical form."""
+    from oceanchat.language.grounding import ground
     from oceanchat.language.offline import OfflineInterpreter
 
     parser = OfflineInterpreter()
@@ -88,19 +93,19 @@ def few_shot_messages(scene: SceneSummary, commands: tuple[str, ...] = FEW_SHOT_
     for c in commands:
         if "canyon" in c and not scene.canyons():
             continue
-        goal = parser.parse(c, scene)
-        d = goal.to_json_dict()
-        d.pop("start_state", None)  # the model need not repeat the pose
+        goal = ground(parser.parse(c, scene), scene)
         msgs.append({"role": "user", "content": c})
-        msgs.append({"role": "assistant", "content": json.dumps(d, separators=(",", ":"))})
+        msgs.append({"role": "assistant", "content": canonical_goal_json(goal, scene)})
     return msgs
 
 
 def build_messages(scene: SceneSummary, command: str, few_shot: bool = True,
-                   schema_in_prompt: bool = True) -> list[dict[str, str]]:
+                   schema_in_prompt: bool = True, examples: int | None = None) -> list[dict[str, str]]:
+    """System prompt, ``examples`` few-shot pairs (default: all when ``few_shot``), then the command."""
+    n = (len(FEW_SHOT_COMMANDS) if few_shot else 0) if examples is None else max(0, examples)
     msgs = [{"role": "system", "content": system_prompt(scene, schema_in_prompt)}]
-    if few_shot:
-        msgs += few_shot_messages(scene)
+    if n:
+        msgs += few_shot_messages(scene, FEW_SHOT_COMMANDS[:n])
     msgs.append({"role": "user", "content": command})
     return msgs
 
