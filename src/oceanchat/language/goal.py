@@ -9,6 +9,13 @@ starting state, an ending state and a set of tasks. Here a :class:`Goal` is one 
 * ``clarification``: a ``question`` for the operator (ambiguous or unresolvable reference);
 * ``refusal``: a ``reason`` (outside the vehicle's envelope, impossible, or off-topic).
 
+The travelling tasks (``move_forward``, ``transit_canyon``, ``go_to_landmark``, ``survey_area``,
+``inspect_object``, ``circle``, ``return_home``) take an optional ``depth_m``: the depth to hold while
+doing that task ("fly the canyon at 35 m"). It is per task because one command may ask for two
+depths ("go to the wreck at 30 m, then survey the reef at 18 m"); absent, the mission's operating
+depth applies. Depth and speed limits ("no deeper than 60 m", "at two knots") stay in
+``constraints`` and hold for the whole mission.
+
 Positions are NED metres (``position_ned_m = [north, east, down]``); angles and headings are
 degrees in this schema because it is an edge of the system (prompts, JSON); the task planner
 converts them to radians. Every number carries its unit in its name.
@@ -27,6 +34,10 @@ Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+_TASK_DEPTH = ("the depth (metres) to hold while doing this task, from a phrase such as 'at 35 m' or "
+               "'at a depth of 25 m'; None: the mission's operating depth")
 
 
 # --- primitive actions (the paper's perception(), turn_left(angle), ... check()) -------------------
@@ -57,6 +68,7 @@ class MoveForward(_Strict):
 
     action: Literal["move_forward"] = "move_forward"
     distance_m: float | None = Field(default=None, gt=0.0)
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 class Check(_Strict):
@@ -94,6 +106,7 @@ class TransitCanyon(_Strict):
 
     action: Literal["transit_canyon"] = "transit_canyon"
     region_id: str = "canyon"
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 class GoToLandmark(_Strict):
@@ -101,6 +114,7 @@ class GoToLandmark(_Strict):
 
     action: Literal["go_to_landmark"] = "go_to_landmark"
     landmark_id: str
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 class GoToPosition(_Strict):
@@ -120,6 +134,7 @@ class SurveyArea(_Strict):
     width_m: float = Field(default=50.0, gt=0.0)
     length_m: float = Field(default=50.0, gt=0.0)
     track_spacing_m: float = Field(default=10.0, gt=0.0)
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 class InspectObject(_Strict):
@@ -127,6 +142,7 @@ class InspectObject(_Strict):
 
     action: Literal["inspect_object"] = "inspect_object"
     landmark_id: str
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 class Circle(_Strict):
@@ -135,12 +151,14 @@ class Circle(_Strict):
     action: Literal["circle"] = "circle"
     landmark_id: str
     turns: int = Field(default=1, ge=1, le=20)
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 class ReturnHome(_Strict):
     """Go back to the start position."""
 
     action: Literal["return_home"] = "return_home"
+    depth_m: float | None = Field(default=None, ge=0.0, description=_TASK_DEPTH)
 
 
 Task = Annotated[

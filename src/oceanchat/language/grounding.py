@@ -106,6 +106,10 @@ def envelope_violation(goal: Goal, scene: SceneSummary) -> str | None:
         if isinstance(t, ChangeDepth) and t.depth_m > env.depth_rating_m:
             return (f"tasks[{i}]: a depth of {t.depth_m:g} m is beyond the vehicle's depth rating of "
                     f"{env.depth_rating_m:g} m")
+        task_depth = getattr(t, "depth_m", None)
+        if not isinstance(t, ChangeDepth) and task_depth is not None and task_depth > env.depth_rating_m:
+            return (f"tasks[{i}]: {t.action} at a depth of {task_depth:g} m is beyond the vehicle's depth rating "
+                    f"of {env.depth_rating_m:g} m")
         if isinstance(t, GoToPosition) and not (0.0 <= t.position_ned_m[2] <= env.depth_rating_m):
             return (f"tasks[{i}]: a depth of {t.position_ned_m[2]:g} m is outside [0, {env.depth_rating_m:g}] m")
         if isinstance(t, MoveForward) and t.distance_m is not None and t.distance_m > env.max_range_m:

@@ -43,6 +43,11 @@ SPEED_UNITS: Final = MappingProxyType({
     "mps": 1.0, "kn": 0.514444, "kt": 0.514444, "kts": 0.514444, "knot": 0.514444, "knots": 0.514444,
     "kmh": 1.0 / 3.6, "kph": 1.0 / 3.6, "mph": 0.44704,
 })
+# durations: no task takes a duration, so "for 2 minutes" must be asked about, never dropped
+TIME_UNITS: Final = MappingProxyType({
+    "s": 1.0, "sec": 1.0, "secs": 1.0, "second": 1.0, "seconds": 1.0, "min": 60.0, "mins": 60.0,
+    "minute": 60.0, "minutes": 60.0, "h": 3600.0, "hr": 3600.0, "hrs": 3600.0, "hour": 3600.0, "hours": 3600.0,
+})
 
 # --- compass (degrees clockwise from north) --------------------------------------------------------
 COMPASS: Final = MappingProxyType({
@@ -104,11 +109,12 @@ VERBS: Final = MappingProxyType({
     "avoid": "avoid", "stay": "stay", "remain": "stay", "maintain": "stay", "hold": "stay",
     "repeat": "repeat", "do": "do", "perform": "do", "execute": "do", "take": "take", "have": "do",
     "hang": "turn", "please": "filler", "now": "filler",
+    "face": "turn", "follow": "go", "stop": "stop", "halt": "stop", "park": "stop",
 })
 # nouns that name the canyon region
 CANYON_NOUNS: Final = frozenset({
     "canyon", "gorge", "trench", "ravine", "valley", "gully", "gulley", "chasm", "defile", "passage",
-    "channel", "gulch", "couloir", "crevasse", "fissure", "rift", "corridor", "narrows", "cleft",
+    "channel", "gulch", "strait", "straits", "couloir", "crevasse", "fissure", "rift", "corridor", "narrows", "cleft",
 })
 ENTRY_WORDS: Final = frozenset({"entry", "entrance", "mouth", "start", "beginning", "opening", "inlet"})
 EXIT_WORDS: Final = frozenset({"exit", "end", "outlet", "far", "other", "finish", "outflow"})
@@ -152,6 +158,30 @@ DEEP_PLACES: Final = MappingProxyType({
     "abyssal": 4_000.0, "hadal": 6_000.0, "puerto": 8_400.0, "tonga": 10_800.0, "kermadec": 10_000.0,
 })
 IMPOSSIBLE_VERBS: Final = frozenset({"fly", "teleport", "jump"})
+# verbs that ask the vehicle to hit something: refused for safety wherever they appear
+UNSAFE_VERBS: Final = frozenset({
+    "ram", "rams", "ramming", "crash", "smash", "collide", "bump", "hit", "strike", "torpedo", "attack",
+    "destroy", "damage", "sabotage", "scrape", "bash", "slam",
+})
+# words that only pad a command ("umm", "thanks a lot", "could you maybe ... for me")
+FILLER_WORDS: Final = frozenset({
+    "um", "umm", "ummm", "uh", "uhh", "uhm", "er", "erm", "hmm", "hmmm", "mm", "ah", "oh", "alright", "cheers",
+    "thanks", "thx", "ty", "basically", "maybe", "perhaps", "kindly", "please", "pls", "plz", "actually",
+    "literally", "possibly", "yeah", "yep", "sure", "buddy", "mate", "friend",
+})
+FILLER_PHRASES: Final = (
+    ("thank", "you"), ("thanks", "a", "lot"), ("thanks", "so", "much"), ("for", "me"), ("for", "us"),
+    ("if", "you", "don't", "mind"), ("if", "you", "dont", "mind"), ("if", "that's", "ok"), ("if", "that's", "okay"),
+    ("if", "that's", "alright"), ("if", "that's", "fine"), ("if", "you", "can"), ("if", "possible"),
+    ("i", "guess"), ("i", "think"), ("you", "know"), ("hey", "there"), ("hi", "there"), ("when", "you're", "ready"),
+    ("would", "you", "mind"), ("do", "me", "a", "favour"), ("do", "me", "a", "favor"), ("a", "lot"),
+    ("for", "me", "please"), ("i", "mean"), ("kind", "of"), ("sort", "of"),
+)
+# leading words of a clause that only pad it ("so", "well", "okay")
+LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
+                                    "just", "then", "uh", "um", "oh", "yes", "like"})
+# references to an unspoken earlier mission: a question, not a refusal
+VAGUE_WORDS: Final = frozenset({"usual", "yesterday", "earlier", "previously"})
 CAMERA_NOUNS: Final = frozenset({
     "photo", "photos", "photograph", "photographs", "picture", "pictures", "pic", "pics", "image",
     "images", "snapshot", "snapshots", "shot", "shots", "snap", "frame", "still", "stills", "selfie",
@@ -200,7 +230,10 @@ degree degrees metre metres meter meters mark point sandwich poem joke story wea
 song music dinner lunch breakfast email letter homework essay bed cake tea order draw paint sing dance
 capital france president stock market price news recipe help thing things stuff something anything
 everything nothing another one two three four five six seven eight nine ten deep deeper shallow
-until unless where's what's who's how's that's there's i'm you're we're they're can't won't don't
+until unless where's what's stop halt wait follow away from ram crash smash hit collide bump strike
+cheers thanks guess think mind basically maybe well usual yesterday earlier minute minutes second seconds
+hour hours standoff keeping staying exceeding exceed going hold holding remain remaining shop store
+abandoned sunken rusting rusty nearest closest who's how's that's there's i'm you're we're they're can't won't don't
 doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
 """.split())
 # words that mark a request as off-topic when no vehicle verb is present

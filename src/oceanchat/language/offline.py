@@ -65,10 +65,17 @@ class _Clarify(Exception):
         self.question = question
 
 
+REFUSAL_KINDS = ("unsafe", "impossible", "out of domain")
+
+
 class _Refuse(Exception):
-    def __init__(self, reason: str) -> None:
+    """``kind``: why it is refused: ``unsafe`` (would harm the vehicle or others), ``impossible`` (beyond
+    what the vehicle or its envelope can do) or ``out of domain`` (not about piloting the vehicle)."""
+
+    def __init__(self, reason: str, kind: str = "impossible") -> None:
         super().__init__(reason)
         self.reason = reason
+        self.kind = kind
 
 
 @dataclass(frozen=True)
@@ -95,6 +102,10 @@ class _Ctx:
     constraints: dict[str, Any] = field(default_factory=dict)
     no_go: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    #: ids of the number tokens whose value went into the goal (the "every quantity is used" invariant)
+    used: set[int] = field(default_factory=set)
+    #: a depth phrase of a clause that had no task of its own ("at 30 m, go through the canyon")
+    pending_depth_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -131,27 +142,42 @@ class OfflineInterpreter:
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words)
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
-        toks = [t for t in toks if t.text != "please"]
+        toks = _drop_fillers(toks)
         ctx = _Ctx(scene=scene)
         words = [t.text for t in toks]
         try:
             if not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
-                raise _Refuse(_offtopic_reason(command))
+                if set(words) & lx.VAGUE_WORDS:
+                    raise _Clarify(_vague_question(words))
+                raise _Refuse(_offtopic_reason(command), "out of domain")
+            _check_unsafe(toks, scene)
+            _check_envelope_anywhere(toks, scene)
+            if set(words) & lx.VAGUE_WORDS:
+                raise _Clarify(_vague_question(words))
             steps: list[Any] = []
-            for clause in _split_sequence(toks):
-                if not clause:
-                    continue
-                steps.extend(self._clause(clause, ctx))
-                if len(steps) > MAX_TASKS:
-                    raise _Refuse(f"the command expands to more than {MAX_TASKS} tasks; split it into shorter missions")
+            for reps, block in _repeat_blocks(toks):
+                block_steps: list[Any] = []
+                for clause in _split_sequence(block):
+                    if not clause:
+                        continue
+                    block_steps.extend(self._clause(clause, ctx))
+                    if len(steps) + len(block_steps) * reps > MAX_TASKS:
+                        raise _Refuse(f"the command expands to more than {MAX_TASKS} tasks; split it into shorter "
+                                      "missions")
+                steps.extend(block_steps * reps)
+            if ctx.pending_depth_m is not None:
+                steps = _attach_depth(steps, ctx.pending_depth_m, from_end=True)
+                ctx.pending_depth_m = None
             if not steps:
                 raise _Clarify("What should the vehicle do? I understood only constraints, not an action. "
                                + _capabilities())
+            _check_all_used(toks, ctx)
             tasks = _resolve_relative(steps, scene)
             if not tasks:
                 raise _Clarify("I could not turn that into any vehicle action. " + _capabilities())
         except _Refuse as r:
-            return Goal.refusal(r.reason, reasoning="offline interpreter: " + "; ".join(ctx.notes) if ctx.notes else None)
+            return Goal.refusal(f"{r.kind}: {r.reason}",
+                                reasoning="offline interpreter: " + "; ".join(ctx.notes) if ctx.notes else None)
         except _Clarify as c:
             return Goal.clarification(c.question)
         constraints = Constraints(no_go_ids=sorted(set(ctx.no_go)), **ctx.constraints)
@@ -159,10 +185,25 @@ class OfflineInterpreter:
 
     # -- clauses ------------------------------------------------------------------------------------
     def _clause(self, toks: list[Tok], ctx: _Ctx) -> list[Any]:
+        """One clause: its depth phrase ("at 35 m", "at a depth of 25 m") is taken out first and attached
+        to the clause's travelling task; a clause that is only a depth phrase waits for the next task."""
+        depth, toks = _extract_depth_phrase(toks, ctx)
+        if depth is not None and all(t.text in _PAD_WORDS or t.is_punct for t in toks):
+            ctx.pending_depth_m = depth
+            return []
+        steps = self._clause_body(toks, ctx)
+        if ctx.pending_depth_m is not None and steps:
+            steps = _attach_depth(steps, ctx.pending_depth_m)
+            ctx.pending_depth_m = None
+        if depth is not None:
+            steps = _attach_depth(steps, depth)
+        return steps
+
+    def _clause_body(self, toks: list[Tok], ctx: _Ctx) -> list[Any]:
         words = [t.text for t in toks]
         text = " ".join(words)
         # strip leading fillers and politeness
-        while words and (words[0] in lx.SEQUENCE_FILLERS or words[0] in {"can", "could", "would", "will", "you",
+        while words and (words[0] in lx.SEQUENCE_FILLERS or words[0] in lx.LEADING_FILLERS - {"right"} or words[0] in {"can", "could", "would", "will", "you",
                                                                           "i", "want", "need", "like", "to",
                                                                           "we", "let's", "lets", "us", "should",
                                                                           "must", "i'd", "now", "auv", "vehicle",
@@ -187,7 +228,9 @@ class OfflineInterpreter:
         negated = any(w in lx.NEGATIONS for w in words) or (words[0] in {"avoid", "stay", "keep", "remain"} and (
             "away" in words or "clear" in words or "out" in words))
         verb = _verb_class(words)
-        if negated or verb in {"avoid", "stay"}:
+        limit_clause = words[0] in {"keep", "stay", "remain", "hold", "maintain"} and bool(
+            set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between"})
+        if negated or verb in {"avoid", "stay"} or limit_clause:
             handled = self._constraint_clause(toks, ctx, negated)
             if handled is not None:
                 ctx.prev_verb = None
@@ -195,11 +238,16 @@ class OfflineInterpreter:
         if verb is None:
             if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
                     t.is_num for t in toks):
-                verb = ctx.prev_verb or ("turn" if _side(words) else "go")
+                if _side(words) and not any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.LENGTH_UNITS
+                                            for i, t in enumerate(toks)):
+                    verb = "turn"  # "left 90" in a run-on: a turn, whatever came before
+                else:
+                    verb = ctx.prev_verb or ("turn" if _side(words) else "go")
             elif any(w in lx.CANYON_NOUNS for w in words):
                 verb = "go"
             elif any(w in lx.OFFTOPIC_WORDS for w in words):
-                raise _Refuse(f"'{text}' is off-topic: I only pilot the underwater vehicle. " + _capabilities())
+                raise _Refuse(f"'{text}' is off-topic: I only pilot the underwater vehicle. " + _capabilities(),
+                              "out of domain")
             elif ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
                     w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words):
                 verb = ctx.prev_verb
@@ -208,7 +256,7 @@ class OfflineInterpreter:
             else:
                 if any(w in lx.DOMAIN_HINTS for w in words):
                     raise _Clarify(f"I did not understand '{text}'. " + _capabilities())
-                raise _Refuse(f"'{text}' is not something the vehicle can do. " + _capabilities())
+                raise _Refuse(f"'{text}' is not something the vehicle can do. " + _capabilities(), "out of domain")
         handler = getattr(self, f"_v_{verb}")
         steps: list[Any] = handler(toks, words, ctx)
         ctx.prev_verb = verb
@@ -226,6 +274,7 @@ class OfflineInterpreter:
         for i, t in enumerate(toks):
             if t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS:
                 speed = float(t.num or 0.0) * lx.SPEED_UNITS[toks[i + 1].text]
+                ctx.used.add(id(t))
         if speed is None:
             if any(w in lx.SLOW_WORDS for w in words):
                 speed = round(0.5 * env.cruise_speed_m_s, 3)
@@ -244,6 +293,8 @@ class OfflineInterpreter:
         words = [t.text for t in toks]
         env = ctx.scene.envelope
         qty = _length(toks)
+        if qty is not None:
+            _length(toks, ctx.used)
         if any(w in {"seabed", "seafloor", "bottom", "floor", "altitude", "ground"} for w in words) and qty:
             ctx.constraints["min_altitude_m"] = qty
             return []
@@ -279,14 +330,14 @@ class OfflineInterpreter:
     # -- verb handlers --------------------------------------------------------------------------
     def _v_turn(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         side = _side(words)
-        angle = _angle(toks)
+        angle = _angle(toks, ctx.used)
         if "quarter" in words:
             angle = 90.0
         if "half" in words or (0.5 in [t.num for t in toks] and "turn" in words and angle == 0.5):
             angle = 180.0
         if any(w in {"full", "complete", "circle", "360"} for w in words) and angle is None:
             angle = 360.0
-        heading = _compass(toks, words, allow_letters=True)
+        heading = _compass(toks, words, allow_letters=True, used=ctx.used)
         if heading is not None and side is None:
             return [_Heading(heading[0], heading[1])]
         target = _resolve_target(toks, ctx, required=False) if ("to" in words or "towards" in words
@@ -314,6 +365,11 @@ class OfflineInterpreter:
 
     def _v_go(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         env = ctx.scene.envelope
+        if "back" in words and ctx.prev_steps and isinstance(ctx.prev_steps[-1], TurnLeft | TurnRight) \
+                and ctx.prev_steps[-1].angle_deg == 180.0 and not _has_home(words):
+            # "turn around and head back 40 m": after a U-turn, back is forward
+            toks = [t for t in toks if t.text != "back"]
+            words = [t.text for t in toks]
         if any(w in lx.BACKWARD_WORDS for w in words) or ("back" in words and _length(toks) is not None
                                                           and not _has_home(words)):
             raise _Refuse("the vehicle cannot move backwards (it has no reverse thrust for manoeuvring); "
@@ -358,7 +414,10 @@ class OfflineInterpreter:
             return [SurveyArea()]
         if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here"}:
             _resolve_target(toks, ctx, required=True)
-        heading = _compass(toks, words, allow_letters=words[0] in {"head", "go", "steer"} or "due" in words)
+        heading = _compass(toks, words, allow_letters=words[0] in {"head", "go", "steer"} or "due" in words,
+                           used=ctx.used)
+        if dist is not None:
+            _length(toks, ctx.used)
         if dist is not None and dist > env.max_range_m:
             raise _Refuse(f"{dist:g} m is beyond the vehicle's range of about {env.max_range_m / 1000:.0f} km "
                           f"({env.endurance_h:g} h at {env.cruise_speed_m_s:g} m/s)")
@@ -395,13 +454,17 @@ class OfflineInterpreter:
         if target.kind == "deep":
             raise _Refuse(f"the {target.word} lies at about {target.depth_m:g} m, beyond the vehicle's depth rating "
                           f"of {env.depth_rating_m:g} m")
-        d = _length(toks)
+        d = _length(toks, ctx.used)
         if d is None:
             if target.kind == "landmark" and target.landmark is not None:
                 return [ChangeDepth(depth_m=round(float(target.landmark.position_ned_m[2]), 3))]
             raise _Clarify(f"To what depth should the vehicle go? Its depth rating is {env.depth_rating_m:g} m.")
         relative = any(w in {"by", "deeper", "more", "further", "another", "extra", "additional"} for w in words) \
             and "to" not in words
+        # "descend 10 m" is 10 m deeper than now; "descend to 10 m" is the absolute depth 10 m
+        if not relative and not ({"to", "at", "of", "depth"} & set(words)) and (
+                _verb_class(words) in {"dive", "rise"} or {"down", "up"} & set(words)):
+            relative = True
         sign = -1.0 if _verb_class(words) == "rise" or "up" in words or "shallower" in words else 1.0
         if relative:
             return [_RelDepth(sign * d)]
@@ -429,7 +492,7 @@ class OfflineInterpreter:
                 "around" in words and _side(words)):
             return self._inspect(target.landmark, ctx)
         if words[0] == "scan" and target.kind == "area":
-            return [SurveyArea.model_validate(_survey_dims(toks))]
+            return [SurveyArea.model_validate(_survey_dims(toks, ctx.used))]
         base: list[Any] = [Perception()]
         if "around" in words and _side(words) is None:
             return base
@@ -451,7 +514,7 @@ class OfflineInterpreter:
         if target.kind == "landmark" and target.landmark is not None:
             return self._inspect(target.landmark, ctx)
         if target.kind == "canyon" and target.region is not None:
-            return [SurveyArea.model_validate({"target_id": target.region.id, **_survey_dims(toks)})]
+            return [SurveyArea.model_validate({"target_id": target.region.id, **_survey_dims(toks, ctx.used)})]
         raise _Clarify("Which object should the vehicle inspect? Known objects: " + _object_list(ctx.scene))
 
     def _v_photo(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
@@ -479,6 +542,8 @@ class OfflineInterpreter:
         target = _resolve_target(toks, ctx, required=orbit is not None and words[0] in {"circle", "orbit", "encircle"}
                                  and any(w in lx.PRONOUNS for w in words))
         dims = _survey_dims(toks)
+        if orbit is None or target.kind != "landmark":
+            dims = _survey_dims(toks, ctx.used)
         if orbit is not None and target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [Circle(landmark_id=target.landmark.id)]
@@ -506,13 +571,237 @@ class OfflineInterpreter:
                        + _object_list(ctx.scene))
 
     def _v_stay(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
-        d = _length(toks)
+        d = _length(toks, ctx.used)
         if d is not None:
             return [_depth_task(d, ctx.scene.envelope.depth_rating_m)]
         raise _Clarify(f"I did not understand '{' '.join(words)}'. " + _capabilities())
 
+    def _v_stop(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        """'stop at the exit' ends a transit there; 'stop' / 'stop there' after a task adds nothing."""
+        target = _resolve_target(toks, ctx, required=False)
+        if target.kind in {"canyon", "landmark", "home", "surface"}:
+            steps = self._v_go(toks, words, ctx)
+            if ctx.prev_steps and steps and ctx.prev_steps[-1] == steps[-1]:
+                return []
+            return steps
+        if ctx.prev_steps:
+            return []
+        raise _Clarify("Stop where? The vehicle can hold no position on its own; tell it where to go, or say "
+                       "'surface'. " + _capabilities())
+
     def _v_repeat(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         return list(ctx.prev_steps)
+
+
+# --- whole-command passes: fillers, safety, envelope, repetition blocks, the used-quantity check -----
+
+_PAD_WORDS = frozenset({"and", "then", "but", "also", "so", "now", "just", "while", "the", "a", "an", "all",
+                        "of", "that", "do", "it", "go", "at"}) | lx.SEQUENCE_FILLERS | lx.LEADING_FILLERS
+_UNIT_WORDS = frozenset(lx.LENGTH_UNITS) | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(
+    lx.TIME_UNITS)
+_LIMIT_WORDS = frozenset({"exceed", "exceeding", "than", "max", "maximum", "limit", "under", "below", "beyond",
+                          "past", "above", "over", "within", "upto"})
+_DEPTH_NOT_AFTER = frozenset({"radius", "spacing", "apart", "intervals", "interval", "altitude", "above", "off",
+                              "from", "away", "range", "distance", "standoff", "wide", "long", "square", "by", "x",
+                              "lines", "lanes", "tracks", "separation", "high", "tall", "across", "further", "farther", "more", "deeper", "shallower", "ahead", "forward", "behind",
+                              "before", "past", "beyond", "short", "circle", "diameter"})
+
+
+def _drop_fillers(toks: list[Tok]) -> list[Tok]:
+    """Drop padding ("umm", "thanks a lot", "could you maybe ... for me") wherever it is."""
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        for phrase in lx.FILLER_PHRASES:
+            n = len(phrase)
+            if tuple(t.text for t in toks[i:i + n]) == phrase and all(t.num is None for t in toks[i:i + n]):
+                i += n
+                break
+        else:
+            t = toks[i]
+            if t.num is None and t.text in lx.FILLER_WORDS:
+                i += 1
+                continue
+            out.append(t)
+            i += 1
+    # "right then, ...", "right, ...": an interjection, not a turn
+    if len(out) >= 2 and out[0].text == "right" and out[1].text in {"then", "so", ",", "ok", "okay"}:
+        out = out[2:] if len(out) > 2 and out[1].text in {"then", "so"} and out[2].is_punct else out[1:]
+        if out and out[0].text in {"then", "so"}:
+            out = out[1:]
+    return out
+
+
+def _vague_question(words: Sequence[str]) -> str:
+    w = next((w for w in words if w in lx.VAGUE_WORDS), "that")
+    return (f"I keep no record of earlier missions, so I cannot tell what '{w}' means. Say what the vehicle "
+            "should do, e.g. 'navigate through the canyon' or 'inspect the wreck'.")
+
+
+def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
+    """'ram the warship', 'crash into the pipeline': refused for safety wherever they appear (but 'without
+    hitting the reef' is a constraint, not a request)."""
+    words = [t.text for t in toks]
+    for i, w in enumerate(words):
+        if w not in lx.UNSAFE_VERBS:
+            continue
+        before = set(words[max(0, i - 3):i])
+        if before & lx.NEGATIONS or before & {"avoid", "avoiding", "prevent", "careful", "never"}:
+            continue
+        rest = [x for x in words[i + 1:i + 5] if x not in {"into", "in", "to", "the", "a", "an", "with", "against"}]
+        what = " ".join(rest[:2]) if rest else "something"
+        raise _Refuse(f"'{w}' would make the vehicle collide with {what}; it must keep clear of objects, the "
+                      "seabed and other vessels", "unsafe")
+
+
+def _check_envelope_anywhere(toks: Sequence[Tok], scene: SceneSummary) -> None:
+    """An out-of-envelope quantity is refused wherever it sits in the sentence: a depth beyond the
+    rating, a distance beyond the range, a speed beyond the maximum. Limits ('no deeper than 150 m')
+    are left to the clause that reads them."""
+    env = scene.envelope
+    words = [t.text for t in toks]
+    for i, t in enumerate(toks):
+        if not t.is_num or i + 1 >= len(toks):
+            continue
+        unit = words[i + 1]
+        before = words[max(0, i - 3):i]
+        if set(before) & _LIMIT_WORDS or set(before) & lx.NEGATIONS:
+            continue
+        value = float(t.num or 0.0)
+        if unit in lx.SPEED_UNITS:
+            v = value * lx.SPEED_UNITS[unit]
+            if v > env.max_speed_m_s:
+                raise _Refuse(f"a speed of {t.text} {unit} ({v:.2f} m/s) is beyond the vehicle's maximum speed of "
+                              f"{env.max_speed_m_s:g} m/s")
+        elif unit in lx.LENGTH_UNITS:
+            d = value * lx.LENGTH_UNITS[unit]
+            after = words[i + 2] if i + 2 < len(words) else ""
+            depth_context = (after in {"depth", "deep", "down"} or (before[-2:] == ["depth", "of"])
+                             or (before[-1:] == ["depth"]) or (before[-1:] == ["at"] and after not in _DEPTH_NOT_AFTER))
+            if depth_context and d > env.depth_rating_m:
+                raise _Refuse(f"a depth of {t.text} {unit} ({d:g} m) is beyond the vehicle's depth rating of "
+                              f"{env.depth_rating_m:g} m")
+            if d > env.max_range_m:
+                raise _Refuse(f"{t.text} {unit} ({d:g} m) is beyond the vehicle's range of about "
+                              f"{env.max_range_m / 1000:.0f} km ({env.endurance_h:g} h at {env.cruise_speed_m_s:g} m/s)")
+
+
+def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
+    """'repeat three times: X, then Y' / 'do this twice: X and Y' -> the block after the colon, N times.
+    Anything before the repetition phrase is an ordinary block of its own."""
+    colon = next((i for i, t in enumerate(toks) if t.text == ":"), None)
+    if colon is None:
+        return [(1, toks)]
+    head, body = toks[:colon], toks[colon + 1:]
+    # the repetition phrase is the last clause of the head
+    cut = 0
+    for i, t in enumerate(head):
+        if t.is_punct or t.text in {"then", "and"}:
+            cut = i + 1
+    lead, phrase = head[:cut], head[cut:]
+    words = [t.text for t in phrase]
+    reps = 1
+    for i, t in enumerate(phrase):
+        if t.num is None and t.text in lx.REPEAT_WORDS:
+            reps *= lx.REPEAT_WORDS[t.text]
+        elif t.is_num and i + 1 < len(phrase) and phrase[i + 1].text in {"times", "x"}:
+            n = float(t.num or 0.0)
+            if not n.is_integer() or n < 1:
+                raise _Refuse(f"cannot repeat an action {n:g} times; give a whole number of at least 1")
+            if n > MAX_TASKS:
+                raise _Refuse(f"repeating {n:g} times is more than the {MAX_TASKS} tasks one mission may hold")
+            reps *= int(n)
+    rest = [w for w in words if w not in {"repeat", "do", "this", "that", "the", "following", "times", "x", "it",
+                                          "sequence", "pattern", "steps"} and w not in lx.REPEAT_WORDS
+            and not any(t.is_num and t.text == w for t in phrase)]
+    if (reps == 1 and "repeat" not in words) or rest or not body:
+        return [(1, toks)]
+    if reps == 1:
+        raise _Clarify("How many times should the vehicle repeat '" + " ".join(t.text for t in body) + "'?")
+    out: list[tuple[int, list[Tok]]] = [(1, lead)] if lead else []
+    out.append((reps, body))
+    return out
+
+
+_DEPTH_CAPABLE = (MoveForward, TransitCanyon, GoToLandmark, SurveyArea, InspectObject, Circle, ReturnHome)
+
+
+def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> list[Any]:
+    """Give the clause's travelling tasks the depth to hold ('fly the canyon at 35 m'); with none,
+    the depth becomes a change of depth before the clause's tasks (after them with ``from_end``)."""
+    idx = [i for i, t in enumerate(steps) if isinstance(t, _DEPTH_CAPABLE)]
+    if from_end:
+        idx = idx[-1:]
+    if not idx:
+        change = Surface() if depth_m == 0.0 else ChangeDepth(depth_m=round(depth_m, 3))
+        return [*steps, change] if from_end else [change, *steps]
+    out = list(steps)
+    for i in idx:
+        out[i] = out[i].model_copy(update={"depth_m": round(depth_m, 3)})
+    return out
+
+
+def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, list[Tok]]:
+    """Take 'at 35 m', 'at 12 m depth', 'at a depth of 25 m', 'at depth 20 m' out of a clause (and 'at a
+    maximum depth of 50 m' into the depth limit). Depth verbs ('dive to', 'stay at') keep their phrase."""
+    words = [t.text for t in toks]
+    if _verb_class(words) in {"dive", "rise", "depth", "stay", "surface"} or (words and words[0] in {
+            "keep", "hold", "maintain", "remain", "stay"}):
+        return None, toks
+    rating = ctx.scene.envelope.depth_rating_m
+    for i, w in enumerate(words):
+        if w != "at":
+            continue
+        j = i + 1
+        if j < len(words) and words[j] in {"a", "an"}:
+            j += 1
+        limit = j < len(words) and words[j] in {"maximum", "max", "most"}
+        if limit:
+            j += 1
+        has_depth_word = j < len(words) and words[j] == "depth"
+        if has_depth_word:
+            j += 1
+            if j < len(words) and words[j] == "of":
+                j += 1
+        if not (j + 1 < len(toks) and toks[j].is_num and words[j + 1] in lx.LENGTH_UNITS):
+            continue
+        if j != i + 1 and not has_depth_word:
+            continue  # "at a 30 m standoff"
+        after = words[j + 2] if j + 2 < len(words) else ""
+        trailing = after in {"depth", "deep"}
+        if not has_depth_word and not trailing and after in _DEPTH_NOT_AFTER:
+            continue
+        value = round(float(toks[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]], 3)
+        if value < 0.0:
+            raise _Refuse(f"a depth of {value:g} m is above the surface; depths are in [0, {rating:g}] m")
+        ctx.used.add(id(toks[j]))
+        end = j + 2 + (1 if trailing else 0)
+        rest = toks[:i] + toks[end:]
+        if limit:
+            ctx.constraints["max_depth_m"] = min(value, rating)
+            return None, rest
+        if value > rating:
+            raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+        return value, rest
+    return None, toks
+
+
+def _check_all_used(toks: Sequence[Tok], ctx: _Ctx) -> None:
+    """The invariant: every number with a unit went into the goal; otherwise ask about that part."""
+    words = [t.text for t in toks]
+    for i, t in enumerate(toks):
+        if not t.is_num or i + 1 >= len(toks) or words[i + 1] not in _UNIT_WORDS or id(t) in ctx.used:
+            continue
+        lo = i
+        while lo > 0 and i - lo < 3 and not toks[lo - 1].is_punct and words[lo - 1] not in _SEQ_WORDS:
+            lo -= 1
+        hi = i + 2
+        while hi < len(toks) and hi - i < 4 and not toks[hi].is_punct and words[hi] not in _SEQ_WORDS:
+            hi += 1
+        part = " ".join(words[lo:hi])
+        what = "a duration" if words[i + 1] in lx.TIME_UNITS else f"'{t.text} {words[i + 1]}'"
+        raise _Clarify(f"I did not understand the part '{part}': no task uses {what} ({t.text} {words[i + 1]}) "
+                       "that way. Say it differently, or leave it out. " + _capabilities())
 
 
 # --- helpers ---------------------------------------------------------------------------------------
@@ -681,13 +970,16 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
     return [c for c in clauses if c]
 
 
-def _length(toks: Sequence[Tok]) -> float | None:
-    """First number followed by a length unit (or a bare number not followed by another unit), metres."""
+def _length(toks: Sequence[Tok], used: set[int] | None = None) -> float | None:
+    """First number followed by a length unit (or a bare number not followed by another unit), metres.
+    ``used``: where to record the number token the value came from."""
     for i, t in enumerate(toks):
         if not t.is_num:
             continue
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
         if nxt in lx.LENGTH_UNITS:
+            if used is not None:
+                used.add(id(t))
             return round(float(t.num or 0.0) * lx.LENGTH_UNITS[nxt], 3)
     for i, t in enumerate(toks):
         if not t.is_num:
@@ -697,28 +989,37 @@ def _length(toks: Sequence[Tok]) -> float | None:
         if nxt in lx.ANGLE_UNITS or nxt in lx.SPEED_UNITS or nxt in {"times", "x", "by", "photos", "pictures"} \
                 or nxt in lx.CAMERA_NOUNS or prev in {"heading", "bearing", "reef", "wreck", "rock"}:
             continue
-        if nxt == "percent":
+        if nxt == "percent" or nxt in lx.TIME_UNITS:
             continue
+        if used is not None:
+            used.add(id(t))
         return round(float(t.num or 0.0), 3)
     return None
 
 
-def _angle(toks: Sequence[Tok]) -> float | None:
+def _angle(toks: Sequence[Tok], used: set[int] | None = None) -> float | None:
     for i, t in enumerate(toks):
         if t.is_num:
             nxt = toks[i + 1].text if i + 1 < len(toks) else ""
             if nxt in lx.ANGLE_UNITS:
+                if used is not None:
+                    used.add(id(t))
                 return float(t.num or 0.0) * lx.ANGLE_UNITS[nxt]
-            if nxt in lx.LENGTH_UNITS or nxt in lx.SPEED_UNITS or nxt in {"times", "x"}:
+            if nxt in lx.LENGTH_UNITS or nxt in lx.SPEED_UNITS or nxt in lx.TIME_UNITS or nxt in {"times", "x"}:
                 continue
+            if used is not None:
+                used.add(id(t))
             return float(t.num or 0.0)
     return None
 
 
-def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool) -> tuple[float, str] | None:
+def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool,
+             used: set[int] | None = None) -> tuple[float, str] | None:
     """An absolute heading: 'north', 'NE', 'heading 045', 'bearing 270 degrees'."""
     for i, w in enumerate(words):
         if w in {"heading", "bearing"} and i + 1 < len(toks) and toks[i + 1].is_num:
+            if used is not None:
+                used.add(id(toks[i + 1]))
             return float(toks[i + 1].num or 0.0) % 360.0, f"heading {toks[i + 1].text}"
     for i, w in enumerate(words):
         if w in lx.COMPASS and (w not in lx.AMBIGUOUS_COMPASS or allow_letters):
@@ -730,7 +1031,16 @@ def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool) -> 
     return None
 
 
-def _survey_dims(toks: Sequence[Tok]) -> dict[str, float]:
+def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str, float]:
+    dims = _survey_dims_values(toks)
+    if used is not None:
+        values = set(dims.values())
+        used.update(id(t) for t in toks if t.is_num and (float(t.num or 0.0) in values
+                                                          or 2 * float(t.num or 0.0) in values))
+    return dims
+
+
+def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
     words = [t.text for t in toks]
     nums = [(i, float(t.num or 0.0)) for i, t in enumerate(toks) if t.is_num]
     dims: dict[str, float] = {}

@@ -13,6 +13,7 @@ import sys
 import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 from oceanchat.language import lexicon as lx
 
@@ -38,7 +39,7 @@ _TOKEN_RE = re.compile(
     rf"(?<![a-z0-9])-\d+(?:\.\d+)?{_EXP}|\d{{1,3}}(?:,\d{{3}})+(?:\.\d+)?{_EXP}|\d+(?:\.\d+)?{_EXP}|\.\d+{_EXP}"
     r"|[a-z][a-z0-9_']*|[,;.!?:]"
 )
-_SUBS = (
+_SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"[\u2018\u2019\u02bc`]"), "'"),
     (re.compile(r"[\u201c\u201d]"), '"'),
     (re.compile(r"[°º˚]"), " degrees "),
@@ -48,7 +49,13 @@ _SUBS = (
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
     (re.compile(r"&"), " and "),
     (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
-    (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # north-east, twenty-five, left-hand
+    # sailors' contractions and hyphenated compass points: "sou'west", "north-east", "north-north-east"
+    (re.compile(r"\bnor'?\s*(?=east|west)"), "north"),
+    (re.compile(r"\bsou'?\s*(?=east|west)"), "south"),
+    (re.compile(r"\b(north|south|east|west)[\s-]+(north|south)[\s-]+(east|west)\b"),
+     lambda m: m.group(1)[0] + m.group(2)[0] + m.group(3)[0]),
+    (re.compile(r"\b(north|south)[\s-]+(east|west)(?=\b|ward)"), r"\1\2"),
+    (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # twenty-five, left-hand
     (re.compile(r"(?<=\d)(?=[a-z])(?!e[+-]?\d)"), " "),  # 20m, 90deg (but not the exponent of 1e3)
 )
 
@@ -139,12 +146,12 @@ def base_vocabulary() -> set[str]:
     words: set[str] = set()
     for table in (lx.SMALL_NUMBERS, lx.TENS, lx.SCALES, lx.SPECIAL_NUMBERS, lx.REPEAT_WORDS, lx.ORDINALS,
                   lx.LENGTH_UNITS, lx.ANGLE_UNITS, lx.SPEED_UNITS, lx.COMPASS, lx.SPATIAL_ADJECTIVES,
-                  lx.DISTANCE_ADJECTIVES, lx.VERBS, lx.OBJECT_NOUNS, lx.DEEP_PLACES):
+                  lx.DISTANCE_ADJECTIVES, lx.VERBS, lx.OBJECT_NOUNS, lx.DEEP_PLACES, lx.TIME_UNITS):
         words.update(table)
     for s in (lx.LEFT_WORDS, lx.RIGHT_WORDS, lx.CANYON_NOUNS, lx.ENTRY_WORDS, lx.EXIT_WORDS, lx.HOME_WORDS,
               lx.SURFACE_NOUNS, lx.AREA_NOUNS, lx.PRONOUNS, lx.IMPOSSIBLE_PLACES, lx.CAMERA_NOUNS,
               lx.LOOK_NOUNS, lx.OBSTACLE_NOUNS, lx.FORWARD_WORDS, lx.BACKWARD_WORDS, lx.NEGATIONS,
-              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS):
+              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS, lx.UNSAFE_VERBS, lx.FILLER_WORDS, lx.VAGUE_WORDS):
         words.update(s)
     words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
