@@ -121,9 +121,19 @@ class _Target:
 _SEQ_WORDS = {"then", "and", "but", "while", "afterwards", "afterward", "next", "finally", "lastly", "subsequently"}
 _PREPS_TO = {"to", "towards", "toward", "into", "at", "near", "by", "onto", "for", "until", "till"}
 _PREPS_THROUGH = {"through", "thru", "across", "along", "via", "down", "up", "over", "past", "inside", "within"}
+# words that open a clause without meaning anything ("could you", "I want to", "so", "well")
+_CLAUSE_OPENERS = frozenset({"can", "could", "would", "will", "you", "i", "want", "need", "like", "to", "we", "let's",
+                             "lets", "us", "should", "must", "i'd", "now", "auv", "vehicle", "ecomapper", "robot",
+                             "hey", "then"}) | (lx.LEADING_FILLERS - {"right"})
+# a constraint clause may follow its task without a comma: "go through the canyon without going deeper
+# than 60 m", "survey the wreck keeping above 10 m"
+_LIMIT_OPENERS = frozenset({"keep", "stay", "remain", "hold", "maintain"})
+_LIMIT_FOLLOWERS = frozenset({"above", "below", "under", "deeper", "shallower", "beneath", "over", "between",
+                              "within", "clear", "away", "at", "no", "less", "more", "out", "off"})
 _ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
-           "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres"}
+           "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
+           "keeping": "keep", "staying": "stay", "remaining": "remain", "holding": "hold", "maintaining": "maintain"}
 
 
 class OfflineInterpreter:
@@ -203,11 +213,7 @@ class OfflineInterpreter:
         words = [t.text for t in toks]
         text = " ".join(words)
         # strip leading fillers and politeness
-        while words and (words[0] in lx.SEQUENCE_FILLERS or words[0] in lx.LEADING_FILLERS - {"right"} or words[0] in {"can", "could", "would", "will", "you",
-                                                                          "i", "want", "need", "like", "to",
-                                                                          "we", "let's", "lets", "us", "should",
-                                                                          "must", "i'd", "now", "auv", "vehicle",
-                                                                          "ecomapper", "robot", "hey", "then"}):
+        while words and (words[0] in lx.SEQUENCE_FILLERS or words[0] in _CLAUSE_OPENERS):
             toks, words = toks[1:], words[1:]
         if not words:
             return []
@@ -241,6 +247,8 @@ class OfflineInterpreter:
                 if _side(words) and not any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.LENGTH_UNITS
                                             for i, t in enumerate(toks)):
                     verb = "turn"  # "left 90" in a run-on: a turn, whatever came before
+                elif any(w in lx.FORWARD_WORDS for w in words) and not _side(words):
+                    verb = "go"  # "fwd 5 m" after a turn
                 else:
                     verb = ctx.prev_verb or ("turn" if _side(words) else "go")
             elif any(w in lx.CANYON_NOUNS for w in words):
@@ -957,6 +965,10 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
         t = toks[i]
         w = t.text
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS)):
+            clauses.append([t])
+            i += 1
+            continue
         if t.is_punct or w in _SEQ_WORDS or w == "before" or (w == "after" and nxt in {"that", "this", "which",
                                                                                         "it"}):
             if w == "after":
@@ -967,7 +979,26 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
             continue
         clauses[-1].append(t)
         i += 1
-    return [c for c in clauses if c]
+    out: list[list[Tok]] = []
+    for c in clauses:
+        if c and out and _is_appositive(c):
+            out[-1] = [*out[-1], *c]  # "go to the reef, the left one"
+        elif c:
+            out.append(c)
+    return out
+
+
+def _is_appositive(clause: Sequence[Tok]) -> bool:
+    """A clause that only picks among candidates: 'the left one', 'the one on the right', 'the first one'."""
+    picks = lx.LEFT_WORDS | lx.RIGHT_WORDS | set(lx.ORDINALS) | set(lx.SPATIAL_ADJECTIVES) | set(
+        lx.DISTANCE_ADJECTIVES)
+    # the number words have made "one" a number by now: "the left one" is ['the', 'left', '1']
+    words = ["one" if t.is_num and t.num == 1.0 and i > 0 and clause[i - 1].text in picks else t.text
+             for i, t in enumerate(clause)]
+    if any(t.is_num and w != "one" for t, w in zip(clause, words, strict=True)) or _verb_class(words) is not None \
+            or words[0] not in {"the", "on", "one"}:
+        return False
+    return ("one" in words and bool(set(words) & picks)) or (words[0] == "on" and bool(set(words) & picks))
 
 
 def _length(toks: Sequence[Tok], used: set[int] | None = None) -> float | None:
@@ -1042,7 +1073,11 @@ def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str,
 
 def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
     words = [t.text for t in toks]
-    nums = [(i, float(t.num or 0.0)) for i, t in enumerate(toks) if t.is_num]
+    other_units = frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.TIME_UNITS) | {
+        "times", "x", "photos", "pictures", "percent"}
+    nums = [(i, float(t.num or 0.0)) for i, t in enumerate(toks) if t.is_num
+            and not (i + 1 < len(toks) and words[i + 1] in other_units)
+            and not (i > 0 and (words[i - 1] in lx.OBJECT_NOUNS or words[i - 1] in {"heading", "bearing"}))]
     dims: dict[str, float] = {}
     for k, (i, v) in enumerate(nums):
         nxt = words[i + 1] if i + 1 < len(words) else ""
@@ -1104,6 +1139,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
     for w in words:
         if w in lx.IMPOSSIBLE_PLACES and not (w == "land" and "on" not in wset and "to" not in wset):
             return _Target("impossible", word=w)
+    related = _relation_target(toks, ctx)
+    if related is not None:
+        return _Target("landmark", landmark=related)
     # explicit ids
     for lm in scene.landmarks:
         if lm.id.lower() in wset:
@@ -1121,6 +1159,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
                 raise _Clarify("Which canyon: " + ", ".join(c.id for c in canyons) + "?")
             canyons = tuple(picked)
         return _Target("canyon", region=canyons[0], part=_canyon_part(words))
+    described = _description_match(words, scene)
+    if described is not None:
+        return _Target("landmark", landmark=described)
     if wset & {"home", "base", "origin", "launch", "dock", "mothership"} or (
             wset & {"start", "beginning", "started", "deployment", "initial"} and not wset & lx.CANYON_NOUNS):
         return _Target("home")
@@ -1159,6 +1200,56 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
     return _Target("none")
 
 
+_RELATION_WORDS = frozenset({"nearest", "closest", "nearer", "closer", "furthest", "farthest", "further", "farther"})
+_NOT_DESCRIPTIVE = frozenset(lx.VERBS) | lx.PRONOUNS | lx.NEGATIONS | {"one", "back", "over", "then", "there"}
+
+
+def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
+    """'the reef nearest the wreck', 'the reef furthest from the glider': a landmark picked by its
+    distance to another one (not to the vehicle)."""
+    scene = ctx.scene
+    words = [t.text for t in toks]
+    for k, w in enumerate(words):
+        if w not in _RELATION_WORDS or k == 0:
+            continue
+        heads = [x for x in words[:k] if x in lx.OBJECT_NOUNS
+                 or any(x in _landmark_words(lm) for lm in scene.landmarks)]
+        anchor_toks = [t for t in toks[k + 1:] if t.text not in {"to", "from"}]
+        if not heads or not anchor_toks:
+            continue
+        anchor = _resolve_target(anchor_toks, ctx, required=False)
+        if anchor.kind != "landmark" or anchor.landmark is None:
+            continue
+        head = _canon(heads[-1])
+        a = anchor.landmark
+        cands = [lm for lm in scene.landmarks if lm.id != a.id and (
+            head == "*" or head in _landmark_words(lm) or head in _words_of(lm.description))]
+        if not cands:
+            continue
+        sign = float(lx.DISTANCE_ADJECTIVES[w])
+        return max(cands, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m[:2] - a.position_ned_m[:2])))
+    return None
+
+
+def _description_match(words: Sequence[str], scene: SceneSummary) -> Landmark | None:
+    """'the sunken ship', 'the fishing boat', 'the rusting hull': the one landmark whose id, kind and
+    description share at least two of the clause's words (parts of words count from 4 letters:
+    'ship' in 'warship')."""
+    content = {w for w in words if w not in _FUNCTION_WORDS and w not in _NOT_DESCRIPTIVE and w.isalpha()}
+    if len(content) < 2:
+        return None
+    scored: list[tuple[int, str, Landmark]] = []
+    for lm in scene.landmarks:
+        vocab = {v for v in _landmark_words(lm) | _words_of(lm.description) if v not in _FUNCTION_WORDS}
+        score = sum(1 for w in content if w in vocab or (len(w) >= 4 and any(
+            len(v) >= 4 and (w in v or v in w) for v in vocab)))
+        scored.append((score, lm.id, lm))
+    scored.sort(key=lambda x: (-x[0], x[1]))
+    if scored and scored[0][0] >= 2 and (len(scored) == 1 or scored[1][0] < scored[0][0]):
+        return scored[0][2]
+    return None
+
+
 def _canyon_part(words: Sequence[str]) -> str | None:
     ws = set(words)
     if ws & {"exit", "end", "outlet", "finish", "outflow"} or ("other" in ws and "side" in ws) or (
@@ -1192,6 +1283,17 @@ def _disambiguate(cands: list[Landmark], toks: Sequence[Tok], ctx: _Ctx) -> Land
     if desc_hits and len(desc_hits) == 1:
         return desc_hits[0]
     pool = desc_hits or cands
+    side = _side(words)
+    if side is not None:
+        # 'the left one', 'the reef on the right': to port / starboard of the vehicle's heading
+        h = math.radians(ctx.scene.heading_deg)
+        p0 = ctx.scene.position_ned_m
+
+        def lateral(lm: Landmark) -> float:
+            d = lm.position_ned_m - p0
+            return -math.sin(h) * float(d[0]) + math.cos(h) * float(d[1])
+
+        return max(pool, key=lambda lm: lateral(lm) if side == "right" else -lateral(lm))
     for w in words:
         if w in lx.SPATIAL_ADJECTIVES:
             axis, sign = lx.SPATIAL_ADJECTIVES[w]
@@ -1333,8 +1435,9 @@ def normalise_tasks(tasks: Sequence[Any], scene: SceneSummary) -> list[Any]:
     for t in tasks:
         if isinstance(t, TakePhoto) and t.landmark_id is None and subject is not None:
             t = TakePhoto(landmark_id=subject)
-        if isinstance(t, Circle) and out and isinstance(out[-1], Circle) and out[-1].landmark_id == t.landmark_id:
-            out[-1] = Circle(landmark_id=t.landmark_id, turns=min(out[-1].turns + t.turns, 20))
+        if isinstance(t, Circle) and out and isinstance(out[-1], Circle) and out[-1].landmark_id == t.landmark_id \
+                and out[-1].depth_m == t.depth_m:
+            out[-1] = out[-1].model_copy(update={"turns": min(out[-1].turns + t.turns, 20)})
             continue
         if isinstance(t, GoToLandmark | InspectObject | Circle):
             subject = t.landmark_id
