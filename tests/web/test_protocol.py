@@ -12,7 +12,7 @@ from pydantic import ValidationError
 
 from oceanchat.web import protocol as P
 from oceanchat.web.session import RateLimiter, _validation_message
-from oceanchat.web.views import auto_exposure, belief_message
+from oceanchat.web.views import belief_message, camera_message
 
 json_values = st.recursive(
     st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=20),
@@ -69,8 +69,22 @@ def test_belief_pooling_keeps_occupied_cells_visible() -> None:
     assert (states == 1).sum() == 1 and (states == 0).sum() >= 1 and (states == -1).sum() > 0.9 * nx * ny
 
 
-def test_auto_exposure_brightens_a_dark_picture() -> None:
-    dark = np.full((30, 40, 3), 0.02)
-    dark[5, 5] = 0.05
-    out = auto_exposure(dark)
-    assert out.dtype == np.uint8 and out.max() > 150 and out.mean() > 100
+def test_the_camera_picture_is_what_the_camera_delivered() -> None:
+    # issue 14: no display gain painted over a dark frame. The page gets the agent view's own pixels
+    import base64
+    import io
+
+    import imageio.v3 as iio
+
+    from oceanchat.sim.simulator import Simulator
+    from oceanchat.viz.agent_view import agent_view_spec, render_agent_view
+
+    sim = Simulator("canyon-v0", 0)
+    msg = camera_message(sim, None)
+    shown = iio.imread(io.BytesIO(base64.b64decode(msg["rgb_png_b64"])))
+    rng = np.random.default_rng(np.random.SeedSequence([0, 0x63616D, 0]))
+    view = render_agent_view(sim.world.raycaster, sim.vehicle.rigid_body(), "II", agent_view_spec(160), rng)
+    assert np.array_equal(shown, view.rgb)
+    # the canyon's start pose sees open water (nearest surface 27 m, visibility 8.6 m), and says so
+    assert msg["nearest_surface_m"] > 20.0 and "auto exposure" in msg["rgb_caption"]
+    assert view.scene_std < 0.5

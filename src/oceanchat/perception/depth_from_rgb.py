@@ -46,6 +46,8 @@ class CalibrationFrame:
     rgb: np.ndarray  # (H, W, 3) uint8
     range_m: np.ndarray  # (H, W) float
     valid: np.ndarray  # (H, W) bool
+    exposure: float | None = None
+    """The exposure the frame was taken at (an auto-exposing camera reports it); None: the estimator's."""
 
 
 def _linear(rgb: np.ndarray, gamma: float, exposure: float) -> FloatArray:
@@ -66,26 +68,36 @@ class AttenuationDepthEstimator:
     visibility_m: float = 0.0  # range beyond which a surface is indistinguishable from open water
     fitted: bool = False
 
-    def informative(self, rgb: np.ndarray) -> np.ndarray:
+    def informative(self, rgb: np.ndarray, exposure: float | None = None) -> np.ndarray:
         """(H, W) mask of pixels that differ from the veiling light by more than the camera noise:
-        only those carry range information; the rest are 'beyond visibility'."""
+        only those carry range information; the rest are 'beyond visibility'. ``exposure``: the
+        frame's, if the camera meters (default: the calibrated fixed exposure)."""
         img = np.asarray(rgb)
-        lin = _linear(img.reshape(-1, 3), self.gamma, self.exposure)
+        exp = self._exposure(exposure)
+        lin = _linear(img.reshape(-1, 3), self.gamma, exp)
         # one grey level or three noise sigmas (display units), whichever is larger
-        thresh = max(3.0 * self.noise_sigma, 1.0 / 255.0) / self.exposure
+        thresh = max(3.0 * self.noise_sigma, 1.0 / 255.0) / exp
         return (np.abs(lin - self.b_inf[None, :]).max(axis=1) > thresh).reshape(img.shape[:2])
 
-    def _features(self, rgb: np.ndarray) -> FloatArray:
+    def _exposure(self, exposure: float | None) -> float:
+        if exposure is None:
+            return float(self.exposure)
+        if not np.isfinite(exposure) or exposure <= 0.0:
+            raise ConfigError("exposure", f"must be a positive number, got {exposure!r}")
+        return float(exposure)
+
+    def _features(self, rgb: np.ndarray, exposure: float | None = None) -> FloatArray:
         img = np.asarray(rgb)
+        exp = self._exposure(exposure)
         if img.ndim != 3 or img.shape[2] != 3:
             raise ConfigError("rgb", f"expected an (H, W, 3) image, got shape {img.shape}")
         flat = img.reshape(-1, 3)
         if self.kind == "ulap":
             v = flat.astype(float) / 255.0
             return np.column_stack([np.ones(len(v)), np.maximum(v[:, 1], v[:, 2]), v[:, 0]])
-        lin = _linear(flat, self.gamma, self.exposure)
+        lin = _linear(flat, self.gamma, exp)
         eps = 1e-4 * max(float(self.b_inf.max()), 1e-6)
-        floor = 0.5 / 255.0 / self.exposure  # half a grey level: below it the camera sees nothing
+        floor = 0.5 / 255.0 / exp  # half a grey level: below it the camera sees nothing
         return np.column_stack(
             [
                 np.ones(len(lin)),
@@ -104,20 +116,21 @@ class AttenuationDepthEstimator:
         if not frames:
             raise ConfigError("frames", "need at least one calibration frame")
         est = cls(kind=kind, **kwargs)
-        far = [f.rgb[~f.valid] for f in frames if (~f.valid).any()]
+        far = [_linear(f.rgb[~f.valid], est.gamma, est._exposure(f.exposure)) for f in frames if (~f.valid).any()]
         if far:
-            est.b_inf = _linear(np.concatenate(far), est.gamma, est.exposure).mean(axis=0)
+            est.b_inf = np.concatenate(far).mean(axis=0)
         else:  # no open water in view: the farthest pixels stand in for the veiling light
             px = np.concatenate(
-                [f.rgb[f.valid & (f.range_m > np.percentile(f.range_m[f.valid], 99))] for f in frames]
+                [_linear(f.rgb[f.valid & (f.range_m > np.percentile(f.range_m[f.valid], 99))], est.gamma,
+                         est._exposure(f.exposure)) for f in frames]
             )
-            est.b_inf = _linear(px, est.gamma, est.exposure).mean(axis=0)
+            est.b_inf = px.mean(axis=0)
         xs, ys, far_ranges = [], [], []
         for f in frames:
             usable = f.valid & (f.range_m > 0) & (f.range_m <= est.max_range_m)
-            info = est.informative(f.rgb)
+            info = est.informative(f.rgb, f.exposure)
             m = usable.ravel()  # dark pixels carry information too: near-but-unlit vs far
-            xs.append(est._features(f.rgb)[m])
+            xs.append(est._features(f.rgb, f.exposure)[m])
             ys.append(f.range_m.ravel()[m])
             far_ranges.append(f.range_m[f.valid & ~info])
         x, y = np.concatenate(xs), np.concatenate(ys)
@@ -138,11 +151,13 @@ class AttenuationDepthEstimator:
         est.fitted = True
         return est
 
-    def predict(self, rgb: np.ndarray) -> FloatArray:
+    def predict(self, rgb: np.ndarray, exposure: float | None = None) -> FloatArray:
+        """Range (m) per pixel of ``rgb``; ``exposure``: the frame's, if the camera metered it (the
+        backscatter estimator works on radiance, so it follows; ULAP works on display values)."""
         if not self.fitted:
             raise ConfigError("estimator", "not calibrated: call AttenuationDepthEstimator.fit(frames) first")
         img = np.asarray(rgb)
-        z = self._features(img) @ self.coef
+        z = self._features(img, exposure) @ self.coef
         if self.kind == "backscatter":
             z = np.exp(np.clip(z, -5.0, np.log(self.max_range_m)))
         return np.clip(z, 0.1, self.max_range_m).reshape(img.shape[:2])

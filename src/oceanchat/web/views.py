@@ -94,27 +94,25 @@ def png_b64(rgb: np.ndarray) -> str:
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
-def auto_exposure(rgb: np.ndarray) -> np.ndarray:
-    """Stretch an image for display (the 99th percentile to 70 % grey, at most 40x gain, gamma
-    1/2.2): a camera at 50 m sees little light, and a nearly black picture tells the operator nothing."""
-    x = np.asarray(rgb, dtype=float)
-    if x.max() > 1.0:
-        x = x / 255.0
-    hi = float(np.percentile(x, 99.0))
-    if hi > 1e-6:
-        x = np.clip(x * min(0.7 / hi, 40.0), 0.0, 1.0)
-    return (255.0 * x ** (1.0 / 2.2)).astype(np.uint8)
-
-
 def camera_message(sim: Any, observation: Any, width_px: int = 160) -> dict[str, Any]:
-    """The ``camera`` message: the agent-view RGB picture (rendered from the true pose, for the display)
-    and the depth camera's image, as PNG."""
-    from oceanchat.sensors import render_rgb
+    """The ``camera`` message: the agent-view RGB picture (the forward-down, auto-exposed camera of
+    :mod:`oceanchat.viz.agent_view`, rendered from the true pose, for the display) and the depth
+    camera's image, as PNG. The picture is what that camera delivered: its exposure was metered on the
+    scene's radiance before the noise and quantisation, and nothing is stretched afterwards; the
+    ``rgb_caption`` says how it was taken (exposure, gain, nearest surface in view)."""
+    from oceanchat.viz.agent_view import agent_view_spec, render_agent_view
     from oceanchat.viz.animation import depth_colour_image
 
-    cam = {"width_px": int(width_px), "height_px": int(width_px * 3 // 4), "hfov_deg": 90.0}
-    rgb = np.asarray(render_rgb(sim.world.raycaster, sim.vehicle.rigid_body(), cam, sim.world.water_type).rgb)
-    msg: dict[str, Any] = {"type": "camera", "time_s": float(sim.time_s), "rgb_png_b64": png_b64(auto_exposure(rgb))}
+    rng = np.random.default_rng(np.random.SeedSequence([int(sim.seed), 0x63616D, int(round(sim.time_s * 10))]))
+    view = render_agent_view(sim.world.raycaster, sim.vehicle.rigid_body(), sim.world.water_type,
+                             agent_view_spec(int(width_px)), rng)
+    near = view.nearest_surface_m
+    msg: dict[str, Any] = {
+        "type": "camera", "time_s": float(sim.time_s), "rgb_png_b64": png_b64(view.rgb),
+        "rgb_caption": view.caption(), "exposure_factor": round(view.exposure_factor, 2),
+        "analogue_gain": round(view.analogue_gain, 2), "rgb_std": round(view.rgb_std, 2),
+        "nearest_surface_m": None if near is None else round(near, 1),
+    }
     if observation is not None and "depth_camera" in observation:
         depth = np.asarray(observation["depth_camera"].values, dtype=float)
         msg["depth_png_b64"] = png_b64(depth_colour_image(depth))
