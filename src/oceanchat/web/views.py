@@ -103,7 +103,7 @@ def camera_message(sim: Any, observation: Any, width_px: int = 160) -> dict[str,
     from oceanchat.viz.agent_view import agent_view_spec, render_agent_view
     from oceanchat.viz.animation import depth_colour_image
 
-    rng = np.random.default_rng(np.random.SeedSequence([int(sim.seed), 0x63616D, int(round(sim.time_s * 10))]))
+    rng = np.random.default_rng(np.random.SeedSequence([int(sim.seed), 0x63616D, round(float(sim.time_s) * 10)]))
     view = render_agent_view(sim.world.raycaster, sim.vehicle.rigid_body(), sim.world.water_type,
                              agent_view_spec(int(width_px)), rng)
     near = view.nearest_surface_m
