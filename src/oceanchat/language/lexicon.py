@@ -30,7 +30,7 @@ LENGTH_UNITS: Final = MappingProxyType({
     "cm": 0.01, "centimeter": 0.01, "centimeters": 0.01, "centimetre": 0.01, "centimetres": 0.01,
     "km": 1000.0, "kilometer": 1000.0, "kilometers": 1000.0, "kilometre": 1000.0, "kilometres": 1000.0,
     "ft": 0.3048, "foot": 0.3048, "feet": 0.3048,
-    "yd": 0.9144, "yard": 0.9144, "yards": 0.9144,
+    "yd": 0.9144, "yds": 0.9144, "yrd": 0.9144, "yrds": 0.9144, "yard": 0.9144, "yards": 0.9144, "fts": 0.3048,
     "fathom": 1.8288, "fathoms": 1.8288,
     "nmi": 1852.0, "mile": 1609.344, "miles": 1609.344,
 })
@@ -232,7 +232,7 @@ capital france president stock market price news recipe help thing things stuff 
 everything nothing another one two three four five six seven eight nine ten deep deeper shallow
 until unless where's what's stop halt wait follow away from ram crash smash hit collide bump strike
 cheers thanks guess think mind basically maybe well usual yesterday earlier minute minutes second seconds
-hour hours standoff keeping staying exceeding exceed going hold holding remain remaining shop store
+hour hours line lines round standoff keeping staying exceeding exceed going hold holding remain remaining shop store
 abandoned sunken rusting rusty nearest closest who's how's that's there's i'm you're we're they're can't won't don't
 doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
 """.split())

@@ -157,12 +157,12 @@ class OfflineInterpreter:
         words = [t.text for t in toks]
         try:
             if not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
-                if set(words) & lx.VAGUE_WORDS:
+                if _is_vague(words):
                     raise _Clarify(_vague_question(words))
                 raise _Refuse(_offtopic_reason(command), "out of domain")
             _check_unsafe(toks, scene)
             _check_envelope_anywhere(toks, scene)
-            if set(words) & lx.VAGUE_WORDS:
+            if _is_vague(words):
                 raise _Clarify(_vague_question(words))
             steps: list[Any] = []
             for reps, block in _repeat_blocks(toks):
@@ -306,7 +306,8 @@ class OfflineInterpreter:
         if any(w in {"seabed", "seafloor", "bottom", "floor", "altitude", "ground"} for w in words) and qty:
             ctx.constraints["min_altitude_m"] = qty
             return []
-        deeper_than = ("deeper" in words or "below" in words or "exceed" in words or "beyond" in words
+        deeper_than = ("deeper" in words or "below" in words or "beyond" in words
+                       or bool({"exceed", "exceeding", "exceeds"} & set(words))
                        or "max" in words or "maximum" in words)
         shallower_than = "shallower" in words or "above" in words
         if qty is not None and ("depth" in words or deeper_than or shallower_than):
@@ -356,7 +357,7 @@ class OfflineInterpreter:
                 b = _bearing_deg(ctx.scene.position_ned_m, pos)
                 return [_Heading(b, target.landmark.id if target.landmark else "canyon")]
         if side is None:
-            if "around" in words or "about" in words or "uturn" in words or "back" in words or angle == 180.0:
+            if "around" in words or "round" in words or "about" in words or "uturn" in words or "back" in words or angle == 180.0:
                 return [TurnRight(angle_deg=180.0)]
             if angle is not None:
                 raise _Clarify(f"Turn {angle:g} degrees to the left (port) or to the right (starboard)?")
@@ -640,6 +641,17 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     return out
 
 
+_VAGUE_PHRASES = (("last", "time"), ("same", "as"), ("like", "before"), ("as", "before"), ("what", "to", "do"),
+                  ("you", "know", "what"), ("as", "always"), ("like", "always"))
+
+
+def _is_vague(words: Sequence[str]) -> bool:
+    """'the usual', 'same as last time', 'you know what to do': a reference to an unspoken mission."""
+    if set(words) & lx.VAGUE_WORDS:
+        return True
+    return any(tuple(words[i:i + len(p)]) == p for p in _VAGUE_PHRASES for i in range(len(words)))
+
+
 def _vague_question(words: Sequence[str]) -> str:
     w = next((w for w in words if w in lx.VAGUE_WORDS), "that")
     return (f"I keep no record of earlier missions, so I cannot tell what '{w}' means. Say what the vehicle "
@@ -849,6 +861,7 @@ def _has_home(words: Sequence[str]) -> bool:
     return any(w in lx.HOME_WORDS for w in words) or "started" in words
 
 
+_SERIAL_CLASSES = frozenset({"inspect", "survey", "photo", "look", "check", "take", "reach"})
 _VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go"}
 
 
@@ -880,6 +893,12 @@ def _verb_class(words: Sequence[str]) -> str | None:
             return "rise"
         if w in {"come", "go", "head", "turn", "swim", "move", "get"} and rest[:1] == ["back"]:
             return "turn" if w == "turn" else "go"
+        if w in {"go", "come"} and rest[:1] == ["and"] and len(rest) > 1 and rest[1] in lx.VERBS \
+                and rest[1] not in _VERB_SKIP:
+            return _verb_class(rest[1:])  # "go and survey the wreck"
+        if w in {"go", "come"} and rest[:1] and rest[0] in lx.VERBS and (rest[0] not in _VERB_SKIP or rest[0] == "take") \
+                and lx.VERBS[rest[0]] in _SERIAL_CLASSES:
+            return _verb_class(rest)  # "go check out the wreck", "go take a photo"
         if w in {"come", "go", "head"} and rest[:1] == ["home"]:
             return "return"
         if w == "look" and rest[:1] in (["at"], ["over"]):
@@ -965,6 +984,14 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
         t = toks[i]
         w = t.text
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if w == "next" and nxt == "to":
+            clauses[-1].append(t)  # "the reef next to the pipeline" is a place, not a sequence
+            i += 1
+            continue
+        if w == "and" and [x.text for x in clauses[-1]] in (["go"], ["come"]) and nxt in lx.VERBS:
+            clauses[-1] = []  # "go and survey the wreck": one action
+            i += 1
+            continue
         if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS)):
             clauses.append([t])
             i += 1
@@ -993,8 +1020,8 @@ def _is_appositive(clause: Sequence[Tok]) -> bool:
     picks = lx.LEFT_WORDS | lx.RIGHT_WORDS | set(lx.ORDINALS) | set(lx.SPATIAL_ADJECTIVES) | set(
         lx.DISTANCE_ADJECTIVES)
     # the number words have made "one" a number by now: "the left one" is ['the', 'left', '1']
-    words = ["one" if t.is_num and t.num == 1.0 and i > 0 and clause[i - 1].text in picks else t.text
-             for i, t in enumerate(clause)]
+    words = ["one" if t.is_num and t.num == 1.0 and i > 0 and clause[i - 1].text in picks | {"the", "that"}
+             else t.text for i, t in enumerate(clause)]
     if any(t.is_num and w != "one" for t, w in zip(clause, words, strict=True)) or _verb_class(words) is not None \
             or words[0] not in {"the", "on", "one"}:
         return False
@@ -1056,7 +1083,8 @@ def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool,
         if w in lx.COMPASS and (w not in lx.AMBIGUOUS_COMPASS or allow_letters):
             nxt = words[i + 1] if i + 1 < len(words) else ""
             prev = words[i - 1] if i > 0 else ""
-            if nxt in lx.OBJECT_NOUNS or nxt in lx.CANYON_NOUNS or nxt == "of" or prev == "the":
+            if nxt in lx.OBJECT_NOUNS or nxt in lx.CANYON_NOUNS or nxt == "of" or (
+                    prev == "the" and nxt not in {"", ",", ".", ";", "and", "then", "at", "for"}):
                 continue  # 'the north reef', 'north of the wreck'
             return float(lx.COMPASS[w]), w
     return None
@@ -1200,7 +1228,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
     return _Target("none")
 
 
-_RELATION_WORDS = frozenset({"nearest", "closest", "nearer", "closer", "furthest", "farthest", "further", "farther"})
+_RELATION_WORDS = frozenset({"nearest", "closest", "nearer", "closer", "furthest", "farthest", "further", "farther",
+                             "next", "beside", "besides", "alongside", "near", "by"})
+_RELATION_SIGN = {"next": -1.0, "beside": -1.0, "besides": -1.0, "alongside": -1.0, "by": -1.0}
 _NOT_DESCRIPTIVE = frozenset(lx.VERBS) | lx.PRONOUNS | lx.NEGATIONS | {"one", "back", "over", "then", "there"}
 
 
@@ -1226,7 +1256,7 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
             head == "*" or head in _landmark_words(lm) or head in _words_of(lm.description))]
         if not cands:
             continue
-        sign = float(lx.DISTANCE_ADJECTIVES[w])
+        sign = _RELATION_SIGN.get(w, float(lx.DISTANCE_ADJECTIVES.get(w, -1)))
         return max(cands, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m[:2] - a.position_ned_m[:2])))
     return None
 

@@ -48,6 +48,11 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\bnautical miles?\b|\bnm\b"), " nmi "),
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
     (re.compile(r"&"), " and "),
+    (re.compile(r"\b(i|we|you|they)'d\b"), r"\1 would"),
+    (re.compile(r"\b(i|we|you|they)'ll\b"), r"\1 will"),
+    (re.compile(r"\b(we|you|they)'re\b"), r"\1 are"),
+    (re.compile(r"\b(i|we|you|they)'ve\b"), r"\1 have"),
+    (re.compile(r"\bi'm\b"), "i am"),
     (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
     # sailors' contractions and hyphenated compass points: "sou'west", "north-east", "north-north-east"
     (re.compile(r"\bnor'?\s*(?=east|west)"), "north"),
@@ -184,6 +189,15 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             or t.text in lx.SCALES
             or (t.text in ("a", "an") and nxt in (*lx.SCALES, "dozen"))
         )
+        # "a quarter of a mile", "half of a nautical mile": the fraction, its "of" and its article
+        frac = t.text if t.text in ("half", "quarter") else (nxt if t.text in ("a", "an") and nxt in (
+            "half", "quarter") else "")
+        k = i + (1 if t.text in ("a", "an") else 0)
+        if frac and k + 2 < n and toks[k + 1].text == "of" and toks[k + 2].text in ("a", "an"):
+            value = float(lx.SPECIAL_NUMBERS[frac])
+            out.append(Tok(_fmt(value), value))
+            i = k + 3
+            continue
         if not starts:
             if t.text == "dozen" or (t.text == "half" and nxt != "of"):
                 special = float(lx.SPECIAL_NUMBERS[t.text])
