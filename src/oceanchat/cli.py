@@ -398,6 +398,8 @@ def _pictures(res: Any, run_dir: Path, cfg: Any, console: Any, quiet: bool) -> N
         exit_ne_m=region.exit_ned_m if region is not None else None,
         title=f"{res.summary['scenario']} seed {res.summary['seed']} {res.summary['pipeline']}: "
         f"{res.summary['outcome']} (belief map at the end)",
+        landmarks=sim.world.landmarks if sim is not None else (), tasks=res.summary.get("tasks") or (),
+        start_ne_m=sim.world.start_position_ned_m if sim is not None else None,
     )
     if res.frames and sim is not None:
         write_animation(res.frames, run_dir / "animation.gif", raycaster=sim.world.raycaster,

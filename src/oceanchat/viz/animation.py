@@ -56,7 +56,8 @@ def task_lines(tasks: Sequence[dict[str, Any]]) -> list[str]:
         word = _STATUS_MARK.get(status, status)
         if status == "done":
             word += ", verified" if t.get("verified") else ", NOT verified"
-        out.append(f"{k}. {action}{' ' + str(target) if target else ''}: {word}")
+        what = action if not target or str(target) in action else f"{action} {target}"
+        out.append(f"{k}. {what.replace('_', ' ')}: {word}")
     return out
 
 
@@ -99,12 +100,14 @@ def plot_belief_map(
     for arr in (flown_ned_m, nav_ned_m, *planned_paths):
         if arr is not None and len(arr):
             pts.append(np.asarray(arr, dtype=float)[:, :2])
-    for p in (entry_ne_m, exit_ne_m, start_ne_m):
+    for p in (entry_ne_m, exit_ne_m, start_ne_m, *(lm.position_ned_m for lm in landmarks)):
         if p is not None:
             pts.append(np.asarray(p, dtype=float)[None, :2])
-    if known.any():
-        ii = np.flatnonzero(known.any(axis=1))
-        jj = np.flatnonzero(known.any(axis=0))
+    free = states == 0  # the water the vehicle saw (the belief may hold a prior frame of walls far out)
+    if free.any() or (not pts and known.any()):
+        seen = free if free.any() else known
+        ii = np.flatnonzero(seen.any(axis=1))
+        jj = np.flatnonzero(seen.any(axis=0))
         pts.append(np.array([[n0 + ii[0] * res, e0 + jj[0] * res], [n0 + (ii[-1] + 1) * res, e0 + (jj[-1] + 1) * res]]))
     if pts:
         allp = np.concatenate(pts)
@@ -134,7 +137,7 @@ def plot_belief_map(
     side.axis("off")
     ax.imshow(img, origin="lower", extent=extent, interpolation="nearest")
     handles: list[Any] = [
-        Patch(color=_mpl_colour(_UNKNOWN), label="not yet seen (unknown)"),
+        Patch(facecolor=_mpl_colour(_UNKNOWN), edgecolor="w", label="not yet seen (unknown)"),
         Patch(color=_mpl_colour(_FREE), label="seen free water"),
         Patch(color=_mpl_colour(_OCC), label="seen obstacle (wall, seabed, object)"),
     ]
@@ -182,8 +185,9 @@ def plot_belief_map(
                 fontsize=12, fontweight="bold", color="w", path_effects=halo,
                 arrowprops={"arrowstyle": "-|>", "color": "w", "lw": 2.0})
     fig.suptitle(title or "belief map at the end", fontsize=10, x=0.02, ha="left")
-    side.legend(handles=handles, loc="upper left", fontsize=8.5, frameon=False, title="map key",
-                      title_fontproperties={"weight": "bold", "size": 9})
+    side.legend(handles=handles, loc="upper left", fontsize=8.5, frameon=True, title="map key",
+                facecolor=_mpl_colour(_UNKNOWN), edgecolor="none", framealpha=1.0, labelcolor="w",
+                title_fontproperties={"weight": "bold", "size": 9}).get_title().set_color("w")
     if tasks:
         lines = task_lines(tasks)
         side.text(0.0, 0.36, "tasks\n" + "\n".join(lines[:18]) + ("\n..." if len(lines) > 18 else ""),
