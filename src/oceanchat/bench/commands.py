@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -197,11 +198,23 @@ def depth(
     water: Annotated[str, typer.Option(help="Jerlov water types, comma-separated.")] = "I,II,III,1C,3C,5C",
     frames: Annotated[int, typer.Option(help="Frames per world (2 calibration and 2 test worlds).")] = 12,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+    run: Annotated[list[Path] | None, typer.Option(
+        "--run", help="A run folder of `oceanchat pilot` (repeatable): score the agent-view frames of that "
+                      "flown mission instead of posed canyon frames.")] = None,
 ) -> None:
     """Depth-from-RGB error by water type against the ground-truth depth camera: absolute relative
     error, RMSE and delta<1.25 by range band, for ULAP, our backscatter model and a constant baseline."""
     from oceanchat.bench.depth_bench import run_depth_bench
 
+    if run:
+        from oceanchat.bench.depth_bench import print_flown_depth_bench, run_flown_depth_bench
+
+        flown = run_flown_depth_bench(run, frames_per_run=2 * frames)
+        if as_json:
+            typer.echo(json.dumps(flown))
+        else:
+            print_flown_depth_bench(flown)
+        return
     out = run_depth_bench(
         water_types=[w.strip() for w in water.split(",") if w.strip()], frames_per_world=frames
     )
