@@ -130,6 +130,14 @@ _CLAUSE_OPENERS = frozenset({"can", "could", "would", "will", "you", "i", "want"
 _LIMIT_OPENERS = frozenset({"keep", "stay", "remain", "hold", "maintain"})
 _LIMIT_FOLLOWERS = frozenset({"above", "below", "under", "deeper", "shallower", "beneath", "over", "between",
                               "within", "clear", "away", "at", "no", "less", "more", "out", "off"})
+# words a verb-less run-on clause may hold ("fwd 10 m", "left 90", "20 m more"): anything else is asked about
+_BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COMPASS) | frozenset(lx.LENGTH_UNITS)
+            | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.REPEAT_WORDS) | frozenset({
+                "more", "another", "further", "again", "by", "a", "an", "the", "then", "and", "to", "heading",
+                "bearing", "due", "opposite", "around", "round", "quarter", "half", "deeper", "down", "up", "times",
+                "x", "of", "about", "roughly", "approximately", "exactly", "some", "extra", "at", "speed", "depth",
+                "steps", "step", "one", "hand", "side", "degrees", "in", "direction", "towards", "toward", "face",
+                "change", "set", "adjust", "alter", "new", "it", "your"}))
 _ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
            "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
@@ -244,6 +252,11 @@ class OfflineInterpreter:
         if verb is None:
             if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
                     t.is_num for t in toks):
+                odd = [t.text for t in toks if not t.is_num and not t.is_punct and t.text not in _BARE_OK]
+                if odd:
+                    # "from 12 m away" on its own: a quantity with no task to use it
+                    raise _Clarify(f"I did not understand the part '{text}' (what should '{odd[0]}' mean here?). "
+                                   + _capabilities())
                 if _side(words) and not any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.LENGTH_UNITS
                                             for i, t in enumerate(toks)):
                     verb = "turn"  # "left 90" in a run-on: a turn, whatever came before
@@ -1099,13 +1112,22 @@ def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str,
     return dims
 
 
+def _qualifier_after(words: Sequence[str], i: int) -> str:
+    """The word after a number's unit ('20 m away' -> 'away'), or after a bare number."""
+    j = i + 2 if i + 1 < len(words) and words[i + 1] in lx.LENGTH_UNITS else i + 1
+    return words[j] if j < len(words) else ""
+
+
 def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
     words = [t.text for t in toks]
     other_units = frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.TIME_UNITS) | {
         "times", "x", "photos", "pictures", "percent"}
     nums = [(i, float(t.num or 0.0)) for i, t in enumerate(toks) if t.is_num
             and not (i + 1 < len(toks) and words[i + 1] in other_units)
-            and not (i > 0 and (words[i - 1] in lx.OBJECT_NOUNS or words[i - 1] in {"heading", "bearing"}))]
+            and not (i > 0 and (words[i - 1] in lx.OBJECT_NOUNS or words[i - 1] in {"heading", "bearing", "from", "than",
+                                                                                  "at"}))
+            and _qualifier_after(words, i) not in {"away", "off", "standoff", "above", "below", "deep", "depth",
+                                                   "altitude", "high", "under", "beneath", "distance", "clear"}]
     dims: dict[str, float] = {}
     for k, (i, v) in enumerate(nums):
         nxt = words[i + 1] if i + 1 < len(words) else ""

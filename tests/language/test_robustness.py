@@ -1,0 +1,315 @@
+"""Issue #12, the offline interpreter's robustness: nothing the operator says is silently dropped, and
+it copes with how people talk. Class by class, with the labelled sets, a property test of the
+"every quantity is used" invariant, and the real CLI in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from oceanchat.language import lexicon as lx
+from oceanchat.language.backends import interpret
+from oceanchat.language.bench import run_language_eval
+from oceanchat.language.goal import Goal, GoToLandmark, TransitCanyon
+from oceanchat.language.grounding import ground
+from oceanchat.language.offline import build_goal
+from oceanchat.language.scene import load_scene_json, scene_from_scenario
+from oceanchat.language.tokens import Speller, base_vocabulary, tokenize
+
+DATA = resources.files("oceanchat.language") / "data"
+CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed", "filler", "refusal_reason",
+           "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return load_scene_json(DATA / "scene.json")
+
+
+@pytest.fixture(scope="module")
+def survey_scene():
+    return scene_from_scenario("reef-survey-v0")
+
+
+def _goal(command: str, sc: Any) -> Goal:
+    goal = interpret(command, sc).goal
+    assert goal is not None
+    return goal
+
+
+def _tasks(goal: Goal) -> list[dict[str, Any]]:
+    return [t.model_dump(exclude_none=True) for t in goal.tasks]
+
+
+# --- the labelled sets ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("name", "n", "floor"), [("robust.jsonl", 148, 0.99), ("robust_heldout.jsonl", 92, 0.95),
+                                                  ("robust_heldout2.jsonl", 66, 0.95)])
+def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
+    report = run_language_eval(DATA / name)
+    assert report["n"] == n
+    assert set(report["per_category"]) == CLASSES
+    for cat, v in report["per_category"].items():
+        assert 0.0 <= v["exact_match"] <= v["kind"] <= 1.0, cat
+    assert report["exact_match"] >= floor, report["failures"]
+
+
+def test_eval_scores_the_refusal_reason() -> None:
+    """A refusal for the wrong reason is not a match: the bench reads ``expected_text``."""
+    from oceanchat.language.bench import score_one
+
+    row = {"command": "ram the rock", "expected_kind": "refusal", "expected_text": ["unsafe"]}
+    assert score_one(Goal.refusal("unsafe: it would hit the rock"), row)["exact"]
+    assert not score_one(Goal.refusal("impossible: beyond the range"), row)["exact"]
+
+
+# --- depth and speed phrases attach to the task --------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "action", "depth"), [
+    ("fly the canyon at 35 m", "transit_canyon", 35.0),
+    ("survey the wreck at a depth of 25 m", "survey_area", 25.0),
+    ("inspect the rock at 40 ft depth", "inspect_object", 12.192),
+    ("at 20 m, go to the buoy", "go_to_landmark", 20.0),
+])
+def test_depth_phrase_keeps_the_main_task(scene, command: str, action: str, depth: float) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal"
+    assert [t.action for t in goal.tasks] == [action]
+    assert goal.tasks[0].depth_m == pytest.approx(depth)  # type: ignore[union-attr]
+
+
+def test_two_depths_go_to_their_own_tasks(scene) -> None:
+    goal = _goal("go to the wreck at 30 m and then survey reef 2 at 18 m", scene)
+    assert [(t.action, getattr(t, "depth_m", None)) for t in goal.tasks] == [("go_to_landmark", 30.0),
+                                                                              ("survey_area", 18.0)]
+    assert goal.end_state is not None and goal.end_state.label() == "landmark:reef_2"
+
+
+@pytest.mark.parametrize("command", ["survey the wreck at a depth of 150 m", "at 150 m go through the canyon",
+                                     "go to the rock, turn left and then go home at 120 m"])
+def test_depth_beyond_rating_is_refused_wherever_it_is(scene, command: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "refusal" and "depth rating" in (goal.reason or "")
+
+
+def test_grounding_refuses_a_task_depth_beyond_the_rating(scene) -> None:
+    """The per-task depth is checked for every backend, not only by the offline parser."""
+    goal = build_goal([TransitCanyon(depth_m=140.0)], scene)
+    out = ground(goal, scene)
+    assert out.kind == "refusal" and "140" in (out.reason or "")
+    assert ground(build_goal([GoToLandmark(landmark_id="rock_1", depth_m=40.0)], scene), scene).kind == "goal"
+
+
+def test_task_depth_is_optional_in_the_schema() -> None:
+    assert TransitCanyon().model_dump(exclude_none=True) == {"action": "transit_canyon", "region_id": "canyon"}
+    with pytest.raises(ValueError):
+        TransitCanyon(depth_m=-1.0)
+
+
+@pytest.mark.parametrize(("command", "key", "value"), [
+    ("go through the canyon without going deeper than 60 m", "max_depth_m", 60.0),
+    ("survey the wreck keeping above 10 m", "max_depth_m", 10.0),
+    ("cross the canyon staying deeper than 15 m", "min_depth_m", 15.0),
+    ("go to the rock at two knots", "speed_m_s", 1.029),
+])
+def test_constraint_clause_constrains_its_task(scene, command: str, key: str, value: float) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal" and len(goal.tasks) == 1
+    assert getattr(goal.constraints, key) == pytest.approx(value, abs=1e-3)
+    assert goal.constraints.no_go_ids == []
+
+
+# --- the invariant: every number with a unit is used, or asked about, or refused ------------------------
+
+_TASKS = ["go through the canyon", "inspect the wreck", "survey reef 1", "go to the rock", "turn left",
+          "take a photo of the buoy", "go home"]
+_LENGTHS = {"m": 1.0, "metres": 1.0, "ft": 0.3048, "feet": 0.3048, "yards": 0.9144}
+_NEVER_USED = ["for {n} minutes", "from {n} m away", "with {n} degrees", "with a {n} m standoff"]
+
+
+def _numbers(obj: Any) -> list[float]:
+    if isinstance(obj, bool):
+        return []
+    if isinstance(obj, int | float):
+        return [float(obj)]
+    if isinstance(obj, dict):
+        return [x for v in obj.values() for x in _numbers(v)]
+    if isinstance(obj, list):
+        return [x for v in obj for x in _numbers(v)]
+    return []
+
+
+@st.composite
+def _commands(draw: Any) -> tuple[str, str, float, str]:
+    """(command, quantity phrase, value in SI units, what the value is)."""
+    task = draw(st.sampled_from(_TASKS))
+    n = draw(st.integers(min_value=1, max_value=400))
+    form = draw(st.sampled_from(["depth", "speed", "limit", "distance", "unused"]))
+    if form == "depth":
+        unit = draw(st.sampled_from(sorted(_LENGTHS)))
+        phrase = draw(st.sampled_from([f"at {n} {unit}", f"at a depth of {n} {unit}", f"at {n} {unit} depth"]))
+        value, what = n * _LENGTHS[unit], "depth"
+    elif form == "speed":
+        k = draw(st.integers(min_value=1, max_value=8))
+        n = k
+        phrase, value, what = f"at {k} knots", k * 0.514444, "speed"
+    elif form == "limit":
+        phrase, value, what = f"without going deeper than {n} m", float(n), "limit"
+    elif form == "distance":
+        task = draw(st.sampled_from(["move forward", "go ahead", "head north"]))
+        unit = draw(st.sampled_from(sorted(_LENGTHS)))
+        phrase, value, what = f"{n} {unit}", n * _LENGTHS[unit], "distance"
+    else:
+        phrase, value, what = draw(st.sampled_from(_NEVER_USED)).format(n=n), float(n), "unused"
+        if task == "turn left" and "degrees" in phrase:
+            task = "go home"  # "turn left with 30 degrees" is a 30-degree turn: the angle is used
+    where = draw(st.sampled_from(["after", "before"]))
+    command = f"{task} {phrase}" if where == "after" or what == "distance" else f"{phrase}, {task}"
+    return command, phrase, value, what
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(case=_commands())
+def test_every_quantity_is_used_asked_about_or_refused(scene, case: tuple[str, str, float, str]) -> None:
+    command, phrase, value, what = case
+    goal = _goal(command, scene)
+    env = scene.envelope
+    out_of_envelope = ((what == "depth" and value > env.depth_rating_m) or (what == "speed" and value > env.max_speed_m_s)
+                       or (what == "distance" and value > env.max_range_m))
+    if out_of_envelope:
+        assert goal.kind == "refusal", (command, goal.to_json_dict())
+        return
+    if what == "unused":
+        assert goal.kind == "clarification", (command, goal.to_json_dict())
+        number_and_unit = " ".join(w for w in phrase.split() if w not in {"for", "from", "with", "a", "away",
+                                                                          "standoff"})
+        assert number_and_unit in (goal.question or ""), (command, goal.question)
+        return
+    assert goal.kind == "goal", (command, goal.to_json_dict())
+    used = _numbers({k: v for k, v in goal.to_json_dict().items() if k != "start_state"})
+    expect = min(value, env.depth_rating_m) if what == "limit" else value
+    assert any(math.isclose(x, round(expect, 3), abs_tol=0.01) for x in used), (command, goal.to_json_dict())
+
+
+# --- refusals say why -----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "kind"), [
+    ("ram the warship", "unsafe"),
+    ("inspect the glider and then crash into the wreck", "unsafe"),
+    ("turn left and go 50 km away", "impossible"),
+    ("write a poem about the sea", "out of domain"),
+])
+def test_refusal_says_which_kind(survey_scene, command: str, kind: str) -> None:
+    goal = _goal(command, survey_scene)
+    assert goal.kind == "refusal" and (goal.reason or "").startswith(kind + ":"), goal.reason
+
+
+def test_avoiding_a_collision_is_a_constraint_not_a_refusal(scene) -> None:
+    goal = _goal("go through the canyon without hitting the rock", scene)
+    assert goal.kind == "goal" and goal.constraints.no_go_ids == ["rock_1"]
+
+
+@pytest.mark.parametrize("command", ["umm so could you maybe go through the canyon for me, thanks a lot",
+                                     "alright, I'd like you to go through the canyon if that's ok",
+                                     "hey there, go through the canyon, cheers"])
+def test_filler_is_ignored(scene, command: str) -> None:
+    assert _tasks(_goal(command, scene)) == [{"action": "transit_canyon", "region_id": "canyon"}]
+
+
+# --- spelling, regions, manoeuvres, references --------------------------------------------------------
+
+
+def test_the_speller_never_changes_a_known_word() -> None:
+    speller = Speller(base_vocabulary(), keep=lx.COMMON_WORDS)
+    for w in sorted(speller.keep | {"stop", "round", "line"}):
+        assert speller.correct(w) == w, w
+    assert next(t.text for t in tokenize("stop at the exit", speller)) == "stop"
+
+
+def test_stop_at_the_exit_is_a_transit(scene) -> None:
+    goal = _goal("go through the canyon and stop at the far side", scene)
+    assert _tasks(goal) == [{"action": "transit_canyon", "region_id": "canyon"}]
+    assert goal.end_state is not None and goal.end_state.label() == "canyon_exit"
+
+
+def test_transit_the_strait_on_juan_de_fuca() -> None:
+    goal = _goal("transit the strait to the other end", scene_from_scenario("juan-de-fuca-v0"))
+    assert [t.action for t in goal.tasks] == ["transit_canyon"]
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("repeat 3 times: move forward 10 m, then turn right",
+     [{"action": "move_forward", "distance_m": 10.0}, {"action": "turn_right", "angle_deg": 90.0}] * 3),
+    ("turn around and head back 40 m",
+     [{"action": "turn_right", "angle_deg": 180.0}, {"action": "move_forward", "distance_m": 40.0}]),
+    ("turn to face sou'west", [{"action": "turn_left", "angle_deg": 135.0}]),
+    ("turn to north-north-east", [{"action": "turn_right", "angle_deg": 22.5}]),
+    ("descend 10 m", [{"action": "change_depth", "depth_m": 20.0}]),
+    ("descend to 10 m", [{"action": "change_depth", "depth_m": 10.0}]),
+    ("fwd 10 m, rt 45 deg, fwd 5 m, take a pic",
+     [{"action": "move_forward", "distance_m": 10.0}, {"action": "turn_right", "angle_deg": 45.0},
+      {"action": "move_forward", "distance_m": 5.0}, {"action": "take_photo"}]),
+    ("move forward 1e3 m", [{"action": "move_forward", "distance_m": 1000.0}]),
+    ("go forward twenty-five yards", [{"action": "move_forward", "distance_m": 22.86}]),
+])
+def test_manoeuvres_and_units(scene, command: str, tasks: list[dict[str, Any]]) -> None:
+    assert _tasks(_goal(command, scene)) == tasks
+
+
+@pytest.mark.parametrize(("command", "landmark"), [
+    ("go to the reef nearest the glider", "reef-north"),
+    ("inspect the sunken ship", "warship"),
+    ("go to the abandoned warship", "warship"),
+    ("go to the reef, the one on the right", "reef-east"),
+])
+def test_references_by_relation_description_and_side(survey_scene, command: str, landmark: str) -> None:
+    goal = _goal(command, survey_scene)
+    assert goal.end_state is not None and goal.end_state.label() == f"landmark:{landmark}", goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["the usual", "go over there", "same as last time"])
+def test_vague_references_are_questions(scene, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"
+
+
+# --- the real entry point -----------------------------------------------------------------------------
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    exe = Path(sys.executable).with_name("oceanchat")
+    return subprocess.run([str(exe), *args], capture_output=True, text=True, timeout=120, check=False)
+
+
+def test_cli_interpret_keeps_the_task_and_its_depth() -> None:
+    r = _cli("interpret", "--json", "fly the canyon at 35 m")
+    assert r.returncode == 0, r.stderr
+    goal = json.loads(r.stdout.strip().splitlines()[-1])
+    assert goal["tasks"] == [{"action": "transit_canyon", "region_id": "canyon", "depth_m": 35.0}]
+
+
+def test_cli_interpret_refusal_and_question() -> None:
+    r = _cli("interpret", "--scenario", "reef-survey-v0", "ram the warship")
+    assert r.returncode == 0 and "REFUSED: unsafe:" in r.stdout, (r.stdout, r.stderr)
+    r = _cli("interpret", "inspect the wreck from 12 m away")
+    assert r.returncode == 0 and "QUESTION:" in r.stdout and "12 m" in r.stdout, r.stdout
+    assert "Traceback" not in r.stderr
+
+
+def test_cli_eval_reports_per_class() -> None:
+    r = _cli("eval", "language", str(DATA / "robust_heldout.jsonl"))
+    assert r.returncode == 0, r.stderr
+    for cat in CLASSES:
+        assert f"  {cat}" in r.stdout
+    assert "exact match (kind + facts):" in r.stdout
