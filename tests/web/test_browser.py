@@ -168,3 +168,114 @@ def test_photos_appear_in_the_chat_and_the_operators_tasks_in_the_panel(page: An
     assert [goal.nth(k).get_attribute("data-status") for k in range(2)] == ["done", "done"]
     assert page.get_attribute("#outcome", "data-outcome") == "success"
     page.screenshot(path=str(_artifact("photo-in-chat.png")))
+
+
+# ------------------------------------------------------------------------------------ issue 14
+
+def _labels(page: Any) -> list[str]:
+    return page.evaluate("() => [...document.querySelectorAll('.view3d-labels .label3d')].map(e => e.firstChild.textContent)")
+
+
+def _interpret(page: Any, scenario: str, command: str) -> None:
+    page.select_option("#scenario-select", scenario)
+    _send_command(page, command)
+    page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
+    page.wait_for_function(f"() => window.__oceanchat.world && window.__oceanchat.world.scenario === '{scenario}'",
+                           timeout=30_000)
+
+
+def test_labels_are_removed_on_a_scenario_switch(page: Any) -> None:
+    _interpret(page, "canyon-short-v0", "navigate through the canyon")
+    first = _labels(page)
+    assert first.count("Entry") == 1 and first.count("Exit") == 1
+    _interpret(page, "reef-survey-v0", "go to the glider")
+    reef = _labels(page)
+    assert "Exit" not in reef and "Entry" not in reef, reef
+    assert {"glider", "wreck", "reef-north", "reef-east", "warship"} <= set(reef)
+    page.screenshot(path=str(_artifact("switch-to-reef.png")))
+    _interpret(page, "canyon-short-v0", "navigate through the canyon")
+    back = _labels(page)
+    assert back.count("Entry") == 1 and back.count("Exit") == 1, back
+    assert "glider" not in back
+    # one vehicle label, whatever happened before
+    assert back.count("vehicle") == 1
+
+
+def test_a_narrow_window_keeps_every_control_in_view(browser: Any, live_server: LiveServer) -> None:
+    ctx = browser.new_context(viewport={"width": 1024, "height": 700})
+    pg = ctx.new_page()
+    pg.goto(live_server.url + "/")
+    pg.wait_for_function("() => document.querySelectorAll('#scenario-select option').length > 0", timeout=30_000)
+    boxes = pg.evaluate("""() => Object.fromEntries(['speed-select', 'replay-btn', 'connection-status', 'telemetry',
+        'camera-rgb', 'command-input', 'stop-btn', 'events-panel', 'view3d'].map(id => {
+        const r = document.getElementById(id).getBoundingClientRect();
+        return [id, [r.left, r.top, r.right, r.bottom]]; }))""")
+    pg.screenshot(path=str(_artifact("narrow-1024x700.png")))
+    ctx.close()
+    for name, (x0, y0, x1, y1) in boxes.items():
+        assert x1 - x0 > 20 and y1 - y0 > 10, (name, boxes[name])  # visible, not squeezed away
+        assert x0 >= 0 and y0 >= 0 and x1 <= 1024 and y1 <= 700, (name, boxes[name])  # on screen
+
+    def overlap(a: list[float], b: list[float]) -> bool:
+        return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+    assert not overlap(boxes["connection-status"], boxes["speed-select"])
+    assert not overlap(boxes["connection-status"], boxes["replay-btn"])
+    assert boxes["telemetry"][2] - boxes["telemetry"][0] > 140
+
+
+def _image_std(page: Any, selector: str) -> float:
+    return float(page.evaluate("""(sel) => {
+        const img = document.querySelector(sel);
+        const c = document.createElement('canvas'); c.width = img.naturalWidth; c.height = img.naturalHeight;
+        const g = c.getContext('2d'); g.drawImage(img, 0, 0);
+        const d = g.getImageData(0, 0, c.width, c.height).data;
+        let s = [0, 0, 0], s2 = [0, 0, 0]; const n = d.length / 4;
+        for (let i = 0; i < d.length; i += 4) for (let k = 0; k < 3; k++) { s[k] += d[i + k]; s2[k] += d[i + k] * d[i + k]; }
+        let std = 0; for (let k = 0; k < 3; k++) std += Math.sqrt(Math.max(0, s2[k] / n - (s[k] / n) ** 2)) / 3;
+        return std; }""", selector))
+
+
+@pytest.mark.slow
+def test_a_whole_mission_without_console_errors_and_a_camera_that_sees(page: Any) -> None:
+    # canyon-easy-v0: clear Jerlov IB water (visibility 33 m); the forward-down camera sees the floor
+    console: list[str] = []
+    page.on("console", lambda m: console.append(f"{m.type}: {m.text}"))
+    page.fill("#seed-input", "0")
+    page.select_option("#speed-select", "0")
+    _interpret(page, "canyon-easy-v0", "navigate through the canyon")
+    # the plan once, in the operator's words: the chat lists the goal's task, the confirm box does not
+    assert page.locator("#chat-log .msg.interpretation li").count() == 1
+    assert "transit the canyon" in page.inner_text("#chat-log .msg.interpretation").lower()
+    assert page.locator("#interpretation li").count() == 0
+    page.click("#confirm-btn")
+    page.wait_for_function("() => (window.__oceanchat.counts.camera || 0) >= 2", timeout=120_000)
+    cam = page.evaluate("() => window.__oceanchat.messages.filter(m => m.type === 'camera').slice(-1)[0]")
+    assert cam["nearest_surface_m"] < 33.0 and cam["scene_std"] > 5.0, cam
+    page.wait_for_function("() => document.querySelector('#camera-rgb').complete", timeout=10_000)
+    assert _image_std(page, "#camera-rgb") > 5.0
+    assert "auto exposure" in page.inner_text("#camera-caption")
+    page.wait_for_selector("#task-list li.goal-task[data-status='active']", timeout=60_000)
+    assert page.inner_text("#task-counts") == "0 of 1 done"
+    page.screenshot(path=str(_artifact("easy-flying.png")))
+    page.wait_for_selector("#outcome[data-outcome]", timeout=900_000)
+    assert page.get_attribute("#outcome", "data-outcome") == "success"
+    # after success the task panel says so: the verified task, no leg "doing now"
+    assert page.inner_text("#task-counts") == "1 of 1 done"
+    assert "verified" in page.inner_text("#task-list li.goal-task")
+    assert page.locator("#task-list li.leg").count() == 0
+    assert page.inner_text("#tm-task") == "finished"
+    # the log in plain words, the raw record one click away
+    first = page.locator("#event-log li.ev details").first
+    assert first.count() == 1
+    page.locator("#event-log li.ev summary").first.click()
+    assert "{" in page.locator("#event-log li.ev details[open] pre").first.inner_text()
+    page.screenshot(path=str(_artifact("easy-success.png")))
+    # (Chromium's software GL reports the test's own canvas read-back as a "GPU stall": not the page's)
+    bad = [c for c in console if (c.startswith(("error", "warning")) and "GL Driver Message" not in c)
+           or "Buffer size too small" in c]
+    assert not bad, bad[:5]
+    # a new scenario clears the old outcome and log
+    _interpret(page, "canyon-short-v0", "navigate through the canyon")
+    assert page.get_attribute("#outcome", "data-outcome") is None
+    assert page.locator("#event-log li").count() == 0

@@ -7,6 +7,7 @@
 //   "interpretation" -> "yes"/"go"/"ok" confirms, "no"/"cancel" cancels, anything else is a new
 //                       command (`start`), which replaces the interpretation.
 
+import { goalTaskWords } from "./describe.js";
 import { byId, el } from "./format.js";
 
 const MAX_CHAT = 400;
@@ -148,20 +149,21 @@ export function createChat(app, pickers) {
     interpretation(m) {
       state.pending = "interpretation";
       state.interpretation = m;
-      const tasks = Array.isArray(m.tasks) ? m.tasks : [];
+      // The plan once, in the operator's words: the goal's tasks. How the planner will fly them (legs,
+      // replanning) is one line beneath, not a list of legs the planner has not chosen yet.
+      const tasks = operatorTasks(m);
+      state.goalTasks = tasks;
       const body = el("div", "msg-plan");
-      if (tasks.length) {
-        body.appendChild(el("div", "plan-head", "The plan:"));
-        body.appendChild(taskList(tasks));
-      }
-      body.appendChild(el("div", "plan-hint", "Press Go ahead to fly it, or Cancel."));
+      if (tasks.length) body.appendChild(taskList(tasks));
+      const how = howLine(m);
+      if (how) body.appendChild(el("div", "plan-how", how));
       add("bot interpretation", `I understood: ${m.summary || m.command || "(no summary)"}`, body);
 
       interp.textContent = "";
       interp.classList.remove("empty");
       interp.appendChild(el("div", "interp-title", "Waiting for your go-ahead"));
-      interp.appendChild(el("div", "interp-summary", m.summary || ""));
-      if (tasks.length) interp.appendChild(taskList(tasks));
+      interp.appendChild(el("div", "interp-summary", m.summary || m.command || ""));
+      interp.appendChild(el("div", "interp-meta", `${tasks.length || 1} task${tasks.length === 1 ? "" : "s"}, listed in the chat. Go ahead, or Cancel?`));
       const meta = [m.pipeline && `planner: ${m.pipeline}`, m.backend && `language: ${m.backend}`].filter(Boolean).join(" · ");
       if (meta) interp.appendChild(el("div", "interp-meta", meta));
       interp.hidden = false;
@@ -204,4 +206,21 @@ export function createChat(app, pickers) {
     clearPending,
     setMode,
   };
+}
+
+/** The operator's tasks of an interpretation: from the goal (`goal.tasks`), in plain words. */
+export function operatorTasks(m) {
+  const goal = m && m.goal && typeof m.goal === "object" ? m.goal : null;
+  if (goal && Array.isArray(goal.tasks) && goal.tasks.length) return goal.tasks.map(goalTaskWords);
+  // no goal tasks: the preview's numbered lines ("1. inspect wreck"), without its header lines
+  return (Array.isArray(m && m.tasks) ? m.tasks : []).map(String).filter((t) => /^\d+\.\s/.test(t)).map((t) => t.replace(/^\d+\.\s*/, ""));
+}
+
+/** One line on how the planner flies the tasks (never the legs: they are chosen as the vehicle goes). */
+function howLine(m) {
+  const p = m && m.pipeline;
+  if (p === "ltm") return "Each task is flown leg by leg, planned on what the sensors see, and replanned when a check fails or a new obstacle shows up.";
+  if (p === "lm") return "The motion planner flies to each task's goal, replanning on what the sensors see.";
+  if (p === "llm") return "Straight legs as the language model set them: no replanning.";
+  return "";
 }

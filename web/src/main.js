@@ -154,6 +154,12 @@ const handlers = {
     telemetry.clear();
     cameras.clear();
     tasks.clear();
+    // a new world: the last mission's outcome and log belong to the old one
+    if (!app.state.running) {
+      app.state.outcome = null;
+      outcome.clear();
+      events.clear();
+    }
   },
 
   interpretation: (m) => chat.interpretation(m),
@@ -169,6 +175,9 @@ const handlers = {
       app.state.outcome = null;
       scene.resetMission();
       tasks.clear();
+      events.clear();
+      telemetry.clear();
+      if (!m.replay && Array.isArray(app.state.goalTasks)) tasks.setGoal(app.state.goalTasks);
       const what = m.replay ? `Replaying ${m.run || "a run"}` : "Mission running";
       outcome.running(`${what}...`);
       events.note(`${what}${m.run && !m.replay ? ` (run ${m.run})` : ""}`);
@@ -179,6 +188,7 @@ const handlers = {
     } else {
       // "finished" (or "cancelled", which the server sends after `cancel`)
       app.state.running = false;
+      telemetry.finished(m.state === "cancelled" ? "cancelled" : "finished");
       if (m.state === "finished") {
         if (Array.isArray(m.runs)) pickers.setRuns(m.runs);
         else if (m.run && !m.replay) pickers.addRun(m.run);
@@ -191,6 +201,7 @@ const handlers = {
     app.lastTelemetry = m;
     app.telemetryCount++;
     telemetry.update(m);
+    if (app.state.outcome) telemetry.finished("finished"); // a last snapshot after the outcome
     scene.telemetry(m);
   },
 
@@ -206,6 +217,8 @@ const handlers = {
   outcome(m) {
     app.state.outcome = m.summary || {};
     outcome.show(app.state.outcome);
+    tasks.finish(app.state.outcome);
+    telemetry.finished("finished");
     chat.add("bot outcome", outcome.sentence(app.state.outcome));
   },
 

@@ -1,7 +1,8 @@
 // The pickers in the top bar and the live panels: telemetry, cameras, tasks, event log, outcome,
 // connection status.
 
-import { byId, el, fmt, fmtCurrent, fmtData, fmtDistance, fmtDuration, fmtHeading, isNum, words } from "./format.js";
+import { describeEvent, goalTaskWords } from "./describe.js";
+import { byId, el, fmt, fmtCurrent, fmtDistance, fmtDuration, fmtHeading, isNum, words } from "./format.js";
 
 const PIPELINE_LABELS = {
   ltm: "Tasks + motion, replans (LTM)",
@@ -21,8 +22,6 @@ const OUTCOME_WORDS = {
   infeasible: "Not possible",
 };
 const MAX_EVENTS = 300;
-// event data that is too technical (or repeated) for the operator's log
-const NOISY_KEYS = ["pipeline", "primitives", "start_pose", "expansions", "plan_time_ms", "wall_s"];
 
 /** An action as the planner names it ("move_forward(p0, p1)") in plain words ("move forward"). */
 function taskWords(task) {
@@ -165,6 +164,10 @@ export function createTelemetry() {
       for (const node of Object.values(f)) set(node, "-");
       f.altitude.classList.remove("warn");
     },
+    /** The mission or replay has ended: nothing is being done any more. */
+    finished(text) {
+      set(f.task, text || "finished");
+    },
   };
 }
 
@@ -173,6 +176,7 @@ export function createCameras() {
   const rgb = byId("camera-rgb");
   const depth = byId("camera-depth");
   const time = byId("camera-time");
+  const caption = byId("camera-caption");
   return {
     update(m) {
       if (typeof m.rgb_png_b64 === "string" && m.rgb_png_b64) {
@@ -184,58 +188,123 @@ export function createCameras() {
         depth.alt = "Depth picture (near bright, far dark)";
       }
       time.textContent = isNum(m.time_s) ? `at ${fmtDuration(m.time_s)}` : "";
+      // how the picture was taken (auto exposure, gain, nearest surface): it is never stretched
+      caption.textContent = typeof m.rgb_caption === "string" ? m.rgb_caption : "";
+      rgb.dataset.std = isNum(m.rgb_std) ? String(m.rgb_std) : "";
     },
     clear() {
       rgb.removeAttribute("src");
       depth.removeAttribute("src");
       time.textContent = "";
+      caption.textContent = "";
     },
   };
 }
 
 // ---------------------------------------------------------------------------------- tasks
+const GOAL_STATUS = ["done", "active", "pending", "failed", "skipped"];
+const STATUS_WORDS = { done: "done", active: "now", pending: "to do", failed: "failed", skipped: "skipped" };
+
+/**
+ * The task panel: the operator's tasks (from the goal) with their status, and beneath the active
+ * one the leg the planner is flying now. The counts are of the operator's tasks, so they stay the
+ * same across replans (legs come and go; tasks do not).
+ */
 export function createTasks() {
   const list = byId("task-list");
   const counts = byId("task-counts");
+  let goal = []; // [{label, status}] the operator's tasks
+  let leg = null; // the planner's active step
+  let final = false; // the outcome has come: statuses are the verified ones
+
+  function render() {
+    list.textContent = "";
+    let active = null;
+    for (const gt of goal) {
+      const status = GOAL_STATUS.includes(gt.status) ? gt.status : "pending";
+      const li = el("li", "goal-task");
+      li.appendChild(el("span", "task-label", gt.label));
+      li.appendChild(el("span", "task-status", gt.verdict || STATUS_WORDS[status]));
+      li.dataset.status = status;
+      if (gt.verified !== undefined) li.dataset.verified = gt.verified ? "1" : "0";
+      list.appendChild(li);
+      if (status === "active" && leg && !final) {
+        const sub = el("li", "leg", leg);
+        sub.dataset.status = "active";
+        list.appendChild(sub);
+        active = sub;
+      }
+    }
+    if (!goal.length && leg && !final) {
+      const li = el("li", "leg", leg);
+      li.dataset.status = "active";
+      list.appendChild(li);
+      active = li;
+    }
+    const done = goal.filter((t) => t.status === "done").length;
+    counts.textContent = goal.length ? `${done} of ${goal.length} done` : "";
+    counts.dataset.done = String(done);
+    counts.dataset.total = String(goal.length);
+    if (active) list.scrollTop = Math.max(0, active.offsetTop - list.offsetTop - 24);
+  }
+
   return {
+    /** A `tasks` message: {items, goal_tasks}. */
     update(m) {
-      list.textContent = "";
-      let active = null;
-      // the operator's tasks (from the goal) first, with their status; the planner's actions beneath
-      const goalTasks = Array.isArray(m.goal_tasks) ? m.goal_tasks : [];
-      for (const gt of goalTasks) {
-        const status = ["done", "active", "pending", "failed", "skipped"].includes(gt.status) ? gt.status : "pending";
-        const li = el("li", "goal-task", `${words(String(gt.label ?? ""))} — ${status}`);
-        li.dataset.status = status;
-        list.appendChild(li);
+      if (final) return;
+      if (Array.isArray(m.goal_tasks) && m.goal_tasks.length) {
+        goal = m.goal_tasks.map((gt) => ({ label: goalLabel(gt.label), status: gt.status }));
       }
-      const items = goalTasks.length ? (m.items || []).filter((it) => it.status === "active") : m.items || [];
-      for (const it of items) {
-        const status = ["done", "active", "pending"].includes(it.status) ? it.status : "pending";
-        const raw = String(it.label ?? "");
-        // plain words from the server; raw planner actions ("move_forward(p0, p1)") made readable
-        const li = el("li", null, /^[a-z_]+\(.*\)$/.test(raw) ? taskWords(raw) : raw);
-        li.dataset.status = status;
-        list.appendChild(li);
-        if (status === "active") active = li;
+      const act = (m.items || []).find((it) => it.status === "active");
+      if (act) {
+        const raw = String(act.label ?? "");
+        leg = /^[a-z_]+\(.*\)$/.test(raw) ? taskWords(raw) : raw;
       }
-      const done = goalTasks.length ? goalTasks.filter((t) => t.status === "done").length
-        : isNum(m.done_count) ? m.done_count : 0;
-      const pending = goalTasks.length ? goalTasks.filter((t) => t.status === "pending" || t.status === "active").length
-        : isNum(m.pending_count) ? m.pending_count : 0;
-      counts.textContent = `${done} done / ${pending} pending`;
-      counts.dataset.done = String(done);
-      counts.dataset.pending = String(pending);
-      if (active) list.scrollTop = Math.max(0, active.offsetTop - list.offsetTop - 24);
+      render();
+    },
+    /** The operator's tasks from the confirmed goal, all to do. */
+    setGoal(tasks) {
+      final = false;
+      leg = null;
+      goal = (tasks || []).map((t) => ({ label: t, status: "pending" }));
+      render();
+    },
+    /** The outcome: the summary's tasks with their verified statuses replace the live view. */
+    finish(summary) {
+      const ts = summary && Array.isArray(summary.tasks) ? summary.tasks : null;
+      if (ts && ts.length) {
+        goal = ts.map((t) => {
+          const status = GOAL_STATUS.includes(t.status) ? t.status : "pending";
+          const verdict = status === "done" ? (t.verified ? "done, verified" : "done, NOT verified")
+            : status === "pending" || status === "active" ? "not reached" : STATUS_WORDS[status];
+          return { label: goalLabel(`${t.action}${t.target ? " " + t.target : ""}`), status: status === "active" ? "pending" : status,
+            verdict, verified: !!t.verified };
+        });
+      } else {
+        goal = goal.map((g) => (g.status === "active" ? { ...g, status: "pending", verdict: "not reached" } : g));
+      }
+      final = true;
+      leg = null;
+      render();
     },
     clear() {
+      goal = [];
+      leg = null;
+      final = false;
       list.textContent = "";
       counts.textContent = "";
     },
   };
 }
 
+/** "take_photo wreck" (the server's label) -> "Photograph the wreck". */
+function goalLabel(label) {
+  const [action, ...rest] = String(label ?? "").split(" ");
+  return goalTaskWords({ action, target: rest.join(" ") || null });
+}
+
 // ---------------------------------------------------------------------------------- event log
+/** The log in plain words; replans and safety events highlighted; the raw record one click away. */
 export function createEventLog() {
   const log = byId("event-log");
   function add(li) {
@@ -245,30 +314,25 @@ export function createEventLog() {
   return {
     /** An `event` message: {time_s, kind, name, data}. */
     event(m) {
-      const name = String(m.name ?? "");
-      const kind = String(m.kind ?? "");
-      const data = m.data && typeof m.data === "object" ? m.data : {};
-      const li = el("li", "ev");
-      li.dataset.kind = kind;
-      li.dataset.name = name;
-      const replan = /replan/i.test(name) || /replan/i.test(kind);
-      if (replan) li.classList.add("replan");
-      if (/ask_operator|question/i.test(name)) li.classList.add("ask");
-      if (kind === "outcome") li.classList.add("outcome");
-      li.appendChild(el("span", "ev-time", isNum(m.time_s) ? fmtDuration(m.time_s) : ""));
-      li.appendChild(el("span", "ev-kind", words(kind)));
-      li.appendChild(el("span", "ev-name", words(name)));
-      // the reason of a replan is what the operator wants to see: highlighted
-      const showReason = replan && data.reason !== undefined && data.reason !== null;
-      if (showReason) li.appendChild(el("span", "ev-reason", words(data.reason)));
-      const rest = fmtData(data, showReason ? ["reason", ...NOISY_KEYS] : NOISY_KEYS);
-      if (rest) li.appendChild(el("span", "ev-data", rest));
+      const said = describeEvent(m);
+      if (!said) return;
+      const li = el("li", `ev ${said.cls}`);
+      li.dataset.kind = String(m.kind ?? "");
+      li.dataset.name = String(m.name ?? "");
+      const line = el("details", "ev-line");
+      const head = el("summary");
+      head.appendChild(el("span", "ev-time", isNum(m.time_s) ? fmtDuration(m.time_s) : ""));
+      head.appendChild(el("span", "ev-text", said.text));
+      line.appendChild(head);
+      // the raw record, for the curious and for bug reports
+      line.appendChild(el("pre", "ev-raw", JSON.stringify({ kind: m.kind, name: m.name, time_s: m.time_s, ...(m.data || {}) }, null, 1)));
+      li.appendChild(line);
       add(li);
     },
     /** A line of our own (mission started ...). */
     note(text) {
       const li = el("li", "ev note");
-      li.appendChild(el("span", "ev-name", text));
+      li.appendChild(el("span", "ev-text", text));
       add(li);
     },
     clear() {

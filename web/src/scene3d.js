@@ -25,6 +25,15 @@ export function spacing(res) {
   return [Number(res), Number(res)];
 }
 
+const MAX_ARROWS = 16;
+
+/** A round grid or scale-bar step (1, 2 or 5 x 10^k) not above `x`. */
+export function niceStep(x) {
+  const k = Math.floor(Math.log10(Math.max(x, 1e-6)));
+  for (const m of [5, 2, 1]) if (m * 10 ** k <= x) return m * 10 ** k;
+  return 10 ** k;
+}
+
 const COLORS = {
   background: 0x061626,
   plan: 0x36e0ff,
@@ -99,9 +108,19 @@ function dispose(obj) {
   });
 }
 
+/** Remove the DOM elements of the CSS2D labels in an object tree. (three.js removes a label's
+ * element only when the label itself is removed; a label inside a removed group would stay on the
+ * page, which is how a reef's labels once floated over the next canyon.) */
+function removeLabels(obj) {
+  obj.traverse((o) => {
+    if (o.isCSS2DObject && o.element && o.element.parentNode) o.element.parentNode.removeChild(o.element);
+  });
+}
+
 function clearGroup(group) {
   for (const child of [...group.children]) {
     group.remove(child);
+    removeLabels(child);
     dispose(child);
   }
 }
@@ -129,7 +148,9 @@ class GrowingLine {
     this.capacity = 0;
     this.count = 0;
     this._alloc(initial);
-    this.object = kind === "segments" ? new THREE.LineSegments(this.geometry, material) : new THREE.Line(this.geometry, material);
+    this.geometry.setDrawRange(0, 0); // nothing drawn until points are pushed
+    this.object = kind === "segments" ? new THREE.LineSegments(this.geometry, material)
+      : kind === "points" ? new THREE.Points(this.geometry, material) : new THREE.Line(this.geometry, material);
     this.object.frustumCulled = false;
   }
 
@@ -243,10 +264,12 @@ export function createScene3d(container) {
   const trail = new GrowingLine("line", new THREE.LineBasicMaterial({ color: COLORS.trail }), 4096);
   const plan = new GrowingLine("line", new THREE.LineBasicMaterial({ color: COLORS.plan, transparent: true, opacity: 0.9 }), 512);
   const beams = new GrowingLine("segments", new THREE.LineBasicMaterial({ vertexColors: true }), 256, true);
-  const hitsGeom = new THREE.BufferGeometry();
-  const hits = new THREE.Points(hitsGeom, new THREE.PointsMaterial({ color: COLORS.hit, size: 5, sizeAttenuation: false }));
-  hits.frustumCulled = false;
-  scene.add(trail.object, plan.object, beams.object, hits);
+  // laser hit dots: a buffer that grows as needed and a draw range (setFromPoints would keep the
+  // first buffer's size and drop or keep stale dots: "Buffer size too small for points data")
+  const hitDots = new GrowingLine("points", new THREE.PointsMaterial({ color: COLORS.hit, size: 5, sizeAttenuation: false }), 64);
+  scene.add(trail.object, plan.object, beams.object, hitDots.object);
+  const gridGroup = new THREE.Group(); // the metric grid at the operating depth and the depth scale
+  scene.add(gridGroup);
 
   const vehicle = makeVehicle();
   vehicle.visible = false;
@@ -269,10 +292,41 @@ export function createScene3d(container) {
   function requestRender() {
     if (!raf) raf = requestAnimationFrame(frame);
   }
+  // the scale bar and north arrow (HTML overlays, see index.html), updated at every frame
+  const scaleBar = document.getElementById("view3d-scale");
+  const northArrow = document.getElementById("view3d-north");
+  const tmpV = new THREE.Vector3();
+  function updateOverlays() {
+    const h = Math.max(1, container.clientHeight);
+    if (scaleBar) {
+      const dist = camera.position.distanceTo(controls.target);
+      const mpp = (2 * dist * Math.tan((camera.fov * Math.PI) / 360)) / h; // metres per pixel at the target
+      const metres = niceStep(mpp * 120);
+      const px = metres / mpp;
+      scaleBar.querySelector(".bar").style.width = `${Math.round(px)}px`;
+      scaleBar.querySelector(".txt").textContent = metres >= 1000 ? `${metres / 1000} km` : `${metres} m`;
+      scaleBar.dataset.metres = String(metres);
+    }
+    if (northArrow) {
+      camera.getWorldDirection(tmpV);
+      const fwd = new THREE.Vector2(tmpV.x, tmpV.z);
+      const right = new THREE.Vector2(-tmpV.z, tmpV.x); // camera right, horizontal
+      if (fwd.lengthSq() < 1e-8) { // looking straight down: use the camera's up vector
+        const up = new THREE.Vector3(0, 1, 0).applyQuaternion(camera.quaternion);
+        fwd.set(up.x, up.z);
+        right.set(-up.z, up.x);
+      }
+      // north is -z in the scene: its angle on screen, clockwise from up
+      const deg = (Math.atan2(-right.y, -fwd.y) * 180) / Math.PI;
+      northArrow.style.transform = `rotate(${deg.toFixed(1)}deg)`;
+      northArrow.dataset.deg = deg.toFixed(1);
+    }
+  }
   function frame() {
     raf = 0;
     renderer.render(scene, camera);
     labels.render(scene, camera);
+    updateOverlays();
     frames++;
   }
   controls.addEventListener("change", requestRender);
@@ -306,6 +360,13 @@ export function createScene3d(container) {
     const fin2 = new THREE.Mesh(new THREE.BoxGeometry(1.6, 0.08, 0.7), mat);
     fin2.position.z = 2.0;
     g.add(body, nose, fin, fin2);
+    // the heading: a line 25 m ahead of the nose, so the direction reads from far away
+    const ahead = new THREE.Line(
+      new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, -3.8), new THREE.Vector3(0, 0, -28)]),
+      new THREE.LineBasicMaterial({ color: COLORS.vehicle }),
+    );
+    ahead.name = "heading";
+    g.add(ahead);
     const tag = label("vehicle", "vehicle");
     tag.position.set(0, 3, 0);
     g.add(tag);
@@ -448,6 +509,52 @@ export function createScene3d(container) {
     return world && isNum(world.operating_depth_m) ? world.operating_depth_m : 0;
   }
 
+  function mapExtent(w) {
+    const [nx, ny] = w.shape;
+    const [dn, de] = spacing(w.resolution_m);
+    return Math.max(50, (nx - 1) * dn, (ny - 1) * de);
+  }
+
+  /** A metric grid at the operating depth (lines every `step` m) and a depth scale at the map's
+   * south-west corner with labels every 10 or 20 m down to the deepest seabed. */
+  function buildGrid(w, od, dmax) {
+    clearGroup(gridGroup);
+    const [nx, ny] = w.shape;
+    const [n0, e0] = w.origin_ne_m;
+    const [dn, de] = spacing(w.resolution_m);
+    const n1 = n0 + (nx - 1) * dn;
+    const e1 = e0 + (ny - 1) * de;
+    const step = niceStep(mapExtent(w) / 8);
+    const pts = [];
+    for (let n = Math.ceil(n0 / step) * step; n <= n1; n += step) pts.push(ned(n, e0, od), ned(n, e1, od));
+    for (let e = Math.ceil(e0 / step) * step; e <= e1; e += step) pts.push(ned(n0, e, od), ned(n1, e, od));
+    const grid = new THREE.LineSegments(
+      new THREE.BufferGeometry().setFromPoints(pts),
+      new THREE.LineBasicMaterial({ color: COLORS.bounds, transparent: true, opacity: 0.25, depthWrite: false }),
+    );
+    grid.name = "grid";
+    gridGroup.add(grid);
+    const gl = label(`grid ${step} m, at ${Math.round(od)} m depth`, "grid");
+    gl.position.copy(ned(n0, e1, od));
+    gridGroup.add(gl);
+    // depth scale: a vertical post with ticks
+    const deep = Math.max(10, Math.ceil((isNum(dmax) ? dmax : od + 10) / 10) * 10);
+    const tick = deep > 80 ? 20 : 10;
+    const post = [ned(n0, e0, 0), ned(n0, e0, deep)];
+    for (let d = 0; d <= deep; d += tick) {
+      post.push(ned(n0, e0, d), ned(n0, e0 - step * 0.08, d));
+      const t = label(`${d} m`, "depth-tick");
+      t.position.copy(ned(n0, e0 - step * 0.2, d));
+      gridGroup.add(t);
+    }
+    const scaleLine = new THREE.LineSegments(
+      new THREE.BufferGeometry().setFromPoints(post),
+      new THREE.LineBasicMaterial({ color: 0xbcd7ea }),
+    );
+    scaleLine.name = "depth-scale";
+    gridGroup.add(scaleLine);
+  }
+
   // ------------------------------------------------------------------ world
   function setWorld(w) {
     clearGroup(trueGroup);
@@ -482,19 +589,26 @@ export function createScene3d(container) {
     if (Array.isArray(w.exit_ne_m)) worldGroup.add(gateMarker(w.exit_ne_m, od, COLORS.exit, "Exit"));
 
     stat.currents = 0;
-    for (const c of w.currents || []) {
-      const [vn, ve] = c.velocity_ne_m_s || [0, 0];
+    const ext = mapExtent(w);
+    const cur = (w.currents || []).filter((c) => Array.isArray(c.velocity_ne_m_s) && Math.hypot(...c.velocity_ne_m_s) > 1e-3);
+    // a uniform current needs few arrows: at most MAX_ARROWS, every k-th of the server's grid, thin
+    const keep = Math.max(1, Math.ceil(cur.length / MAX_ARROWS));
+    for (let k = 0; k < cur.length; k += keep) {
+      const c = cur[k];
+      const [vn, ve] = c.velocity_ne_m_s;
       const speed = Math.hypot(vn, ve);
-      if (!(speed > 1e-3)) continue;
       const dir = new THREE.Vector3(ve, 0, -vn).normalize();
-      const len = 25 + 120 * Math.min(speed, 2);
+      const len = ext * (0.02 + 0.06 * Math.min(speed, 1.5));
       const p = c.position_ne_m;
-      const head = Math.min(10, len * 0.2);
-      const arrow = new THREE.ArrowHelper(dir, ned(p[0], p[1], od - 2), len, COLORS.current, head, head * 0.5);
+      const head = Math.min(len * 0.25, ext * 0.012);
+      const arrow = new THREE.ArrowHelper(dir, ned(p[0], p[1], od - 2), len, COLORS.current, head, head * 0.45);
+      arrow.line.material.transparent = true;
+      arrow.line.material.opacity = 0.6;
       arrow.name = "current";
       worldGroup.add(arrow);
       stat.currents++;
     }
+    buildGrid(w, od, dmax);
 
     if (Array.isArray(w.start_ned_m)) {
       const s = w.start_ned_m;
@@ -678,7 +792,9 @@ export function createScene3d(container) {
         if (hit) hitPts.push(z);
       }
       beams.commit();
-      hitsGeom.setFromPoints(hitPts);
+      hitDots.clear();
+      for (const z of hitPts) hitDots.push(z);
+      hitDots.commit();
       stat.beams = t.beams.length;
       stat.hits = hitPts.length;
     }
@@ -711,7 +827,7 @@ export function createScene3d(container) {
     trail.clear();
     plan.clear();
     beams.clear();
-    hitsGeom.setFromPoints([]);
+    hitDots.clear();
     stat.pathPoints = 0;
     stat.beams = 0;
     stat.hits = 0;

@@ -46,8 +46,9 @@ Server -> page
                         cells), shape: [nx, ny], states_b64: base64 of int8 row-major (-1 unknown,
                         0 free, 1 occupied), known_fraction} about every 2 s
     ``camera``         {time_s, rgb_png_b64, depth_png_b64, rgb_caption, exposure_factor, analogue_gain,
-                        rgb_std, nearest_surface_m} about once a second (the forward-down agent view,
-                        auto-exposed on the radiance: never stretched after the fact)
+                        rgb_std, scene_std (the noise-free contrast), nearest_surface_m} about once a
+                        second (the forward-down agent view, auto-exposed on the radiance: never
+                        stretched after the fact)
     ``event``          {time_s, kind, name, data}: the executive's log (replans with their reason ...)
     ``outcome``        {summary}: the run's summary JSON (outcome, success, reason, replans ...)
     ``error``          {message}: what was wrong with the last message and what to do

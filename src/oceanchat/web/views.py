@@ -111,6 +111,7 @@ def camera_message(sim: Any, observation: Any, width_px: int = 160) -> dict[str,
         "type": "camera", "time_s": float(sim.time_s), "rgb_png_b64": png_b64(view.rgb),
         "rgb_caption": view.caption(), "exposure_factor": round(view.exposure_factor, 2),
         "analogue_gain": round(view.analogue_gain, 2), "rgb_std": round(view.rgb_std, 2),
+        "scene_std": round(view.scene_std, 2),
         "nearest_surface_m": None if near is None else round(near, 1),
     }
     if observation is not None and "depth_camera" in observation:
