@@ -53,7 +53,7 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
 # --- the labelled sets ------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("name", "n", "floor"), [("robust.jsonl", 148, 0.99), ("robust_heldout.jsonl", 92, 0.95),
+@pytest.mark.parametrize(("name", "n", "floor"), [("robust.jsonl", 161, 0.99), ("robust_heldout.jsonl", 92, 0.95),
                                                   ("robust_heldout2.jsonl", 66, 0.95)])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
@@ -277,6 +277,22 @@ def test_manoeuvres_and_units(scene, command: str, tasks: list[dict[str, Any]]) 
 def test_references_by_relation_description_and_side(survey_scene, command: str, landmark: str) -> None:
     goal = _goal(command, survey_scene)
     assert goal.end_state is not None and goal.end_state.label() == f"landmark:{landmark}", goal.to_json_dict()
+
+
+def test_the_left_one_after_a_question(survey_scene) -> None:
+    """The web session completes a command with the operator's answer ("go to the reef" + "the left one")."""
+    first = _goal("go to the reef", survey_scene)
+    assert first.kind == "clarification" and "reef-east" in (first.question or "")
+    goal = _goal("go to the reef the left one", survey_scene)
+    assert [t.model_dump(exclude_none=True) for t in goal.tasks] == [{"action": "go_to_landmark",
+                                                                      "landmark_id": "reef-north"}]
+
+
+def test_the_speller_leaves_real_words_it_does_not_know() -> None:
+    speller = Speller(base_vocabulary(), keep=lx.COMMON_WORDS)
+    assert speller.correct("turm") == "turn"  # neighbouring keys: a typo
+    assert speller.correct("survay") == "survey"  # two vowels: a typo
+    assert "hook" not in speller.keep and speller.correct("hook") == "hook"  # not 'look': h and l are apart
 
 
 @pytest.mark.parametrize("command", ["the usual", "go over there", "same as last time"])

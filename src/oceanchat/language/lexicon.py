@@ -232,7 +232,8 @@ capital france president stock market price news recipe help thing things stuff 
 everything nothing another one two three four five six seven eight nine ten deep deeper shallow
 until unless where's what's stop halt wait follow away from ram crash smash hit collide bump strike
 cheers thanks guess think mind basically maybe well usual yesterday earlier minute minutes second seconds
-hour hours line lines round standoff keeping staying exceeding exceed going hold holding remain remaining shop store
+hour hours line lines round book books booked possible possibly flight flights sank sunk went came
+took saw found standoff keeping staying exceeding exceed going hold holding remain remaining shop store
 abandoned sunken rusting rusty nearest closest who's how's that's there's i'm you're we're they're can't won't don't
 doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
 """.split())

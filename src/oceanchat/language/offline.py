@@ -223,7 +223,8 @@ class OfflineInterpreter:
         # strip leading fillers and politeness
         while words and (words[0] in lx.SEQUENCE_FILLERS or words[0] in _CLAUSE_OPENERS):
             toks, words = toks[1:], words[1:]
-        if not words:
+        if not words or all(w in _CLAUSE_OPENERS or w in _PAD_WORDS or w in {"if", "possible", "perhaps", "maybe"}
+                            for w in words):
             return []
         reps, toks = _extract_repetition(toks)
         words = [t.text for t in toks]
@@ -277,7 +278,8 @@ class OfflineInterpreter:
             else:
                 if any(w in lx.DOMAIN_HINTS for w in words):
                     raise _Clarify(f"I did not understand '{text}'. " + _capabilities())
-                raise _Refuse(f"'{text}' is not something the vehicle can do. " + _capabilities(), "out of domain")
+                # part of a command about the vehicle, but not understood: ask, do not refuse
+                raise _Clarify(f"I did not understand the part '{text}'. " + _capabilities())
         handler = getattr(self, f"_v_{verb}")
         steps: list[Any] = handler(toks, words, ctx)
         ctx.prev_verb = verb
@@ -406,6 +408,11 @@ class OfflineInterpreter:
             return self._v_dive(toks, words, ctx)
         if "surface" in words:
             return [Surface()]
+        if "back" in words and not _has_home(words) and {"there", "here", "that"} & set(words):
+            # "go back over there": back to a place named before, or a question
+            target = _resolve_target(toks, ctx, required=True)
+            if target.kind == "landmark" and target.landmark is not None:
+                return self._goto_landmark(target.landmark, ctx)
         if "back" in words and (_has_home(words) or len([w for w in words if w not in lx.COMMON_WORDS]) <= 1):
             target = _resolve_target(toks, ctx, required=False)
             if target.kind == "landmark" and target.landmark is not None:
@@ -618,7 +625,7 @@ class OfflineInterpreter:
 # --- whole-command passes: fillers, safety, envelope, repetition blocks, the used-quantity check -----
 
 _PAD_WORDS = frozenset({"and", "then", "but", "also", "so", "now", "just", "while", "the", "a", "an", "all",
-                        "of", "that", "do", "it", "go", "at"}) | lx.SEQUENCE_FILLERS | lx.LEADING_FILLERS
+                        "of", "that", "do", "it", "go", "at"}) | lx.SEQUENCE_FILLERS | (lx.LEADING_FILLERS - {"right"})
 _UNIT_WORDS = frozenset(lx.LENGTH_UNITS) | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(
     lx.TIME_UNITS)
 _LIMIT_WORDS = frozenset({"exceed", "exceeding", "than", "max", "maximum", "limit", "under", "below", "beyond",
@@ -1199,6 +1206,11 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
     for r in scene.regions:
         if r.id.lower() in wset and r.kind == "canyon":
             return _Target("canyon", region=r, part=_canyon_part(words))
+    bare_exit = "exit" in wset or ("far" in wset and wset & {"side", "end"}) or (
+        "other" in wset and wset & {"side", "end"})
+    if not wset & lx.CANYON_NOUNS and bare_exit and len(scene.canyons()) == 1:
+        # "head to the exit", "get to the far side": the scene's one canyon
+        return _Target("canyon", region=scene.canyons()[0], part="exit")
     if wset & lx.CANYON_NOUNS:
         canyons = scene.canyons()
         if not canyons:
@@ -1283,6 +1295,18 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
     return None
 
 
+_IRREGULAR = {"sank": "sunk", "sunken": "sunk", "broke": "broken", "lay": "lie", "lain": "lie", "drowned": "drown"}
+
+
+def _stem(word: str) -> str:
+    """A crude stem for matching descriptions: 'rusty' / 'rusting' / 'rusted' -> 'rust', 'sank' -> 'sunk'."""
+    w = _IRREGULAR.get(word, word)
+    for suffix in ("ing", "ed", "en", "y", "s"):
+        if w.endswith(suffix) and len(w) - len(suffix) >= 3:
+            return _IRREGULAR.get(w[: -len(suffix)], w[: -len(suffix)])
+    return w
+
+
 def _description_match(words: Sequence[str], scene: SceneSummary) -> Landmark | None:
     """'the sunken ship', 'the fishing boat', 'the rusting hull': the one landmark whose id, kind and
     description share at least two of the clause's words (parts of words count from 4 letters:
@@ -1293,7 +1317,8 @@ def _description_match(words: Sequence[str], scene: SceneSummary) -> Landmark | 
     scored: list[tuple[int, str, Landmark]] = []
     for lm in scene.landmarks:
         vocab = {v for v in _landmark_words(lm) | _words_of(lm.description) if v not in _FUNCTION_WORDS}
-        score = sum(1 for w in content if w in vocab or (len(w) >= 4 and any(
+        stems = {_stem(v) for v in vocab}
+        score = sum(1 for w in content if w in vocab or _stem(w) in stems or (len(w) >= 4 and any(
             len(v) >= 4 and (w in v or v in w) for v in vocab)))
         scored.append((score, lm.id, lm))
     scored.sort(key=lambda x: (-x[0], x[1]))
@@ -1491,6 +1516,8 @@ def normalise_tasks(tasks: Sequence[Any], scene: SceneSummary) -> list[Any]:
                 and out[-1].depth_m == t.depth_m:
             out[-1] = out[-1].model_copy(update={"turns": min(out[-1].turns + t.turns, 20)})
             continue
+        if isinstance(t, TransitCanyon | GoToLandmark) and out and out[-1] == t:
+            continue  # "go through the canyon and come out the other end": one transit, said twice
         if isinstance(t, GoToLandmark | InspectObject | Circle):
             subject = t.landmark_id
         elif isinstance(t, SurveyArea):

@@ -92,6 +92,30 @@ def _osa_distance(a: str, b: str, limit: int) -> int:
     return prev[-1]
 
 
+_QWERTY = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
+_KEY_POS = {c: (r, i) for r, row in enumerate(_QWERTY) for i, c in enumerate(row)}
+_VOWELS = frozenset("aeiouy")
+_SOUND_ALIKE = frozenset({frozenset("cs"), frozenset("ck"), frozenset("sz"), frozenset("fv"), frozenset("gj")})
+
+
+def _near_keys(a: str, b: str) -> bool:
+    pa, pb = _KEY_POS.get(a), _KEY_POS.get(b)
+    return pa is not None and pb is not None and abs(pa[0] - pb[0]) <= 1 and abs(pa[1] - pb[1]) <= 1
+
+
+def _plausible_typo(word: str, cand: str) -> bool:
+    """A one-letter substitution is a typo only between neighbouring keys, two vowels or two letters
+    that sound alike ('turm' -> 'turn', 'survay' -> 'survey', 'traverce' -> 'traverse'); otherwise the
+    word is more likely a real word we do not know ('book' is not 'look', 'stop' is not 'shop')."""
+    if len(word) != len(cand):
+        return True
+    diff = [i for i, (x, y) in enumerate(zip(word, cand, strict=True)) if x != y]
+    if len(diff) != 1:
+        return True  # a transposition (or identical)
+    a, b = word[diff[0]], cand[diff[0]]
+    return _near_keys(a, b) or (a in _VOWELS and b in _VOWELS) or frozenset((a, b)) in _SOUND_ALIKE
+
+
 class Speller:
     """Corrects a misspelt word to the closest vocabulary word (edit distance 1, or 2 for words of 7+
     letters). A symmetric-delete index (as in SymSpell) finds distance-1 candidates quickly."""
@@ -120,6 +144,8 @@ class Speller:
         ranked: tuple[int, int, int, str] | None = None
         for d in self._deletes(word):
             for cand in self._index.get(d, ()):
+                if not _plausible_typo(word, cand):
+                    continue
                 dist = _osa_distance(word, cand, 1)
                 key = (dist, int(cand[0] != word[0]), abs(len(cand) - len(word)), cand)
                 if dist <= 1 and (ranked is None or key < ranked):
