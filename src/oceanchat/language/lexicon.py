@@ -167,7 +167,8 @@ UNSAFE_VERBS: Final = frozenset({
 FILLER_WORDS: Final = frozenset({
     "um", "umm", "ummm", "uh", "uhh", "uhm", "er", "erm", "hmm", "hmmm", "mm", "ah", "oh", "alright", "cheers",
     "thanks", "thx", "ty", "basically", "maybe", "perhaps", "kindly", "please", "pls", "plz", "actually",
-    "literally", "possibly", "yeah", "yep", "sure", "buddy", "mate", "friend",
+    "literally", "possibly", "yeah", "yep", "sure", "buddy", "mate", "friend", "cool", "awesome", "lovely",
+    "brilliant", "sweet",
 })
 FILLER_PHRASES: Final = (
     ("thank", "you"), ("thanks", "a", "lot"), ("thanks", "so", "much"), ("for", "me"), ("for", "us"),
@@ -179,7 +180,8 @@ FILLER_PHRASES: Final = (
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
-                                    "just", "then", "uh", "um", "oh", "yes", "like"})
+                                    "just", "then", "uh", "um", "oh", "yes", "like", "great", "nice", "perfect",
+                                    "excellent", "good", "fine", "wonderful", "super"})
 # references to an unspoken earlier mission: a question, not a refusal
 VAGUE_WORDS: Final = frozenset({"usual", "yesterday", "earlier", "previously"})
 CAMERA_NOUNS: Final = frozenset({

@@ -1281,7 +1281,12 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
         anchor_toks = [t for t in toks[k + 1:] if t.text not in {"to", "from"}]
         if not heads or not anchor_toks:
             continue
-        anchor = _resolve_target(anchor_toks, ctx, required=False)
+        if all(t.text in lx.PRONOUNS or t.text == "the" for t in anchor_toks) and ctx.last_landmark is not None:
+            # "inspect the glider, then the reef closest to it": 'it' is the landmark named before
+            last = scene.landmark(ctx.last_landmark)
+            anchor = _Target("landmark", landmark=last) if last is not None else _Target("none")
+        else:
+            anchor = _resolve_target(anchor_toks, ctx, required=False)
         if anchor.kind != "landmark" or anchor.landmark is None:
             continue
         head = _canon(heads[-1])

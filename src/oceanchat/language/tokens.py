@@ -182,7 +182,8 @@ def base_vocabulary() -> set[str]:
     for s in (lx.LEFT_WORDS, lx.RIGHT_WORDS, lx.CANYON_NOUNS, lx.ENTRY_WORDS, lx.EXIT_WORDS, lx.HOME_WORDS,
               lx.SURFACE_NOUNS, lx.AREA_NOUNS, lx.PRONOUNS, lx.IMPOSSIBLE_PLACES, lx.CAMERA_NOUNS,
               lx.LOOK_NOUNS, lx.OBSTACLE_NOUNS, lx.FORWARD_WORDS, lx.BACKWARD_WORDS, lx.NEGATIONS,
-              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS, lx.UNSAFE_VERBS, lx.FILLER_WORDS, lx.VAGUE_WORDS):
+              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS, lx.UNSAFE_VERBS, lx.FILLER_WORDS, lx.VAGUE_WORDS,
+              lx.LEADING_FILLERS):
         words.update(s)
     words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
