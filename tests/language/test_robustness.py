@@ -53,7 +53,7 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
 # --- the labelled sets ------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("name", "n", "floor"), [("robust.jsonl", 166, 0.99), ("robust_heldout.jsonl", 92, 0.95),
+@pytest.mark.parametrize(("name", "n", "floor"), [("robust.jsonl", 173, 0.99), ("robust_heldout.jsonl", 92, 0.95),
                                                   ("robust_heldout2.jsonl", 66, 0.95)])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)

@@ -183,7 +183,7 @@ LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "righ
                                     "just", "then", "uh", "um", "oh", "yes", "like", "great", "nice", "perfect",
                                     "excellent", "good", "fine", "wonderful", "super"})
 # references to an unspoken earlier mission: a question, not a refusal
-VAGUE_WORDS: Final = frozenset({"usual", "yesterday", "earlier", "previously"})
+VAGUE_WORDS: Final = frozenset({"usual", "yesterday", "earlier", "previously", "normally", "usually"})
 CAMERA_NOUNS: Final = frozenset({
     "photo", "photos", "photograph", "photographs", "picture", "pictures", "pic", "pics", "image",
     "images", "snapshot", "snapshots", "shot", "shots", "snap", "frame", "still", "stills", "selfie",

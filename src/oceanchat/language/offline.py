@@ -244,7 +244,7 @@ class OfflineInterpreter:
             "away" in words or "clear" in words or "out" in words))
         verb = _verb_class(words)
         limit_clause = words[0] in {"keep", "stay", "remain", "hold", "maintain"} and bool(
-            set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between"})
+            set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear"})
         if negated or verb in {"avoid", "stay"} or limit_clause:
             handled = self._constraint_clause(toks, ctx, negated)
             if handled is not None:
@@ -662,7 +662,8 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
 
 
 _VAGUE_PHRASES = (("last", "time"), ("same", "as"), ("like", "before"), ("as", "before"), ("what", "to", "do"),
-                  ("you", "know", "what"), ("as", "always"), ("like", "always"))
+                  ("you", "know", "what"), ("as", "always"), ("like", "always"), ("what", "we"), ("we", "always"),
+                  ("we", "usually"), ("we", "normally"))
 
 
 def _is_vague(words: Sequence[str]) -> bool:

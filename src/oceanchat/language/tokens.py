@@ -225,6 +225,10 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             out.append(Tok(_fmt(value), value))
             i = k + 3
             continue
+        if t.text in ("a", "an") and nxt in ("hour", "minute"):  # "for an hour": a duration of 1
+            out.append(Tok("1", 1.0))
+            i += 1
+            continue
         if not starts:
             if t.text == "dozen" or (t.text == "half" and nxt != "of"):
                 special = float(lx.SPECIAL_NUMBERS[t.text])
