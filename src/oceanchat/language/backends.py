@@ -417,6 +417,7 @@ class OpenAIBackend:
         json_object), then the few-shot examples one by one, then the answer's budget shrinks (to no less
         than :data:`MIN_ANSWER_TOKENS`). Raises _ContextError when even that does not fit."""
         cfg = self.config
+        _ = self.server  # probe first: a server that reports its context size sets it
         examples = cfg.max_examples if cfg.few_shot else 0
         schema_options = [True, False] if cfg.schema_in_prompt else [False]
         candidates = [(s, k) for s in schema_options for k in ([examples] if s else range(examples, -1, -1))]
@@ -511,7 +512,9 @@ class OpenAIBackend:
             try:
                 return self._complete(plan.messages, attempts, scene, plan.max_tokens), plan.messages, plan.max_tokens
             except _ContextError as exc:
-                learned = exc.context_tokens is not None and exc.context_tokens != self._context_tokens
+                # refit when the server has just told us a size the plan did not use
+                learned = exc.context_tokens is not None and (plan.prompt_tokens < 0
+                                                              or exc.context_tokens != self._context_tokens)
                 if refit or not learned:
                     raise
                 errors.append(str(exc))
