@@ -279,3 +279,49 @@ def test_a_whole_mission_without_console_errors_and_a_camera_that_sees(page: Any
     _interpret(page, "canyon-short-v0", "navigate through the canyon")
     assert page.get_attribute("#outcome", "data-outcome") is None
     assert page.locator("#event-log li").count() == 0
+
+
+@pytest.mark.slow
+def test_a_replay_has_no_duplicate_labels_and_its_slider_moves_it(page: Any) -> None:
+    page.fill("#seed-input", "0")
+    page.select_option("#speed-select", "0")
+    _interpret(page, "canyon-short-v0", "navigate through the canyon")
+    page.click("#confirm-btn")
+    page.wait_for_selector("#outcome[data-outcome]", timeout=600_000)
+    page.wait_for_selector("#replay-btn:enabled", timeout=30_000)
+    page.select_option("#speed-select", "10")
+    page.click("#replay-btn")
+    page.wait_for_selector("#replay-bar:not([hidden])", timeout=30_000)
+    page.wait_for_function("() => window.__oceanchat.lastTelemetry && window.__oceanchat.lastTelemetry.time_s > 5",
+                           timeout=60_000)
+    labels = _labels(page)
+    assert labels.count("Entry") == 1 and labels.count("Exit") == 1, labels
+    duration = float(page.get_attribute("#replay-slider", "max"))
+    assert duration > 200.0
+    # scrub forward: the replay jumps there (at 10x it would take a minute to get there by itself)
+    page.evaluate(f"""() => {{ const s = document.querySelector('#replay-slider'); s.value = '{duration * 0.6:.0f}';
+        s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change')); }}""")
+    page.wait_for_function(f"() => window.__oceanchat.lastTelemetry.time_s >= {duration * 0.6 - 1:.0f}", timeout=20_000)
+    assert float(page.evaluate("() => document.querySelector('#replay-slider').value")) >= duration * 0.6 - 5
+    # pause: mission time stands still
+    page.click("#replay-pause")
+    page.wait_for_timeout(800)
+    t0 = page.evaluate("() => window.__oceanchat.lastTelemetry.time_s")
+    page.wait_for_timeout(1500)
+    assert page.evaluate("() => window.__oceanchat.lastTelemetry.time_s") == t0
+    # scrub back while paused: the replay starts again there, the trail and log cleared first
+    page.evaluate("""() => { const s = document.querySelector('#replay-slider'); s.value = '20';
+        s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change')); }""")
+    page.wait_for_function("() => (window.__oceanchat.counts.replay_reset || 0) >= 1", timeout=20_000)
+    page.wait_for_function("() => window.__oceanchat.lastTelemetry.time_s < 60", timeout=20_000)
+    page.click("#replay-pause")  # resume, then let it run to the end at max speed
+    page.select_option("#speed-select", "0")
+    page.wait_for_function("() => window.__oceanchat.state.mission && window.__oceanchat.state.mission.state === 'finished'"
+                           " && window.__oceanchat.state.mission.replay", timeout=300_000)
+    labels = _labels(page)
+    assert labels.count("Entry") == 1 and labels.count("Exit") == 1, labels
+    # after the replay the task panel holds the run's verified tasks, not "leg 1"
+    assert page.inner_text("#task-counts") == "1 of 1 done"
+    assert page.locator("#task-list li.leg").count() == 0
+    assert page.inner_text("#tm-task") == "finished"
+    page.screenshot(path=str(_artifact("replay-finished.png")))

@@ -88,3 +88,18 @@ def test_the_camera_picture_is_what_the_camera_delivered() -> None:
     # the canyon's start pose sees open water (nearest surface 27 m, visibility 8.6 m), and says so
     assert msg["nearest_surface_m"] > 20.0 and "auto exposure" in msg["rgb_caption"]
     assert view.scene_std < 0.5
+
+
+def test_replay_control_is_validated() -> None:
+    import pytest
+    from pydantic import ValidationError
+
+    from oceanchat.web import protocol as P
+
+    ok = P.CLIENT_MESSAGE.validate_json('{"type": "replay_control", "seek_s": 120.5}')
+    assert isinstance(ok, P.ReplayControl) and ok.seek_s == 120.5 and ok.paused is None
+    assert P.CLIENT_MESSAGE.validate_json('{"type": "replay_control", "paused": true}').paused is True
+    for bad in ('{"type": "replay_control", "seek_s": -1}', '{"type": "replay_control", "seek_s": "x"}',
+                '{"type": "replay_control", "jump": 3}'):
+        with pytest.raises(ValidationError):
+            P.CLIENT_MESSAGE.validate_json(bad)

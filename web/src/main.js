@@ -13,7 +13,7 @@
 //   scene3d        stats() of the 3-D view (webgl, view, trailPoints, beams, occupiedCells, ...)
 
 import { createChat } from "./chat.js";
-import { byId } from "./format.js";
+import { byId, fmtDuration } from "./format.js";
 import {
   createCameras,
   createConnectionStatus,
@@ -124,6 +124,35 @@ pickers.elements.replayBtn.addEventListener("click", () => {
   }
 });
 
+// ---------------------------------------------------------------------------------- replay bar
+const replayBar = byId("replay-bar");
+const replaySlider = byId("replay-slider");
+const replayPause = byId("replay-pause");
+const replayTime = byId("replay-time");
+let scrubbing = false;
+let replayPaused = false;
+function showReplayBar(duration) {
+  replayBar.hidden = false;
+  replaySlider.max = String(Math.max(1, Math.ceil(duration || 1)));
+  replaySlider.value = "0";
+  replayPaused = false;
+  replayPause.textContent = "Pause";
+  replayTime.textContent = `0 s / ${fmtDuration(duration)}`;
+}
+replaySlider.addEventListener("input", () => {
+  scrubbing = true;
+  replayTime.textContent = `${fmtDuration(Number(replaySlider.value))} / ${fmtDuration(Number(replaySlider.max))}`;
+});
+replaySlider.addEventListener("change", () => {
+  scrubbing = false;
+  send({ type: "replay_control", seek_s: Number(replaySlider.value) });
+});
+replayPause.addEventListener("click", () => {
+  replayPaused = !replayPaused;
+  replayPause.textContent = replayPaused ? "Resume" : "Pause";
+  send({ type: "replay_control", paused: replayPaused });
+});
+
 /** Enable the buttons that make sense now. */
 function updateControls() {
   const s = app.state;
@@ -178,6 +207,8 @@ const handlers = {
       events.clear();
       telemetry.clear();
       if (!m.replay && Array.isArray(app.state.goalTasks)) tasks.setGoal(app.state.goalTasks);
+      if (m.replay) showReplayBar(m.duration_s);
+      else replayBar.hidden = true;
       const what = m.replay ? `Replaying ${m.run || "a run"}` : "Mission running";
       outcome.running(`${what}...`);
       events.note(`${what}${m.run && !m.replay ? ` (run ${m.run})` : ""}`);
@@ -188,6 +219,7 @@ const handlers = {
     } else {
       // "finished" (or "cancelled", which the server sends after `cancel`)
       app.state.running = false;
+      replayBar.hidden = true;
       telemetry.finished(m.state === "cancelled" ? "cancelled" : "finished");
       if (m.state === "finished") {
         if (Array.isArray(m.runs)) pickers.setRuns(m.runs);
@@ -201,6 +233,10 @@ const handlers = {
     app.lastTelemetry = m;
     app.telemetryCount++;
     telemetry.update(m);
+    if (!replayBar.hidden && !scrubbing && typeof m.time_s === "number") {
+      replaySlider.value = String(Math.round(m.time_s));
+      replayTime.textContent = `${fmtDuration(m.time_s)} / ${fmtDuration(Number(replaySlider.max))}`;
+    }
     if (app.state.outcome) telemetry.finished("finished"); // a last snapshot after the outcome
     scene.telemetry(m);
   },
@@ -208,6 +244,14 @@ const handlers = {
   tasks(m) {
     app.state.tasks = m;
     tasks.update(m);
+  },
+
+  replay_reset() {
+    // the replay went back in time: what was drawn and logged after that time is gone
+    scene.resetMission();
+    events.clear();
+    tasks.clear();
+    app.state.outcome = null;
   },
 
   belief: (m) => scene.setBelief(m),

@@ -15,6 +15,8 @@ Page -> server (:data:`ClientMessage`)
     ``stop``     {}: abort the running mission or replay (outcome ``aborted``, "stopped by the operator").
     ``speed``    {speed}: simulated seconds per wall second (0: as fast as the machine goes).
     ``replay``   {run}: replay a finished run folder (a name from ``hello.runs``).
+    ``replay_control`` {paused?: bool, seek_s?: number}: pause / resume the running replay, or move it
+                 to a mission time (back in time restarts it from the beginning, posting ``replay_reset``).
     ``ping``     {}: answered with ``pong``.
 
 Server -> page
@@ -30,7 +32,10 @@ Server -> page
     ``question``       {question}
     ``refusal``        {reason}
     ``mission``        {state: "running" | "finished" | "cancelled", run: name of the run folder (None
-                        when cancelled), replay: bool, runs: the replayable runs (with "finished")}
+                        when cancelled), replay: bool, runs: the replayable runs (with "finished"),
+                        duration_s: a replay's mission time (with "running" of a replay)}
+    ``replay_reset``   {time_s}: the replay went back in time and starts again (the page clears its
+                        trail, log and tasks)
     ``telemetry``      sent at ``telemetry_hz`` whatever the simulation speed: {time_s,
                         position_ned_m (the vehicle's estimate), true_position_ned_m, yaw_rad,
                         heading_deg, depth_m, altitude_m, speed_m_s, current_ne_m_s,
@@ -107,11 +112,17 @@ class Replay(_Msg):
     run: str = Field(min_length=1, max_length=200, pattern=r"^[A-Za-z0-9_.\-]+$")
 
 
+class ReplayControl(_Msg):
+    type: Literal["replay_control"]
+    paused: bool | None = None
+    seek_s: float | None = Field(default=None, ge=0.0, le=1e7)
+
+
 class Ping(_Msg):
     type: Literal["ping"]
 
 
 ClientMessage = Annotated[
-    Start | Answer | Confirm | Cancel | Stop | Speed | Replay | Ping, Field(discriminator="type")
+    Start | Answer | Confirm | Cancel | Stop | Speed | Replay | ReplayControl | Ping, Field(discriminator="type")
 ]
 CLIENT_MESSAGE: TypeAdapter[ClientMessage] = TypeAdapter(ClientMessage)

@@ -92,6 +92,8 @@ class WebSession:
         self._trail: list[list[float]] = []
         self._plan_id_sent = -1
         self._closed = False
+        self._replay_paused = False  # replay controls (set on the event loop, read by the replay thread)
+        self._replay_seek_s: float | None = None
 
     # ---------------------------------------------------------------- sending
     def post(self, msg: dict[str, Any]) -> None:
@@ -224,6 +226,14 @@ class WebSession:
             self._stop.set()
         elif isinstance(msg, P.Speed):
             self.speed = msg.speed
+        elif isinstance(msg, P.ReplayControl):
+            if self.state != "replay":
+                self.post({"type": "error", "message": "no replay is running: pick a run and press Replay"})
+                return
+            if msg.paused is not None:
+                self._replay_paused = bool(msg.paused)
+            if msg.seek_s is not None:
+                self._replay_seek_s = float(msg.seek_s)
         elif isinstance(msg, P.Replay):
             if self.state in ("running", "replay"):
                 self.post({"type": "error", "message": "a mission is running: stop it first"})
@@ -422,19 +432,42 @@ class WebSession:
             summary, traj, events = load_run(folder, frozenset(sc["id"] for sc in self.scenarios) or None)
             sim = Simulator(summary["scenario"], int(summary["seed"]))
             self.post(world_message(sim, scene_from_world(sim.world, sim.params)))
-            self.post({"type": "mission", "state": "running", "run": folder.name, "replay": True})
-            ev = deque(e for e in events if e.get("category") != "outcome")  # time_s checked by load_run
+            duration = float(traj[-1].get("time_s", 0.0))
+            self.post({"type": "mission", "state": "running", "run": folder.name, "replay": True,
+                       "duration_s": duration})
+            all_events = [e for e in events if e.get("category") != "outcome"]  # time_s checked by load_run
+            ev = deque(all_events)
+            self._replay_paused, self._replay_seek_s = False, None
             wall0 = time.perf_counter()
             last_t = 0.0
+            target: float | None = None  # a seek in progress: run without delays up to this time
             done: list[str] = []
-            for rec in traj:
+            i = 0
+            while i < len(traj):
                 if self._stop.is_set():
                     break
+                seek, self._replay_seek_s = self._replay_seek_s, None
+                if seek is not None:
+                    if seek < last_t:  # back in time: start again from the beginning
+                        i, last_t, done = 0, 0.0, []
+                        ev = deque(all_events)
+                        with self._lock:
+                            self._trail = []
+                        self.post({"type": "replay_reset", "time_s": seek})
+                    target = seek
+                if self._replay_paused and target is None:
+                    self._stop.wait(0.1)
+                    continue
+                rec = traj[i]
+                i += 1
                 t = float(rec.get("time_s", 0.0))
-                speed = self.speed if self.speed > 0 else 50.0
-                delay = (t - last_t) / speed
-                if delay > 0:
-                    self._stop.wait(min(delay, 1.0))
+                if target is not None and t >= target:
+                    target = None
+                if target is None:
+                    speed = self.speed if self.speed > 0 else 50.0
+                    delay = (t - last_t) / speed
+                    if delay > 0:
+                        self._stop.wait(min(delay, 1.0))
                 last_t = t
                 while ev and float(ev[0].get("time_s", 0.0)) <= t:
                     self._on_record(ev.popleft())
