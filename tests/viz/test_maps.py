@@ -4,7 +4,6 @@ estimate drawn over the flown line."""
 from __future__ import annotations
 
 import imageio.v3 as iio
-import numpy as np
 
 from oceanchat.viz.animation import MAP_MIN_ASPECT, plot_belief_map, task_lines
 
