@@ -53,8 +53,13 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
 # --- the labelled sets ------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("name", "n", "floor"), [("robust.jsonl", 173, 0.99), ("robust_heldout.jsonl", 92, 0.95),
-                                                  ("robust_heldout2.jsonl", 66, 0.95)])
+@pytest.mark.parametrize(("name", "n", "floor"), [
+    ("robust.jsonl", 174, 0.99),
+    # the held-out splits, each written before the round of fixes after it; the floor is below what they
+    # score now, so that a regression shows without the splits becoming a target to tune on
+    ("robust_heldout.jsonl", 92, 0.95), ("robust_heldout2.jsonl", 66, 0.95), ("robust_heldout3.jsonl", 50, 0.95),
+    ("robust_heldout4.jsonl", 56, 0.95), ("robust_heldout5.jsonl", 55, 0.95), ("robust_heldout6.jsonl", 57, 0.95),
+])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
     assert report["n"] == n

@@ -235,7 +235,7 @@ everything nothing another one two three four five six seven eight nine ten deep
 until unless where's what's stop halt wait follow away from ram crash smash hit collide bump strike
 cheers thanks guess think mind basically maybe well usual yesterday earlier minute minutes second seconds
 hour hours line lines round book books booked possible possibly flight flights sank sunk went came
-took saw found standoff keeping staying exceeding exceed going hold holding remain remaining shop store
+took saw found couple standoff keeping staying exceeding exceed going hold holding remain remaining shop store
 abandoned sunken rusting rusty nearest closest who's how's that's there's i'm you're we're they're can't won't don't
 doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
 """.split())

@@ -16,7 +16,14 @@ Manoeuvre grammar (a SCAN-like composition; "X" is any action):
 * ``X twice`` / ``thrice`` / ``N times`` binds tighter than ``and`` / ``then`` / ``after``.
 
 Depth phrases: ``dive to D`` / ``rise to D`` are absolute depths, ``dive D deeper``, ``descend by D``,
-``rise by D`` are relative to the running depth.
+``rise by D`` and a bare ``descend D`` are relative to the running depth.
+
+Nothing is silently dropped (issue #12): a depth phrase ("at 35 m", "at a depth of 25 m") attaches to
+its clause's travelling task as ``depth_m``; constraint clauses ("without going deeper than 60 m",
+"keeping above 10 m", "at two knots") go to the goal's constraints; an out-of-envelope quantity is
+refused wherever it sits; and every number with a unit must have gone into the goal, or the answer is
+a question naming the part not understood. Refusals start with their kind: ``unsafe:``,
+``impossible:`` or ``out of domain:``.
 """
 
 from __future__ import annotations

@@ -225,6 +225,10 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             out.append(Tok(_fmt(value), value))
             i = k + 3
             continue
+        if t.text == "a" and nxt == "couple" and i + 2 < n and toks[i + 2].text == "of":  # "a couple of pics"
+            out.append(Tok("2", 2.0))
+            i += 3
+            continue
         if t.text in ("a", "an") and nxt in ("hour", "minute"):  # "for an hour": a duration of 1
             out.append(Tok("1", 1.0))
             i += 1
