@@ -206,9 +206,16 @@ def test_a_narrow_window_keeps_every_control_in_view(browser: Any, live_server: 
     pg = ctx.new_page()
     pg.goto(live_server.url + "/")
     pg.wait_for_function("() => document.querySelectorAll('#scenario-select option').length > 0", timeout=30_000)
+    pg.wait_for_function("() => document.querySelector('#connection-status').dataset.state === 'connected'",
+                         timeout=30_000)
+    pg.select_option("#scenario-select", "canyon-short-v0")
+    pg.fill("#command-input", "navigate through the canyon")
+    pg.press("#command-input", "Enter")
+    pg.wait_for_selector("#confirm-btn:enabled", timeout=60_000)  # a world, so the 2-D map shows
     boxes = pg.evaluate("""() => Object.fromEntries(['speed-select', 'replay-btn', 'connection-status', 'telemetry',
-        'camera-rgb', 'command-input', 'stop-btn', 'events-panel', 'view3d'].map(id => {
-        const r = document.getElementById(id).getBoundingClientRect();
+        'camera-rgb', 'command-input', 'stop-btn', 'events-panel', 'view3d', 'map2d', 'fit-btn', 'map2d-toggle',
+        'view-toggle'].map(id => {
+        const e = document.getElementById(id), r = (e.closest('label.check') || e).getBoundingClientRect();
         return [id, [r.left, r.top, r.right, r.bottom]]; }))""")
     pg.screenshot(path=str(_artifact("narrow-1024x700.png")))
     ctx.close()
@@ -222,6 +229,8 @@ def test_a_narrow_window_keeps_every_control_in_view(browser: Any, live_server: 
     assert not overlap(boxes["connection-status"], boxes["speed-select"])
     assert not overlap(boxes["connection-status"], boxes["replay-btn"])
     assert boxes["telemetry"][2] - boxes["telemetry"][0] > 140
+    for tool in ("fit-btn", "map2d-toggle", "view-toggle"):  # the 2-D map inset keeps clear of the toolbar
+        assert not overlap(boxes["map2d"], boxes[tool]), tool
 
 
 def _image_std(page: Any, selector: str) -> float:
@@ -258,6 +267,10 @@ def test_a_whole_mission_without_console_errors_and_a_camera_that_sees(page: Any
     page.wait_for_selector("#task-list li.goal-task[data-status='active']", timeout=60_000)
     assert page.inner_text("#task-counts") == "0 of 1 done"
     page.screenshot(path=str(_artifact("easy-flying.png")))
+    # the 2-D map: the world, the planned waypoints, the flown trail and the vehicle with its heading
+    page.wait_for_function("() => window.__oceanchat.map2d.stats().trailPoints > 5", timeout=60_000)
+    m2 = page.evaluate("() => window.__oceanchat.map2d.stats()")
+    assert m2["hasWorld"] and m2["waypoints"] > 1 and m2["vehicle"] is not None, m2
     page.wait_for_selector("#outcome[data-outcome]", timeout=900_000)
     assert page.get_attribute("#outcome", "data-outcome") == "success"
     # after success the task panel says so: the verified task, no leg "doing now"

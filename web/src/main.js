@@ -11,6 +11,7 @@
 //   handle(msg)    feed a server message (object or JSON text) to the page as if it came from /ws
 //   send(obj)      send a message to the server (false when not connected)
 //   scene3d        stats() of the 3-D view (webgl, view, trailPoints, beams, occupiedCells, ...)
+//   map2d          stats() of the 2-D map (draws, trailPoints, waypoints, landmarks, vehicle)
 
 import { createChat } from "./chat.js";
 import { byId, fmtDuration } from "./format.js";
@@ -23,6 +24,7 @@ import {
   createTasks,
   createTelemetry,
 } from "./panels.js";
+import { createMap2d } from "./map2d.js";
 import { createScene3d } from "./scene3d.js";
 
 const MAX_KEPT = 200;
@@ -86,6 +88,11 @@ try {
   scene = { setWorld() {}, showWholeMap() {}, setBelief() {}, telemetry() {}, resetMission() {}, setView() {}, setFollow() {}, stats: () => ({ webgl: false }) };
 }
 app.scene3d = scene;
+const map2d = createMap2d(byId("map2d"));
+app.map2d = map2d;
+byId("map2d-toggle").addEventListener("change", (ev) => {
+  byId("map2d").hidden = !ev.target.checked || !app.world;
+});
 
 const viewToggle = byId("view-toggle");
 const followToggle = byId("follow-toggle");
@@ -180,6 +187,8 @@ const handlers = {
     app.world = m;
     byId("view3d-hint").hidden = true;
     scene.setWorld(m);
+    map2d.setWorld(m);
+    byId("map2d").hidden = !byId("map2d-toggle").checked; // hidden until there is a map to show
     telemetry.clear();
     cameras.clear();
     tasks.clear();
@@ -203,6 +212,7 @@ const handlers = {
       app.state.running = true;
       app.state.outcome = null;
       scene.resetMission();
+      map2d.reset();
       tasks.clear();
       events.clear();
       telemetry.clear();
@@ -239,6 +249,7 @@ const handlers = {
     }
     if (app.state.outcome) telemetry.finished("finished"); // a last snapshot after the outcome
     scene.telemetry(m);
+    map2d.telemetry(m);
   },
 
   tasks(m) {
@@ -249,6 +260,7 @@ const handlers = {
   replay_reset() {
     // the replay went back in time: what was drawn and logged after that time is gone
     scene.resetMission();
+    map2d.reset();
     events.clear();
     tasks.clear();
     app.state.outcome = null;
