@@ -10,6 +10,7 @@ the planners.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -326,7 +327,7 @@ def compose_frame(frame: Any, view: Any | None, panel_px: int = 200) -> np.ndarr
     top[:] = _BG
     img = np.concatenate([top, body], axis=0)
     texts: list[tuple[tuple[int, int], str, int, tuple[int, int, int]]] = []
-    task = str(getattr(frame, "task", "") or "").replace("_", " ")
+    task = re.sub(r"\(.*\)\s*$", "", str(getattr(frame, "task", "") or "")).replace("_", " ")  # "move forward"
     to_go = getattr(frame, "distance_to_go_m", float("nan"))
     head = f"mission time {format_mission_time(frame.time_s)}"
     if task:
