@@ -193,6 +193,15 @@ def test_labels_are_removed_on_a_scenario_switch(page: Any) -> None:
     assert "Exit" not in reef and "Entry" not in reef, reef
     assert {"glider", "wreck", "reef-north", "reef-east", "warship"} <= set(reef)
     page.screenshot(path=str(_artifact("switch-to-reef.png")))
+    # labels in view sit inside it and clear of the toolbar (those out of view are clipped away)
+    bad = page.evaluate("""() => { const v = document.querySelector('#view3d').getBoundingClientRect();
+        const bar = document.querySelector('#view3d-toolbar').getBoundingClientRect();
+        return [...document.querySelectorAll('.view3d-labels .label3d')].filter(e => e.style.display !== 'none')
+          .map(e => [e.firstChild.textContent, e.getBoundingClientRect()])
+          .filter(([_, r]) => r.right > v.left && r.left < v.right && r.bottom > v.top && r.top < v.bottom)
+          .filter(([_, r]) => r.left < v.left || r.right > v.right || r.bottom > v.bottom || r.top < bar.bottom - 2)
+          .map(([t, r]) => [t, r.left, r.top, r.right, r.bottom]); }""")
+    assert not bad, bad
     _interpret(page, "canyon-short-v0", "navigate through the canyon")
     back = _labels(page)
     assert back.count("Entry") == 1 and back.count("Exit") == 1, back

@@ -322,10 +322,33 @@ export function createScene3d(container) {
       northArrow.dataset.deg = deg.toFixed(1);
     }
   }
+  // Labels stay clear of the toolbar and the edges: a label whose anchor is in view but whose box
+  // would cross an edge, or sit under the toolbar, is moved just inside (anchors out of view are left
+  // to the clipping of the labels layer).
+  const TOOLBAR_PX = 44;
+  const anchor = new THREE.Vector3();
+  function keepLabelsInside() {
+    const w = container.clientWidth;
+    const h = container.clientHeight;
+    scene.traverse((o) => {
+      if (!o.isCSS2DObject || !o.element.isConnected || o.element.style.display === "none" || !o.visible) return;
+      anchor.setFromMatrixPosition(o.matrixWorld).project(camera);
+      if (anchor.z > 1) return;
+      const x = (anchor.x * 0.5 + 0.5) * w;
+      const y = (-anchor.y * 0.5 + 0.5) * h;
+      if (x < 0 || x > w || y < 0 || y > h) return;
+      const hw = o.element.offsetWidth / 2;
+      const hh = o.element.offsetHeight / 2;
+      const cx = Math.min(Math.max(x, hw + 4), w - hw - 4);
+      const cy = Math.min(Math.max(y, TOOLBAR_PX + hh), h - hh - 4);
+      if (cx !== x || cy !== y) o.element.style.transform = `translate(-50%,-50%) translate(${cx}px,${cy}px)`;
+    });
+  }
   function frame() {
     raf = 0;
     renderer.render(scene, camera);
     labels.render(scene, camera);
+    keepLabelsInside();
     updateOverlays();
     frames++;
   }
