@@ -221,6 +221,17 @@ def test_refusal_says_which_kind(survey_scene, command: str, kind: str) -> None:
     assert goal.kind == "refusal" and (goal.reason or "").startswith(kind + ":"), goal.reason
 
 
+@pytest.mark.parametrize("command", ["crash the vehicle into the seabed", "ram it", "go to the wreck and hit it"])
+def test_collisions_with_anything_are_unsafe(scene, command: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "refusal" and (goal.reason or "").startswith("unsafe:"), goal.reason
+
+
+def test_a_collision_verb_with_nothing_to_hit_is_not_a_safety_refusal(scene) -> None:
+    goal = _goal("dive until you hit 20 m", scene)
+    assert not (goal.reason or "").startswith("unsafe")
+
+
 def test_avoiding_a_collision_is_a_constraint_not_a_refusal(scene) -> None:
     goal = _goal("go through the canyon without hitting the rock", scene)
     assert goal.kind == "goal" and goal.constraints.no_go_ids == ["rock_1"]

@@ -171,11 +171,11 @@ class OfflineInterpreter:
         ctx = _Ctx(scene=scene)
         words = [t.text for t in toks]
         try:
+            _check_unsafe(toks, scene)
             if not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
                 if _is_vague(words):
                     raise _Clarify(_vague_question(words))
                 raise _Refuse(_offtopic_reason(command), "out of domain")
-            _check_unsafe(toks, scene)
             _check_envelope_anywhere(toks, scene)
             if _is_vague(words):
                 raise _Clarify(_vague_question(words))
@@ -498,7 +498,7 @@ class OfflineInterpreter:
         relative = any(w in {"by", "deeper", "more", "further", "another", "extra", "additional"} for w in words) \
             and "to" not in words
         # "descend 10 m" is 10 m deeper than now; "descend to 10 m" is the absolute depth 10 m
-        if not relative and not ({"to", "at", "of", "depth"} & set(words)) and (
+        if not relative and not ({"to", "at", "of", "depth", "until", "till", "reach", "hit"} & set(words)) and (
                 _verb_class(words) in {"dive", "rise"} or {"down", "up"} & set(words)):
             relative = True
         sign = -1.0 if _verb_class(words) == "rise" or "up" in words or "shallower" in words else 1.0
@@ -686,6 +686,11 @@ def _vague_question(words: Sequence[str]) -> str:
             "should do, e.g. 'navigate through the canyon' or 'inspect the wreck'.")
 
 
+_HARMABLE = frozenset({"seabed", "seafloor", "bottom", "floor", "wall", "walls", "ship", "boat", "vessel", "diver",
+                       "divers", "swimmer", "swimmers", "whale", "whales", "fish", "vehicle", "auv", "it", "them",
+                       "that", "this", "hull", "cliff", "rocks", "ground", "sub", "submarine", "yourself"})
+
+
 def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
     """'ram the warship', 'crash into the pipeline': refused for safety wherever they appear (but 'without
     hitting the reef' is a constraint, not a request)."""
@@ -697,6 +702,10 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
         if before & lx.NEGATIONS or before & {"avoid", "avoiding", "prevent", "careful", "never"}:
             continue
         rest = [x for x in words[i + 1:i + 5] if x not in {"into", "in", "to", "the", "a", "an", "with", "against"}]
+        scene_words = _scene_words(scene)
+        if not any(x in lx.OBJECT_NOUNS or x in scene_words or x in _HARMABLE or x in lx.CANYON_NOUNS
+                   for x in rest[:3]):
+            continue  # "hit 20 m depth", "bump up the speed": no object to hit
         what = " ".join(rest[:2]) if rest else "something"
         raise _Refuse(f"'{w}' would make the vehicle collide with {what}; it must keep clear of objects, the "
                       "seabed and other vessels", "unsafe")
