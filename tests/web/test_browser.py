@@ -192,6 +192,10 @@ def test_labels_are_removed_on_a_scenario_switch(page: Any) -> None:
     reef = _labels(page)
     assert "Exit" not in reef and "Entry" not in reef, reef
     assert {"glider", "wreck", "reef-north", "reef-east", "warship"} <= set(reef)
+    # the reef's uniform current: a few thin arrows, not the server's whole grid
+    sent = page.evaluate("() => window.__oceanchat.world.currents.length")
+    drawn = page.evaluate("() => window.__oceanchat.scene3d.stats().currents")
+    assert sent > 16 and 0 < drawn <= 16, (sent, drawn)
     page.screenshot(path=str(_artifact("switch-to-reef.png")))
     # labels in view sit inside it and clear of the toolbar (those out of view are clipped away)
     bad = page.evaluate("""() => { const v = document.querySelector('#view3d').getBoundingClientRect();
