@@ -25,7 +25,7 @@ from oceanchat.language.offline import build_goal
 from oceanchat.language.scene import load_scene_json, scene_from_scenario
 from oceanchat.language.tokens import Speller, base_vocabulary, tokenize
 
-DATA = resources.files("oceanchat.language") / "data"
+DATA = Path(str(resources.files("oceanchat.language") / "data"))
 CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed", "filler", "refusal_reason",
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
 
