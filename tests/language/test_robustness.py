@@ -112,7 +112,7 @@ def test_grounding_refuses_a_task_depth_beyond_the_rating(scene) -> None:
     """The per-task depth is checked for every backend, not only by the offline parser."""
     goal = build_goal([TransitCanyon(depth_m=140.0)], scene)
     out = ground(goal, scene)
-    assert out.kind == "refusal" and "140" in (out.reason or "")
+    assert out.kind == "refusal" and "140" in (out.reason or "") and (out.reason or "").startswith("impossible:")
     assert ground(build_goal([GoToLandmark(landmark_id="rock_1", depth_m=40.0)], scene), scene).kind == "goal"
 
 

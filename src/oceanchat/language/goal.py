@@ -7,7 +7,9 @@ starting state, an ending state and a set of tasks. Here a :class:`Goal` is one 
   tasks with their parameters), ``available_actions`` (the primitive action set the task planner may
   use, the paper's "set of tasks") and ``constraints``;
 * ``clarification``: a ``question`` for the operator (ambiguous or unresolvable reference);
-* ``refusal``: a ``reason`` (outside the vehicle's envelope, impossible, or off-topic).
+* ``refusal``: a ``reason`` (outside the vehicle's envelope, impossible, or off-topic). The offline
+  interpreter and the grounding step start it with its kind: ``unsafe:``, ``impossible:`` (the
+  envelope included) or ``out of domain:``.
 
 The travelling tasks (``move_forward``, ``transit_canyon``, ``go_to_landmark``, ``survey_area``,
 ``inspect_object``, ``circle``, ``return_home``) take an optional ``depth_m``: the depth to hold while

@@ -141,5 +141,6 @@ def ground(goal: Goal, scene: SceneSummary) -> Goal:
     check_references(goal, scene)
     violation = envelope_violation(goal, scene)
     if violation is not None:
-        return Goal.refusal(f"outside the vehicle's envelope: {violation}", reasoning=goal.reasoning)
+        # the kind first, as the offline interpreter's refusals say it (unsafe / impossible / out of domain)
+        return Goal.refusal(f"impossible: outside the vehicle's envelope: {violation}", reasoning=goal.reasoning)
     return goal
