@@ -136,7 +136,7 @@ def test_the_3d_view_renders_and_toggles_between_known_and_true(page: Any) -> No
     page.select_option("#scenario-select", "canyon-short-v0")
     _send_command(page, "navigate through the canyon")
     page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
-    assert page.locator("#view3d canvas").count() == 1, "no WebGL canvas: the 3-D view did not start"
+    assert page.locator("#view3d canvas.view3d-canvas").count() == 1, "no WebGL canvas: the 3-D view did not start"
     before = page.get_attribute("#view-toggle", "data-view")
     page.click("#view-toggle")
     after = page.get_attribute("#view-toggle", "data-view")
