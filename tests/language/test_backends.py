@@ -55,7 +55,8 @@ class ScriptedServer:
                 payload = ({"id": "x", "object": "chat.completion", "created": 0, "model": body["model"],
                             "choices": [{"index": 0, "finish_reason": "stop",
                                          "message": {"role": "assistant", "content": content}}]}
-                           if status == 200 else {"error": {"message": "scripted failure"}})
+                           if status == 200 else json.loads(content) if content else
+                           {"error": {"message": "scripted failure"}})
                 data = json.dumps(payload).encode()
                 self.send_response(status)
                 self.send_header("Content-Type", "application/json")
@@ -158,3 +159,41 @@ def test_record_then_replay(tmp_path, scene) -> None:
     assert again.goal == first.goal
     with pytest.raises(Exception, match="no recorded answer"):
         interpret("something else", scene, replay)
+
+
+CONTEXT_400 = json.dumps({"error": {"message": "This model's maximum context length is 2048 tokens. However, you "
+                                               "requested 4798 tokens (4198 in the messages, 600 in the completion).",
+                                    "type": "invalid_request_error", "param": "messages",
+                                    "code": "context_length_exceeded"}})
+
+
+def test_context_length_400_is_learned_and_the_prompt_refitted(server, scene) -> None:
+    """An HTTP 400 context_length_exceeded is not an unsupported structured-output mode: the backend takes
+    the size from it, drops schema text and examples to fit, asks again in the same mode, and keeps the
+    reason. (The real llama-cpp-python server is exercised in test_llm_server.py where it is installed.)"""
+    server.script = [(400, CONTEXT_400), (200, CANYON)]
+    be = backend(server)
+    res = be.interpret("navigate through the canyon", scene)
+    assert res.status is InterpretStatus.OK and res.backend_used == "llm"
+    assert "context" in res.errors[0] and "2048" in res.errors[0] and "HTTP 400" in res.errors[0]
+    assert be.context_tokens == 2048 and be.structured_mode == "json_schema"
+    first, second = server.requests
+    assert first["response_format"]["type"] == second["response_format"]["type"] == "json_schema"
+    assert len(json.dumps(second["messages"])) < len(json.dumps(first["messages"]))
+    plan = be.last_plan
+    assert plan is not None and plan.prompt_tokens + plan.max_tokens <= 2048 and not plan.counted
+
+
+def test_context_too_small_for_any_prompt_falls_back_with_the_reason(server, scene) -> None:
+    server.script = [(400, CONTEXT_400.replace("2048", "300"))]
+    res = backend(server).interpret("turn left", scene)
+    assert res.status is InterpretStatus.FALLBACK and res.backend_used == "offline"
+    assert "300 tokens" in (res.fallback_reason or "") and "no room for an answer" in (res.fallback_reason or "")
+
+
+def test_other_http_errors_keep_the_servers_message(server, scene) -> None:
+    server.script = [(400, json.dumps({"error": {"message": "grammar: unknown rule 'x'"}})), (200, CANYON)]
+    res = backend(server).interpret("navigate through the canyon", scene)
+    assert res.status is InterpretStatus.OK
+    assert res.attempts[0].mode == "json_schema" and "unknown rule" in (res.attempts[0].error or "")
+    assert res.attempts[1].mode == "json_object" and res.attempts[1].ok

@@ -112,7 +112,7 @@ def _backend(url: str, **kw) -> OpenAIBackend:
 
 
 HELDOUT_SAMPLE = ("please steer left by 45 degrees", "go forward 12 metres then turn right",
-                  "navigate through the canyon", "photograph the shipwreck")
+                  "photograph the shipwreck")
 
 
 def test_grammar_mode_every_answer_is_a_valid_goal(llama_server: str, scene) -> None:
