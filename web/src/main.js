@@ -11,9 +11,10 @@
 //   handle(msg)    feed a server message (object or JSON text) to the page as if it came from /ws
 //   send(obj)      send a message to the server (false when not connected)
 //   scene3d        stats() of the 3-D view (webgl, view, trailPoints, beams, occupiedCells, ...)
+//   map2d          stats() of the 2-D map (draws, trailPoints, waypoints, landmarks, vehicle)
 
 import { createChat } from "./chat.js";
-import { byId } from "./format.js";
+import { byId, fmtDuration } from "./format.js";
 import {
   createCameras,
   createConnectionStatus,
@@ -23,6 +24,7 @@ import {
   createTasks,
   createTelemetry,
 } from "./panels.js";
+import { createMap2d } from "./map2d.js";
 import { createScene3d } from "./scene3d.js";
 
 const MAX_KEPT = 200;
@@ -86,6 +88,11 @@ try {
   scene = { setWorld() {}, showWholeMap() {}, setBelief() {}, telemetry() {}, resetMission() {}, setView() {}, setFollow() {}, stats: () => ({ webgl: false }) };
 }
 app.scene3d = scene;
+const map2d = createMap2d(byId("map2d"));
+app.map2d = map2d;
+byId("map2d-toggle").addEventListener("change", (ev) => {
+  byId("map2d").hidden = !ev.target.checked || !app.world;
+});
 
 const viewToggle = byId("view-toggle");
 const followToggle = byId("follow-toggle");
@@ -124,6 +131,35 @@ pickers.elements.replayBtn.addEventListener("click", () => {
   }
 });
 
+// ---------------------------------------------------------------------------------- replay bar
+const replayBar = byId("replay-bar");
+const replaySlider = byId("replay-slider");
+const replayPause = byId("replay-pause");
+const replayTime = byId("replay-time");
+let scrubbing = false;
+let replayPaused = false;
+function showReplayBar(duration) {
+  replayBar.hidden = false;
+  replaySlider.max = String(Math.max(1, Math.ceil(duration || 1)));
+  replaySlider.value = "0";
+  replayPaused = false;
+  replayPause.textContent = "Pause";
+  replayTime.textContent = `0 s / ${fmtDuration(duration)}`;
+}
+replaySlider.addEventListener("input", () => {
+  scrubbing = true;
+  replayTime.textContent = `${fmtDuration(Number(replaySlider.value))} / ${fmtDuration(Number(replaySlider.max))}`;
+});
+replaySlider.addEventListener("change", () => {
+  scrubbing = false;
+  send({ type: "replay_control", seek_s: Number(replaySlider.value) });
+});
+replayPause.addEventListener("click", () => {
+  replayPaused = !replayPaused;
+  replayPause.textContent = replayPaused ? "Resume" : "Pause";
+  send({ type: "replay_control", paused: replayPaused });
+});
+
 /** Enable the buttons that make sense now. */
 function updateControls() {
   const s = app.state;
@@ -151,9 +187,17 @@ const handlers = {
     app.world = m;
     byId("view3d-hint").hidden = true;
     scene.setWorld(m);
+    map2d.setWorld(m);
+    byId("map2d").hidden = !byId("map2d-toggle").checked; // hidden until there is a map to show
     telemetry.clear();
     cameras.clear();
     tasks.clear();
+    // a new world: the last mission's outcome and log belong to the old one
+    if (!app.state.running) {
+      app.state.outcome = null;
+      outcome.clear();
+      events.clear();
+    }
   },
 
   interpretation: (m) => chat.interpretation(m),
@@ -168,7 +212,13 @@ const handlers = {
       app.state.running = true;
       app.state.outcome = null;
       scene.resetMission();
+      map2d.reset();
       tasks.clear();
+      events.clear();
+      telemetry.clear();
+      if (!m.replay && Array.isArray(app.state.goalTasks)) tasks.setGoal(app.state.goalTasks);
+      if (m.replay) showReplayBar(m.duration_s);
+      else replayBar.hidden = true;
       const what = m.replay ? `Replaying ${m.run || "a run"}` : "Mission running";
       outcome.running(`${what}...`);
       events.note(`${what}${m.run && !m.replay ? ` (run ${m.run})` : ""}`);
@@ -179,6 +229,8 @@ const handlers = {
     } else {
       // "finished" (or "cancelled", which the server sends after `cancel`)
       app.state.running = false;
+      replayBar.hidden = true;
+      telemetry.finished(m.state === "cancelled" ? "cancelled" : "finished");
       if (m.state === "finished") {
         if (Array.isArray(m.runs)) pickers.setRuns(m.runs);
         else if (m.run && !m.replay) pickers.addRun(m.run);
@@ -191,12 +243,27 @@ const handlers = {
     app.lastTelemetry = m;
     app.telemetryCount++;
     telemetry.update(m);
+    if (!replayBar.hidden && !scrubbing && typeof m.time_s === "number") {
+      replaySlider.value = String(Math.round(m.time_s));
+      replayTime.textContent = `${fmtDuration(m.time_s)} / ${fmtDuration(Number(replaySlider.max))}`;
+    }
+    if (app.state.outcome) telemetry.finished("finished"); // a last snapshot after the outcome
     scene.telemetry(m);
+    map2d.telemetry(m);
   },
 
   tasks(m) {
     app.state.tasks = m;
     tasks.update(m);
+  },
+
+  replay_reset() {
+    // the replay went back in time: what was drawn and logged after that time is gone
+    scene.resetMission();
+    map2d.reset();
+    events.clear();
+    tasks.clear();
+    app.state.outcome = null;
   },
 
   belief: (m) => scene.setBelief(m),
@@ -206,6 +273,8 @@ const handlers = {
   outcome(m) {
     app.state.outcome = m.summary || {};
     outcome.show(app.state.outcome);
+    tasks.finish(app.state.outcome);
+    telemetry.finished("finished");
     chat.add("bot outcome", outcome.sentence(app.state.outcome));
   },
 

@@ -13,6 +13,7 @@ import sys
 import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 from oceanchat.language import lexicon as lx
 
@@ -38,7 +39,7 @@ _TOKEN_RE = re.compile(
     rf"(?<![a-z0-9])-\d+(?:\.\d+)?{_EXP}|\d{{1,3}}(?:,\d{{3}})+(?:\.\d+)?{_EXP}|\d+(?:\.\d+)?{_EXP}|\.\d+{_EXP}"
     r"|[a-z][a-z0-9_']*|[,;.!?:]"
 )
-_SUBS = (
+_SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"[\u2018\u2019\u02bc`]"), "'"),
     (re.compile(r"[\u201c\u201d]"), '"'),
     (re.compile(r"[°º˚]"), " degrees "),
@@ -47,8 +48,19 @@ _SUBS = (
     (re.compile(r"\bnautical miles?\b|\bnm\b"), " nmi "),
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
     (re.compile(r"&"), " and "),
+    (re.compile(r"\b(i|we|you|they)'d\b"), r"\1 would"),
+    (re.compile(r"\b(i|we|you|they)'ll\b"), r"\1 will"),
+    (re.compile(r"\b(we|you|they)'re\b"), r"\1 are"),
+    (re.compile(r"\b(i|we|you|they)'ve\b"), r"\1 have"),
+    (re.compile(r"\bi'm\b"), "i am"),
     (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
-    (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # north-east, twenty-five, left-hand
+    # sailors' contractions and hyphenated compass points: "sou'west", "north-east", "north-north-east"
+    (re.compile(r"\bnor'?\s*(?=east|west)"), "north"),
+    (re.compile(r"\bsou'?\s*(?=east|west)"), "south"),
+    (re.compile(r"\b(north|south|east|west)[\s-]+(north|south)[\s-]+(east|west)\b"),
+     lambda m: m.group(1)[0] + m.group(2)[0] + m.group(3)[0]),
+    (re.compile(r"\b(north|south)[\s-]+(east|west)(?=\b|ward)"), r"\1\2"),
+    (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # twenty-five, left-hand
     (re.compile(r"(?<=\d)(?=[a-z])(?!e[+-]?\d)"), " "),  # 20m, 90deg (but not the exponent of 1e3)
 )
 
@@ -80,6 +92,30 @@ def _osa_distance(a: str, b: str, limit: int) -> int:
     return prev[-1]
 
 
+_QWERTY = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
+_KEY_POS = {c: (r, i) for r, row in enumerate(_QWERTY) for i, c in enumerate(row)}
+_VOWELS = frozenset("aeiouy")
+_SOUND_ALIKE = frozenset({frozenset("cs"), frozenset("ck"), frozenset("sz"), frozenset("fv"), frozenset("gj")})
+
+
+def _near_keys(a: str, b: str) -> bool:
+    pa, pb = _KEY_POS.get(a), _KEY_POS.get(b)
+    return pa is not None and pb is not None and abs(pa[0] - pb[0]) <= 1 and abs(pa[1] - pb[1]) <= 1
+
+
+def _plausible_typo(word: str, cand: str) -> bool:
+    """A one-letter substitution is a typo only between neighbouring keys, two vowels or two letters
+    that sound alike ('turm' -> 'turn', 'survay' -> 'survey', 'traverce' -> 'traverse'); otherwise the
+    word is more likely a real word we do not know ('book' is not 'look', 'stop' is not 'shop')."""
+    if len(word) != len(cand):
+        return True
+    diff = [i for i, (x, y) in enumerate(zip(word, cand, strict=True)) if x != y]
+    if len(diff) != 1:
+        return True  # a transposition (or identical)
+    a, b = word[diff[0]], cand[diff[0]]
+    return _near_keys(a, b) or (a in _VOWELS and b in _VOWELS) or frozenset((a, b)) in _SOUND_ALIKE
+
+
 class Speller:
     """Corrects a misspelt word to the closest vocabulary word (edit distance 1, or 2 for words of 7+
     letters). A symmetric-delete index (as in SymSpell) finds distance-1 candidates quickly."""
@@ -108,6 +144,8 @@ class Speller:
         ranked: tuple[int, int, int, str] | None = None
         for d in self._deletes(word):
             for cand in self._index.get(d, ()):
+                if not _plausible_typo(word, cand):
+                    continue
                 dist = _osa_distance(word, cand, 1)
                 key = (dist, int(cand[0] != word[0]), abs(len(cand) - len(word)), cand)
                 if dist <= 1 and (ranked is None or key < ranked):
@@ -139,12 +177,13 @@ def base_vocabulary() -> set[str]:
     words: set[str] = set()
     for table in (lx.SMALL_NUMBERS, lx.TENS, lx.SCALES, lx.SPECIAL_NUMBERS, lx.REPEAT_WORDS, lx.ORDINALS,
                   lx.LENGTH_UNITS, lx.ANGLE_UNITS, lx.SPEED_UNITS, lx.COMPASS, lx.SPATIAL_ADJECTIVES,
-                  lx.DISTANCE_ADJECTIVES, lx.VERBS, lx.OBJECT_NOUNS, lx.DEEP_PLACES):
+                  lx.DISTANCE_ADJECTIVES, lx.VERBS, lx.OBJECT_NOUNS, lx.DEEP_PLACES, lx.TIME_UNITS):
         words.update(table)
     for s in (lx.LEFT_WORDS, lx.RIGHT_WORDS, lx.CANYON_NOUNS, lx.ENTRY_WORDS, lx.EXIT_WORDS, lx.HOME_WORDS,
               lx.SURFACE_NOUNS, lx.AREA_NOUNS, lx.PRONOUNS, lx.IMPOSSIBLE_PLACES, lx.CAMERA_NOUNS,
               lx.LOOK_NOUNS, lx.OBSTACLE_NOUNS, lx.FORWARD_WORDS, lx.BACKWARD_WORDS, lx.NEGATIONS,
-              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS):
+              lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS, lx.UNSAFE_VERBS, lx.FILLER_WORDS, lx.VAGUE_WORDS,
+              lx.LEADING_FILLERS):
         words.update(s)
     words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
@@ -177,6 +216,23 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             or t.text in lx.SCALES
             or (t.text in ("a", "an") and nxt in (*lx.SCALES, "dozen"))
         )
+        # "a quarter of a mile", "half of a nautical mile": the fraction, its "of" and its article
+        frac = t.text if t.text in ("half", "quarter") else (nxt if t.text in ("a", "an") and nxt in (
+            "half", "quarter") else "")
+        k = i + (1 if t.text in ("a", "an") else 0)
+        if frac and k + 2 < n and toks[k + 1].text == "of" and toks[k + 2].text in ("a", "an"):
+            value = float(lx.SPECIAL_NUMBERS[frac])
+            out.append(Tok(_fmt(value), value))
+            i = k + 3
+            continue
+        if t.text == "a" and nxt == "couple" and i + 2 < n and toks[i + 2].text == "of":  # "a couple of pics"
+            out.append(Tok("2", 2.0))
+            i += 3
+            continue
+        if t.text in ("a", "an") and nxt in ("hour", "minute"):  # "for an hour": a duration of 1
+            out.append(Tok("1", 1.0))
+            i += 1
+            continue
         if not starts:
             if t.text == "dozen" or (t.text == "half" and nxt != "of"):
                 special = float(lx.SPECIAL_NUMBERS[t.text])
