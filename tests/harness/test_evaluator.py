@@ -222,6 +222,34 @@ def test_photo_bearings_of_verified_photos(reef):
     assert distinct_bearings(bearings, min_separation_deg=100.0) == 2
 
 
+def test_photos_passing_over_an_object_count_the_side_the_camera_looks_at(reef):
+    """Shots taken passing over the wreck, the camera pitched down at it: the side seen is the way each
+    pass came from, whatever the small offset of the camera from the centre; four passes a quarter turn
+    apart are four sides, and four passes the same way are one."""
+    world = reef.sim.world
+    lm = world.landmark("wreck")
+    top = float(lm.position_ned_m[2]) - 0.5 * float(lm.size_m[2])
+    rng = np.random.default_rng(3)
+
+    def overhead(heading_deg: float) -> PhotoRecord:
+        h = math.radians(heading_deg)
+        back = 2.5  # metres short of the centre along the pass, plus a sideways jitter
+        side = float(rng.uniform(-1.0, 1.0))
+        off = -back * np.array([math.cos(h), math.sin(h)]) + side * np.array([-math.sin(h), math.cos(h)])
+        cam = np.array([lm.position_ned_m[0] + off[0], lm.position_ned_m[1] + off[1], top - 3.0])
+        tilt = -math.atan2(float(lm.position_ned_m[2] - cam[2]), back)  # pitched down at the centre
+        return record_at(cam, h, "wreck", tilt_rad=tilt)
+
+    four = [overhead(h) for h in (10.0, 100.0, 190.0, 280.0)]
+    assert all(verify_photo(world, r).verified for r in four)
+    bearings = photo_bearings_deg(world, four, "wreck")
+    # the side seen faces the way the pass came from
+    assert np.allclose(np.sort(bearings), np.sort([190.0, 280.0, 10.0, 100.0]), atol=1e-6)
+    assert distinct_bearings(bearings) == 4
+    same = [overhead(100.0) for _ in range(4)]
+    assert distinct_bearings(photo_bearings_deg(world, same, "wreck")) == 1
+
+
 def test_distinct_bearings():
     assert distinct_bearings([]) == 0
     assert distinct_bearings([10.0]) == 1

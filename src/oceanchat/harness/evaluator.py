@@ -281,8 +281,15 @@ def verify_photo(world: World, record: PhotoRecord, *, visibility_m: float | Non
 
 def photo_bearings_deg(world: World, records: Iterable[PhotoRecord], target_id: str, *,
                        visibility_m: float | None = None, run_dir: Path | None = None) -> list[float]:
-    """True bearings [deg, 0-360, clockwise from north] from the target's centre to the camera, of the
-    ``records`` of ``target_id`` that :func:`verify_photo` verifies, in the records' order."""
+    """The side of the target each photo shows, as a true bearing [deg, 0-360, clockwise from north]
+    from the target toward the camera, of the ``records`` of ``target_id`` that :func:`verify_photo`
+    verifies, in the records' order.
+
+    The side seen is the one the camera looks at: the bearing of the optical axis reversed. (For a
+    camera off to one side and aimed at the object that is the bearing from the object's centre to the
+    camera; for a shot taken passing over the object it is the way the pass came from, where the
+    bearing to the camera's position, nearly above the centre, says nothing.) A camera looking within
+    15 deg of straight down sees the top from everywhere: its bearing is that of its position."""
     lm = world.landmark(target_id)
     out = []
     for rec in records:
@@ -290,9 +297,13 @@ def photo_bearings_deg(world: World, records: Iterable[PhotoRecord], target_id: 
             continue
         if not verify_photo(world, rec, visibility_m=visibility_m, run_dir=run_dir).verified:
             continue
-        centre, _ = camera_pose_ned(rec)
-        d = centre - lm.position_ned_m
-        out.append(math.degrees(math.atan2(float(d[1]), float(d[0]))) % 360.0)
+        centre, r_cam = camera_pose_ned(rec)
+        back = -r_cam[:, 0]
+        if math.hypot(float(back[0]), float(back[1])) > math.sin(math.radians(15.0)):
+            d = back
+        else:
+            d = centre - lm.position_ned_m
+        out.append(round(math.degrees(math.atan2(float(d[1]), float(d[0]))), 9) % 360.0)
     return out
 
 
