@@ -192,6 +192,19 @@ def test_llm_pipeline_never_claims_more_than_verified(wreck_and_home_llm):
 
 
 @pytest.mark.slow
+def test_a_depth_said_for_a_task_is_flown_and_verified(tmp_path_factory):
+    """"at 12 m depth" attaches to the go-to (language layer) and the vehicle flies it there (executive);
+    the evaluator checks the true depth too."""
+    res = _mission(tmp_path_factory, "go to the glider at 12 m depth, then come home", seed=4)
+    _honest(res)
+    tasks = _tasks(res)
+    assert [t["action"] for t in tasks] == ["go_to_landmark", "return_home"]
+    assert res.summary["success"], res.summary
+    assert "of the 12 m asked" in tasks[0]["verification"]
+    assert tasks[0]["evidence"]["true_task_depth_m"] == pytest.approx(12.0, abs=2.0)
+
+
+@pytest.mark.slow
 def test_back_through_the_canyon_to_its_entrance(tmp_path: Path) -> None:
     """After the transit the way back to the entrance lies through the canyon just flown, not across the
     basin beside its exit: the ltm vehicle follows the belief route back (seed 1 used to turn into the
@@ -251,6 +264,17 @@ def test_return_home_at_the_start_is_verified(world):
     start = np.asarray(world.start_position_ned_m, float)
     v = _verify(world, ReturnHome(), _line(start[:2] + np.array([200.0, 0.0]), start[:2] + np.array([3.0, 0.0]), 10.0))
     assert v["verified"] is True, v
+
+
+def test_a_task_said_at_12_m_but_flown_at_20_m_is_refused(world):
+    """"Come home at 12 m": arriving home is not enough when the vehicle was truly at 20 m."""
+    start = np.asarray(world.start_position_ned_m, float)
+    track = _line(start[:2] + np.array([200.0, 0.0]), start[:2] + np.array([3.0, 0.0]), 20.0)
+    v = _verify(world, ReturnHome(depth_m=12.0), track)
+    assert v["verified"] is False and "more than 2 m off" in v["verification"], v
+    assert v["evidence"]["true_task_depth_m"] == pytest.approx(20.0)
+    track[:, 2] = 12.4  # the positive control: home, at the depth asked
+    assert _verify(world, ReturnHome(depth_m=12.0), track)["verified"] is True
 
 
 def test_a_task_not_done_is_never_verified(world):

@@ -325,11 +325,14 @@ class Mission:
 
         # ------------------------------------------------------------ the belief and the vehicle's state
         start_ned = np.asarray(scene.position_ned_m, dtype=float)
-        if scene.operating_depth_m is None and goal.constraints.max_depth_m is None:
+        said = next((float(t.depth_m) for t in goal.tasks
+                     if getattr(t, "depth_m", None) is not None and t.action != "change_depth"), None)
+        if scene.operating_depth_m is None and goal.constraints.max_depth_m is None and said is None:
             return self._early("infeasible", "the scene summary gives no operating depth: say one (e.g. 'at 30 m')",
                                goal_kind="goal")
+        # the scene's operating depth, else the first depth the operator said for a task, else the limit
         depth_m = float(scene.operating_depth_m if scene.operating_depth_m is not None
-                        else goal.constraints.max_depth_m)
+                        else said if said is not None else goal.constraints.max_depth_m)
         if goal.constraints.max_depth_m is not None:
             depth_m = min(depth_m, float(goal.constraints.max_depth_m))
         corners = [start_ned[:2]] + ([target] if target is not None else []) + [

@@ -55,6 +55,11 @@ def verify_tasks(world: Any, goal: Any, records: list[dict[str, Any]], photos: l
         if entry["status"] == "done":
             ok, why, ev = _verify_one(world, task, rec, by_task.get(i, []), true_ned_m, times_s, run_dir,
                                       visibility_m, standoff_m, arrival_m)
+            said = getattr(task, "depth_m", None)
+            if said is not None and task.action != "change_depth":
+                d_ok, d_why, d_ev = _verify_task_depth(float(said), rec, true_ned_m, times_s)
+                ok, why = ok and d_ok, f"{why}; {d_why}"
+                ev |= d_ev
             entry["verified"] = bool(ok)
             entry["evidence"].update(ev)
             entry["verification"] = why
@@ -62,6 +67,23 @@ def verify_tasks(world: Any, goal: Any, records: list[dict[str, Any]], photos: l
             entry["verification"] = "not verified: the task was not done"
         out.append(entry)
     return out
+
+
+#: A task said "at D m" is verified when its true depth over its last 10 s stays within this of D (m).
+TASK_DEPTH_TOLERANCE_M = 2.0
+
+
+def _verify_task_depth(depth_m: float, rec: dict[str, Any], true_ned_m: np.ndarray,
+                       times_s: np.ndarray) -> tuple[bool, str, dict[str, Any]]:
+    """The depth a task was said to be flown at: the true depth over the task's last 10 s."""
+    t1 = rec.get("ended_s") or times_s[-1]
+    sel = (times_s >= t1 - 10.0) & (times_s <= t1)
+    z = true_ned_m[sel, 2] if sel.any() else true_ned_m[-1:, 2]
+    err = float(np.max(np.abs(z - depth_m)))
+    ok = err <= TASK_DEPTH_TOLERANCE_M
+    return ok, (f"true depth within {err:.1f} m of the {depth_m:g} m asked over its last 10 s"
+                f"{'' if ok else f' (more than {TASK_DEPTH_TOLERANCE_M:g} m off)'}"), {
+        "true_task_depth_m": round(float(z[-1]), 2)}
 
 
 def _verify_one(world: Any, task: Any, rec: dict[str, Any], photos: list[Any], true_ned_m: np.ndarray,

@@ -778,6 +778,7 @@ class GoalPilot:
                     ctx.finish("completed")
                     return None
                 step = self.steps[self.k]
+                self._task_depth(ctx, step)
                 if self._needs_dive(ctx, step):
                     self.skill = _Sequence([_Depth(self, self.cruise_depth_m), self._make(ctx, step)])
                 else:
@@ -815,6 +816,26 @@ class GoalPilot:
             ctx.log.event(ctx.time_s, "terrain_floor", altitude_m=round(alt, 2), depth_limit_m=round(limit, 2))
         self._rising = True
         return AutopilotSetpoint(heading_rad=sp.heading_rad, depth_m=limit, speed_m_s=sp.speed_m_s)
+
+    def _task_depth(self, ctx: MissionContext, step: Any) -> None:
+        """A task said "at 12 m" (its ``depth_m``; ``change_depth``'s is its target instead) is flown at
+        that depth, and so are the tasks after it, until another depth is said: the cruise depth, the
+        depth slice the belief maps and the navigators' setpoints all move there. Kept inside the safety
+        envelope and the goal's depth limit."""
+        d = getattr(step.task, "depth_m", None)
+        if d is None or step.task.action == "change_depth":
+            return
+        want = float(d)
+        lim = ctx.safety.max_depth_m - 1.0
+        max_depth = getattr(getattr(self.goal, "constraints", None), "max_depth_m", None)
+        if max_depth is not None:
+            lim = min(lim, float(max_depth))
+        depth = min(max(want, 1.0), lim)
+        ctx.operating_depth_m = depth
+        ctx.mapper.operating_depth_m = depth
+        self.cruise_depth_m = depth
+        ctx.log.decision(ctx.time_s, "task_depth", index=step.index, depth_m=round(depth, 2),
+                         asked_m=round(want, 2))
 
     def _needs_dive(self, ctx: MissionContext, step: Any) -> bool:
         """After surfacing, a task that moves the vehicle first dives back to the cruise depth."""
