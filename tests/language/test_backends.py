@@ -157,6 +157,7 @@ def test_record_then_replay(tmp_path, scene) -> None:
     assert len(replay) == 1
     again = interpret("Turn left twice and  look", scene, replay)
     assert again.goal == first.goal
+    assert again.backend_used == first.backend_used == "offline"  # the layer that gave the recorded answer
     with pytest.raises(Exception, match="no recorded answer"):
         interpret("something else", scene, replay)
 

@@ -67,8 +67,9 @@ class InterpretResult:
     """What a backend returns: a status, the goal (None when FAILED) and a trace.
 
     ``backend`` is the backend asked; ``backend_used`` the layer whose answer this is: ``llm`` (the
-    LLM's own answer), ``offline`` (the offline interpreter, asked directly or as the fallback),
-    ``replay`` (a recorded answer) or ``none`` (FAILED). ``asks`` counts the answers the LLM gave and
+    LLM's own answer), ``offline`` (the offline interpreter, asked directly or as the fallback; a replayed
+    answer says the layer that gave it when it was recorded, ``replay`` when the record does not say) or
+    ``none`` (FAILED). ``asks`` counts the answers the LLM gave and
     ``valid_answers`` those that were valid Goals for the scene (schema and grounding)."""
 
     status: InterpretStatus
@@ -611,7 +612,17 @@ class ReplayBackend:
             msg = _short_validation(exc) if isinstance(exc, ValidationError) else str(exc)
             return InterpretResult(InterpretStatus.FAILED, None, self.name, time.perf_counter() - t0,
                                    errors=(f"recorded answer is invalid: {msg}",), backend_used="none")
-        return InterpretResult(InterpretStatus.OK, goal, self.name, time.perf_counter() - t0, backend_used="replay")
+        return InterpretResult(InterpretStatus.OK, goal, self.name, time.perf_counter() - t0,
+                               backend_used=_recorded_layer(rec))
+
+
+def _recorded_layer(rec: dict[str, Any]) -> BackendUsed:
+    """The layer that gave a recorded answer (``backend_used``, else from the backend's name); ``replay``
+    when the record does not say."""
+    used = rec.get("backend_used")
+    if used in ("llm", "offline"):
+        return "llm" if used == "llm" else "offline"
+    return {"openai": "llm", "offline": "offline"}.get(str(rec.get("backend")), "replay")  # type: ignore[return-value]
 
 
 @dataclass
@@ -626,7 +637,8 @@ class RecordingBackend:
         result = self.inner.interpret(command, scene)
         if result.goal is not None:
             rec = {"command": command, "scene_digest": scene.digest(), "backend": self.inner.name,
-                   "status": result.status.value, "goal": result.goal.to_json_dict()}
+                   "backend_used": result.backend_used, "status": result.status.value,
+                   "goal": result.goal.to_json_dict()}
             self.path.parent.mkdir(parents=True, exist_ok=True)
             with self.path.open("a", encoding="utf-8") as fh:
                 fh.write(json.dumps(rec) + "\n")
