@@ -85,8 +85,11 @@ if ! find_model >/dev/null 2>&1; then
 fi
 # a completion of a few tokens: the library loads and runs on this CPU (an illegal instruction would kill it)
 MODEL="$(find_model)"
+SMOKE_LOG="$(mktemp)"
+trap 'rm -f "$SMOKE_LOG"' EXIT
+# the completion goes to stdout, the library's log to $SMOKE_LOG (its threads would interleave with it)
 smoke_xllamacpp() {
-  timeout 300 "$PY" - "$MODEL" 2>&1 <<'PYEOF' || true
+  timeout 300 "$PY" - "$MODEL" 2>"$SMOKE_LOG" <<'PYEOF' || tail -3 "$SMOKE_LOG"
 import sys, xllamacpp
 p = xllamacpp.CommonParams()
 p.model.path = sys.argv[1]
@@ -100,7 +103,7 @@ print("COMPLETION " + repr(r["choices"][0]["message"]["content"]), flush=True)
 PYEOF
 }
 smoke_llama_cpp_python() {
-  timeout 300 "$PY" - "$MODEL" 2>&1 <<'PYEOF' || true
+  timeout 300 "$PY" - "$MODEL" 2>"$SMOKE_LOG" <<'PYEOF' || tail -3 "$SMOKE_LOG"
 import sys
 from llama_cpp import Llama
 llm = Llama(model_path=sys.argv[1], n_ctx=256, verbose=False)
