@@ -159,6 +159,7 @@ def test_pilot_cli_json_and_clarification(tmp_path) -> None:
               "collisions", "tasks", "photos", "final_distance_to_start_m"):
         assert k in s
     assert s["outcome"] == "collision" and s["pipeline"] == "llm" and not s["success"]
+    assert s["backend"] == "offline" and s["backend_used"] == "offline" and s["fallback_reason"] is None
     assert s["tasks"][0]["action"] == "transit_canyon" and not s["tasks"][0]["verified"]
     run = next(tmp_path.iterdir())
     for f in ("events.jsonl", "trajectory.jsonl", "summary.json", "map.png"):

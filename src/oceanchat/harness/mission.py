@@ -234,14 +234,20 @@ class Mission:
         self.goal = ires.goal
         self.goal_json = self.goal.to_json_dict() if self.goal is not None else None
         self.log.plan(0.0, "goal", status=str(ires.status), backend=ires.backend, goal=self.goal_json,
-                      latency_s=round(ires.latency_s, 4), command=self.command)
+                      latency_s=round(ires.latency_s, 4), command=self.command,
+                      backend_used=getattr(ires, "backend_used", None),
+                      fallback_reason=getattr(ires, "fallback_reason", None))
         return ires
 
     @property
     def base_summary(self) -> dict[str, Any]:
         cfg = self.cfg
+        ires = getattr(self, "interpretation", None)
+        # which language layer really answered (an LLM backend may have fallen back to the offline one)
+        used = getattr(ires, "backend_used", None) if ires is not None else None
         return {"pipeline": cfg.pipeline, "scenario": self.scenario_id, "seed": int(cfg.seed),
-                "command": self.command, "backend": cfg.backend}
+                "command": self.command, "backend": cfg.backend, "backend_used": used,
+                "fallback_reason": getattr(ires, "fallback_reason", None) if ires is not None else None}
 
     def _open_run_dir(self) -> None:
         if self.run_dir is not None:
