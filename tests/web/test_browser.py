@@ -81,6 +81,7 @@ def test_pilot_through_the_canyon_from_the_page(page: Any) -> None:
     _send_command(page, "navigate through the canyon")
     page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
     assert "canyon" in page.inner_text("#interpretation").lower()
+    assert "language: offline" in page.inner_text("#interpretation")  # the layer that really answered
     assert page.locator("#chat-log .msg.user").count() >= 1
     page.wait_for_function("() => window.__oceanchat.world !== null && window.__oceanchat.world !== undefined")
     page.screenshot(path=str(_artifact("canyon-interpreted.png")))

@@ -138,6 +138,7 @@ def test_an_ambiguous_command_asks_and_the_answer_resolves_it(live_server: LiveS
     it = c.wait_for("interpretation")
     assert it["goal"]["tasks"] == [{"action": "go_to_landmark", "landmark_id": "reef-north"}]
     assert "reef-north" in it["summary"] and it["tasks"]
+    assert it["backend"] == "offline" and it["backend_used"] == "offline" and it["fallback_reason"] is None
     c.send({"type": "cancel"})
     c.wait_for("mission", where=lambda m: m["state"] == "cancelled")
     c.send({"type": "confirm"})  # nothing left to confirm: the cancel dropped it

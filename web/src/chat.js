@@ -145,7 +145,7 @@ export function createChat(app, pickers) {
   return {
     add,
 
-    /** `interpretation` {command, goal, summary, tasks, pipeline, backend} */
+    /** `interpretation` {command, goal, summary, tasks, pipeline, backend, backend_used, fallback_reason} */
     interpretation(m) {
       state.pending = "interpretation";
       state.interpretation = m;
@@ -164,7 +164,11 @@ export function createChat(app, pickers) {
       interp.appendChild(el("div", "interp-title", "Waiting for your go-ahead"));
       interp.appendChild(el("div", "interp-summary", m.summary || m.command || ""));
       interp.appendChild(el("div", "interp-meta", `${tasks.length || 1} task${tasks.length === 1 ? "" : "s"}, listed in the chat. Go ahead, or Cancel?`));
-      const meta = [m.pipeline && `planner: ${m.pipeline}`, m.backend && `language: ${m.backend}`].filter(Boolean).join(" · ");
+      // which language layer really answered: an LLM backend that fell back says so, with the reason
+      const used = m.backend_used || m.backend;
+      const language = used && (m.fallback_reason ? `language: ${used} (the ${m.backend} backend fell back: ${m.fallback_reason})`
+        : `language: ${used}${m.backend && used !== m.backend ? ` (asked: ${m.backend})` : ""}`);
+      const meta = [m.pipeline && `planner: ${m.pipeline}`, language].filter(Boolean).join(" · ");
       if (meta) interp.appendChild(el("div", "interp-meta", meta));
       interp.hidden = false;
       setMode();

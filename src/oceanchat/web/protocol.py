@@ -28,7 +28,8 @@ Server -> page
                         landmarks: [{id, kind, label, position_ned_m, radius_m}], entry_ne_m, exit_ne_m,
                         start_ned_m, operating_depth_m, currents: [{position_ne_m, velocity_ne_m_s}]}
     ``interpretation`` {command, goal (the Goal JSON), summary (plain words), tasks: [plain words],
-                        pipeline, backend}
+                        pipeline, backend, backend_used (the layer that really answered: llm |
+                        offline), fallback_reason (why an LLM backend fell back; null when it did not)}
     ``question``       {question}
     ``refusal``        {reason}
     ``mission``        {state: "running" | "finished" | "cancelled", run: name of the run folder (None

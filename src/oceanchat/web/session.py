@@ -295,7 +295,8 @@ class WebSession:
         self.state = "confirm"
         self.post({"type": "interpretation", "command": mission.command, "goal": mission.goal_json,
                    "summary": describe_goal(goal), "tasks": tasks, "pipeline": req.pipeline,
-                   "backend": req.backend})
+                   "backend": req.backend, "backend_used": getattr(ires, "backend_used", None),
+                   "fallback_reason": getattr(ires, "fallback_reason", None)})
 
     def _publish_idle_telemetry(self, mission: Any) -> None:
         snap = mission.telemetry()
