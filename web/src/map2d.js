@@ -4,26 +4,10 @@
 // on demand (after a message changed something).
 
 import { isNum } from "./format.js";
-import { niceStep, spacing } from "./scene3d.js";
-
-const RAMP = [
-  [0.0, [219, 204, 148]],
-  [0.3, [115, 168, 133]],
-  [0.65, [36, 107, 153]],
-  [1.0, [15, 33, 87]],
-];
+import { niceStep, seabedColour, spacing } from "./scene3d.js";
 
 function rampRGB(t) {
-  t = Math.min(1, Math.max(0, t));
-  for (let s = 1; s < RAMP.length; s++) {
-    if (t <= RAMP[s][0] || s === RAMP.length - 1) {
-      const [t0, c0] = RAMP[s - 1];
-      const [t1, c1] = RAMP[s];
-      const u = (t - t0) / (t1 - t0 || 1);
-      return c0.map((c, k) => Math.round(c + (c1[k] - c) * u));
-    }
-  }
-  return RAMP[RAMP.length - 1][1];
+  return seabedColour(t).map((c) => Math.round(255 * c));
 }
 
 export function createMap2d(canvas) {

@@ -68,19 +68,25 @@ const RAMP = [
 ];
 const LAND = [0.42, 0.5, 0.3];
 
-function ramp(t, out, k) {
+/** The seabed colour at t (0 shallow .. 1 deep) as [r, g, b] in 0..1 (the 3-D view and the 2-D map). */
+export function seabedColour(t) {
   t = Math.min(1, Math.max(0, t));
   for (let s = 1; s < RAMP.length; s++) {
     if (t <= RAMP[s][0] || s === RAMP.length - 1) {
       const [t0, c0] = RAMP[s - 1];
       const [t1, c1] = RAMP[s];
       const u = (t - t0) / (t1 - t0 || 1);
-      out[k] = c0[0] + (c1[0] - c0[0]) * u;
-      out[k + 1] = c0[1] + (c1[1] - c0[1]) * u;
-      out[k + 2] = c0[2] + (c1[2] - c0[2]) * u;
-      return;
+      return c0.map((c, k) => c + (c1[k] - c) * u);
     }
   }
+  return RAMP[RAMP.length - 1][1];
+}
+
+function ramp(t, out, k) {
+  const c = seabedColour(t);
+  out[k] = c[0];
+  out[k + 1] = c[1];
+  out[k + 2] = c[2];
 }
 
 /** Why WebGL 2 cannot be used here, or null when it can. */

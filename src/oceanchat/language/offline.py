@@ -743,6 +743,16 @@ def _check_envelope_anywhere(toks: Sequence[Tok], scene: SceneSummary) -> None:
                               f"{env.max_range_m / 1000:.0f} km ({env.endurance_h:g} h at {env.cruise_speed_m_s:g} m/s)")
 
 
+def _repeat_count(t: Any) -> int:
+    """The N of "N times": a whole number from 1 to MAX_TASKS, or a refusal that says why not."""
+    n = float(t.num or 0.0)
+    if not n.is_integer() or n < 1:
+        raise _Refuse(f"cannot repeat an action {n:g} times; give a whole number of at least 1")
+    if n > MAX_TASKS:
+        raise _Refuse(f"repeating {n:g} times is more than the {MAX_TASKS} tasks one mission may hold")
+    return int(n)
+
+
 def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
     """'repeat three times: X, then Y' / 'do this twice: X and Y' -> the block after the colon, N times.
     Anything before the repetition phrase is an ordinary block of its own."""
@@ -762,12 +772,7 @@ def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
         if t.num is None and t.text in lx.REPEAT_WORDS:
             reps *= lx.REPEAT_WORDS[t.text]
         elif t.is_num and i + 1 < len(phrase) and phrase[i + 1].text in {"times", "x"}:
-            n = float(t.num or 0.0)
-            if not n.is_integer() or n < 1:
-                raise _Refuse(f"cannot repeat an action {n:g} times; give a whole number of at least 1")
-            if n > MAX_TASKS:
-                raise _Refuse(f"repeating {n:g} times is more than the {MAX_TASKS} tasks one mission may hold")
-            reps *= int(n)
+            reps *= _repeat_count(t)
     rest = [w for w in words if w not in {"repeat", "do", "this", "that", "the", "following", "times", "x", "it",
                                           "sequence", "pattern", "steps"} and w not in lx.REPEAT_WORDS
             and not any(t.is_num and t.text == w for t in phrase)]
@@ -975,12 +980,7 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
             i += 1
             continue
         if t.is_num and i + 1 < len(toks) and toks[i + 1].text in {"times", "x"}:
-            n = float(t.num or 0.0)
-            if not n.is_integer() or n < 1:
-                raise _Refuse(f"cannot repeat an action {n:g} times; give a whole number of at least 1")
-            if n > MAX_TASKS:
-                raise _Refuse(f"repeating {n:g} times is more than the {MAX_TASKS} tasks one mission may hold")
-            reps *= int(n)
+            reps *= _repeat_count(t)
             i += 2
             continue
         if t.text == "again":
