@@ -502,19 +502,18 @@ class LTMPilot(_PlannedPilot):
         # away from the nearest wall seen, when it is close (escape before the safety clearance)
         hits = ctx.range_hits_ne()
         away, near_w = 0.0, 0.0
+        near_m = math.inf
+        reach_m = self.cfg.margin_m + 5.0
         if len(hits):
             dv = ctx.position_ne_m[None, :] - hits
             dist = np.linalg.norm(dv, axis=1)
             i = int(np.argmin(dist))
-            if dist[i] < self.cfg.margin_m + 5.0:
+            near_m = float(dist[i])
+            if near_m < reach_m:
                 away = math.atan2(dv[i, 1], dv[i, 0])
                 near_w = 20.0
-        else:
-            dist = np.zeros(0)
         # ... or from the nearest believed wall (the operator's fence, walls mapped earlier) when that is
         # nearer than any wall the lasers see now
-        near_m = float(dist.min()) if len(dist) else math.inf
-        reach_m = self.cfg.margin_m + 5.0
         if near_m >= reach_m:
             around = np.radians(np.arange(0.0, 360.0, 15.0))
             free = np.array([ctx.believed_free_m(float(h), reach_m, step_m=1.0) for h in around])

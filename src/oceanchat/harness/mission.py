@@ -235,19 +235,17 @@ class Mission:
         self.goal_json = self.goal.to_json_dict() if self.goal is not None else None
         self.log.plan(0.0, "goal", status=str(ires.status), backend=ires.backend, goal=self.goal_json,
                       latency_s=round(ires.latency_s, 4), command=self.command,
-                      backend_used=getattr(ires, "backend_used", None),
-                      fallback_reason=getattr(ires, "fallback_reason", None))
+                      backend_used=ires.backend_used, fallback_reason=ires.fallback_reason)
         return ires
 
     @property
     def base_summary(self) -> dict[str, Any]:
         cfg = self.cfg
-        ires = getattr(self, "interpretation", None)
-        # which language layer really answered (an LLM backend may have fallen back to the offline one)
-        used = getattr(ires, "backend_used", None) if ires is not None else None
+        ires = self.interpretation  # which language layer really answered (an LLM may have fallen back)
         return {"pipeline": cfg.pipeline, "scenario": self.scenario_id, "seed": int(cfg.seed),
-                "command": self.command, "backend": cfg.backend, "backend_used": used,
-                "fallback_reason": getattr(ires, "fallback_reason", None) if ires is not None else None}
+                "command": self.command, "backend": cfg.backend,
+                "backend_used": ires.backend_used if ires is not None else None,
+                "fallback_reason": ires.fallback_reason if ires is not None else None}
 
     def _open_run_dir(self) -> None:
         if self.run_dir is not None:
@@ -331,8 +329,9 @@ class Mission:
 
         # ------------------------------------------------------------ the belief and the vehicle's state
         start_ned = np.asarray(scene.position_ned_m, dtype=float)
-        said = next((float(t.depth_m) for t in goal.tasks
-                     if getattr(t, "depth_m", None) is not None and t.action != "change_depth"), None)
+        from oceanchat.language.goal import said_depth_m
+
+        said = next((d for d in map(said_depth_m, goal.tasks) if d is not None), None)
         if scene.operating_depth_m is None and goal.constraints.max_depth_m is None and said is None:
             return self._early("infeasible", "the scene summary gives no operating depth: say one (e.g. 'at 30 m')",
                                goal_kind="goal")

@@ -43,6 +43,8 @@ def verify_tasks(world: Any, goal: Any, records: list[dict[str, Any]], photos: l
                  standoff_m: float = 10.0, arrival_m: float = ARRIVAL_TOLERANCE_M) -> list[dict[str, Any]]:
     """One entry per goal task (see the module docstring). ``arrival_m``: the true distance within which
     an arrival at a point (canyon exit, position, home) is verified."""
+    from oceanchat.language.goal import said_depth_m
+
     out: list[dict[str, Any]] = []
     by_task: dict[int, list[Any]] = {}
     for p in photos:
@@ -55,9 +57,9 @@ def verify_tasks(world: Any, goal: Any, records: list[dict[str, Any]], photos: l
         if entry["status"] == "done":
             ok, why, ev = _verify_one(world, task, rec, by_task.get(i, []), true_ned_m, times_s, run_dir,
                                       visibility_m, standoff_m, arrival_m)
-            said = getattr(task, "depth_m", None)
-            if said is not None and task.action != "change_depth":
-                d_ok, d_why, d_ev = _verify_task_depth(float(said), rec, true_ned_m, times_s)
+            said = said_depth_m(task)
+            if said is not None:
+                d_ok, d_why, d_ev = _verify_task_depth(said, rec, true_ned_m, times_s)
                 ok, why = ok and d_ok, f"{why}; {d_why}"
                 ev |= d_ev
             entry["verified"] = bool(ok)

@@ -324,6 +324,13 @@ class Goal(_Strict):
         return json.dumps(self.to_json_dict(), indent=indent)
 
 
+def said_depth_m(task: Any) -> float | None:
+    """The depth (m) the operator said to hold while doing ``task`` ("go to the glider at 12 m"), or
+    None. A ``change_depth``'s ``depth_m`` is its target, not a depth to hold, so it has none."""
+    d = getattr(task, "depth_m", None)
+    return None if d is None or task.action == "change_depth" else float(d)
+
+
 def task_to_dict(task: Any) -> dict[str, Any]:
     """A task model as a JSON dict, e.g. ``{"action": "turn_left", "angle_deg": 90.0}``."""
     return dict(task.model_dump(mode="json", exclude_none=True))

@@ -89,26 +89,36 @@ def _astar_cells(passable: np.ndarray, extra: np.ndarray, si: int, sj: int, gi: 
 
 @dataclass(frozen=True)
 class Route:
-    """A route on the belief map: ``points_ne_m`` (k, 2) from the start to the goal, its length (m),
-    and ``status``: ``found``, ``no_route`` (the goal is not reachable through believed-free water)
-    or ``outside`` (start or goal off the map)."""
+    """A route on the belief map: ``points_ne_m`` (k, 2) from the start to the goal, the distance along
+    it to each point (``cumulative_m``, k; 0 first), and ``status``: ``found``, ``no_route`` (the goal
+    is not reachable through believed-free water) or ``outside`` (start or goal off the map)."""
 
     status: str
     points_ne_m: FloatArray
-    length_m: float
+    cumulative_m: FloatArray
+
+    @staticmethod
+    def along(status: str, points_ne_m: FloatArray) -> Route:
+        """A route through ``points_ne_m`` (none: an empty route with this status)."""
+        pts = np.asarray(points_ne_m, float).reshape(-1, 2)
+        cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]) if len(pts) else np.zeros(0)
+        return Route(status, pts, cum)
 
     @property
     def found(self) -> bool:
         return self.status == "found"
 
+    @property
+    def length_m(self) -> float:
+        """Its length (m); infinite when there is no route."""
+        return float(self.cumulative_m[-1]) if len(self.cumulative_m) else math.inf
+
     def carrot(self, position_ne_m: FloatArray, lookahead_m: float) -> FloatArray:
         """The point ``lookahead_m`` along the route past the route point nearest ``position_ne_m``
         (the goal when that lies closer)."""
-        pts = self.points_ne_m
+        pts, cum = self.points_ne_m, self.cumulative_m
         if len(pts) == 0:
             raise ValueError("an empty route has no carrot")
-        seg = np.hypot(*np.diff(pts, axis=0).T) if len(pts) > 1 else np.zeros(0)
-        cum = np.concatenate([[0.0], np.cumsum(seg)])
         i = int(np.argmin(np.hypot(pts[:, 0] - position_ne_m[0], pts[:, 1] - position_ne_m[1])))
         k = int(np.searchsorted(cum, cum[i] + lookahead_m))
         return pts[min(k, len(pts) - 1)].copy()
@@ -129,11 +139,11 @@ def plan_route(grid: OccupancyGrid, start_ne_m: FloatArray, goal_ne_m: FloatArra
     cells = grid.cell_of(np.vstack([a, b]))
     nx, ny = spec.shape
     if not all(0 <= c[0] < nx and 0 <= c[1] < ny for c in cells):
-        return Route("outside", np.zeros((0, 2)), math.inf)
+        return Route.along("outside", np.zeros((0, 2)))
     states = grid.states()
     if states[cells[1, 0], cells[1, 1]] != _FREE:
         # the goal lies in water never seen (or in a wall): no route through seen water reaches it
-        return Route("no_route", np.zeros((0, 2)), math.inf)
+        return Route.along("no_route", np.zeros((0, 2)))
     # search the box around the water seen (and the two ends): everything outside it is unknown, a
     # wall to the route, so the clearance computed in the box (its border a wall) is the grid's own
     seen = states != _UNKNOWN
@@ -160,8 +170,7 @@ def plan_route(grid: OccupancyGrid, start_ne_m: FloatArray, goal_ne_m: FloatArra
     path = _astar_cells(passable, extra, int(local[0, 0]), int(local[0, 1]), int(local[1, 0]),
                         int(local[1, 1]), int(max_expansions))
     if len(path) == 0:
-        return Route("no_route", np.zeros((0, 2)), math.inf)
+        return Route.along("no_route", np.zeros((0, 2)))
     pts = grid.center_of(path + np.array([r0, c0]))
     pts[0], pts[-1] = a, b
-    length = float(np.sum(np.hypot(*np.diff(pts, axis=0).T))) if len(pts) > 1 else 0.0
-    return Route("found", pts, length)
+    return Route.along("found", pts)

@@ -295,8 +295,8 @@ class WebSession:
         self.state = "confirm"
         self.post({"type": "interpretation", "command": mission.command, "goal": mission.goal_json,
                    "summary": describe_goal(goal), "tasks": tasks, "pipeline": req.pipeline,
-                   "backend": req.backend, "backend_used": getattr(ires, "backend_used", None),
-                   "fallback_reason": getattr(ires, "fallback_reason", None)})
+                   "backend": req.backend, "backend_used": ires.backend_used,
+                   "fallback_reason": ires.fallback_reason})
 
     def _publish_idle_telemetry(self, mission: Any) -> None:
         snap = mission.telemetry()

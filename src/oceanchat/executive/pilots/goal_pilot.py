@@ -122,11 +122,11 @@ class _Navigate(_Skill):
         self.route: Route | None = None
         self.route_at_s = -math.inf
 
-    def _aim(self, ctx: MissionContext) -> None:
-        """Set the navigator's goal: the target, or a carrot on the belief route to it."""
+    def _aim(self, ctx: MissionContext) -> bool:
+        """Set the navigator's goal: the target, or a carrot on the belief route to it (True)."""
         assert self.target is not None and self.engine is not None
         if not isinstance(self.engine, LTMPilot):
-            return
+            return False
         if ctx.time_s - self.route_at_s >= ROUTE_PERIOD_S:
             self.route_at_s = ctx.time_s
             pos = ctx.position_ne_m
@@ -145,11 +145,12 @@ class _Navigate(_Skill):
         if self.route is None:
             ctx.goal_ne_m = self.target
             self.engine.arrive_m = self.arrive_m
-            return
+            return False
         carrot = self.route.carrot(ctx.position_ne_m, ROUTE_LOOKAHEAD_M)
         at_end = bool(np.hypot(*(carrot - self.target)) < 1e-6)
         ctx.goal_ne_m = self.target if at_end else carrot
         self.engine.arrive_m = self.arrive_m if at_end else -1.0  # arrival is judged on the target only
+        return not at_end
 
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         if self.engine is None:
@@ -159,17 +160,15 @@ class _Navigate(_Skill):
             self.engine.finish_on_arrival = False
             self.engine.arrive_m = self.arrive_m
             self.evidence["target_ne_m"] = [round(float(x), 2) for x in self.target]
-            self._aim(ctx)
+            following = self._aim(ctx)
             if isinstance(self.engine, LTMPilot) and self.legs:
                 self.engine.queue = deque(self.legs)
             else:
                 self.engine.start(ctx)
         else:
-            self._aim(ctx)
+            following = self._aim(ctx)
         assert self.target is not None
         sp = self.engine.step(ctx)
-        aim = ctx.goal_ne_m
-        following = self.route is not None and aim is not None and not np.array_equal(aim, self.target)
         ctx.goal_ne_m = self.target
         if self.engine.arrived or (following and ctx.distance_to_go_m() <= self.arrive_m):
             self.end("done", None, believed_distance_m=round(ctx.distance_to_go_m(), 2))
@@ -822,10 +821,11 @@ class GoalPilot:
         that depth, and so are the tasks after it, until another depth is said: the cruise depth, the
         depth slice the belief maps and the navigators' setpoints all move there. Kept inside the safety
         envelope and the goal's depth limit."""
-        d = getattr(step.task, "depth_m", None)
-        if d is None or step.task.action == "change_depth":
+        from oceanchat.language.goal import said_depth_m  # (the language layer loads with the goal anyway)
+
+        want = said_depth_m(step.task)
+        if want is None:
             return
-        want = float(d)
         lim = ctx.safety.max_depth_m - 1.0
         max_depth = getattr(getattr(self.goal, "constraints", None), "max_depth_m", None)
         if max_depth is not None:
