@@ -75,11 +75,6 @@ def juan_de_fuca(
     it must leave ``min_width_m`` of free width and 8 m above the seabed along the route, or a
     DEMError names the deepest depth that does. None: that deepest depth (a suggestion for a scenario's
     author; the scenario files declare theirs)."""
-    check_range("extent_east_m", extent_east_m, 1000.0, 6000.0, "m")
-    check_range("resolution_m", resolution_m, 2.0, 10.0, "m")
-    check_range("max_depth_m", max_depth_m, 20.0, 100.0, "m")
-    check_range("detail_amplitude_m", detail_amplitude_m, 0.0, 5.0, "m")
-    check_range("min_width_m", min_width_m, 60.0, 300.0, "m")
     from matplotlib import cbook
 
     data: Any = cbook.get_sample_data("topobathy.npz")
@@ -89,8 +84,36 @@ def juan_de_fuca(
     topo = np.asarray(data["topo"], dtype=float)
     rows = (lat >= 48.15) & (lat <= 48.60)
     cols = (lon >= -124.95) & (lon <= -123.60)
-    lat, lon = lat[rows], lon[cols]
-    depth_real = -topo[np.ix_(rows, cols)]
+    return auv_scale_region(
+        lat[rows], lon[cols], topo[np.ix_(rows, cols)], rng, extent_east_m, resolution_m, max_depth_m,
+        detail_amplitude_m, min_width_m, operating_depth_m,
+    )
+
+
+def auv_scale_region(
+    lat: FloatArray,
+    lon: FloatArray,
+    elevation_m: FloatArray,
+    rng: np.random.Generator,
+    extent_east_m: float = 3000.0,
+    resolution_m: float = 4.0,
+    max_depth_m: float = 90.0,
+    detail_amplitude_m: float = 1.0,
+    min_width_m: float = 60.0,
+    operating_depth_m: float | None = None,
+) -> RealWorldParts:
+    """Steps 2-5 of the module docstring for any real region: ``lat`` (deg, increasing, evenly spaced),
+    ``lon`` (deg east, increasing, evenly spaced), ``elevation_m`` (len(lat), len(lon)) in metres,
+    positive up (the seabed below sea level is negative). :func:`juan_de_fuca` is this applied to its
+    cut of ``topobathy.npz``; :mod:`oceanchat.world.bathymetry_sources` registers other regions."""
+    check_range("extent_east_m", extent_east_m, 1000.0, 6000.0, "m")
+    check_range("resolution_m", resolution_m, 2.0, 10.0, "m")
+    check_range("max_depth_m", max_depth_m, 20.0, 100.0, "m")
+    check_range("detail_amplitude_m", detail_amplitude_m, 0.0, 5.0, "m")
+    check_range("min_width_m", min_width_m, 60.0, 300.0, "m")
+    lat = np.asarray(lat, dtype=float)
+    lon = np.asarray(lon, dtype=float)
+    depth_real = -np.asarray(elevation_m, dtype=float)
     lat0 = math.radians(float(lat.mean()))
     north_real = EARTH_RADIUS_M * np.radians(lat - lat.mean())
     east_real = EARTH_RADIUS_M * math.cos(lat0) * np.radians(lon - lon.mean())

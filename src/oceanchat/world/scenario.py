@@ -75,10 +75,11 @@ class ProceduralCanyonWorld(_Model):
 
 
 class RealBathymetryWorld(_Model):
-    """Real bathymetry at AUV scale (see :func:`oceanchat.world.dem.juan_de_fuca`)."""
+    """Real bathymetry at AUV scale: ``source`` names a region of :data:`oceanchat.world.bathymetry_sources.SOURCES`
+    (see :func:`oceanchat.world.dem.juan_de_fuca` and :func:`~oceanchat.world.bathymetry_sources.lakshadweep`)."""
 
     kind: Literal["real_bathymetry"]
-    source: Literal["juan_de_fuca"] = "juan_de_fuca"
+    source: Literal["juan_de_fuca", "lakshadweep"] = "juan_de_fuca"
     extent_east_m: float = Field(3000.0, ge=1000.0, le=6000.0)
     resolution_m: float = Field(4.0, ge=2.0, le=10.0)
     max_depth_m: float = Field(90.0, ge=20.0, le=100.0)

@@ -18,6 +18,7 @@ from oceanchat.core.errors import ConfigError, DEMError, OutOfMapError
 from oceanchat.core.frames import FloatArray
 from oceanchat.world._clearance import terrain_clearance
 from oceanchat.world.bathymetry import Bathymetry
+from oceanchat.world.bathymetry_sources import real_bathymetry
 from oceanchat.world.canyon import generate_canyon
 from oceanchat.world.currents import (
     CurrentComponent,
@@ -29,7 +30,7 @@ from oceanchat.world.currents import (
     StratifiedCurrent,
     UniformCurrent,
 )
-from oceanchat.world.dem import juan_de_fuca, load_dem
+from oceanchat.world.dem import load_dem
 from oceanchat.world.landmarks import Landmark, make_landmark
 from oceanchat.world.noise import fractal_noise
 from oceanchat.world.raycast import TERRAIN_INDEX, MeshPart, RayCaster
@@ -148,9 +149,9 @@ def build_world(spec: ScenarioSpec, seed: int) -> World:
         bathy, route, op = parts.bathymetry, parts.route_ned_m, parts.operating_depth_m
         entry, exit_ = parts.entry_ned_m, parts.exit_ned_m
     elif isinstance(w, RealBathymetryWorld):
-        real = juan_de_fuca(
-            terrain_rng, w.extent_east_m, w.resolution_m, w.max_depth_m, w.detail_amplitude_m, w.min_width_m,
-            operating_depth_m=w.operating_depth_m,
+        real = real_bathymetry(
+            w.source, terrain_rng, w.extent_east_m, w.resolution_m, w.max_depth_m, w.detail_amplitude_m,
+            w.min_width_m, operating_depth_m=w.operating_depth_m,
         )
         bathy, route, op = real.bathymetry, real.route_ned_m, real.operating_depth_m
         entry, exit_ = real.entry_ned_m, real.exit_ned_m
