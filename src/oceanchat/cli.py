@@ -168,6 +168,9 @@ def pilot(
     max_time: Annotated[float, typer.Option("--max-time", help="Simulated-time limit in seconds.")] = 3600.0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary JSON only.")] = False,
     no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the GIF.")] = False,
+    navigation: Annotated[str, typer.Option(
+        help="auto (aided when the scenario's sensors have real errors), dead-reckoning, or aided "
+             "(surface for GPS fixes when the estimate's error bound grows, and calibrate from them).")] = "auto",
 ) -> None:
     """Pilot the vehicle: command -> goal -> task plan -> motion plans -> autopilots, with replanning.
 
@@ -186,7 +189,7 @@ def pilot(
     from oceanchat.sim.recording import write_json
 
     # everything is checked before anything slow runs or any folder is made
-    cfg = _pilot_config(command, scenario, seed, pipeline, backend, max_time, no_animation)
+    cfg = _pilot_config(command, scenario, seed, pipeline, backend, max_time, no_animation, navigation)
     check_scenario(scenario)
     out = ensure_folder(out, "--out")
     run_name = f"pilot-{scenario_slug(scenario)}-s{seed}-{pipeline}"
@@ -259,7 +262,7 @@ def _task_table(tasks: list[dict[str, Any]], table_cls: Any) -> Any:
 
 
 def _pilot_config(command: str, scenario: str, seed: int, pipeline: str, backend: str, max_time: float,
-                  no_animation: bool) -> Any:
+                  no_animation: bool, navigation: str = "auto") -> Any:
     """The mission's configuration, checked; errors name the command-line option."""
     from oceanchat.harness import MissionConfig
 
@@ -268,10 +271,12 @@ def _pilot_config(command: str, scenario: str, seed: int, pipeline: str, backend
                                        "(a recorded answer file is for `oceanchat interpret --backend replay`)")
     if not command.strip():
         raise ConfigError("command", "is empty: say what the vehicle should do, e.g. \"navigate through the canyon\"")
-    options = {"seed": "--seed", "pipeline": "--pipeline", "backend": "--backend", "max_time_s": "--max-time"}
+    options = {"seed": "--seed", "pipeline": "--pipeline", "backend": "--backend", "max_time_s": "--max-time",
+               "navigation": "--navigation"}
     try:
         return MissionConfig(scenario=scenario, seed=seed, pipeline=pipeline, backend=backend, command=command,
-                             max_time_s=max_time, run_dir=None, record_frames=not no_animation)
+                             max_time_s=max_time, run_dir=None, record_frames=not no_animation,
+                             navigation=navigation)
     except ConfigError as exc:
         if exc.field in options:  # the same check, named as the user typed it
             raise ConfigError(options[exc.field], str(exc).removeprefix(f"{exc.field}: ")) from None

@@ -184,3 +184,24 @@ def test_the_fence_stays_occupied_where_the_lasers_see_through_it(sim: Simulator
     assert np.all(m.grid.log_odds[mask] == m.grid.model.clamp)
     inside = ~mask
     assert np.any(m.grid.log_odds[inside] < 0.0)  # the water inside the fence was mapped free
+
+
+def test_shift_moves_the_belief_with_a_navigation_fix_and_keeps_the_fence(sim: Simulator) -> None:
+    """After a fix moves the estimate, the map seen from the old estimate moves with it, by whole cells;
+    uncovered cells become unknown; the fence stays where the operator put it."""
+    m = _mapper(sim)
+    m.update(sim.observation, _true_pose(sim))
+    before = m.grid.log_odds.copy()
+    version = m.grid.version
+    assert m.shift(np.array([0.4, -0.9])) == (0, 0)  # under half a cell: nothing moves
+    assert np.array_equal(m.grid.log_odds, before)
+    di, dj = m.shift(np.array([6.2, -4.1]))  # 2 m cells: 3 north, 2 west
+    assert (di, dj) == (3, -2) and m.grid.version > version
+    assert np.array_equal(m.grid.log_odds[3:, :-2], before[:-3, 2:])
+    assert np.all(m.grid.log_odds[:3, :] == 0.0) and np.all(m.grid.log_odds[:, -2:] == 0.0)
+    pose = _true_pose(sim)
+    n, e = float(pose.position_ned_m[0]), float(pose.position_ned_m[1])
+    m.set_fence((n - 50.0, n + 50.0, e - 50.0, e + 50.0), inset_m=0.0)
+    fence = m.grid.log_odds >= m.grid.model.clamp
+    m.shift(np.array([-20.0, 20.0]))
+    assert np.all(m.grid.log_odds[fence] == m.grid.model.clamp)

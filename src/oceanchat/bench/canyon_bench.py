@@ -75,13 +75,15 @@ class RunSpec:
     backend: str = "offline"
     command: str = DEFAULT_COMMAND
     max_time_s: float = 3600.0
+    navigation: str = "auto"
+    """The vehicle's navigation mode (:data:`oceanchat.harness.mission.NAVIGATION_MODES`)."""
 
     def __post_init__(self) -> None:
         check_range("max_time_s", self.max_time_s, 1e-3, 1e7, "s")
 
     @property
     def key(self) -> RunKey:
-        return (self.scenario, int(self.seed), self.pipeline, self.backend)
+        return with_navigation((self.scenario, int(self.seed), self.pipeline, self.backend), self.navigation)
 
 
 MissionFn = Callable[[RunSpec], Mapping[str, Any]]
@@ -109,8 +111,9 @@ def executive_mission(spec: RunSpec, run_dir: str | Path | None = None) -> dict[
         max_time_s=float(spec.max_time_s),
         run_dir=run_dir,
         record_frames=False,
+        navigation=spec.navigation,
     )
-    return dict(run_mission(cfg).summary)
+    return {**run_mission(cfg).summary, "navigation_asked": spec.navigation}
 
 
 def executive_margin_m() -> float:
@@ -160,8 +163,15 @@ def worker_death_record(spec: RunSpec, exc: BaseException) -> dict[str, Any]:
     return rec
 
 
+def with_navigation(key: RunKey, navigation: str) -> RunKey:
+    """A run's key, with its navigation mode appended where it is not the default ``auto`` (so the keys
+    of results written before there were modes stay as they were)."""
+    return key if navigation == "auto" else (*key, navigation)
+
+
 def record_key(rec: Mapping[str, Any]) -> RunKey:
-    return (str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"]))
+    return with_navigation((str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"])),
+                           str(rec.get("navigation_asked", "auto")))
 
 
 class ResultsLog:
@@ -223,11 +233,12 @@ def sweep_specs(
     backend: str = "offline",
     command: str = DEFAULT_COMMAND,
     max_time_s: float = 3600.0,
+    navigation: str = "auto",
 ) -> list[RunSpec]:
     """Every (seed, pipeline) of the sweep, seed-major."""
     if not pipelines:
         raise ConfigError("--pipelines", "no pipelines given")
-    return [RunSpec(scenario, int(s), p, backend, command, max_time_s) for s in seeds for p in pipelines]
+    return [RunSpec(scenario, int(s), p, backend, command, max_time_s, navigation) for s in seeds for p in pipelines]
 
 
 @dataclass
@@ -365,13 +376,14 @@ def run_canyon_bench(
     figure: bool = True,
     progress: bool = True,
     oracle_fn: Callable[[OracleSpec], OracleResult] = compute_oracle,
+    navigation: str = "auto",
 ) -> dict[str, Any]:
     """The whole experiment: sweep, oracle, aggregation; writes ``report.json`` and ``fig6.png`` into
     ``out_dir`` and returns the report dict (``report["pipelines"]`` is the per-pipeline list)."""
     pipelines = list(dict.fromkeys(pipelines))
     if margin_m is None:
         margin_m = executive_margin_m()
-    specs = sweep_specs(scenario, seeds, pipelines, backend, command, max_time_s)
+    specs = sweep_specs(scenario, seeds, pipelines, backend, command, max_time_s, navigation)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -393,6 +405,7 @@ def run_canyon_bench(
             "backend": backend,
             "command": command,
             "max_time_s": max_time_s,
+            "navigation": navigation,
             "oracle_margin_m": margin_m if oracle else None,
             "executor": getattr(executor, "name", "local") if executor is not None else "local",
             "workers": getattr(executor, "workers", 1) if executor is not None else 1,
@@ -515,6 +528,9 @@ def canyon_command(
     as_json: Annotated[
         bool, typer.Option("--json", help="Print the per-pipeline entries as JSON only.")
     ] = False,
+    navigation: Annotated[
+        str, typer.Option(help="Navigation: auto (aided when the sensors declare errors), dead-reckoning or aided.")
+    ] = "auto",
 ) -> None:
     """The paper's canyon experiment: every pipeline on every seed; per pipeline the success rate (95 %
     Wilson CI), planning computation time, mission time, path length against the oracle path, replans
@@ -536,6 +552,10 @@ def canyon_command(
         raise ConfigError("--backend", f"got {backend!r}; the bench takes {' or '.join(BENCH_BACKENDS)}")
     if not command.strip():
         raise ConfigError("--command", "is empty: give the operator's command, e.g. " + repr(DEFAULT_COMMAND))
+    from oceanchat.harness.mission import NAVIGATION_MODES
+
+    if navigation not in NAVIGATION_MODES:
+        raise ConfigError("--navigation", f"got {navigation!r}; allowed {', '.join(NAVIGATION_MODES)}")
     check_bench_scenario(scenario)  # everything is checked here, before any worker starts or run is recorded
     ex = make_executor(executor, workers, address)
     err = Console(stderr=True)
@@ -552,6 +572,7 @@ def canyon_command(
             oracle=oracle,
             margin_m=margin_m,
             progress=True,
+            navigation=navigation,
         )
     except KeyboardInterrupt:
         done, report_path = write_interrupted_report(out, scenario, seed_list, pipes, backend, command, max_time_s)

@@ -53,6 +53,7 @@ from oceanchat.bench.canyon_bench import (
     executive_mission,
     parse_pipelines,
     run_sweep,
+    with_navigation,
 )
 from oceanchat.bench.executors import Executor, make_executor
 from oceanchat.bench.report import (
@@ -241,7 +242,9 @@ class MissionRunSpec(RunSpec):
 
 def mission_record_key(rec: Mapping[str, Any]) -> RunKey:
     """A ``results.jsonl`` record's key: (mission, scenario, seed, pipeline, backend)."""
-    return (str(rec["mission"]), str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"]))
+    return with_navigation(
+        (str(rec["mission"]), str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"])),
+        str(rec.get("navigation_asked", "auto")))
 
 
 def suite_mission(spec: MissionRunSpec) -> dict[str, Any]:

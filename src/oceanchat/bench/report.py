@@ -163,6 +163,10 @@ def aggregate_pipeline(
             },
             "outcomes": dict(sorted(outcomes.items())),
             "errors": sum(1 for r in records if r.get("status") == "error"),
+            # the navigation error at the end, as a share of the distance flown (%), and the GPS fixes
+            "navigation_error_pct": describe(r.get("navigation_error_pct") for r in records),
+            "navigation_error_m": describe(r.get("navigation_error_m") for r in records),
+            "navigation_fixes": describe(r.get("navigation_fixes") for r in records),
         }
     )
 
@@ -253,6 +257,7 @@ def render_table(entries: Sequence[Mapping[str, Any]], title: str) -> Any:
         "path / oracle mean / p95",
         "replans mean",
         "collisions (runs)",
+        "nav error % median / p95",
     )
     for c in cols:
         t.add_column(c, justify="left" if c == "pipeline" else "right")
@@ -266,6 +271,7 @@ def render_table(entries: Sequence[Mapping[str, Any]], title: str) -> Any:
             format_stats(e["path_length_ratio"], ("mean", "p95"), ".3f"),
             _fmt(e["replans"]["mean"], ".1f"),
             format_collisions(e),
+            format_stats(e.get("navigation_error_pct") or {}, ("median", "p95"), ".2f"),
         )
     return t
 

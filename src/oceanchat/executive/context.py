@@ -74,6 +74,7 @@ class MissionContext:
     operating_depth_m: float
     speed_m_s: float
     safety: SafetyEnvelope
+    aided_navigation: bool = False  # surface for GPS fixes when the estimate's bound grows (GoalPilot)
     time_s: float = 0.0
     observation: Any = None
     planning_time_s: float = 0.0

@@ -16,37 +16,78 @@ bounds the absolute position error. The mapper widens its wall hits by the *loca
 the vehicle, and the error between where a wall was seen and where the vehicle is when it passes it is
 the drift accumulated in between (a few hundred metres of flight), not since the start. Widening every
 hit by the absolute bound (8.5 m after 1.6 km) filled a 70 m canyon with phantom wall late in a mission.
+
+Aiding (:class:`DeadReckoning` with ``calibrate=True``): at each GPS fix the horizontal estimate is
+reset to the fix, and once the vehicle has flown at least ``min_baseline_m`` since the fix (or the
+launch position) it last calibrated from, the dead-reckoned displacement of that leg is compared with
+the true one the two fixes give: the angle between them is the compass's heading error (its bias plus
+the deviation at the headings flown) and their length ratio the DVL's scale-factor error. Both are
+removed from the dead reckoning that follows. The absolute bound's drift rate starts at the datasheet
+figure (:func:`datasheet_drift_fraction`) and, after a calibrated leg, follows twice the drift rate the
+next fix measured (never below the floor, never above the datasheet figure).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from oceanchat.core.errors import check_range
-from oceanchat.core.frames import FloatArray
+from oceanchat.core.frames import FloatArray, wrap_to_pi
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import NavPose
 
+FLOOR_DRIFT_FRACTION = 0.005
+"""The drift rate of the bound for an ideal suite (and the floor for any): 0.5 % of the distance."""
+
+
+def datasheet_drift_fraction(sensor_specs: Mapping[str, Any] | None) -> float:
+    """The unaided drift rate (fraction of the distance flown) the suite's datasheet implies: the heading
+    error (compass bias, its per-run spread and both deviation terms, root-sum-square) turns the track
+    by ``sin`` of it, and the DVL's scale factor and velocity bias (relative to 1.5 m/s) stretch it.
+    Never below :data:`FLOOR_DRIFT_FRACTION`; that floor for a suite without error models. These are the
+    vehicle's specifications (what its operator knows), not the errors drawn for a run."""
+    heading_deg, scale = 0.0, 0.0
+    for spec in (sensor_specs or {}).values():
+        kind = getattr(spec, "type", None)
+        if kind == "CompassSensor":
+            heading_deg = math.sqrt(spec.bias_deg ** 2 + spec.bias_sigma_deg ** 2 + spec.deviation_deg ** 2
+                                    + spec.quadrantal_deviation_deg ** 2)
+        elif kind == "DVLSensor":
+            scale = math.hypot(spec.scale_factor_error, spec.scale_factor_sigma) + spec.velocity_bias_sigma_m_s / 1.5
+    return max(FLOOR_DRIFT_FRACTION, math.hypot(math.sin(math.radians(heading_deg)), scale))
+
 
 class DeadReckoning:
-    """Dead-reckoning navigation (changing state). Start it from the position the operator gave."""
+    """Dead-reckoning navigation (changing state). Start it from the position the operator gave.
+
+    ``drift_fraction`` is the drift rate of the local bound the mapper uses; ``absolute_drift_fraction``
+    (default the same) that of the absolute bound :attr:`sigma_m`. ``calibrate``: learn the heading and
+    scale errors from GPS fixes (see the module docstring)."""
 
     def __init__(
         self,
         start_position_ned_m: FloatArray,
         start_yaw_rad: float,
         *,
-        drift_fraction: float = 0.005,
+        drift_fraction: float = FLOOR_DRIFT_FRACTION,
         sigma0_m: float = 0.5,
         current_sample_period_s: float = 2.0,
         local_window_m: float = 200.0,
+        absolute_drift_fraction: float | None = None,
+        calibrate: bool = False,
+        min_baseline_m: float = 200.0,
     ) -> None:
         self.position_ned_m = np.asarray(start_position_ned_m, dtype=float).copy()
         self.yaw_rad = float(start_yaw_rad)
         self.drift_fraction = check_range("drift_fraction", drift_fraction, 0.0, 1.0)
+        self.datasheet_fraction = check_range(
+            "absolute_drift_fraction", drift_fraction if absolute_drift_fraction is None else absolute_drift_fraction,
+            0.0, 1.0)
+        self.absolute_drift_fraction = self.datasheet_fraction
         self.sigma0_m = check_range("sigma0_m", sigma0_m, 0.0, 1e4, "m")
         self.distance_m = 0.0
         self._fix_at_m = 0.0  # odometer reading at the last GPS fix
@@ -57,10 +98,21 @@ class DeadReckoning:
         self._last_current_t = -math.inf
         self.current_sample_period_s = check_range("current_sample_period_s", current_sample_period_s, 0.0, 3600.0, "s")
         self.last_fresh_s: dict[str, float] = {}
+        # calibration from fixes: the corrections applied, and the raw (uncorrected) displacement since the
+        # fix (or launch position) the next calibration compares with
+        self.calibrate = bool(calibrate)
+        self.min_baseline_m = check_range("min_baseline_m", min_baseline_m, 1.0, 1e7, "m")
+        self.heading_correction_rad = 0.0
+        self.speed_scale = 1.0
+        self.calibrations = 0
+        self.fixes = 0
+        self._ref_ne_m = self.position_ned_m[:2].copy()
+        self._raw_since_ref_ne_m = np.zeros(2)
+        self._compass_yaw_rad = float(start_yaw_rad)
 
     @property
     def sigma_m(self) -> float:
-        return self.sigma0_m + self.drift_fraction * (self.distance_m - self._fix_at_m)
+        return self.sigma0_m + self.absolute_drift_fraction * (self.distance_m - self._fix_at_m)
 
     @property
     def local_sigma_m(self) -> float:
@@ -78,11 +130,30 @@ class DeadReckoning:
 
     def reset_to_fix(self, fix_ned_m: FloatArray) -> float:
         """Reset the horizontal estimate to a GPS fix; the drift accumulated so far is forgiven (the
-        uncertainty restarts). Returns how far (m) the estimate was from the fix."""
+        uncertainty restarts). With ``calibrate``, a leg of at least ``min_baseline_m`` since the last
+        calibration also re-estimates the heading and scale corrections. Returns how far (m) the
+        estimate was from the fix."""
         fix = np.asarray(fix_ned_m, dtype=float)
         err = float(np.hypot(*(self.position_ned_m[:2] - fix[:2])))
+        flown = self.distance_m - self._fix_at_m
+        if self.calibrate:
+            if self.calibrations and flown > 0.0:
+                # the drift rate this calibrated leg showed, doubled (one sample), inside [floor, datasheet]
+                self.absolute_drift_fraction = min(self.datasheet_fraction,
+                                                   max(FLOOR_DRIFT_FRACTION, 2.0 * err / flown))
+            raw = self._raw_since_ref_ne_m
+            if float(np.hypot(raw[0], raw[1])) >= self.min_baseline_m:
+                # NE as complex numbers (north real): a rotation by the heading error and a stretch by
+                # the scale error take the raw displacement to the true one
+                q = complex(fix[0] - self._ref_ne_m[0], fix[1] - self._ref_ne_m[1]) / complex(raw[0], raw[1])
+                self.heading_correction_rad = math.atan2(q.imag, q.real)
+                self.speed_scale = abs(q)
+                self.calibrations += 1
+                self._ref_ne_m = fix[:2].copy()
+                self._raw_since_ref_ne_m = np.zeros(2)
         self.position_ned_m[:2] = fix[:2]
         self._fix_at_m = self.distance_m
+        self.fixes += 1
         return err
 
     def pose(self) -> NavPose:
@@ -95,7 +166,9 @@ class DeadReckoning:
             if observation[name].fresh:
                 self.last_fresh_s[name] = float(observation[name].time_s)
         if "compass" in observation and observation["compass"].fresh:
-            self.yaw_rad = float(observation["compass"].values[0])
+            self._compass_yaw_rad = float(observation["compass"].values[0])
+            self.yaw_rad = (self._compass_yaw_rad if not self.heading_correction_rad
+                            else float(wrap_to_pi(self._compass_yaw_rad + self.heading_correction_rad)))
         if "depth" in observation and observation["depth"].fresh:
             self.position_ned_m[2] = float(observation["depth"].values[0])
         if "dvl" in observation and observation["dvl"].fresh:
@@ -113,8 +186,15 @@ class DeadReckoning:
                 v_ne = np.array([c * vw[0] - s * vw[1], s * vw[0] + c * vw[1]])
                 if current is not None:
                     v_ne = v_ne + current.velocity_ne_m_s(self.position_ned_m[None, :2])[0]
+            if self.speed_scale != 1.0:
+                v_ne = v_ne * self.speed_scale
             if self._last_dvl_t is not None:
                 dt = max(0.0, t - self._last_dvl_t)
+                if self.calibrate:
+                    # the same step as the sensors saw it: undo the corrections (rotation and stretch)
+                    back = complex(v_ne[0], v_ne[1]) / (self.speed_scale * complex(
+                        math.cos(self.heading_correction_rad), math.sin(self.heading_correction_rad)))
+                    self._raw_since_ref_ne_m += np.array([back.real, back.imag]) * dt
                 step = v_ne * dt
                 self.position_ned_m[:2] += step
                 self.distance_m += float(np.hypot(step[0], step[1]))

@@ -247,6 +247,8 @@ class ExecutiveConfig:
     escape_turn_deg: float = 90.0  # ltm: the escape turn a leg must leave room for (to port or starboard)
     escape_radius_factor: float = 1.2  # ltm: its radius, x the model's minimum (slower, lagging turns)
     escape_margin_m: float = 2.0  # ltm: its clearance to cells believed occupied (the safety clearance)
+    fix_sigma_m: float = 10.0  # aided navigation: surface for a GPS fix when the estimate's 1-sigma passes this
+    fix_min_to_go_m: float = 60.0  # aided navigation: but not within this of the point being flown to
 
     def __post_init__(self) -> None:
         for name, low, high, unit in (
@@ -271,6 +273,8 @@ class ExecutiveConfig:
             ("escape_turn_deg", 0.0, 360.0, "deg"),
             ("escape_radius_factor", 0.1, 100.0, ""),
             ("escape_margin_m", 0.0, 100.0, "m"),
+            ("fix_sigma_m", 0.1, 100_000.0, "m"),
+            ("fix_min_to_go_m", 0.0, 100_000.0, "m"),
         ):
             check_range(f"executive.{name}", getattr(self, name), low, high, unit)
         if self.recover_max_s < self.recover_min_s:

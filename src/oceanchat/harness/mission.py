@@ -27,7 +27,7 @@ from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
 from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord
 from oceanchat.executive.log import EventLog
-from oceanchat.executive.navigation import DeadReckoning
+from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, datasheet_drift_fraction
 from oceanchat.executive.pilots import REGISTRY, build_pilot
 from oceanchat.executive.pilots.goal_pilot import GoalPilot, target_of
 from oceanchat.executive.pilots.open_loop import compose_open_loop
@@ -38,10 +38,14 @@ from oceanchat.executive.pipelines import (
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper
 from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
+from oceanchat.sensors.config import parse_suite_config
 from oceanchat.sensors.swath import SurveySwath
 
 BACKENDS: tuple[str, ...] = ("offline", "openai", "replay")
 OUTCOMES: tuple[str, ...] = ("success", "task_failed", "collision", "timeout", "aborted", "infeasible")
+
+
+NAVIGATION_MODES = ("auto", "dead-reckoning", "aided")
 
 
 @dataclass(frozen=True)
@@ -66,8 +70,15 @@ class MissionConfig:
     sensors: dict[str, Any] | None = None
     executive: ExecutiveConfig | None = None
     replay_path: str | Path | None = None
+    navigation: str = "auto"
+    """``dead-reckoning``: DVL and compass only (GPS only at a surface task the operator asked for);
+    ``aided``: also surface for GPS fixes when the estimate's bound grows, and calibrate the heading and
+    scale errors from them; ``auto``: aided when the sensor suite declares navigation errors (a real
+    compass or DVL error model, see canyon-nav-v0) and has a GPS, else dead reckoning."""
 
     def __post_init__(self) -> None:
+        if self.navigation not in NAVIGATION_MODES:
+            raise ConfigError("navigation", f"got {self.navigation!r}; allowed {', '.join(NAVIGATION_MODES)}")
         if self.pipeline not in PIPELINES:
             raise ConfigError("pipeline", f"got {self.pipeline!r}; allowed {', '.join(PIPELINES)}")
         if self.backend not in BACKENDS:
@@ -361,7 +372,14 @@ class Mission:
         mapper = BeliefMapper(spec, depth_m,
                               sensor_config=cfg.sensors if cfg.sensors is not None else sim.spec.sensors,
                               self_free_radius_m=8.0)
-        nav = DeadReckoning(start_ned, float(scene.heading_rad))
+        specs = parse_suite_config(cfg.sensors if cfg.sensors is not None else sim.spec.sensors)
+        datasheet = datasheet_drift_fraction(specs)
+        has_gps = any(getattr(x, "type", "") == "GPSSensor" for x in specs.values())
+        aided = cfg.navigation == "aided" or (cfg.navigation == "auto" and has_gps
+                                               and datasheet > FLOOR_DRIFT_FRACTION)
+        self.navigation_mode = "aided" if aided else "dead-reckoning"
+        nav = DeadReckoning(start_ned, float(scene.heading_rad), absolute_drift_fraction=datasheet,
+                            calibrate=aided)
         current = CurrentEstimate()
         ext = spec.extent_ne_m
         if scene.operating_area_ne_m is not None:
@@ -377,7 +395,9 @@ class Mission:
         speed = float(goal.constraints.speed_m_s or sim.params.cruise_speed_m_s)
         speed = min(speed, float(sim.params.max_speed_m_s))
         ctx = MissionContext(nav=nav, mapper=mapper, current=current, log=self.log, goal_ne_m=target,
-                             operating_depth_m=depth_m, speed_m_s=speed, safety=safety)
+                             operating_depth_m=depth_m, speed_m_s=speed, safety=safety, aided_navigation=aided)
+        self.log.decision(0.0, "navigation", mode=self.navigation_mode, asked=cfg.navigation,
+                          datasheet_drift_fraction=round(datasheet, 5), gps=has_gps)
         ctx.planning_time_s = self.planning_s
         obs = sim.observation
         ctx.observation = obs
@@ -688,6 +708,7 @@ class Mission:
                     reason = f"task {failed + 1} ({t['action']}) {t['status']}: {t['reason']}"
             else:
                 outcome, reason = (o or "aborted"), ctx.reason
+        nav_err = float(np.hypot(*(nt[-1, :2] - tt[-1, :2])))
         summary = self.base_summary | {
             "outcome": outcome,
             "success": outcome == "success",
@@ -705,7 +726,12 @@ class Mission:
             "goal_kind": "goal",
             "final_distance_to_goal_m": goal_dist,
             "final_distance_to_exit_m": final_dist,
-            "navigation_error_m": float(np.hypot(*(nt[-1, :2] - tt[-1, :2]))),
+            "navigation_error_m": nav_err,
+            "navigation_error_pct": 100.0 * nav_err / length if length > 0 else 0.0,
+            "navigation": getattr(self, "navigation_mode", None),
+            "navigation_fixes": int(ctx.nav.fixes),
+            "heading_correction_deg": math.degrees(ctx.nav.heading_correction_rad),
+            "speed_scale": float(ctx.nav.speed_scale),
             "min_clearance_m": float(self.min_clear),
             "known_fraction": float(ctx.mapper.grid.known_fraction()),
             "tasks": tasks,

@@ -387,6 +387,28 @@ class BeliefMapper:
             self.grid.log_odds[self._fence] = self.grid.model.clamp
         return count
 
+    def shift(self, offset_ne_m: FloatArray) -> tuple[int, int]:
+        """Move everything believed by ``offset_ne_m`` (whole cells; the cells uncovered become unknown):
+        after a navigation fix moves the estimate, the map seen from the old estimate moves with it (its
+        recent part carries the same error the fix removed). The fence stays where it is. Returns the
+        shift in cells (rows north, columns east)."""
+        res = self.grid.spec.resolution_m
+        di, dj = (round(float(x) / res) for x in np.asarray(offset_ne_m, dtype=float)[:2])
+        if di == 0 and dj == 0:
+            return 0, 0
+        lo = self.grid.log_odds
+        moved = np.zeros_like(lo)
+        nx, ny = lo.shape
+        if abs(di) < nx and abs(dj) < ny:
+            src_i, dst_i = slice(max(-di, 0), nx - max(di, 0)), slice(max(di, 0), nx - max(-di, 0))
+            src_j, dst_j = slice(max(-dj, 0), ny - max(dj, 0)), slice(max(dj, 0), ny - max(-dj, 0))
+            moved[dst_i, dst_j] = lo[src_i, src_j]
+        lo[...] = moved
+        if self._fence is not None:
+            lo[self._fence] = self.grid.model.clamp
+        self.grid.version += 1
+        return di, dj
+
     def _update_range(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
         assert self._beam_dirs_body is not None and self._beam_use is not None
         vals = np.asarray(reading.values, dtype=float)

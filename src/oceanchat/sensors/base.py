@@ -152,6 +152,15 @@ class SensorState:
         return stale
 
 
+def error_rng(st: SensorState) -> np.random.Generator:
+    """The generator of a sensor's error model (its per-run constants and dropouts): a child of the
+    sensor's own generator, so the noise stream is the same with the error model on or off."""
+    g = st.extra.get("error_rng")
+    if g is None:
+        g = st.extra["error_rng"] = st.rng.spawn(1)[0]
+    return g
+
+
 def sensor_rng(entropy: int, name: str) -> np.random.Generator:
     """A generator for sensor ``name``, independent of which other sensors exist."""
     ss = np.random.SeedSequence(entropy=entropy, spawn_key=(zlib.crc32(name.encode("utf-8")),))

@@ -156,6 +156,19 @@ class DVLSpec(_Spec):
     range_sigma_m: float = Field(0.05, ge=0.0, le=100.0, validation_alias=_alias("range_sigma_m", "RangeSigma"))
     min_valid_beams: int = Field(3, ge=1, le=4)
     """Bottom lock needs at least this many beams hitting the bottom (3 for a 3-D velocity)."""
+    # --- the error model of a real DVL (all off by default: the v0 scenarios keep their numbers)
+    scale_factor_error: float = Field(0.0, ge=-0.2, le=0.2)
+    """Fixed scale-factor error of the bottom-track velocity: the log reads ``(1 + error) * v``."""
+    scale_factor_sigma: float = Field(0.0, ge=0.0, le=0.2)
+    """1-sigma of a scale-factor error drawn once per run and added to ``scale_factor_error``
+    (a few tenths of a percent, 0.002-0.005, for a calibrated 600 kHz log)."""
+    velocity_bias_sigma_m_s: float = Field(0.0, ge=0.0, le=1.0)
+    """1-sigma of a constant bottom-track velocity bias per body axis, drawn once per run (m/s)."""
+    bottom_lock_max_altitude_m: float | None = Field(None, gt=0.0, le=10000.0)
+    """Bottom lock is lost above this altitude (the log's rated bottom-track range), as well as where
+    the beams' slant range ``max_range_m`` does not reach the bottom. None: only the slant range."""
+    dropout_probability: float = Field(0.0, ge=0.0, le=1.0)
+    """Chance that a sample loses bottom lock anyway (aeration, fish, a soft bottom); water track stays."""
 
 
 class IMUSpec(_Spec):
@@ -183,11 +196,23 @@ class DepthSensorSpec(_Spec):
 
 
 class CompassSpec(_Spec):
-    """Magnetic compass (true heading assumed): yaw with noise, output in radians in [-pi, pi)."""
+    """Magnetic compass: yaw plus a bias and a heading-dependent deviation (both off by default) plus
+    white noise, output in radians in [-pi, pi)."""
 
     type: Literal["CompassSensor"] = "CompassSensor"
     hz: float = Field(10.0, gt=0.0, le=10000.0, validation_alias=_alias("hz", "Hz"))
     sigma_deg: float = Field(1.0, ge=0.0, le=180.0, validation_alias=_alias("sigma_deg", "Sigma"))
+    # --- the error model of a real magnetic compass (all off by default: the v0 scenarios keep their numbers)
+    bias_deg: float = Field(0.0, ge=-180.0, le=180.0)
+    """Fixed heading bias (the compass reads ``true + bias``), degrees."""
+    bias_sigma_deg: float = Field(0.0, ge=0.0, le=90.0)
+    """1-sigma of a heading bias drawn once per run and added to ``bias_deg`` (uncorrected declination
+    and mounting misalignment: 0.5-2 degrees on EcoMapper-class vehicles)."""
+    deviation_deg: float = Field(0.0, ge=0.0, le=90.0)
+    """Amplitude of the one-cycle (hard-iron) deviation ``A sin(heading + phase)``, degrees; the phase is
+    drawn once per run."""
+    quadrantal_deviation_deg: float = Field(0.0, ge=0.0, le=90.0)
+    """Amplitude of the two-cycle (soft-iron) deviation ``B sin(2 heading + phase2)``, degrees."""
 
 
 class GPSSpec(_Spec):

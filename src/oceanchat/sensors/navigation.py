@@ -9,7 +9,16 @@ from typing import Any, ClassVar
 import numpy as np
 from gymnasium import spaces
 
-from oceanchat.sensors.base import Reading, Sensor, SensorContext, SensorState, base_space, box, frozen
+from oceanchat.sensors.base import (
+    Reading,
+    Sensor,
+    SensorContext,
+    SensorState,
+    base_space,
+    box,
+    error_rng,
+    frozen,
+)
 from oceanchat.sensors.config import CompassSpec, DepthSensorSpec, GPSSpec, IMUSpec, LocationSpec
 
 
@@ -188,16 +197,49 @@ class DepthSensor(Sensor):
 
 
 class Compass(Sensor):
-    """Heading (yaw) with Gaussian noise, radians in [-pi, pi). True north; no deviation model."""
+    """Heading (yaw) in radians in [-pi, pi): ``true + bias + deviation(true) + noise``.
+
+    The bias is ``bias_deg`` plus a draw of ``bias_sigma_deg`` once per run; the deviation is
+    ``A sin(yaw + phase1) + B sin(2 yaw + phase2)`` (one- and two-cycle, hard- and soft-iron) with
+    phases drawn once per run. ``st.extra["bias_rad"]``, ``["phase1_rad"]`` and ``["phase2_rad"]`` hold
+    the run's constants (ground truth, for tests and the harness: never for planners). With every error
+    term at zero nothing is drawn and the readings are those of a compass without the model."""
 
     kind = "CompassSensor"
 
     def __init__(self, name: str, spec: CompassSpec, period_steps: int, physics_hz: float) -> None:
         super().__init__(name, spec, period_steps, physics_hz)
         self.sigma_rad = float(np.radians(spec.sigma_deg))
+        self.has_error_model = bool(spec.bias_deg or spec.bias_sigma_deg or spec.deviation_deg
+                                    or spec.quadrantal_deviation_deg)
+        self.deviation_rad = math.radians(spec.deviation_deg)
+        self.quadrantal_rad = math.radians(spec.quadrantal_deviation_deg)
+
+    def init_state(self, rng: np.random.Generator) -> SensorState:
+        st = super().init_state(rng)
+        if self.has_error_model:
+            g = error_rng(st)
+            s = self.spec
+            assert isinstance(s, CompassSpec)
+            st.extra["bias_rad"] = math.radians(s.bias_deg + s.bias_sigma_deg * float(g.standard_normal()))
+            st.extra["phase1_rad"], st.extra["phase2_rad"] = (float(x) for x in g.uniform(-math.pi, math.pi, 2))
+        return st
+
+    def error_rad(self, st: SensorState, yaw_rad: float) -> float:
+        """The systematic error (bias plus deviation) at true heading ``yaw_rad`` in this run."""
+        if not self.has_error_model:
+            return 0.0
+        e = st.extra
+        return float(e["bias_rad"] + self.deviation_rad * math.sin(yaw_rad + e["phase1_rad"])
+                     + self.quadrantal_rad * math.sin(2.0 * yaw_rad + e["phase2_rad"]))
 
     def measure(self, ctx: SensorContext, st: SensorState) -> ScalarReading:
-        yaw = _wrap_to_pi(ctx.state.yaw_rad + st.rng.standard_normal() * self.sigma_rad)
+        yaw = ctx.state.yaw_rad
+        noise = st.rng.standard_normal() * self.sigma_rad
+        if self.has_error_model:
+            yaw = _wrap_to_pi(yaw + self.error_rad(st, yaw) + noise)
+        else:
+            yaw = _wrap_to_pi(yaw + noise)
         return ScalarReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(np.array([yaw])))
 
     def empty(self) -> ScalarReading:

@@ -17,6 +17,7 @@ from oceanchat.sensors.base import (
     SensorState,
     base_space,
     box,
+    error_rng,
     frozen,
     unit_direction,
 )
@@ -157,7 +158,14 @@ class DVLReading(Reading):
 
 
 class DVL(Sensor):
-    """Four Janus beams at ``beam_angle_deg`` from the sensor's down axis, azimuths 45/135/225/315 deg."""
+    """Four Janus beams at ``beam_angle_deg`` from the sensor's down axis, azimuths 45/135/225/315 deg.
+
+    The error model (off by default): bottom track reads ``(1 + k) v + b + noise`` with the scale-factor
+    error ``k`` and the body-axis bias ``b`` drawn once per run (``st.extra["scale_factor_error"]``,
+    ``["velocity_bias_m_s"]``: ground truth, never for planners); bottom lock (velocity, altitude and
+    beam ranges) is lost above ``bottom_lock_max_altitude_m`` and, at random, in a share
+    ``dropout_probability`` of the samples. Water track is kept in both cases. With the model off nothing
+    is drawn and the readings are those of a DVL without it."""
 
     kind = "DVLSensor"
 
@@ -174,6 +182,18 @@ class DVL(Sensor):
         self._min_valid_beams = int(spec.min_valid_beams)
         self._down_min = np.full(4, 1e-6)  # a beam looks down if its NED z component is above this
         self._no_hit4 = np.full(4, NO_HIT)
+        self.has_error_model = bool(spec.scale_factor_error or spec.scale_factor_sigma
+                                    or spec.velocity_bias_sigma_m_s or spec.dropout_probability
+                                    or spec.bottom_lock_max_altitude_m is not None)
+
+    def init_state(self, rng: np.random.Generator) -> SensorState:
+        st = super().init_state(rng)
+        if self.has_error_model:
+            g = error_rng(st)
+            s = self.s
+            st.extra["scale_factor_error"] = float(s.scale_factor_error + s.scale_factor_sigma * g.standard_normal())
+            st.extra["velocity_bias_m_s"] = frozen(s.velocity_bias_sigma_m_s * g.standard_normal(3))
+        return st
 
     uses_rays = True
 
@@ -200,6 +220,15 @@ class DVL(Sensor):
         else:
             altitude = NO_HIT
         bottom_ok = n_valid >= self._min_valid_beams
+        if self.has_error_model:
+            s = self.s
+            lost = (s.bottom_lock_max_altitude_m is not None and altitude > s.bottom_lock_max_altitude_m) or (
+                s.dropout_probability > 0.0 and float(error_rng(st).random()) < s.dropout_probability)
+            if lost:
+                bottom_ok = False
+                altitude = NO_HIT
+                beam_valid = np.zeros(4, dtype=bool)
+                slant = self._no_hit4
         # Velocity of the sensor point (lever arm), body frame.
         # omega x lever arm, term by term as np.cross computes it (the same products and differences)
         o0, o1, o2 = np.asarray(state.angular_velocity_body_rad_s, dtype=float).tolist()
@@ -207,10 +236,14 @@ class DVL(Sensor):
         lever_v = np.array([o1 * p2 - o2 * p1, o2 * p0 - o0 * p2, o0 * p1 - o1 * p0])
         v_body = np.asarray(state.velocity_body_m_s, dtype=float) + lever_v
         current_body = r.T @ np.asarray(ctx.water_velocity_ned_m_s, dtype=float)
+        if bottom_ok and self.has_error_model:
+            bottom = (1.0 + st.extra["scale_factor_error"]) * v_body + st.extra["velocity_bias_m_s"] + noise[4:7]
+        else:
+            bottom = v_body + noise[4:7]
         return DVLReading.make(
             fresh=True,
             time_s=float(ctx.time_s),
-            values=frozen(v_body + noise[4:7]) if bottom_ok else _ZEROS3,
+            values=frozen(bottom) if bottom_ok else _ZEROS3,
             bottom_valid=_ONE_I8 if bottom_ok else _ZERO_I8,
             altitude_m=frozen(np.array([altitude])),
             beam_ranges_m=frozen(slant),

@@ -128,6 +128,18 @@ class SensorSuite:
     def names(self) -> list[str]:
         return list(self.sensors)
 
+    def heading_error_rad(self, true_yaw_rad: float) -> float:
+        """The systematic error (bias plus deviation) of the suite's compass at ``true_yaw_rad`` this run,
+        0 without a compass error model. The simulator's autopilot steers on the compass through it, as a
+        real vehicle's does (ground truth: for the simulator, never for planners)."""
+        if self._states is None:
+            return 0.0
+        for name, sensor in self.sensors.items():
+            error_rad = getattr(sensor, "error_rad", None)
+            if error_rad is not None and getattr(sensor, "has_error_model", False):
+                return float(error_rad(self._states[name], true_yaw_rad))
+        return 0.0
+
     def reset(self, rng: np.random.Generator) -> None:
         """Fresh state for every sensor; each gets its own generator derived from ``rng`` and its name,
         so adding or removing a sensor does not change the others' noise."""

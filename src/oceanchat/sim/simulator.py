@@ -15,6 +15,7 @@ is available from :meth:`Simulator.ground_truth` for evaluation only: planners m
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from oceanchat.core.errors import ConfigError, PhysicsDivergedError, check_range
-from oceanchat.core.frames import FloatArray, rotation_body_to_ned
+from oceanchat.core.frames import FloatArray, rotation_body_to_ned, wrap_to_pi
 from oceanchat.sensors import Observation, SensorContext, SensorSuite
 from oceanchat.sim.events import TERMINAL_EVENTS, SimEvent, SimEventKind
 from oceanchat.vehicle import (
@@ -116,6 +117,8 @@ class Simulator:
         self.dynamics = VehicleDynamics(self.params)
         sensor_cfg = sensors if sensors is not None else self.spec.sensors
         self.sensors = SensorSuite.from_config(sensor_cfg, self.physics_hz)
+        self._compass_errors = any(getattr(x, "has_error_model", False) and hasattr(x, "error_rad")
+                                   for x in self.sensors.sensors.values())
         self._hull_body = _hull_points_body(self.params)
         self._seed = int(seed)
         self.world: World = build_world(self.spec, self._seed)
@@ -208,6 +211,11 @@ class Simulator:
     # ------------------------------------------------------------------ stepping
     def _to_actuators(self, command: Command) -> ActuatorCommand:
         if isinstance(command, AutopilotSetpoint):
+            # the autopilot holds the heading the compass reads: with a compass bias or deviation the
+            # vehicle truly flies the setpoint minus that error
+            err = self.sensors.heading_error_rad(float(self.vehicle.yaw_rad)) if self._compass_errors else 0.0
+            if err:
+                command = dataclasses.replace(command, heading_rad=float(wrap_to_pi(command.heading_rad - err)))
             return self.autopilot.update(self.vehicle, command, 1.0 / self.control_hz)
         if isinstance(command, ActuatorCommand):
             return command.validated(self.params)

@@ -121,6 +121,7 @@ class _Navigate(_Skill):
         self.target: FloatArray | None = None
         self.route: Route | None = None
         self.route_at_s = -math.inf
+        self.replan_why: str | None = None  # a reason to re-plan at once (the estimate jumped at a fix)
 
     def _aim(self, ctx: MissionContext) -> bool:
         """Set the navigator's goal: the target, or a carrot on the belief route to it (True)."""
@@ -167,6 +168,9 @@ class _Navigate(_Skill):
                 self.engine.start(ctx)
         else:
             following = self._aim(ctx)
+            if self.replan_why is not None and isinstance(self.engine, LTMPilot) and self.engine.tracker is not None:
+                self.engine._replan(ctx, self.replan_why)
+            self.replan_why = None
         assert self.target is not None
         sp = self.engine.step(ctx)
         ctx.goal_ne_m = self.target
@@ -580,8 +584,14 @@ class _Surface(_Loiter):
             self.surfaced_s = ctx.time_s if self.surfaced_s is None else self.surfaced_s
             fix = ctx.nav.gps_fix(ctx.observation) if ctx.observation is not None else None
             if fix is not None:
+                offset = fix[:2] - ctx.nav.position_ned_m[:2]
                 err = ctx.nav.reset_to_fix(fix)
-                ctx.log.event(ctx.time_s, "gps_fix", position_ned_m=fix, correction_m=round(err, 2))
+                cells = ctx.mapper.shift(offset)  # the map seen from the old estimate moves with it
+                ctx.log.event(ctx.time_s, "gps_fix", position_ned_m=fix, correction_m=round(err, 2),
+                              map_shift_cells=list(cells),
+                              heading_correction_deg=round(math.degrees(ctx.nav.heading_correction_rad), 3),
+                              speed_scale=round(ctx.nav.speed_scale, 5),
+                              drift_fraction=round(ctx.nav.absolute_drift_fraction, 5))
                 self.end("done", None, depth_m=round(z, 2), fix_ne_m=[round(float(x), 2) for x in fix[:2]],
                          correction_m=round(err, 2))
                 return None
@@ -684,6 +694,8 @@ class GoalPilot:
         self._ltm: LTMPilot | None = None
         self.cruise_depth_m = math.nan
         self._rising = False
+        self._fix: _Sequence | None = None  # a surfacing for a navigation fix, interrupting a navigation
+        self._fix_failed = False
 
     # ---------------------------------------------------------------- shared pieces
     def navigator(self) -> LTMPilot | LMPilot:
@@ -785,6 +797,9 @@ class GoalPilot:
                 ctx.begin_task(step.index)
                 if not isinstance(self.skill, _Navigate | _Track | _Sequence):
                     ctx.task = f"{step.task.action}"
+            fix_sp = self._navigation_fix(ctx)
+            if fix_sp is not None:
+                return self._keep_altitude(ctx, fix_sp)
             sp = self.skill.step(ctx)
             if sp is not None and self.skill.status == "active":
                 return self._keep_altitude(ctx, sp)
@@ -798,6 +813,42 @@ class GoalPilot:
             if ctx.done:
                 ctx.skip_open_tasks(ctx.reason or "the mission ended")
                 return None
+
+    def _interrupted_navigation(self) -> _Navigate | None:
+        """The navigation now flying (the skill, or the part of a sequence that is running), if any."""
+        sk = self.skill
+        if isinstance(sk, _Sequence) and sk.i < len(sk.parts):
+            sk = sk.parts[sk.i]
+        return sk if isinstance(sk, _Navigate) and sk.engine is not None and sk.target is not None else None
+
+    def _navigation_fix(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        """Aided navigation: when the estimate's 1-sigma bound passes ``fix_sigma_m`` during a navigation
+        still more than ``fix_min_to_go_m`` from its point, interrupt it: surface, take a GPS fix (the
+        estimate resets and calibrates, the map moves with it), dive back to the cruise depth, and resume
+        with a fresh plan. The setpoint while that runs, else None."""
+        nav = self._interrupted_navigation()
+        if self._fix is None:
+            if (not ctx.aided_navigation or self._fix_failed or nav is None or nav.target is None
+                    or ctx.nav.sigma_m <= self.cfg.fix_sigma_m
+                    or float(np.hypot(*(nav.target - ctx.position_ne_m))) <= self.cfg.fix_min_to_go_m):
+                return None
+            ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
+                             bound_m=self.cfg.fix_sigma_m, depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
+            self._fix = _Sequence([_Surface(self), _Depth(self, self.cruise_depth_m)])
+        label = ctx.task
+        ctx.task = "navigation fix"
+        sp = self._fix.step(ctx)
+        if sp is not None and self._fix.status == "active":
+            return sp
+        ctx.task = label
+        if self._fix.status != "done":
+            self._fix_failed = True  # no second try: fly on by dead reckoning
+            ctx.log.event(ctx.time_s, "navigation_fix_failed", reason=self._fix.reason)
+        self._fix = None
+        if nav is not None:
+            nav.route_at_s = -math.inf
+            nav.replan_why = "navigation_fix"
+        return None
 
     def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
         """Terrain following's floor: where the DVL sees the seabed closer than ``ALTITUDE_FLOOR_M`` above

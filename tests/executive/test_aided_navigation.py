@@ -1,0 +1,121 @@
+"""Navigation with EcoMapper-class sensor errors: dead reckoning drifts as the error models say, GPS
+fixes calibrate it, and aided navigation (surfacing for fixes) lands closer than dead reckoning alone."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from oceanchat.core.errors import ConfigError
+from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, datasheet_drift_fraction
+from oceanchat.perception.current import CurrentEstimate
+from oceanchat.sensors.config import parse_suite_config
+from oceanchat.sim.simulator import Simulator
+from oceanchat.vehicle import AutopilotSetpoint
+from oceanchat.world.scenario import get_scenario, parse_scenario
+
+OPEN_WATER = {
+    "id": "straight-leg-v0", "mission": "a straight leg",
+    "world": {"kind": "open_water", "seabed_depth_m": 40.0, "extent_north_m": 1600.0, "extent_east_m": 1600.0,
+              "resolution_m": 8.0, "operating_depth_m": 10.0},
+    "vehicle": {"start": [-700.0, 0.0, 10.0], "heading": 0.0},
+}
+
+
+def _leg(compass: dict, dvl: dict, seconds: float = 700.0, seed: int = 0, heading_rad: float = 0.0):
+    """Fly a straight leg on a constant compass heading; returns (dead reckoning, true start, true end)."""
+    sensors = {"compass": {"type": "CompassSensor", **compass}, "dvl": {"type": "DVLSensor", **dvl},
+               "depth": {"type": "DepthSensor"}}
+    sim = Simulator(parse_scenario(dict(OPEN_WATER), "straight-leg"), seed, sensors=sensors)
+    start = sim.vehicle.eta[:3].copy()
+    nav = DeadReckoning(start, heading_rad, calibrate=True, min_baseline_m=100.0)
+    current = CurrentEstimate()
+    nav.update(sim.observation, current)
+    while sim.time_s < seconds:
+        r = sim.step(AutopilotSetpoint(heading_rad=heading_rad, depth_m=10.0, speed_m_s=1.5))
+        nav.update(r.observation, current)
+    return nav, start, sim.vehicle.eta[:3].copy(), sim
+
+
+def test_dead_reckoning_drift_over_a_straight_km_falls_in_the_band():
+    # a fixed 1.5 deg compass bias turns the track by 1.5 deg: sin(1.5 deg) = 2.6 % of the distance
+    nav, start, end, _ = _leg({"bias_deg": 1.5}, {"scale_factor_error": 0.003})
+    flown = float(np.hypot(*(end - start)[:2]))
+    assert flown > 950.0
+    err = float(np.hypot(*(nav.position_ned_m - end)[:2]))
+    expected = flown * math.hypot(math.sin(math.radians(1.5)), 0.003)
+    assert err == pytest.approx(expected, rel=0.15)
+    assert 0.005 < err / flown < 0.03  # the 0.5-3 % of unaided EcoMapper-class vehicles
+    # the vehicle truly flew the compass heading minus the bias (its autopilot steers on the compass)
+    course = math.degrees(math.atan2(end[1] - start[1], end[0] - start[0]))
+    assert course == pytest.approx(-1.5, abs=0.2)
+
+
+def test_ideal_sensors_drift_far_less():
+    nav, start, end, _ = _leg({}, {})
+    flown = float(np.hypot(*(end - start)[:2]))
+    assert float(np.hypot(*(nav.position_ned_m - end)[:2])) / flown < 0.002
+
+
+def test_scale_factor_and_heading_error_are_recovered_from_a_leg_between_fixes():
+    nav, start, end, sim = _leg({"bias_deg": 2.0, "sigma_deg": 0.5}, {"scale_factor_error": 0.01}, seconds=500.0)
+    raw_ratio = nav.distance_m / float(np.hypot(*(end - start)[:2]))
+    assert raw_ratio == pytest.approx(1.01, abs=0.002)  # the DVL reads 1 % long
+    nav.reset_to_fix(end)  # a fix at the end of the leg (the launch position was the first)
+    assert nav.calibrations == 1
+    assert math.degrees(nav.heading_correction_rad) == pytest.approx(-2.0, abs=0.1)
+    assert nav.speed_scale == pytest.approx(1 / 1.01, abs=0.001)
+
+
+def test_datasheet_drift_fraction():
+    ideal = parse_suite_config(None)
+    assert datasheet_drift_fraction(ideal) == FLOOR_DRIFT_FRACTION
+    nav_suite = parse_suite_config(get_scenario("canyon-nav-v0").sensors)
+    f = datasheet_drift_fraction(nav_suite)
+    assert 0.01 < f < 0.05
+
+
+def _short_canyon_with_nav_errors():
+    """canyon-short-v0 with canyon-nav-v0's sensors, the compass bias fixed at 2 deg (3.5 % of drift)."""
+    spec = get_scenario("canyon-short-v0")
+    sensors = {k: dict(v) for k, v in (get_scenario("canyon-nav-v0").sensors or {}).items()}
+    sensors["compass"] = {**sensors["compass"], "bias_deg": 2.0, "bias_sigma_deg": 0.0}
+    return spec.model_copy(update={"id": "canyon-short-nav-v0", "sensors": sensors})
+
+
+@pytest.mark.slow
+def test_aided_navigation_beats_dead_reckoning_on_a_seeded_run():
+    from oceanchat.harness.mission import MissionConfig, run_mission
+
+    scen = _short_canyon_with_nav_errors()
+    dr = run_mission(MissionConfig(scenario=scen, seed=2, navigation="dead-reckoning")).summary
+    aided = run_mission(MissionConfig(scenario=scen, seed=2, navigation="auto")).summary
+    assert dr["navigation"] == "dead-reckoning" and dr["navigation_fixes"] == 0
+    assert aided["navigation"] == "aided" and aided["navigation_fixes"] >= 1
+    assert aided["navigation_error_m"] < 0.5 * dr["navigation_error_m"]
+    assert aided["collisions"] == 0
+
+
+def test_v0_scenarios_stay_on_dead_reckoning():
+    from oceanchat.harness.mission import Mission, MissionConfig
+
+    m = Mission(MissionConfig(scenario="canyon-short-v0", seed=0))
+    m.interpret()
+    m.begin()
+    assert m.navigation_mode == "dead-reckoning" and not m.ctx.aided_navigation
+
+
+def test_bad_navigation_mode_is_refused():
+    from oceanchat.harness.mission import MissionConfig
+
+    with pytest.raises(ConfigError) as exc:
+        MissionConfig(navigation="magic")
+    assert exc.value.field == "navigation"
+    r = subprocess.run([sys.executable, "-m", "oceanchat", "pilot", "--navigation", "magic"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2
+    assert "--navigation" in r.stderr and "dead-reckoning" in r.stderr and "Traceback" not in r.stderr
