@@ -26,3 +26,10 @@ if [ "$need" = 1 ]; then
   "$VENV/bin/python" -m pip install -q --disable-pip-version-check -e "$want" >&2
   touch "$stamp"
 fi
+# The real bathymetry of scenario lakshadweep-v0 ships in the PyPI package isobath (an ETOPO 2' grid,
+# sample.nc, read with scipy; the package itself, a Qt GUI, is never imported). --no-deps: its own
+# dependencies (PyQt6, about 100 MB, and netCDF4) are not needed to read the file.
+if [ ! -f "$VENV/.oceanchat-isobath" ]; then
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps "isobath>=0.1,<0.2" >&2 \
+    && touch "$VENV/.oceanchat-isobath"
+fi

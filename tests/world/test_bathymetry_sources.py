@@ -20,7 +20,7 @@ from oceanchat.world.scenario import RealBathymetryWorld, get_scenario
 from oceanchat.world.world import build_world
 
 needs_isobath = pytest.mark.skipif(
-    importlib.util.find_spec("isobath") is None, reason="needs the optional extra oceanchat[bathymetry]"
+    importlib.util.find_spec("isobath") is None, reason="needs isobath (bin/test installs it: pip install --no-deps isobath)"
 )
 
 

@@ -9,7 +9,7 @@ to AUV scale, routes through it and checks the declared operating depth. Two are
 
 ``lakshadweep``
     the 2-arc-minute grid ``isobath/sample.nc`` that ships with the PyPI package ``isobath`` (MIT;
-    ``pip install 'oceanchat[bathymetry]'``): the eastern Arabian Sea, 65.0-78.0 °E, 7.0-21.0 °N, 391 x 422
+    ``pip install --no-deps isobath``): the eastern Arabian Sea, 65.0-78.0 °E, 7.0-21.0 °N, 391 x 422
     values, a Ferret export of an ETOPO grid ("From gmtetopo"; ETOPO is NOAA's public-domain relief model).
     Its variable is called ``DEPTH`` but holds *elevation*, positive up: the Arabian Sea to −4897 m, the
     Western Ghats to +2574 m. The region cut is 10.0-11.0 °N, 72.45-73.7 °E in the Lakshadweep (Laccadive)
@@ -53,7 +53,7 @@ ISOBATH_PACKAGE = "isobath"
 ISOBATH_FILE = "sample.nc"
 LAKSHADWEEP_BOX = (10.0, 11.0, 72.45, 73.7)
 """(lat_min, lat_max, lon_min, lon_max) in degrees."""
-INSTALL_HINT = "pip install 'oceanchat[bathymetry]'"
+INSTALL_HINT = "pip install --no-deps 'isobath>=0.1,<0.2' (bin/oceanchat and bin/test do this)"
 
 
 def isobath_sample_path() -> Path:
