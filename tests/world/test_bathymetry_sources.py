@@ -108,7 +108,7 @@ def test_cut_refuses_a_region_outside_the_grid_and_missing_values(tmp_path: Path
 
 def test_a_missing_isobath_package_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(bs.importlib.util, "find_spec", lambda name: None)
-    with pytest.raises(DEMError, match=r"PyPI package 'isobath', which is not installed: pip install 'oceanchat\[bathymetry\]'"):
+    with pytest.raises(DEMError, match=r"PyPI package 'isobath', which is not installed: pip install --no-deps 'isobath"):
         bs.isobath_sample_path()
     with pytest.raises(DEMError, match=r"not installed"):
         build_world(get_scenario("lakshadweep-v0"), 0)
