@@ -62,7 +62,7 @@ def test_ideal_sensors_drift_far_less():
 
 
 def test_scale_factor_and_heading_error_are_recovered_from_a_leg_between_fixes():
-    nav, start, end, sim = _leg({"bias_deg": 2.0, "sigma_deg": 0.5}, {"scale_factor_error": 0.01}, seconds=500.0)
+    nav, start, end, _ = _leg({"bias_deg": 2.0, "sigma_deg": 0.5}, {"scale_factor_error": 0.01}, seconds=500.0)
     raw_ratio = nav.distance_m / float(np.hypot(*(end - start)[:2]))
     assert raw_ratio == pytest.approx(1.01, abs=0.002)  # the DVL reads 1 % long
     nav.reset_to_fix(end)  # a fix at the end of the leg (the launch position was the first)
@@ -94,8 +94,8 @@ def test_aided_navigation_beats_dead_reckoning_on_a_seeded_run():
     scen = _short_canyon_with_nav_errors()
     dr = run_mission(MissionConfig(scenario=scen, seed=2, navigation="dead-reckoning")).summary
     aided = run_mission(MissionConfig(scenario=scen, seed=2, navigation="auto")).summary
-    assert dr["navigation"] == "dead-reckoning" and dr["navigation_fixes"] == 0
-    assert aided["navigation"] == "aided" and aided["navigation_fixes"] >= 1
+    assert dr["navigation_mode"] == "dead-reckoning" and dr["navigation_fixes"] == 0
+    assert aided["navigation"] == "auto" and aided["navigation_mode"] == "aided" and aided["navigation_fixes"] >= 1
     assert aided["navigation_error_m"] < 0.5 * dr["navigation_error_m"]
     assert aided["collisions"] == 0
 

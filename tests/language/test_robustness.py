@@ -345,3 +345,31 @@ def test_cli_eval_reports_per_class() -> None:
     for cat in CLASSES:
         assert f"  {cat}" in r.stdout
     assert "exact match (kind + facts):" in r.stdout
+
+
+# --- a feature to fly through that the scene does not know is asked about, not guessed -----------------
+
+
+@pytest.mark.parametrize("command", [
+    "transit the plateau from the west end to the east end",
+    "cross the ridge",
+    "go through the gap",
+    "traverse the saddle",
+])
+def test_an_unknown_feature_to_fly_through_is_asked_about(command: str) -> None:
+    """It used to become one bare 40 m move_forward, 'done' after 36 s of a 2.7 km transit."""
+    scene = scene_from_scenario("lakshadweep-v0")
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification"
+    assert "fly through or across" in goal.question and "navigate through the canyon" in goal.question
+
+
+@pytest.mark.parametrize(("command", "action"), [
+    ("cross the canyon", "transit_canyon"),
+    ("go through the strait", "transit_canyon"),
+    ("move ahead", "move_forward"),
+    ("go forward 30 m", "move_forward"),
+])
+def test_known_routes_and_plain_moves_still_fly(scene, command: str, action: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal" and [t.action for t in goal.tasks] == [action]

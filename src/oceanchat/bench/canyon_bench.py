@@ -113,7 +113,7 @@ def executive_mission(spec: RunSpec, run_dir: str | Path | None = None) -> dict[
         record_frames=False,
         navigation=spec.navigation,
     )
-    return {**run_mission(cfg).summary, "navigation_asked": spec.navigation}
+    return dict(run_mission(cfg).summary)
 
 
 def executive_margin_m() -> float:
@@ -171,7 +171,7 @@ def with_navigation(key: RunKey, navigation: str) -> RunKey:
 
 def record_key(rec: Mapping[str, Any]) -> RunKey:
     return with_navigation((str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"])),
-                           str(rec.get("navigation_asked", "auto")))
+                           str(rec.get("navigation") or "auto"))
 
 
 class ResultsLog:

@@ -244,7 +244,7 @@ def mission_record_key(rec: Mapping[str, Any]) -> RunKey:
     """A ``results.jsonl`` record's key: (mission, scenario, seed, pipeline, backend)."""
     return with_navigation(
         (str(rec["mission"]), str(rec["scenario"]), int(rec["seed"]), str(rec["pipeline"]), str(rec["backend"])),
-        str(rec.get("navigation_asked", "auto")))
+        str(rec.get("navigation") or "auto"))
 
 
 def suite_mission(spec: MissionRunSpec) -> dict[str, Any]:

@@ -728,7 +728,8 @@ class Mission:
             "final_distance_to_exit_m": final_dist,
             "navigation_error_m": nav_err,
             "navigation_error_pct": 100.0 * nav_err / length if length > 0 else 0.0,
-            "navigation": getattr(self, "navigation_mode", None),
+            "navigation_mode": getattr(self, "navigation_mode", None),  # flown; "navigation" is the mode asked
+            "navigation": self.cfg.navigation,
             "navigation_fixes": int(ctx.nav.fixes),
             "heading_correction_deg": math.degrees(ctx.nav.heading_correction_rad),
             "speed_scale": float(ctx.nav.speed_scale),

@@ -145,6 +145,8 @@ _BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COM
                 "x", "of", "about", "roughly", "approximately", "exactly", "some", "extra", "at", "speed", "depth",
                 "steps", "step", "one", "hand", "side", "degrees", "in", "direction", "towards", "toward", "face",
                 "change", "set", "adjust", "alter", "new", "it", "your"}))
+# words that ask to fly through or across something (a route feature must then be named and known)
+_TRAVERSE = frozenset({"transit", "cross", "traverse", "through", "across", "thru"})
 _ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
            "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
@@ -459,6 +461,17 @@ class OfflineInterpreter:
                           f"({env.endurance_h:g} h at {env.cruise_speed_m_s:g} m/s)")
         if dist is not None and dist <= 0.0:
             raise _Refuse(f"a distance of {dist:g} m does not move the vehicle; give a positive distance")
+        if dist is None and heading is None and set(words) & _TRAVERSE:
+            # "transit the plateau": a feature to fly through or across that the scene does not know. A
+            # bare step forward would be a silent guess (and "done" after 40 m): ask instead.
+            known = lx.COMMON_WORDS | lx.DOMAIN_HINTS | _TRAVERSE | lx.ENTRY_WORDS | lx.EXIT_WORDS | lx.SEQUENCE_FILLERS
+            unknown = [w for w in words if w.isalpha() and w not in known]
+            if unknown:
+                routes = [r.id for r in ctx.scene.canyons()]
+                hint = (f" This scene's route is '{routes[0]}': say e.g. 'navigate through the canyon'." if len(routes) == 1
+                        else f" Its routes are {', '.join(routes)}." if routes else "")
+                raise _Clarify(f"I do not know a '{unknown[0]}' to fly through or across in this scene.{hint} "
+                               + _capabilities())
         move = MoveForward(distance_m=dist)
         if heading is not None:
             return [_Heading(heading[0], heading[1]), move]
