@@ -23,8 +23,8 @@ launch position) it last calibrated from, the dead-reckoned displacement of that
 the true one the two fixes give: the angle between them is the compass's heading error (its bias plus
 the deviation at the headings flown) and their length ratio the DVL's scale-factor error. Both are
 removed from the dead reckoning that follows. The absolute bound's drift rate starts at the datasheet
-figure (:func:`datasheet_drift_fraction`) and, after a calibrated leg, follows twice the drift rate the
-next fix measured (never below the floor, never above the datasheet figure).
+figure (:func:`datasheet_drift_fraction`) and, after calibrated legs, follows the larger of the drift rates
+the last two fixes measured (never below the floor, never above the datasheet figure).
 """
 
 from __future__ import annotations
@@ -106,6 +106,7 @@ class DeadReckoning:
         self.speed_scale = 1.0
         self.calibrations = 0
         self.fixes = 0
+        self._rates: list[float] = []
         self._ref_ne_m = self.position_ned_m[:2].copy()
         self._raw_since_ref_ne_m = np.zeros(2)
         self._compass_yaw_rad = float(start_yaw_rad)
@@ -138,9 +139,11 @@ class DeadReckoning:
         flown = self.distance_m - self._fix_at_m
         if self.calibrate:
             if self.calibrations and flown > 0.0:
-                # the drift rate this calibrated leg showed, doubled (one sample), inside [floor, datasheet]
+                # the drift rate the calibrated legs showed: the larger of the last two (one leg can be
+                # lucky), inside [floor, datasheet]
+                self._rates = [*self._rates[-1:], err / flown]
                 self.absolute_drift_fraction = min(self.datasheet_fraction,
-                                                   max(FLOOR_DRIFT_FRACTION, 2.0 * err / flown))
+                                                   max(FLOOR_DRIFT_FRACTION, *self._rates))
             raw = self._raw_since_ref_ne_m
             if float(np.hypot(raw[0], raw[1])) >= self.min_baseline_m:
                 # NE as complex numbers (north real): a rotation by the heading error and a stretch by

@@ -230,6 +230,8 @@ class BeliefMapper:
         self.operating_depth_m = check_range("operating_depth_m", operating_depth_m, 0.0, 11000.0, "m")
         self.slice_half_thickness_m = check_range("slice_half_thickness_m", slice_half_thickness_m, 0.1, 100.0, "m")
         self.self_free_radius_m = check_range("self_free_radius_m", self_free_radius_m, 0.0, 100.0, "m")
+        self.laser_depth_slack_m = 3.0
+        """The lasers map the slice while the vehicle is within its half thickness plus this of it."""
         check_range("camera_column_stride", camera_column_stride, 1, 64)
         self.grid = OccupancyGrid(spec, model)
         self.range_sensor = range_sensor
@@ -332,7 +334,10 @@ class BeliefMapper:
         rot = _rot_z(float(nav_pose.yaw_rad))
         pos = np.asarray(nav_pose.position_ned_m, dtype=float)
         sigma = float(nav_pose.sigma_m)
-        if self._beam_dirs_body is not None and self.range_sensor in observation:
+        if self._beam_dirs_body is not None and self.range_sensor in observation and abs(
+                float(pos[2]) - self.operating_depth_m) <= self.slice_half_thickness_m + self.laser_depth_slack_m:
+            # the lasers are horizontal: far above the slice (surfacing, diving) they see the walls at
+            # another depth (a canyon's widen upwards) and would clear the slice's walls
             r = observation[self.range_sensor]
             if r.fresh:
                 touched += self._update_range(r, pos, rot, sigma)

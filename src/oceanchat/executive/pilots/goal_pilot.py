@@ -567,6 +567,28 @@ class _Depth(_Loiter):
         return self.hold(ctx, self.loiter_heading(ctx), self.depth_m)
 
 
+class _Realign(_Loiter):
+    """Keep circling (at the cruise depth) until the heading is back within 15 deg of ``heading_rad``: a
+    loiter circle tangent to the track brings the vehicle back to where it left it, flying the same way
+    (at most one more circle, ``max_s``)."""
+
+    def __init__(self, owner: GoalPilot, heading_rad: float, max_s: float = 150.0) -> None:
+        super().__init__(owner)
+        self.target_heading, self.max_s = float(heading_rad), float(max_s)
+        self.started_s: float | None = None
+
+    def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        self.started_s = ctx.time_s if self.started_s is None else self.started_s
+        if not self.owner.clearance_ok(ctx):
+            self.end("failed", ctx.reason)
+            return None
+        off = abs(float(wrap_to_pi(float(ctx.nav.yaw_rad) - self.target_heading)))
+        if off <= math.radians(15.0) or ctx.time_s - self.started_s > self.max_s:
+            self.end("done", None, heading_off_deg=round(math.degrees(off), 1))
+            return None
+        return self.hold(ctx, self.loiter_heading(ctx), self.owner.cruise_depth_m)
+
+
 class _Surface(_Loiter):
     """Come up, circling in place; at the surface wait for a GPS fix and reset dead reckoning
     to it."""
@@ -696,6 +718,8 @@ class GoalPilot:
         self._rising = False
         self._fix: _Sequence | None = None  # a surfacing for a navigation fix, interrupting a navigation
         self._fix_failed = False
+        self._fix_checked_s = -math.inf
+        self._fix_deferred = False
 
     # ---------------------------------------------------------------- shared pieces
     def navigator(self) -> LTMPilot | LMPilot:
@@ -830,11 +854,25 @@ class GoalPilot:
         if self._fix is None:
             if (not ctx.aided_navigation or self._fix_failed or nav is None or nav.target is None
                     or ctx.nav.sigma_m <= self.cfg.fix_sigma_m
-                    or float(np.hypot(*(nav.target - ctx.position_ne_m))) <= self.cfg.fix_min_to_go_m):
+                    or float(np.hypot(*(nav.target - ctx.position_ne_m))) <= self.cfg.fix_min_to_go_m
+                    or ctx.time_s - self._fix_checked_s < 2.0):
                 return None
+            self._fix_checked_s = ctx.time_s
+            side = self._room_to_loiter(ctx)
+            if side is None:
+                if not self._fix_deferred:
+                    ctx.log.decision(ctx.time_s, "navigation_fix_deferred", sigma_m=round(ctx.nav.sigma_m, 2),
+                                     reason="no room here to circle up and down clear of the walls mapped")
+                self._fix_deferred = True
+                return None
+            self._fix_deferred = False
             ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
+                             side="starboard" if side > 0 else "port",
                              bound_m=self.cfg.fix_sigma_m, depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
-            self._fix = _Sequence([_Surface(self), _Depth(self, self.cruise_depth_m)])
+            up, down = _Surface(self), _Depth(self, self.cruise_depth_m)
+            back = _Realign(self, float(ctx.nav.yaw_rad))
+            up.side = down.side = back.side = side  # all circle where the room was found
+            self._fix = _Sequence([up, down, back])
         label = ctx.task
         ctx.task = "navigation fix"
         sp = self._fix.step(ctx)
@@ -848,6 +886,33 @@ class GoalPilot:
         if nav is not None:
             nav.route_at_s = -math.inf
             nav.replan_why = "navigation_fix"
+        return None
+
+    def _room_to_loiter(self, ctx: MissionContext) -> float | None:
+        """The side (+1 starboard, -1 port) where a loiter circle of the minimum turn radius to port or starboard of the vehicle lies in
+        water believed free (known, not merely unseen) with the safety clearance plus 3 m around it: the
+        climb to the surface and the dive back circle in place, and a canyon narrows with depth."""
+        g = ctx.mapper.grid
+        res = g.spec.resolution_m
+        r = float(self.model.min_turn_radius_m)
+        reach = r + ctx.safety.min_clearance_m + 3.0
+        pos = ctx.position_ne_m
+        yaw = float(ctx.nav.yaw_rad)
+        p_free = float(g.model.free_threshold)
+        free_below = math.log(p_free / (1.0 - p_free))  # a cell is believed free below these log-odds
+        for side in (1.0, -1.0):
+            centre = pos + r * np.array([-math.sin(yaw) * side, math.cos(yaw) * side])
+            lo = g.cell_of((centre - reach)[None, :])[0]
+            hi = g.cell_of((centre + reach)[None, :])[0] + 1
+            nx, ny = g.spec.shape
+            if lo[0] < 0 or lo[1] < 0 or hi[0] > nx or hi[1] > ny:
+                continue
+            block = g.log_odds[lo[0]:hi[0], lo[1]:hi[1]]
+            cn = g.spec.origin_ne_m[0] + (np.arange(lo[0], hi[0]) + 0.5) * res
+            ce = g.spec.origin_ne_m[1] + (np.arange(lo[1], hi[1]) + 0.5) * res
+            inside = np.hypot(cn[:, None] - centre[0], ce[None, :] - centre[1]) <= reach
+            if bool(np.all(block[inside] < free_below)):
+                return side
         return None
 
     def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
