@@ -205,3 +205,15 @@ def test_shift_moves_the_belief_with_a_navigation_fix_and_keeps_the_fence(sim: S
     fence = m.grid.log_odds >= m.grid.model.clamp
     m.shift(np.array([-20.0, 20.0]))
     assert np.all(m.grid.log_odds[fence] == m.grid.model.clamp)
+
+
+def test_lasers_map_the_slice_only_near_its_depth(sim: Simulator) -> None:
+    """Far above the slice (surfacing for a fix, diving back) the horizontal lasers see the walls at
+    another depth; they must not write the slice (a canyon widens upwards: they would clear its walls)."""
+    m = _mapper(sim)
+    pose = _true_pose(sim)
+    high = NavPose(pose.position_ned_m - np.array([0.0, 0.0, 15.0]), pose.yaw_rad, 0.0)
+    m.update(sim.observation, high)
+    assert m.stats.range_updates == 0
+    m.update(sim.observation, pose)
+    assert m.stats.range_updates == 1
