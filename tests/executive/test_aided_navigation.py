@@ -11,7 +11,12 @@ import numpy as np
 import pytest
 
 from oceanchat.core.errors import ConfigError
-from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, datasheet_drift_fraction
+from oceanchat.executive.navigation import (
+    FLOOR_DRIFT_FRACTION,
+    DeadReckoning,
+    NavDatasheet,
+    datasheet_drift_fraction,
+)
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.sensors.config import parse_suite_config
 from oceanchat.sim.simulator import Simulator
@@ -26,13 +31,14 @@ OPEN_WATER = {
 }
 
 
-def _leg(compass: dict, dvl: dict, seconds: float = 700.0, seed: int = 0, heading_rad: float = 0.0):
+def _leg(compass: dict, dvl: dict, seconds: float = 700.0, seed: int = 0, heading_rad: float = 0.0,
+         datasheet: NavDatasheet | None = None):
     """Fly a straight leg on a constant compass heading; returns (dead reckoning, true start, true end)."""
     sensors = {"compass": {"type": "CompassSensor", **compass}, "dvl": {"type": "DVLSensor", **dvl},
                "depth": {"type": "DepthSensor"}}
     sim = Simulator(parse_scenario(dict(OPEN_WATER), "straight-leg"), seed, sensors=sensors)
     start = sim.vehicle.eta[:3].copy()
-    nav = DeadReckoning(start, heading_rad, calibrate=True, min_baseline_m=100.0)
+    nav = DeadReckoning(start, heading_rad, calibrate=True, min_baseline_m=100.0, datasheet=datasheet)
     current = CurrentEstimate()
     nav.update(sim.observation, current)
     while sim.time_s < seconds:
@@ -75,8 +81,12 @@ def test_datasheet_drift_fraction():
     ideal = parse_suite_config(None)
     assert datasheet_drift_fraction(ideal) == FLOOR_DRIFT_FRACTION
     nav_suite = parse_suite_config(get_scenario("canyon-nav-v0").sensors)
-    f = datasheet_drift_fraction(nav_suite)
-    assert 0.01 < f < 0.05
+    sheet = NavDatasheet.from_specs(nav_suite)
+    # compass 1.0 / 1.0 / 0.5 deg root-sum-square = 1.5 deg; DVL 0.3 % + 0.002 m/s at 1.5 m/s
+    assert math.degrees(sheet.heading_sigma_rad) == pytest.approx(1.5)
+    assert sheet.drift_fraction == pytest.approx(math.hypot(math.sin(math.radians(1.5)), 0.003 + 0.002 / 1.5))
+    assert sheet.residual_fraction == pytest.approx(math.sin(math.radians(math.hypot(1.0, 0.5))))
+    assert datasheet_drift_fraction(nav_suite) == sheet.drift_fraction
 
 
 def _short_canyon_with_nav_errors():

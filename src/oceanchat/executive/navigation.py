@@ -24,13 +24,16 @@ the true one the two fixes give: the angle between them is the compass's heading
 the deviation at the headings flown) and their length ratio the DVL's scale-factor error. Both are
 removed from the dead reckoning that follows. The absolute bound's drift rate starts at the datasheet
 figure (:func:`datasheet_drift_fraction`) and, after calibrated legs, follows the larger of the drift rates
-the last two fixes measured (never below the floor, never above the datasheet figure).
+the last two fixes measured (never below the floor, never above the datasheet figure). That can
+under-estimate: the compass deviation changes with the heading, so a leg flown on another heading drifts
+more than the last two did (:attr:`NavDatasheet.residual_fraction` is that part of the datasheet figure).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -44,21 +47,50 @@ FLOOR_DRIFT_FRACTION = 0.005
 """The drift rate of the bound for an ideal suite (and the floor for any): 0.5 % of the distance."""
 
 
+@dataclass(frozen=True)
+class NavDatasheet:
+    """What the vehicle's specifications say of its navigation sensors (what its operator knows; not the
+    errors drawn for a run): the compass's heading error (bias, its per-run spread and both deviation
+    terms, root-sum-square) and the deviation alone (radians), the DVL's scale-factor error (with its
+    velocity bias relative to 1.5 m/s), and the GPS's noise (m)."""
+
+    heading_sigma_rad: float = 0.0
+    deviation_rad: float = 0.0
+    scale_sigma: float = 0.0
+    gps_sigma_m: float = 1.5
+
+    @classmethod
+    def from_specs(cls, sensor_specs: Mapping[str, Any] | None) -> NavDatasheet:
+        heading, deviation, scale, gps = 0.0, 0.0, 0.0, 1.5
+        for spec in (sensor_specs or {}).values():
+            kind = getattr(spec, "type", None)
+            if kind == "CompassSensor":
+                deviation = math.radians(math.hypot(spec.deviation_deg, spec.quadrantal_deviation_deg))
+                heading = math.radians(math.sqrt(spec.bias_deg ** 2 + spec.bias_sigma_deg ** 2 + spec.deviation_deg ** 2
+                                                 + spec.quadrantal_deviation_deg ** 2))
+            elif kind == "DVLSensor":
+                scale = math.hypot(spec.scale_factor_error, spec.scale_factor_sigma) + spec.velocity_bias_sigma_m_s / 1.5
+            elif kind == "GPSSensor":
+                gps = float(spec.sigma_m)
+        return cls(heading, deviation, scale, gps)
+
+    @property
+    def drift_fraction(self) -> float:
+        """The unaided drift rate (fraction of the distance flown): the heading error turns the track by
+        ``sin`` of it, the scale error stretches it. Never below :data:`FLOOR_DRIFT_FRACTION`, that floor
+        for a suite without error models."""
+        return max(FLOOR_DRIFT_FRACTION, math.hypot(math.sin(self.heading_sigma_rad), self.scale_sigma))
+
+    @property
+    def residual_fraction(self) -> float:
+        """The drift rate a heading calibration leaves: the deviation changes with the heading, so a
+        correction learnt on one heading does not hold on another."""
+        return max(FLOOR_DRIFT_FRACTION, math.sin(self.deviation_rad))
+
+
 def datasheet_drift_fraction(sensor_specs: Mapping[str, Any] | None) -> float:
-    """The unaided drift rate (fraction of the distance flown) the suite's datasheet implies: the heading
-    error (compass bias, its per-run spread and both deviation terms, root-sum-square) turns the track
-    by ``sin`` of it, and the DVL's scale factor and velocity bias (relative to 1.5 m/s) stretch it.
-    Never below :data:`FLOOR_DRIFT_FRACTION`; that floor for a suite without error models. These are the
-    vehicle's specifications (what its operator knows), not the errors drawn for a run."""
-    heading_deg, scale = 0.0, 0.0
-    for spec in (sensor_specs or {}).values():
-        kind = getattr(spec, "type", None)
-        if kind == "CompassSensor":
-            heading_deg = math.sqrt(spec.bias_deg ** 2 + spec.bias_sigma_deg ** 2 + spec.deviation_deg ** 2
-                                    + spec.quadrantal_deviation_deg ** 2)
-        elif kind == "DVLSensor":
-            scale = math.hypot(spec.scale_factor_error, spec.scale_factor_sigma) + spec.velocity_bias_sigma_m_s / 1.5
-    return max(FLOOR_DRIFT_FRACTION, math.hypot(math.sin(math.radians(heading_deg)), scale))
+    """:attr:`NavDatasheet.drift_fraction` of a parsed suite."""
+    return NavDatasheet.from_specs(sensor_specs).drift_fraction
 
 
 class DeadReckoning:
@@ -80,13 +112,15 @@ class DeadReckoning:
         absolute_drift_fraction: float | None = None,
         calibrate: bool = False,
         min_baseline_m: float = 200.0,
+        datasheet: NavDatasheet | None = None,
     ) -> None:
         self.position_ned_m = np.asarray(start_position_ned_m, dtype=float).copy()
         self.yaw_rad = float(start_yaw_rad)
         self.drift_fraction = check_range("drift_fraction", drift_fraction, 0.0, 1.0)
-        self.datasheet_fraction = check_range(
-            "absolute_drift_fraction", drift_fraction if absolute_drift_fraction is None else absolute_drift_fraction,
-            0.0, 1.0)
+        self.datasheet = datasheet or NavDatasheet()
+        if absolute_drift_fraction is None:
+            absolute_drift_fraction = self.datasheet.drift_fraction if datasheet is not None else drift_fraction
+        self.datasheet_fraction = check_range("absolute_drift_fraction", absolute_drift_fraction, 0.0, 1.0)
         self.absolute_drift_fraction = self.datasheet_fraction
         self.sigma0_m = check_range("sigma0_m", sigma0_m, 0.0, 1e4, "m")
         self.distance_m = 0.0
@@ -142,8 +176,7 @@ class DeadReckoning:
                 # the drift rate the calibrated legs showed: the larger of the last two (one leg can be
                 # lucky), inside [floor, datasheet]
                 self._rates = [*self._rates[-1:], err / flown]
-                self.absolute_drift_fraction = min(self.datasheet_fraction,
-                                                   max(FLOOR_DRIFT_FRACTION, *self._rates))
+                self.absolute_drift_fraction = min(self.datasheet_fraction, max(FLOOR_DRIFT_FRACTION, *self._rates))
             raw = self._raw_since_ref_ne_m
             if float(np.hypot(raw[0], raw[1])) >= self.min_baseline_m:
                 # NE as complex numbers (north real): a rotation by the heading error and a stretch by

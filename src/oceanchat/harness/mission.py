@@ -27,7 +27,7 @@ from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
 from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord
 from oceanchat.executive.log import EventLog
-from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, datasheet_drift_fraction
+from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, NavDatasheet
 from oceanchat.executive.pilots import REGISTRY, build_pilot
 from oceanchat.executive.pilots.goal_pilot import GoalPilot, target_of
 from oceanchat.executive.pilots.open_loop import compose_open_loop
@@ -373,13 +373,13 @@ class Mission:
                               sensor_config=cfg.sensors if cfg.sensors is not None else sim.spec.sensors,
                               self_free_radius_m=8.0)
         specs = parse_suite_config(cfg.sensors if cfg.sensors is not None else sim.spec.sensors)
-        datasheet = datasheet_drift_fraction(specs)
+        sheet = NavDatasheet.from_specs(specs)
+        datasheet = sheet.drift_fraction
         has_gps = any(getattr(x, "type", "") == "GPSSensor" for x in specs.values())
         aided = cfg.navigation == "aided" or (cfg.navigation == "auto" and has_gps
                                                and datasheet > FLOOR_DRIFT_FRACTION)
         self.navigation_mode = "aided" if aided else "dead-reckoning"
-        nav = DeadReckoning(start_ned, float(scene.heading_rad), absolute_drift_fraction=datasheet,
-                            calibrate=aided)
+        nav = DeadReckoning(start_ned, float(scene.heading_rad), datasheet=sheet, calibrate=aided)
         current = CurrentEstimate()
         ext = spec.extent_ne_m
         if scene.operating_area_ne_m is not None:

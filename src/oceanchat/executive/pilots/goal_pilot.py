@@ -567,6 +567,10 @@ class _Depth(_Loiter):
         return self.hold(ctx, self.loiter_heading(ctx), self.depth_m)
 
 
+CHART_TASKS = ("survey_area", "inspect_object", "circle", "take_photo")
+"""Tasks judged against charted positions: with aided navigation they start from a fresh fix."""
+
+
 class _Realign(_Loiter):
     """Keep circling (at the cruise depth) until the heading is back within 15 deg of ``heading_rad``: a
     loiter circle tangent to the track brings the vehicle back to where it left it, flying the same way
@@ -821,6 +825,7 @@ class GoalPilot:
                 ctx.begin_task(step.index)
                 if not isinstance(self.skill, _Navigate | _Track | _Sequence):
                     ctx.task = f"{step.task.action}"
+                self._fix_before(ctx, step.task.action)
             fix_sp = self._navigation_fix(ctx)
             if fix_sp is not None:
                 return self._keep_altitude(ctx, fix_sp)
@@ -869,10 +874,7 @@ class GoalPilot:
             ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
                              side="starboard" if side > 0 else "port",
                              bound_m=self.cfg.fix_sigma_m, depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
-            up, down = _Surface(self), _Depth(self, self.cruise_depth_m)
-            back = _Realign(self, float(ctx.nav.yaw_rad))
-            up.side = down.side = back.side = side  # all circle where the room was found
-            self._fix = _Sequence([up, down, back])
+            self._fix = self._fix_sequence(ctx, side)
         label = ctx.task
         ctx.task = "navigation fix"
         sp = self._fix.step(ctx)
@@ -888,9 +890,30 @@ class GoalPilot:
             nav.replan_why = "navigation_fix"
         return None
 
+    def _fix_sequence(self, ctx: MissionContext, side: float) -> _Sequence:
+        """Circle up to the surface for a fix, down to the cruise depth, and round to the heading flown."""
+        up, down = _Surface(self), _Depth(self, self.cruise_depth_m)
+        back = _Realign(self, float(ctx.nav.yaw_rad))
+        up.side = down.side = back.side = side  # all circle where the room was found
+        return _Sequence([up, down, back])
+
+    def _fix_before(self, ctx: MissionContext, action: str) -> None:
+        """Aided navigation: a task judged against charted positions (a survey's area, an inspection's or a
+        photo's object) starts from a fix when the bound has passed half ``fix_sigma_m``, room allowing."""
+        if (not ctx.aided_navigation or self._fix_failed or self._fix is not None or action not in CHART_TASKS
+                or ctx.nav.sigma_m <= 0.5 * self.cfg.fix_sigma_m):
+            return
+        side = self._room_to_loiter(ctx)
+        if side is None:
+            return
+        ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2), before=action,
+                         side="starboard" if side > 0 else "port", bound_m=0.5 * self.cfg.fix_sigma_m,
+                         depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
+        self._fix = self._fix_sequence(ctx, side)
+
     def _room_to_loiter(self, ctx: MissionContext) -> float | None:
-        """The side (+1 starboard, -1 port) where a loiter circle of the minimum turn radius to port or starboard of the vehicle lies in
-        water believed free (known, not merely unseen) with the safety clearance plus 3 m around it: the
+        """The side (+1 starboard, -1 port) where a loiter circle of the minimum turn radius beside the
+        vehicle lies in water believed free (known, not merely unseen) with the safety clearance plus 3 m around it: the
         climb to the surface and the dive back circle in place, and a canyon narrows with depth."""
         g = ctx.mapper.grid
         res = g.spec.resolution_m
