@@ -723,6 +723,7 @@ class GoalPilot:
         self._fix: _Sequence | None = None  # a surfacing for a navigation fix, interrupting a navigation
         self._fix_failed = False
         self._fix_checked_s = -math.inf
+        self._fix_started_s = 0.0
         self._fix_deferred = False
 
     # ---------------------------------------------------------------- shared pieces
@@ -843,12 +844,17 @@ class GoalPilot:
                 ctx.skip_open_tasks(ctx.reason or "the mission ended")
                 return None
 
-    def _interrupted_navigation(self) -> _Navigate | None:
-        """The navigation now flying (the skill, or the part of a sequence that is running), if any."""
+    def _interrupted_navigation(self) -> _Navigate | _Survey | None:
+        """The navigation now flying (the skill, or the part of a sequence that is running), if any: a
+        transit to a point, or a survey's lanes."""
         sk = self.skill
         if isinstance(sk, _Sequence) and sk.i < len(sk.parts):
             sk = sk.parts[sk.i]
-        return sk if isinstance(sk, _Navigate) and sk.engine is not None and sk.target is not None else None
+        if isinstance(sk, _Survey) and sk.tracker is None and sk.approach is not None:
+            sk = sk.approach  # on the way to the first lane
+        if isinstance(sk, _Navigate) and sk.engine is not None and sk.target is not None:
+            return sk
+        return sk if isinstance(sk, _Survey) and sk.tracker is not None else None
 
     def _navigation_fix(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         """Aided navigation: when the estimate's 1-sigma bound passes ``fix_sigma_m`` during a navigation
@@ -857,10 +863,10 @@ class GoalPilot:
         with a fresh plan. The setpoint while that runs, else None."""
         nav = self._interrupted_navigation()
         if self._fix is None:
-            if (not ctx.aided_navigation or self._fix_failed or nav is None or nav.target is None
-                    or ctx.nav.sigma_m <= self.cfg.fix_sigma_m
-                    or float(np.hypot(*(nav.target - ctx.position_ne_m))) <= self.cfg.fix_min_to_go_m
-                    or ctx.time_s - self._fix_checked_s < 2.0):
+            near = isinstance(nav, _Navigate) and nav.target is not None and float(
+                np.hypot(*(nav.target - ctx.position_ne_m))) <= self.cfg.fix_min_to_go_m
+            if (not ctx.aided_navigation or self._fix_failed or nav is None or near
+                    or ctx.nav.sigma_m <= self.cfg.fix_sigma_m or ctx.time_s - self._fix_checked_s < 2.0):
                 return None
             self._fix_checked_s = ctx.time_s
             side = self._room_to_loiter(ctx)
@@ -875,6 +881,7 @@ class GoalPilot:
                              side="starboard" if side > 0 else "port",
                              bound_m=self.cfg.fix_sigma_m, depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
             self._fix = self._fix_sequence(ctx, side)
+            self._fix_started_s = ctx.time_s
         label = ctx.task
         ctx.task = "navigation fix"
         sp = self._fix.step(ctx)
@@ -885,9 +892,11 @@ class GoalPilot:
             self._fix_failed = True  # no second try: fly on by dead reckoning
             ctx.log.event(ctx.time_s, "navigation_fix_failed", reason=self._fix.reason)
         self._fix = None
-        if nav is not None:
+        if isinstance(nav, _Navigate):
             nav.route_at_s = -math.inf
             nav.replan_why = "navigation_fix"
+        elif isinstance(nav, _Survey):
+            nav.started_s += ctx.time_s - self._fix_started_s  # the lanes' time limit does not count the fix
         return None
 
     def _fix_sequence(self, ctx: MissionContext, side: float) -> _Sequence:
