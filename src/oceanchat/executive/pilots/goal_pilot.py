@@ -845,13 +845,17 @@ class GoalPilot:
                 return None
 
     def _interrupted_navigation(self) -> _Navigate | _Survey | None:
-        """The navigation now flying (the skill, or the part of a sequence that is running), if any: a
-        transit to a point, or a survey's lanes."""
-        sk = self.skill
+        """The navigation now flying, if any: a transit to a point (a task's own, or the way to an orbit's
+        start, a survey's first lane or a photo pass's run-in point), or a survey's lanes."""
+        sk: _Skill | None = self.skill
         if isinstance(sk, _Sequence) and sk.i < len(sk.parts):
             sk = sk.parts[sk.i]
-        if isinstance(sk, _Survey) and sk.tracker is None and sk.approach is not None:
-            sk = sk.approach  # on the way to the first lane
+        if isinstance(sk, _Passes) and sk.k < len(sk.passes):
+            sk = sk.passes[sk.k]
+        if isinstance(sk, _PhotoPass) and sk.phase == "approach":
+            sk = sk.approach
+        if isinstance(sk, _Track) and sk.tracker is None and sk.approach is not None:
+            sk = sk.approach
         if isinstance(sk, _Navigate) and sk.engine is not None and sk.target is not None:
             return sk
         return sk if isinstance(sk, _Survey) and sk.tracker is not None else None
