@@ -249,6 +249,7 @@ class ExecutiveConfig:
     escape_margin_m: float = 2.0  # ltm: its clearance to cells believed occupied (the safety clearance)
     fix_sigma_m: float = 10.0  # aided navigation: surface for a GPS fix when the estimate's 1-sigma passes this
     fix_min_to_go_m: float = 60.0  # aided navigation: but not within this of the point being flown to
+    fix_final_m: float = 200.0  # aided navigation: within this of the point, a fix at half fix_sigma_m (once)
 
     def __post_init__(self) -> None:
         for name, low, high, unit in (
@@ -275,6 +276,7 @@ class ExecutiveConfig:
             ("escape_margin_m", 0.0, 100.0, "m"),
             ("fix_sigma_m", 0.1, 100_000.0, "m"),
             ("fix_min_to_go_m", 0.0, 100_000.0, "m"),
+            ("fix_final_m", 0.0, 100_000.0, "m"),
         ):
             check_range(f"executive.{name}", getattr(self, name), low, high, unit)
         if self.recover_max_s < self.recover_min_s:

@@ -122,6 +122,7 @@ class _Navigate(_Skill):
         self.route: Route | None = None
         self.route_at_s = -math.inf
         self.replan_why: str | None = None  # a reason to re-plan at once (the estimate jumped at a fix)
+        self.final_fix = False  # aided navigation: the final approach has had its fix
 
     def _aim(self, ctx: MissionContext) -> bool:
         """Set the navigator's goal: the target, or a carrot on the belief route to it (True)."""
@@ -867,10 +868,14 @@ class GoalPilot:
         with a fresh plan. The setpoint while that runs, else None."""
         nav = self._interrupted_navigation()
         if self._fix is None:
-            near = isinstance(nav, _Navigate) and nav.target is not None and float(
-                np.hypot(*(nav.target - ctx.position_ne_m))) <= self.cfg.fix_min_to_go_m
-            if (not ctx.aided_navigation or self._fix_failed or nav is None or near
-                    or ctx.nav.sigma_m <= self.cfg.fix_sigma_m or ctx.time_s - self._fix_checked_s < 2.0):
+            to_go = (float(np.hypot(*(nav.target - ctx.position_ne_m)))
+                     if isinstance(nav, _Navigate) and nav.target is not None else math.inf)
+            # the final approach to a point is flown from a fix once the bound has passed half its limit:
+            # arrival is judged on the true position
+            final = isinstance(nav, _Navigate) and not nav.final_fix and to_go <= self.cfg.fix_final_m
+            bound = 0.5 * self.cfg.fix_sigma_m if final else self.cfg.fix_sigma_m
+            if (not ctx.aided_navigation or self._fix_failed or nav is None or to_go <= self.cfg.fix_min_to_go_m
+                    or ctx.nav.sigma_m <= bound or ctx.time_s - self._fix_checked_s < 2.0):
                 return None
             self._fix_checked_s = ctx.time_s
             side = self._room_to_loiter(ctx)
@@ -882,8 +887,10 @@ class GoalPilot:
                 return None
             self._fix_deferred = False
             ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
-                             side="starboard" if side > 0 else "port",
-                             bound_m=self.cfg.fix_sigma_m, depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
+                             side="starboard" if side > 0 else "port", bound_m=bound, final_approach=final,
+                             depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
+            if final and isinstance(nav, _Navigate):
+                nav.final_fix = True
             self._fix = self._fix_sequence(ctx, side)
             self._fix_started_s = ctx.time_s
         label = ctx.task
