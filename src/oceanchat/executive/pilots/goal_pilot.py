@@ -865,7 +865,8 @@ class GoalPilot:
         """Aided navigation: when the estimate's 1-sigma bound passes ``fix_sigma_m`` during a navigation
         still more than ``fix_min_to_go_m`` from its point, interrupt it: surface, take a GPS fix (the
         estimate resets and calibrates, the map moves with it), dive back to the cruise depth, and resume
-        with a fresh plan. The setpoint while that runs, else None."""
+        with a fresh plan. Within ``fix_final_m`` of the point the limit is halved, once per navigation
+        (arrival is judged on the true position). The setpoint while that runs, else None."""
         nav = self._interrupted_navigation()
         if self._fix is None:
             to_go = (float(np.hypot(*(nav.target - ctx.position_ne_m)))
