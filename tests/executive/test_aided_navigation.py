@@ -15,7 +15,6 @@ from oceanchat.executive.navigation import (
     FLOOR_DRIFT_FRACTION,
     DeadReckoning,
     NavDatasheet,
-    datasheet_drift_fraction,
 )
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.sensors.config import parse_suite_config
@@ -79,14 +78,13 @@ def test_scale_factor_and_heading_error_are_recovered_from_a_leg_between_fixes()
 
 def test_datasheet_drift_fraction():
     ideal = parse_suite_config(None)
-    assert datasheet_drift_fraction(ideal) == FLOOR_DRIFT_FRACTION
+    assert NavDatasheet.from_specs(ideal).drift_fraction == FLOOR_DRIFT_FRACTION
     nav_suite = parse_suite_config(get_scenario("canyon-nav-v0").sensors)
     sheet = NavDatasheet.from_specs(nav_suite)
     # compass 1.0 / 1.0 / 0.5 deg root-sum-square = 1.5 deg; DVL 0.3 % + 0.002 m/s at 1.5 m/s
     assert math.degrees(sheet.heading_sigma_rad) == pytest.approx(1.5)
     assert sheet.drift_fraction == pytest.approx(math.hypot(math.sin(math.radians(1.5)), 0.003 + 0.002 / 1.5))
     assert sheet.residual_fraction == pytest.approx(math.sin(math.radians(math.hypot(1.0, 0.5))))
-    assert datasheet_drift_fraction(nav_suite) == sheet.drift_fraction
 
 
 def _short_canyon_with_nav_errors():

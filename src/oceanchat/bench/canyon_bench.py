@@ -552,10 +552,9 @@ def canyon_command(
         raise ConfigError("--backend", f"got {backend!r}; the bench takes {' or '.join(BENCH_BACKENDS)}")
     if not command.strip():
         raise ConfigError("--command", "is empty: give the operator's command, e.g. " + repr(DEFAULT_COMMAND))
-    from oceanchat.harness.mission import NAVIGATION_MODES
+    from oceanchat.harness.mission import check_navigation_mode
 
-    if navigation not in NAVIGATION_MODES:
-        raise ConfigError("--navigation", f"got {navigation!r}; allowed {', '.join(NAVIGATION_MODES)}")
+    check_navigation_mode(navigation, "--navigation")
     check_bench_scenario(scenario)  # everything is checked here, before any worker starts or run is recorded
     ex = make_executor(executor, workers, address)
     err = Console(stderr=True)

@@ -23,7 +23,7 @@ launch position) it last calibrated from, the dead-reckoned displacement of that
 the true one the two fixes give: the angle between them is the compass's heading error (its bias plus
 the deviation at the headings flown) and their length ratio the DVL's scale-factor error. Both are
 removed from the dead reckoning that follows. The absolute bound's drift rate starts at the datasheet
-figure (:func:`datasheet_drift_fraction`) and, after calibrated legs, follows the larger of the drift rates
+figure (:attr:`NavDatasheet.drift_fraction`) and, after calibrated legs, follows the larger of the drift rates
 the last two fixes measured (never below the floor, never above the datasheet figure). That can
 under-estimate: the compass deviation changes with the heading, so a leg flown on another heading drifts
 more than the last two did (:attr:`NavDatasheet.residual_fraction` is that part of the datasheet figure).
@@ -88,17 +88,12 @@ class NavDatasheet:
         return max(FLOOR_DRIFT_FRACTION, math.sin(self.deviation_rad))
 
 
-def datasheet_drift_fraction(sensor_specs: Mapping[str, Any] | None) -> float:
-    """:attr:`NavDatasheet.drift_fraction` of a parsed suite."""
-    return NavDatasheet.from_specs(sensor_specs).drift_fraction
-
-
 class DeadReckoning:
     """Dead-reckoning navigation (changing state). Start it from the position the operator gave.
 
-    ``drift_fraction`` is the drift rate of the local bound the mapper uses; ``absolute_drift_fraction``
-    (default the same) that of the absolute bound :attr:`sigma_m`. ``calibrate``: learn the heading and
-    scale errors from GPS fixes (see the module docstring)."""
+    ``drift_fraction`` is the drift rate of the local bound the mapper uses; the absolute bound
+    :attr:`sigma_m` grows at ``datasheet``'s drift rate (the same ``drift_fraction`` without one).
+    ``calibrate``: learn the heading and scale errors from GPS fixes (see the module docstring)."""
 
     def __init__(
         self,
@@ -109,7 +104,6 @@ class DeadReckoning:
         sigma0_m: float = 0.5,
         current_sample_period_s: float = 2.0,
         local_window_m: float = 200.0,
-        absolute_drift_fraction: float | None = None,
         calibrate: bool = False,
         min_baseline_m: float = 200.0,
         datasheet: NavDatasheet | None = None,
@@ -118,9 +112,7 @@ class DeadReckoning:
         self.yaw_rad = float(start_yaw_rad)
         self.drift_fraction = check_range("drift_fraction", drift_fraction, 0.0, 1.0)
         self.datasheet = datasheet or NavDatasheet()
-        if absolute_drift_fraction is None:
-            absolute_drift_fraction = self.datasheet.drift_fraction if datasheet is not None else drift_fraction
-        self.datasheet_fraction = check_range("absolute_drift_fraction", absolute_drift_fraction, 0.0, 1.0)
+        self.datasheet_fraction = self.datasheet.drift_fraction if datasheet is not None else self.drift_fraction
         self.absolute_drift_fraction = self.datasheet_fraction
         self.sigma0_m = check_range("sigma0_m", sigma0_m, 0.0, 1e4, "m")
         self.distance_m = 0.0
@@ -143,7 +135,6 @@ class DeadReckoning:
         self._rates: list[float] = []
         self._ref_ne_m = self.position_ned_m[:2].copy()
         self._raw_since_ref_ne_m = np.zeros(2)
-        self._compass_yaw_rad = float(start_yaw_rad)
 
     @property
     def sigma_m(self) -> float:
@@ -202,9 +193,9 @@ class DeadReckoning:
             if observation[name].fresh:
                 self.last_fresh_s[name] = float(observation[name].time_s)
         if "compass" in observation and observation["compass"].fresh:
-            self._compass_yaw_rad = float(observation["compass"].values[0])
-            self.yaw_rad = (self._compass_yaw_rad if not self.heading_correction_rad
-                            else float(wrap_to_pi(self._compass_yaw_rad + self.heading_correction_rad)))
+            compass_yaw = float(observation["compass"].values[0])
+            self.yaw_rad = (compass_yaw if not self.heading_correction_rad
+                            else float(wrap_to_pi(compass_yaw + self.heading_correction_rad)))
         if "depth" in observation and observation["depth"].fresh:
             self.position_ned_m[2] = float(observation["depth"].values[0])
         if "dvl" in observation and observation["dvl"].fresh:

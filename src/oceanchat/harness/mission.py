@@ -38,7 +38,6 @@ from oceanchat.executive.pipelines import (
 from oceanchat.perception.current import CurrentEstimate
 from oceanchat.perception.mapping import BeliefMapper
 from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
-from oceanchat.sensors.config import parse_suite_config
 from oceanchat.sensors.swath import SurveySwath
 
 BACKENDS: tuple[str, ...] = ("offline", "openai", "replay")
@@ -46,6 +45,13 @@ OUTCOMES: tuple[str, ...] = ("success", "task_failed", "collision", "timeout", "
 
 
 NAVIGATION_MODES = ("auto", "dead-reckoning", "aided")
+
+
+def check_navigation_mode(mode: str, field: str = "navigation") -> str:
+    """``mode`` if it is one of :data:`NAVIGATION_MODES`, else a ConfigError naming ``field``."""
+    if mode not in NAVIGATION_MODES:
+        raise ConfigError(field, f"got {mode!r}; allowed {', '.join(NAVIGATION_MODES)}")
+    return mode
 
 
 @dataclass(frozen=True)
@@ -77,8 +83,7 @@ class MissionConfig:
     compass or DVL error model, see canyon-nav-v0) and has a GPS, else dead reckoning."""
 
     def __post_init__(self) -> None:
-        if self.navigation not in NAVIGATION_MODES:
-            raise ConfigError("navigation", f"got {self.navigation!r}; allowed {', '.join(NAVIGATION_MODES)}")
+        check_navigation_mode(self.navigation)
         if self.pipeline not in PIPELINES:
             raise ConfigError("pipeline", f"got {self.pipeline!r}; allowed {', '.join(PIPELINES)}")
         if self.backend not in BACKENDS:
@@ -372,7 +377,7 @@ class Mission:
         mapper = BeliefMapper(spec, depth_m,
                               sensor_config=cfg.sensors if cfg.sensors is not None else sim.spec.sensors,
                               self_free_radius_m=8.0)
-        specs = parse_suite_config(cfg.sensors if cfg.sensors is not None else sim.spec.sensors)
+        specs = {name: s.spec for name, s in sim.sensors.sensors.items()}  # the suite the simulator parsed
         sheet = NavDatasheet.from_specs(specs)
         datasheet = sheet.drift_fraction
         has_gps = any(getattr(x, "type", "") == "GPSSensor" for x in specs.values())

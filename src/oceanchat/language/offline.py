@@ -147,6 +147,8 @@ _BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COM
                 "change", "set", "adjust", "alter", "new", "it", "your"}))
 # words that ask to fly through or across something (a route feature must then be named and known)
 _TRAVERSE = frozenset({"transit", "cross", "traverse", "through", "across", "thru"})
+# the words of such a command that are not the feature's name
+_TRAVERSE_KNOWN = lx.COMMON_WORDS | lx.DOMAIN_HINTS | _TRAVERSE | lx.ENTRY_WORDS | lx.EXIT_WORDS | lx.SEQUENCE_FILLERS
 _ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
            "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
@@ -464,8 +466,7 @@ class OfflineInterpreter:
         if dist is None and heading is None and set(words) & _TRAVERSE:
             # "transit the plateau": a feature to fly through or across that the scene does not know. A
             # bare step forward would be a silent guess (and "done" after 40 m): ask instead.
-            known = lx.COMMON_WORDS | lx.DOMAIN_HINTS | _TRAVERSE | lx.ENTRY_WORDS | lx.EXIT_WORDS | lx.SEQUENCE_FILLERS
-            unknown = [w for w in words if w.isalpha() and w not in known]
+            unknown = [w for w in words if w.isalpha() and w not in _TRAVERSE_KNOWN]
             if unknown:
                 routes = [r.id for r in ctx.scene.canyons()]
                 hint = (f" This scene's route is '{routes[0]}': say e.g. 'navigate through the canyon'." if len(routes) == 1

@@ -178,10 +178,17 @@ class OccupancyGrid:
         return 1.0 / (1.0 + np.exp(-self.log_odds.astype(np.float64)))
 
     def states(self) -> np.ndarray:
+        return self._classify(self.log_odds)
+
+    def states_in(self, rows: slice, cols: slice) -> np.ndarray:
+        """:meth:`states` of a window of cells only (the whole grid need not be classified)."""
+        return self._classify(self.log_odds[rows, cols])
+
+    def _classify(self, log_odds: np.ndarray) -> np.ndarray:
         m = self.model
-        s = np.full(self.spec.shape, CellState.UNKNOWN, dtype=np.int8)
-        s[self.log_odds > _logit(m.occupied_threshold)] = CellState.OCCUPIED
-        s[self.log_odds < _logit(m.free_threshold)] = CellState.FREE
+        s = np.full(log_odds.shape, CellState.UNKNOWN, dtype=np.int8)
+        s[log_odds > _logit(m.occupied_threshold)] = CellState.OCCUPIED
+        s[log_odds < _logit(m.free_threshold)] = CellState.FREE
         return s
 
     def known_fraction(self) -> float:

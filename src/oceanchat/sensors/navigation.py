@@ -234,12 +234,9 @@ class Compass(Sensor):
                      + self.quadrantal_rad * math.sin(2.0 * yaw_rad + e["phase2_rad"]))
 
     def measure(self, ctx: SensorContext, st: SensorState) -> ScalarReading:
-        yaw = ctx.state.yaw_rad
-        noise = st.rng.standard_normal() * self.sigma_rad
-        if self.has_error_model:
-            yaw = _wrap_to_pi(yaw + self.error_rad(st, yaw) + noise)
-        else:
-            yaw = _wrap_to_pi(yaw + noise)
+        true_yaw = ctx.state.yaw_rad
+        # error_rad is 0.0 without the model, and yaw + 0.0 is yaw: the same float as before the model
+        yaw = _wrap_to_pi(true_yaw + self.error_rad(st, true_yaw) + st.rng.standard_normal() * self.sigma_rad)
         return ScalarReading.make(fresh=True, time_s=float(ctx.time_s), values=frozen(np.array([yaw])))
 
     def empty(self) -> ScalarReading:

@@ -106,6 +106,9 @@ class SensorSuite:
         # deferred measurements (see advance): name -> (step index, context factory, Sensor.advance token)
         self._pending: dict[str, tuple[int, Callable[[], SensorContext], Any]] = {}
         self._last_advance: tuple[int, float] | None = None
+        # the compass whose error model the autopilot steers through (the first with one), if any
+        self._erring_compass: Compass | None = next(
+            (s for s in self._sensor_list if isinstance(s, Compass) and s.has_error_model), None)
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any] | None, physics_hz: int) -> SensorSuite:
@@ -128,17 +131,19 @@ class SensorSuite:
     def names(self) -> list[str]:
         return list(self.sensors)
 
+    @property
+    def has_compass_errors(self) -> bool:
+        """Whether a compass of the suite has an error model (a bias or a deviation)."""
+        return self._erring_compass is not None
+
     def heading_error_rad(self, true_yaw_rad: float) -> float:
         """The systematic error (bias plus deviation) of the suite's compass at ``true_yaw_rad`` this run,
         0 without a compass error model. The simulator's autopilot steers on the compass through it, as a
         real vehicle's does (ground truth: for the simulator, never for planners)."""
-        if self._states is None:
+        c = self._erring_compass
+        if c is None or self._states is None:
             return 0.0
-        for name, sensor in self.sensors.items():
-            error_rad = getattr(sensor, "error_rad", None)
-            if error_rad is not None and getattr(sensor, "has_error_model", False):
-                return float(error_rad(self._states[name], true_yaw_rad))
-        return 0.0
+        return c.error_rad(self._states[c.name], true_yaw_rad)
 
     def reset(self, rng: np.random.Generator) -> None:
         """Fresh state for every sensor; each gets its own generator derived from ``rng`` and its name,

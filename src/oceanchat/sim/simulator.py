@@ -117,8 +117,6 @@ class Simulator:
         self.dynamics = VehicleDynamics(self.params)
         sensor_cfg = sensors if sensors is not None else self.spec.sensors
         self.sensors = SensorSuite.from_config(sensor_cfg, self.physics_hz)
-        self._compass_errors = any(getattr(x, "has_error_model", False) and hasattr(x, "error_rad")
-                                   for x in self.sensors.sensors.values())
         self._hull_body = _hull_points_body(self.params)
         self._seed = int(seed)
         self.world: World = build_world(self.spec, self._seed)
@@ -213,7 +211,7 @@ class Simulator:
         if isinstance(command, AutopilotSetpoint):
             # the autopilot holds the heading the compass reads: with a compass bias or deviation the
             # vehicle truly flies the setpoint minus that error
-            err = self.sensors.heading_error_rad(float(self.vehicle.yaw_rad)) if self._compass_errors else 0.0
+            err = self.sensors.heading_error_rad(float(self.vehicle.yaw_rad)) if self.sensors.has_compass_errors else 0.0
             if err:
                 command = dataclasses.replace(command, heading_rad=float(wrap_to_pi(command.heading_rad - err)))
             return self.autopilot.update(self.vehicle, command, 1.0 / self.control_hz)

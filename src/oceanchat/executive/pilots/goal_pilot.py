@@ -30,6 +30,7 @@ from oceanchat.executive.pilots.geometry import lawnmower, orbit_path, standoff_
 from oceanchat.executive.pipelines import ExecutiveConfig, LMPilot, LTMPilot
 from oceanchat.motion import UnicycleModel
 from oceanchat.motion.route import Route, plan_route
+from oceanchat.perception.occupancy import CellState
 from oceanchat.sensors.swath import SurveySwath
 from oceanchat.vehicle import AutopilotSetpoint
 
@@ -879,21 +880,16 @@ class GoalPilot:
                     or ctx.nav.sigma_m <= bound or ctx.time_s - self._fix_checked_s < 2.0):
                 return None
             self._fix_checked_s = ctx.time_s
-            side = self._room_to_loiter(ctx)
-            if side is None:
+            if not self._start_fix(ctx, bound, final_approach=final):
                 if not self._fix_deferred:
                     ctx.log.decision(ctx.time_s, "navigation_fix_deferred", sigma_m=round(ctx.nav.sigma_m, 2),
                                      reason="no room here to circle up and down clear of the walls mapped")
                 self._fix_deferred = True
                 return None
             self._fix_deferred = False
-            ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
-                             side="starboard" if side > 0 else "port", bound_m=bound, final_approach=final,
-                             depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
             if final and isinstance(nav, _Navigate):
                 nav.final_fix = True
-            self._fix = self._fix_sequence(ctx, side)
-            self._fix_started_s = ctx.time_s
+        assert self._fix is not None
         label = ctx.task
         ctx.task = "navigation fix"
         sp = self._fix.step(ctx)
@@ -911,12 +907,21 @@ class GoalPilot:
             nav.started_s += ctx.time_s - self._fix_started_s  # the lanes' time limit does not count the fix
         return None
 
-    def _fix_sequence(self, ctx: MissionContext, side: float) -> _Sequence:
-        """Circle up to the surface for a fix, down to the cruise depth, and round to the heading flown."""
+    def _start_fix(self, ctx: MissionContext, bound_m: float, **why: Any) -> bool:
+        """Begin a fix where there is room to loiter (False where there is none): circle up to the surface
+        for it, down to the cruise depth, and round to the heading flown, all on the side found free."""
+        side = self._room_to_loiter(ctx)
+        if side is None:
+            return False
+        ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
+                         side="starboard" if side > 0 else "port", bound_m=bound_m,
+                         depth_m=round(float(ctx.nav.position_ned_m[2]), 2), **why)
         up, down = _Surface(self), _Depth(self, self.cruise_depth_m)
         back = _Realign(self, float(ctx.nav.yaw_rad))
-        up.side = down.side = back.side = side  # all circle where the room was found
-        return _Sequence([up, down, back])
+        up.side = down.side = back.side = side
+        self._fix = _Sequence([up, down, back])
+        self._fix_started_s = ctx.time_s
+        return True
 
     def _fix_before(self, ctx: MissionContext, action: str) -> None:
         """Aided navigation: a task judged against charted positions (a survey's area, an inspection's or a
@@ -924,13 +929,7 @@ class GoalPilot:
         if (not ctx.aided_navigation or self._fix_failed or self._fix is not None or action not in CHART_TASKS
                 or ctx.nav.sigma_m <= 0.5 * self.cfg.fix_sigma_m):
             return
-        side = self._room_to_loiter(ctx)
-        if side is None:
-            return
-        ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2), before=action,
-                         side="starboard" if side > 0 else "port", bound_m=0.5 * self.cfg.fix_sigma_m,
-                         depth_m=round(float(ctx.nav.position_ned_m[2]), 2))
-        self._fix = self._fix_sequence(ctx, side)
+        self._start_fix(ctx, 0.5 * self.cfg.fix_sigma_m, before=action)
 
     def _room_to_loiter(self, ctx: MissionContext) -> float | None:
         """The side (+1 starboard, -1 port) where a loiter circle of the minimum turn radius beside the
@@ -942,8 +941,6 @@ class GoalPilot:
         reach = r + ctx.safety.min_clearance_m + 3.0
         pos = ctx.position_ne_m
         yaw = float(ctx.nav.yaw_rad)
-        p_free = float(g.model.free_threshold)
-        free_below = math.log(p_free / (1.0 - p_free))  # a cell is believed free below these log-odds
         for side in (1.0, -1.0):
             centre = pos + r * np.array([-math.sin(yaw) * side, math.cos(yaw) * side])
             lo = g.cell_of((centre - reach)[None, :])[0]
@@ -951,11 +948,11 @@ class GoalPilot:
             nx, ny = g.spec.shape
             if lo[0] < 0 or lo[1] < 0 or hi[0] > nx or hi[1] > ny:
                 continue
-            block = g.log_odds[lo[0]:hi[0], lo[1]:hi[1]]
+            block = g.states_in(slice(lo[0], hi[0]), slice(lo[1], hi[1]))
             cn = g.spec.origin_ne_m[0] + (np.arange(lo[0], hi[0]) + 0.5) * res
             ce = g.spec.origin_ne_m[1] + (np.arange(lo[1], hi[1]) + 0.5) * res
             inside = np.hypot(cn[:, None] - centre[0], ce[None, :] - centre[1]) <= reach
-            if bool(np.all(block[inside] < free_below)):
+            if bool(np.all(block[inside] == CellState.FREE)):
                 return side
         return None
 
