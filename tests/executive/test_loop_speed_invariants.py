@@ -208,11 +208,11 @@ def _reference_free_around(grid: OccupancyGrid, centre_ne: np.ndarray, rad: floa
     ii, jj = np.meshgrid(np.arange(i0, i1), np.arange(j0, j1), indexing="ij")
     centres = grid.center_of(np.column_stack([ii.ravel(), jj.ravel()]))
     inside = np.hypot(centres[:, 0] - centre_ne[0], centres[:, 1] - centre_ne[1]) <= rad
-    block = grid.log_odds[i0:i1, j0:j1].reshape(-1)
+    block = grid.window(i0, i1, j0, j1).reshape(-1)
     occ_lo = math.log(grid.model.occupied_threshold / (1.0 - grid.model.occupied_threshold))
     sel = inside & (block < occ_lo)
     block[sel] = np.minimum(block[sel], np.float32(grid.model.log_odds_free * 3.0))
-    grid.log_odds[i0:i1, j0:j1] = block.reshape(i1 - i0, j1 - j0)
+    grid.write_window(i0, j0, block.reshape(i1 - i0, j1 - j0))
 
 
 def test_mapper_clears_the_same_disc_around_the_vehicle() -> None:
@@ -225,8 +225,8 @@ def test_mapper_clears_the_same_disc_around_the_vehicle() -> None:
         mapper = BeliefMapper(spec, 30.0, self_free_radius_m=rad)
         ref = OccupancyGrid(spec)
         lo = (rng.normal(size=spec.shape) * 2.0).astype(np.float32)
-        mapper.grid.log_odds[:] = lo
-        ref.log_odds[:] = lo
+        mapper.grid.write_window(0, 0, lo)
+        ref.write_window(0, 0, lo)
         n0, n1, e0, e1 = spec.extent_ne_m
         for _ in range(4):
             c = np.array([rng.uniform(n0 - 10, n1 + 10), rng.uniform(e0 - 10, e1 + 10)])

@@ -15,7 +15,7 @@ def _grid(states: np.ndarray, res: float = 2.0) -> OccupancyGrid:
     nx, ny = states.shape
     g = OccupancyGrid(GridSpec.covering(0.0, nx * res, 0.0, ny * res, res))
     lo = np.where(states == CellState.OCCUPIED, 5.0, np.where(states == CellState.FREE, -5.0, 0.0))
-    g.log_odds[:] = lo[: g.spec.shape[0], : g.spec.shape[1]]
+    g.write_window(0, 0, lo[: g.spec.shape[0], : g.spec.shape[1]])
     return g
 
 

@@ -58,8 +58,8 @@ def test_belief_pooling_keeps_occupied_cells_visible() -> None:
     from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
 
     g = OccupancyGrid(GridSpec(origin_ne_m=(0.0, 0.0), shape=(1000, 600), resolution_m=2.0))
-    g.log_odds[500, 300] = 10.0  # one occupied cell
-    g.log_odds[10:20, 10:20] = -10.0  # a free patch
+    g.write_window(500, 300, np.full((1, 1), 10.0))  # one occupied cell
+    g.write_window(10, 10, np.full((10, 10), -10.0))  # a free patch
     m = belief_message(g)
     nx, ny = m["shape"]
     assert nx * ny <= 150_000 and m["resolution_m"] > 2.0

@@ -182,7 +182,7 @@ class MissionContext:
         nx, ny = g.spec.shape
         ok = (ii >= 0) & (ii < nx) & (jj >= 0) & (jj < ny)
         thr = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
-        return bool(np.any(g.log_odds[ii[ok], jj[ok]] > thr))
+        return bool(np.any(g.log_odds_at(ii[ok], jj[ok]) > thr))
 
     def believed_free_m(self, heading_rad: float, max_m: float, step_m: float = 2.0) -> float:
         """How far (m, up to ``max_m``) the belief map has no occupied cell straight along ``heading_rad``
@@ -195,7 +195,7 @@ class MissionContext:
         inside = (cells[:, 0] >= 0) & (cells[:, 0] < nx) & (cells[:, 1] >= 0) & (cells[:, 1] < ny)
         thr = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
         occ = np.ones(len(d), bool)
-        occ[inside] = g.log_odds[cells[inside, 0], cells[inside, 1]] > thr
+        occ[inside] = g.log_odds_at(cells[inside, 0], cells[inside, 1]) > thr
         k = np.flatnonzero(occ)
         return float(max_m) if len(k) == 0 else float(d[k[0]] - step_m)
 
@@ -307,7 +307,7 @@ class LocalBelief:
         self.i0, self.i1 = max(int(c[0]) - k, 0), min(int(c[0]) + k + 1, nx)
         self.j0, self.j1 = max(int(c[1]) - k, 0), min(int(c[1]) + k + 1, ny)
         m = grid.model
-        lo = grid.log_odds[self.i0 : self.i1, self.j0 : self.j1]
+        lo = grid.window(self.i0, self.i1, self.j0, self.j1)
         occ_t = math.log(m.occupied_threshold / (1.0 - m.occupied_threshold))
         free_t = math.log(m.free_threshold / (1.0 - m.free_threshold))
         st = np.full(lo.shape, -1, dtype=np.int8)
@@ -321,18 +321,44 @@ class LocalBelief:
         out[self.i0 : self.i1, self.j0 : self.j1] = self._win_states
         return out
 
-    def clearance_m(self, unknown_is_obstacle: bool = True) -> np.ndarray:
+    def states_in(self, rows: slice, cols: slice) -> np.ndarray:
+        """:meth:`states` of a box of cells only (unknown outside the window)."""
+        nx, ny = self.spec.shape
+        i0, i1, _ = rows.indices(nx)
+        j0, j1, _ = cols.indices(ny)
+        out = np.full((max(i1 - i0, 0), max(j1 - j0, 0)), -1, dtype=np.int8)
+        a, b = max(i0, self.i0), min(i1, self.i1)
+        c, d = max(j0, self.j0), min(j1, self.j1)
+        if a < b and c < d:
+            out[a - i0 : b - i0, c - j0 : d - j0] = self._win_states[a - self.i0 : b - self.i0, c - self.j0 : d - self.j0]
+        return out
+
+    def _window_clearance(self, unknown_is_obstacle: bool) -> np.ndarray:
         c = self._cache.get(unknown_is_obstacle)
-        if c is not None:
-            return c
-        # beyond the window every cell is unknown: an obstacle exactly when unknown is one (so is the map
-        # border where the window reaches it; the full grid's clearance counts the border an obstacle
-        # always, so the two differ there for an optimistic planner only)
-        clear = clearance_from_states(self._win_states, float(self.spec.resolution_m), unknown_is_obstacle,
+        if c is None:
+            # beyond the window every cell is unknown: an obstacle exactly when unknown is one (so is the
+            # map border where the window reaches it; the full grid's clearance counts the border an
+            # obstacle always, so the two differ there for an optimistic planner only)
+            c = clearance_from_states(self._win_states, float(self.spec.resolution_m), unknown_is_obstacle,
                                       border_is_obstacle=unknown_is_obstacle)
+            self._cache[unknown_is_obstacle] = c
+        return c
+
+    def clearance_window(self, unknown_is_obstacle: bool = True) -> tuple[np.ndarray, tuple[float, float], float]:
+        """The clearance of the window alone, the (north, east) of its first cell's corner and the value
+        beyond it: what a planner that stays inside the window needs, without an array of the whole
+        map's shape (-inf beyond when unknown is an obstacle: no plan may leave the window; +inf else)."""
+        res = float(self.spec.resolution_m)
+        n0, e0 = self.spec.origin_ne_m
+        outside = -math.inf if unknown_is_obstacle else math.inf
+        return self._window_clearance(unknown_is_obstacle), (n0 + self.i0 * res, e0 + self.j0 * res), outside
+
+    def clearance_m(self, unknown_is_obstacle: bool = True) -> np.ndarray:
+        """The window's clearance in an array of the whole map's shape (0 beyond the window when unknown
+        is an obstacle, inf else)."""
+        clear = self._window_clearance(unknown_is_obstacle)
         out = np.zeros(self.spec.shape, dtype=np.float32)
         if not unknown_is_obstacle:
             out[:] = np.inf
         out[self.i0 : self.i1, self.j0 : self.j1] = clear
-        self._cache[unknown_is_obstacle] = out
         return out

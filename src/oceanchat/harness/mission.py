@@ -181,7 +181,7 @@ def _frame(sim: Any, ctx: MissionContext, obs: Any, half_m: float = 120.0) -> Fr
     nx, ny = g.spec.shape
     i0, i1 = max(c[0] - k, 0), min(c[0] + k, nx)
     j0, j1 = max(c[1] - k, 0), min(c[1] + k, ny)
-    states = g.states()[i0:i1, j0:j1].copy() if i1 > i0 and j1 > j0 else np.zeros((1, 1), np.int8)
+    states = g.states_in(slice(i0, i1), slice(j0, j1)) if i1 > i0 and j1 > j0 else np.zeros((1, 1), np.int8)
     n0, e0 = g.spec.origin_ne_m
     segs, hit = _beams(ctx, obs)
     depth = np.asarray(obs["depth_camera"].values, dtype=np.float32).copy() if "depth_camera" in obs else np.zeros((1, 1))
@@ -740,6 +740,11 @@ class Mission:
             "speed_scale": float(ctx.nav.speed_scale),
             "min_clearance_m": float(self.min_clear),
             "known_fraction": float(ctx.mapper.grid.known_fraction()),
+            "belief_map": {  # the tiled belief grid: what it spans and what it holds in memory
+                "shape": list(ctx.mapper.grid.spec.shape), "resolution_m": float(ctx.mapper.grid.spec.resolution_m),
+                "tiles": ctx.mapper.grid.allocated_tiles, "allocated_bytes": ctx.mapper.grid.allocated_bytes,
+                "dense_bytes": 4 * int(np.prod(ctx.mapper.grid.spec.shape)),
+            },
             "tasks": tasks,
             "failed_task": failed,
             "photos": [p.file for p in self.photo_records],

@@ -306,8 +306,10 @@ def _known_obstacle_lookup(grid: BeliefMap, centre_ne: FloatArray, half_width_m:
     cj = math.floor((float(centre_ne[1]) - e0) / res)
     i0, i1 = max(ci - w, 0), min(ci + w + 1, nx)
     j0, j1 = max(cj - w, 0), min(cj + w + 1, ny)
+    states_in = getattr(grid, "states_in", None)  # a window of the map, where it can give one
+    block = states_in(slice(i0, i1), slice(j0, j1)) if callable(states_in) else np.asarray(grid.states())[i0:i1, j0:j1]
     clear = clearance_from_states(
-        np.asarray(grid.states())[i0:i1, j0:j1], res, unknown_is_obstacle=False,
+        np.asarray(block), res, unknown_is_obstacle=False,
         border_is_obstacle=(i0 == 0, i1 == nx, j0 == 0, j1 == ny), dtype=np.float64,
     )
     return _ClearanceLookup(clear, (n0 + i0 * res, e0 + j0 * res), res, outside=np.inf)
@@ -479,7 +481,12 @@ class AStarPlanner:
                 f"goal ({goal[0]:.1f}, {goal[1]:.1f}) m is outside the map "
                 f"(north [{n0:g}, {n1:g}) m, east [{e0:g}, {e1:g}) m)",
             )
-        look = _ClearanceLookup(grid.clearance_m(unknown_is_obstacle=cfg.unknown_is_obstacle), origin, res)
+        window = getattr(grid, "clearance_window", None)  # a map seen through a window says so
+        if callable(window):
+            w_clear, w_origin, w_outside = window(cfg.unknown_is_obstacle)
+            look = _ClearanceLookup(w_clear, w_origin, res, outside=w_outside)
+        else:
+            look = _ClearanceLookup(grid.clearance_m(unknown_is_obstacle=cfg.unknown_is_obstacle), origin, res)
         edge_test = cfg.unknown_is_obstacle and cfg.stop_at_known_edge
         c_start = look.at(float(start[0]), float(start[1]))
         if c_start < cfg.margin_m:

@@ -45,6 +45,10 @@ from oceanchat.perception.occupancy import GridSpec, InverseSensorModel, Occupan
 @numba.njit(cache=True)
 def _integrate_beams(
     log_odds: np.ndarray,
+    i_off: int,
+    j_off: int,
+    nx: int,
+    ny: int,
     n0: float,
     e0: float,
     res: float,
@@ -57,11 +61,14 @@ def _integrate_beams(
     offs: np.ndarray,
     weights: np.ndarray,
     clamp: float,
-) -> int:  # pragma: no cover - compiled
+) -> tuple[int, int]:  # pragma: no cover - compiled
     """The inverse sensor model of :meth:`OccupancyGrid.update_beams` as one compiled pass: each beam
     adds ``lo_free`` once to every cell it crosses (sampled every half cell, up to one cell short of a
-    hit) and ``lo_occ * weight`` to the cells around its end point when it hit."""
-    nx, ny = log_odds.shape
+    hit) and ``lo_occ * weight`` to the cells around its end point when it hit. ``log_odds`` is the box
+    of the grid from row ``i_off`` and column ``j_off`` (the grid is ``nx`` x ``ny`` cells); a cell of the
+    grid outside the box is not written and counted in the second result (the caller's box was short)."""
+    wx, wy = log_odds.shape
+    missed = 0
     step = 0.5 * res
     touched = 0
     for b in range(dirs.shape[0]):
@@ -84,8 +91,12 @@ def _integrate_beams(
                 continue
             last_i, last_j = i, j
             if 0 <= i < nx and 0 <= j < ny:
-                v = log_odds[i, j] + lo_free
-                log_odds[i, j] = v if v > -clamp else -clamp
+                a, c = i - i_off, j - j_off
+                if not (0 <= a < wx and 0 <= c < wy):
+                    missed += 1
+                    continue
+                v = log_odds[a, c] + lo_free
+                log_odds[a, c] = v if v > -clamp else -clamp
                 touched += 1
         if hit[b]:
             ci = int(np.floor((origin[0] + dn * r - n0) / res))
@@ -94,10 +105,14 @@ def _integrate_beams(
                 i = ci + offs[q, 0]
                 j = cj + offs[q, 1]
                 if 0 <= i < nx and 0 <= j < ny:
-                    v = log_odds[i, j] + lo_occ * weights[q]
-                    log_odds[i, j] = v if v < clamp else clamp
+                    a, c = i - i_off, j - j_off
+                    if not (0 <= a < wx and 0 <= c < wy):
+                        missed += 1
+                        continue
+                    v = log_odds[a, c] + lo_occ * weights[q]
+                    log_odds[a, c] = v if v < clamp else clamp
                     touched += 1
-    return touched
+    return touched, missed
 
 
 def _hit_kernel(sigma_m: float, res: float) -> tuple[np.ndarray, np.ndarray]:
@@ -238,8 +253,6 @@ class BeliefMapper:
         self.camera_sensor = camera_sensor
         specs = parse_suite_config(sensor_config)
         # --- range finder geometry (body frame)
-        self._fence: np.ndarray | None = None  # the cells outside the operating area (a boolean grid)
-        self._dirty: list[tuple[int, int, int, int]] = []  # cell boxes (i0, i1, j0, j1) the update changed
         self._beam_dirs_body: FloatArray | None = None
         self._beam_use: np.ndarray | None = None
         self._beam_mount: FloatArray = np.zeros(3)
@@ -347,71 +360,47 @@ class BeliefMapper:
                 touched += self._update_camera(c, pos, rot, sigma)
         if touched:
             touched += self._free_around(pos[:2])
-            self._refence()
-        self._dirty.clear()
         return touched
 
-    def _refence(self) -> None:
-        """Put the fence back where this update may have lowered it: only inside the boxes the beams
-        and the free disc touched (re-writing the whole fence every step cost half a mission's time)."""
-        if self._fence is None:
-            return
-        lo = self.grid.log_odds
-        clamp = self.grid.model.clamp
-        for i0, i1, j0, j1 in self._dirty:
-            block = lo[i0:i1, j0:j1]
-            block[self._fence[i0:i1, j0:j1]] = clamp
-
-    def _mark_dirty(self, centre_ne: FloatArray, radius_m: float) -> None:
-        """Record that cells within ``radius_m`` of ``centre_ne`` (a square around it) may have changed."""
+    def _box_around(self, centre_ne: FloatArray, radius_m: float) -> tuple[int, int, int, int]:
+        """The box of cells (i0, i1, j0, j1, cut to the grid) holding every cell within ``radius_m`` of
+        ``centre_ne``, with a cell to spare on each side."""
         spec = self.grid.spec
         res = spec.resolution_m
-        nx, ny = spec.shape
-        i0 = max(math.floor((centre_ne[0] - radius_m - spec.origin_ne_m[0]) / res) - 1, 0)
-        i1 = min(math.floor((centre_ne[0] + radius_m - spec.origin_ne_m[0]) / res) + 2, nx)
-        j0 = max(math.floor((centre_ne[1] - radius_m - spec.origin_ne_m[1]) / res) - 1, 0)
-        j1 = min(math.floor((centre_ne[1] + radius_m - spec.origin_ne_m[1]) / res) + 2, ny)
-        if i0 < i1 and j0 < j1:
-            self._dirty.append((i0, i1, j0, j1))
+        return self.grid.clip_box(
+            math.floor((centre_ne[0] - radius_m - spec.origin_ne_m[0]) / res) - 1,
+            math.floor((centre_ne[0] + radius_m - spec.origin_ne_m[0]) / res) + 2,
+            math.floor((centre_ne[1] - radius_m - spec.origin_ne_m[1]) / res) - 1,
+            math.floor((centre_ne[1] + radius_m - spec.origin_ne_m[1]) / res) + 2,
+        )
 
     def set_fence(self, area_ne_m: tuple[float, float, float, float], inset_m: float = 10.0) -> int:
         """Believe every cell outside the operating area (n_min, n_max, e_min, e_max), shrunk by
         ``inset_m``, occupied, for good: the operator's fence is a wall to every planner and every
-        check, whatever the lasers see beyond it. Returns the number of fenced cells."""
+        check, whatever the lasers see beyond it (the grid keeps it as a box, not as stored cells).
+        Returns the number of fenced cells."""
         n0, n1, e0, e1 = (float(x) for x in area_ne_m)
         spec = self.grid.spec
         res = spec.resolution_m
         cn = spec.origin_ne_m[0] + (np.arange(spec.shape[0]) + 0.5) * res
         ce = spec.origin_ne_m[1] + (np.arange(spec.shape[1]) + 0.5) * res
-        out_n = (cn < n0 + inset_m) | (cn > n1 - inset_m)
-        out_e = (ce < e0 + inset_m) | (ce > e1 - inset_m)
-        mask = out_n[:, None] | out_e[None, :]
-        count = int(mask.sum())
-        self._fence = mask if count else None
-        if self._fence is not None:
-            self.grid.log_odds[self._fence] = self.grid.model.clamp
-        return count
+        rows = np.flatnonzero((cn >= n0 + inset_m) & (cn <= n1 - inset_m))
+        cols = np.flatnonzero((ce >= e0 + inset_m) & (ce <= e1 - inset_m))
+        if len(rows) == 0 or len(cols) == 0:
+            return self.grid.set_fence((0, 0, 0, 0))
+        return self.grid.set_fence((int(rows[0]), int(rows[-1]) + 1, int(cols[0]), int(cols[-1]) + 1))
 
     def shift(self, offset_ne_m: FloatArray) -> tuple[int, int]:
         """Move everything believed by ``offset_ne_m`` (whole cells; the cells uncovered become unknown):
         after a navigation fix moves the estimate, the map seen from the old estimate moves with it (its
         recent part carries the same error the fix removed). The fence stays where it is. Returns the
         shift in cells (rows north, columns east)."""
-        res = self.grid.spec.resolution_m
+        g = self.grid
+        res = g.spec.resolution_m
         di, dj = (round(float(x) / res) for x in np.asarray(offset_ne_m, dtype=float)[:2])
         if di == 0 and dj == 0:
             return 0, 0
-        lo = self.grid.log_odds
-        moved = np.zeros_like(lo)
-        nx, ny = lo.shape
-        if abs(di) < nx and abs(dj) < ny:
-            src_i, dst_i = slice(max(-di, 0), nx - max(di, 0)), slice(max(di, 0), nx - max(-di, 0))
-            src_j, dst_j = slice(max(-dj, 0), ny - max(dj, 0)), slice(max(dj, 0), ny - max(-dj, 0))
-            moved[dst_i, dst_j] = lo[src_i, src_j]
-        lo[...] = moved
-        if self._fence is not None:
-            lo[self._fence] = self.grid.model.clamp
-        self.grid.version += 1
+        g.shift_cells(di, dj)
         return di, dj
 
     def _update_range(self, reading: Any, pos: FloatArray, rot: FloatArray, sigma: float) -> int:
@@ -473,16 +462,24 @@ class BeliefMapper:
             kern = _hit_kernel(key * res, res)
             self._kernels[key] = kern
         reach = ranges_m[np.isfinite(ranges_m) & (ranges_m >= 0.0)]
-        if len(reach):
-            kern_rad = float(np.abs(kern[0]).max()) * res if len(kern[0]) else 0.0
-            self._mark_dirty(origin_ne, float(reach.max()) + kern_rad + res)
+        if len(reach) == 0:
+            return 0
+        kern_rad = float(np.abs(kern[0]).max()) * res if len(kern[0]) else 0.0
+        i0, i1, j0, j1 = self._box_around(origin_ne, float(reach.max()) + kern_rad + res)
+        if i0 >= i1 or j0 >= j1:
+            return 0
+        block = g.window(i0, i1, j0, j1)  # the beams' reach, read once, updated, written back
         m = g.model
-        n = _integrate_beams(
-            g.log_odds, float(g.spec.origin_ne_m[0]), float(g.spec.origin_ne_m[1]), float(res),
+        nx, ny = g.spec.shape
+        n, missed = _integrate_beams(
+            block, i0, j0, nx, ny, float(g.spec.origin_ne_m[0]), float(g.spec.origin_ne_m[1]), float(res),
             np.ascontiguousarray(origin_ne, dtype=np.float64), np.ascontiguousarray(dirs_ne, dtype=np.float64),
             np.ascontiguousarray(ranges_m, dtype=np.float64), np.ascontiguousarray(hit, dtype=np.bool_),
             float(m.log_odds_free), float(m.log_odds_occupied), kern[0], kern[1], float(m.clamp),
         )
+        if missed:  # pragma: no cover - the box holds every beam's reach by construction
+            raise RuntimeError(f"{missed} beam cells fell outside the box {(i0, i1, j0, j1)} read for them")
+        g.write_window(i0, j0, block)
         g.version += 1
         return int(n)
 
@@ -515,10 +512,10 @@ class BeliefMapper:
         # column: the disc test broadcasts them instead of building every (i, j) pair
         rows, cols = self._cell_centres()
         inside = np.hypot(rows[i0:i1, None] - centre_ne[0], cols[None, j0:j1] - centre_ne[1]) <= rad
-        self._dirty.append((i0, i1, j0, j1))
-        block = g.log_odds[i0:i1, j0:j1]  # a view: updated in place
+        block = g.window(i0, i1, j0, j1)
         occ_lo = math.log(g.model.occupied_threshold / (1.0 - g.model.occupied_threshold))
         sel = inside & (block < occ_lo)
         block[sel] = np.minimum(block[sel], np.float32(g.model.log_odds_free * 3.0))
+        g.write_window(i0, j0, block)
         g.version += 1
         return int(sel.sum())

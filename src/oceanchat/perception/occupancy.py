@@ -116,15 +116,214 @@ def _logit(p: float) -> float:
     return float(np.log(p / (1.0 - p)))
 
 
+TILE_CELLS = 64
+"""Side of one stored tile of the belief grid, in cells (128 m at the missions' 2 m cells)."""
+
+
+class _TileStore:
+    """A 2-D float32 array of a fixed shape kept as square tiles, each allocated when something is first
+    written to it; cells of a tile never written read 0. Memory grows with the area observed, not
+    with the area the grid spans (a 10 km operating area costs nothing until the vehicle sees it)."""
+
+    def __init__(self, shape: tuple[int, int], tile: int = TILE_CELLS) -> None:
+        self.shape = (int(shape[0]), int(shape[1]))
+        self.tile = int(tile)
+        self.tiles: dict[tuple[int, int], np.ndarray] = {}
+
+    def _span(self, i0: int, i1: int, j0: int, j1: int) -> list[tuple[int, int, slice, slice, slice, slice]]:
+        """The tiles a box overlaps: (ti, tj, box rows, box cols, tile rows, tile cols)."""
+        t = self.tile
+        out = []
+        for ti in range(i0 // t, (i1 - 1) // t + 1):
+            r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
+            for tj in range(j0 // t, (j1 - 1) // t + 1):
+                c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
+                out.append((ti, tj, slice(r0 - i0, r1 - i0), slice(c0 - j0, c1 - j0),
+                            slice(r0 - ti * t, r1 - ti * t), slice(c0 - tj * t, c1 - tj * t)))
+        return out
+
+    def read(self, i0: int, i1: int, j0: int, j1: int) -> np.ndarray:
+        """A copy of the box [i0, i1) x [j0, j1) (inside the shape)."""
+        out = np.zeros((max(i1 - i0, 0), max(j1 - j0, 0)), dtype=np.float32)
+        if i1 <= i0 or j1 <= j0:
+            return out
+        for ti, tj, br, bc, tr, tc in self._span(i0, i1, j0, j1):
+            tile = self.tiles.get((ti, tj))
+            if tile is not None:
+                out[br, bc] = tile[tr, tc]
+        return out
+
+    def write(self, i0: int, j0: int, block: np.ndarray) -> None:
+        """Store ``block`` at rows from ``i0`` and columns from ``j0``; an all-zero part of a tile never
+        allocated stays unallocated."""
+        i1, j1 = i0 + block.shape[0], j0 + block.shape[1]
+        if i1 <= i0 or j1 <= j0:
+            return
+        t = self.tile
+        for ti, tj, br, bc, tr, tc in self._span(i0, i1, j0, j1):
+            part = block[br, bc]
+            tile = self.tiles.get((ti, tj))
+            if tile is None:
+                if not part.any():
+                    continue
+                tile = self.tiles[(ti, tj)] = np.zeros((t, t), dtype=np.float32)
+            tile[tr, tc] = part
+
+    def gather(self, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
+        """The values at cells (ii, jj) (inside the shape)."""
+        out = np.zeros(len(ii), dtype=np.float32)
+        if len(ii) == 0 or not self.tiles:
+            return out
+        t = self.tile
+        ti, tj = ii // t, jj // t
+        key = ti * (self.shape[1] // t + 1) + tj
+        order = np.argsort(key, kind="stable")
+        _, starts = np.unique(key[order], return_index=True)
+        ends = np.append(starts[1:], len(order))
+        for a, b in zip(starts.tolist(), ends.tolist(), strict=True):
+            sel = order[a:b]
+            ri, rj = int(ti[sel[0]]), int(tj[sel[0]])
+            tile = self.tiles.get((ri, rj))
+            if tile is not None:
+                out[sel] = tile[ii[sel] - ri * t, jj[sel] - rj * t]
+        return out
+
+    @property
+    def nbytes(self) -> int:
+        return sum(a.nbytes for a in self.tiles.values())
+
+    def allocated_box(self) -> tuple[int, int, int, int] | None:
+        """The cell box (i0, i1, j0, j1) of every allocated tile (clipped to the shape), None when empty."""
+        if not self.tiles:
+            return None
+        t = self.tile
+        ti = [k[0] for k in self.tiles]
+        tj = [k[1] for k in self.tiles]
+        return (min(ti) * t, min((max(ti) + 1) * t, self.shape[0]),
+                min(tj) * t, min((max(tj) + 1) * t, self.shape[1]))
+
+
 class OccupancyGrid:
-    """Log-odds occupancy grid (changing state; its :class:`GridSpec` is the static description)."""
+    """Log-odds occupancy grid (changing state; its :class:`GridSpec` is the static description).
+
+    The log-odds live in tiles of :data:`TILE_CELLS` cells allocated as beams first reach them, so the
+    grid may span a whole operating area at little cost. Read and write it through boxes of cells
+    (:meth:`window`, :meth:`write_window`) or cell lists (:meth:`log_odds_at`); :attr:`log_odds` is the
+    whole grid as one dense read-only array, for small grids and tests only. A fence (:meth:`set_fence`)
+    makes every cell outside a box of cells read as occupied for good, without storing them."""
 
     def __init__(self, spec: GridSpec, model: InverseSensorModel | None = None) -> None:
         self.spec = spec
         self.model = model or InverseSensorModel()
-        self.log_odds = np.zeros(spec.shape, dtype=np.float32)
+        self._store = _TileStore(spec.shape)
+        self._fence: tuple[int, int, int, int] | None = None  # the inside: rows [i0, i1), columns [j0, j1)
         self.version = 0
         self._clearance_cache: dict[bool, tuple[int, np.ndarray]] = {}
+
+    # ------------------------------------------------------------ storage
+    @property
+    def log_odds(self) -> np.ndarray:
+        """The whole grid's log-odds as a dense read-only array (O(cells): small grids and tests)."""
+        a = self.window(0, self.spec.shape[0], 0, self.spec.shape[1])
+        a.setflags(write=False)
+        return a
+
+    @property
+    def allocated_bytes(self) -> int:
+        """Memory held by the stored tiles (bytes)."""
+        return self._store.nbytes
+
+    @property
+    def allocated_tiles(self) -> int:
+        return len(self._store.tiles)
+
+    def clip_box(self, i0: int, i1: int, j0: int, j1: int) -> tuple[int, int, int, int]:
+        """A box of cells cut to the grid."""
+        nx, ny = self.spec.shape
+        return max(int(i0), 0), min(int(i1), nx), max(int(j0), 0), min(int(j1), ny)
+
+    def window(self, i0: int, i1: int, j0: int, j1: int) -> np.ndarray:
+        """A float32 copy of the log-odds in rows [i0, i1) and columns [j0, j1) (cut to the grid), the
+        fence applied."""
+        i0, i1, j0, j1 = self.clip_box(i0, i1, j0, j1)
+        block = self._store.read(i0, i1, j0, j1)
+        self._apply_fence(block, i0, j0)
+        return block
+
+    def write_window(self, i0: int, j0: int, block: np.ndarray) -> None:
+        """Store ``block`` (log-odds) at rows from ``i0`` and columns from ``j0`` (inside the grid); the
+        caller bumps :attr:`version` once it has finished an update."""
+        nx, ny = self.spec.shape
+        if i0 < 0 or j0 < 0 or i0 + block.shape[0] > nx or j0 + block.shape[1] > ny:
+            raise ConfigError("window", f"box at ({i0}, {j0}) of shape {block.shape} leaves the grid {self.spec.shape}")
+        self._store.write(int(i0), int(j0), np.asarray(block, dtype=np.float32))
+
+    def log_odds_at(self, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
+        """Log-odds at cells (ii, jj), which must lie inside the grid; the fence applied."""
+        ii = np.asarray(ii, dtype=np.int64).reshape(-1)
+        jj = np.asarray(jj, dtype=np.int64).reshape(-1)
+        out = self._store.gather(ii, jj)
+        if self._fence is not None:
+            f0, f1, g0, g1 = self._fence
+            out[(ii < f0) | (ii >= f1) | (jj < g0) | (jj >= g1)] = self.model.clamp
+        return out
+
+    def set_fence(self, inside: tuple[int, int, int, int] | None) -> int:
+        """Believe every cell outside rows [i0, i1) x columns [j0, j1) occupied, for good (None: no
+        fence). Returns the number of fenced cells."""
+        nx, ny = self.spec.shape
+        if inside is None:
+            self._fence = None
+            return 0
+        i0, i1, j0, j1 = self.clip_box(*inside)
+        i1, j1 = max(i1, i0), max(j1, j0)
+        self._fence = (i0, i1, j0, j1)
+        self.version += 1
+        count = nx * ny - (i1 - i0) * (j1 - j0)
+        if count == 0:
+            self._fence = None
+        return count
+
+    @property
+    def fence(self) -> tuple[int, int, int, int] | None:
+        """The box of cells inside the fence (rows i0..i1, columns j0..j1, ends excluded), or None."""
+        return self._fence
+
+    def _apply_fence(self, block: np.ndarray, i0: int, j0: int, value: float | None = None) -> None:
+        """Set the cells of ``block`` (the box from row ``i0``, column ``j0``) outside the fence to
+        ``value`` (default: the clamp, occupied)."""
+        if self._fence is None or block.size == 0:
+            return
+        f0, f1, g0, g1 = self._fence
+        h, w = block.shape
+        a, b = min(max(f0 - i0, 0), h), min(max(f1 - i0, 0), h)
+        c, d = min(max(g0 - j0, 0), w), min(max(g1 - j0, 0), w)
+        v = np.float32(self.model.clamp if value is None else value)
+        block[:a, :] = v
+        block[b:, :] = v
+        block[a:b, :c] = v
+        block[a:b, d:] = v
+
+    def shift_cells(self, di: int, dj: int) -> None:
+        """Move every stored belief by ``di`` rows and ``dj`` columns (what leaves the grid is lost, the
+        cells uncovered become unknown); the fence stays where it is and does not move with them."""
+        if di == 0 and dj == 0:
+            return
+        old = self._store
+        new = _TileStore(self.spec.shape, old.tile)
+        nx, ny = self.spec.shape
+        t = old.tile
+        for (ti, tj), tile in old.tiles.items():
+            i0, j0 = ti * t, tj * t
+            block = tile[: min(t, nx - i0), : min(t, ny - j0)].copy()
+            self._apply_fence(block, i0, j0, 0.0)  # the fence is not moved
+            a0, b0 = i0 + di, j0 + dj
+            ra, rb = max(a0, 0), min(a0 + block.shape[0], nx)
+            ca, cb = max(b0, 0), min(b0 + block.shape[1], ny)
+            if ra < rb and ca < cb:
+                new.write(ra, ca, block[ra - a0 : rb - a0, ca - b0 : cb - b0])
+        self._store = new
+        self.version += 1
 
     # ------------------------------------------------------------ construction helpers
     @classmethod
@@ -144,14 +343,28 @@ class OccupancyGrid:
             )
         g = cls(spec, model)
         c = g.model.clamp
-        g.log_odds[kn] = -c
-        g.log_odds[occ] = c
+        lo = np.zeros(spec.shape, dtype=np.float32)
+        lo[kn] = -c
+        lo[occ] = c
+        g.write_window(0, 0, lo)
+        g.version = 1
+        return g
+
+    @classmethod
+    def from_log_odds(cls, spec: GridSpec, log_odds: np.ndarray, model: InverseSensorModel | None = None) -> OccupancyGrid:
+        """A grid holding ``log_odds`` (an array of the grid's shape)."""
+        lo = np.asarray(log_odds, dtype=np.float32)
+        if lo.shape != spec.shape:
+            raise ConfigError("log_odds", f"an array of shape {lo.shape} does not match grid shape {spec.shape}")
+        g = cls(spec, model)
+        g.write_window(0, 0, lo)
         g.version = 1
         return g
 
     def copy(self) -> OccupancyGrid:
         g = OccupancyGrid(self.spec, self.model)
-        g.log_odds = self.log_odds.copy()
+        g._store.tiles = {k: v.copy() for k, v in self._store.tiles.items()}
+        g._fence = self._fence
         g.version = self.version
         return g
 
@@ -178,11 +391,15 @@ class OccupancyGrid:
         return 1.0 / (1.0 + np.exp(-self.log_odds.astype(np.float64)))
 
     def states(self) -> np.ndarray:
-        return self._classify(self.log_odds)
+        """Every cell's :class:`CellState` (a dense int8 array of the grid's shape: O(cells))."""
+        return self._classify(self.window(0, self.spec.shape[0], 0, self.spec.shape[1]))
 
     def states_in(self, rows: slice, cols: slice) -> np.ndarray:
         """:meth:`states` of a window of cells only (the whole grid need not be classified)."""
-        return self._classify(self.log_odds[rows, cols])
+        nx, ny = self.spec.shape
+        i0, i1, _ = rows.indices(nx)
+        j0, j1, _ = cols.indices(ny)
+        return self._classify(self.window(i0, max(i1, i0), j0, max(j1, j0)))
 
     def _classify(self, log_odds: np.ndarray) -> np.ndarray:
         m = self.model
@@ -192,14 +409,34 @@ class OccupancyGrid:
         return s
 
     def known_fraction(self) -> float:
-        return float(np.mean(self.states() != CellState.UNKNOWN))
+        """The fraction of the grid's cells known (free or occupied; fenced cells are known occupied),
+        counted tile by tile."""
+        nx, ny = self.spec.shape
+        known = 0
+        fenced_stored = 0
+        t = self._store.tile
+        for ti, tj in self._store.tiles:
+            i0, i1, j0, j1 = self.clip_box(ti * t, (ti + 1) * t, tj * t, (tj + 1) * t)
+            known += int(np.count_nonzero(self._classify(self.window(i0, i1, j0, j1)) != CellState.UNKNOWN))
+            fenced_stored += self._fenced_in(i0, i1, j0, j1)
+        known += self._fenced_in(0, nx, 0, ny) - fenced_stored
+        return known / float(nx * ny)
+
+    def _fenced_in(self, i0: int, i1: int, j0: int, j1: int) -> int:
+        """How many cells of the box lie outside the fence."""
+        if self._fence is None:
+            return 0
+        f0, f1, g0, g1 = self._fence
+        inside = max(min(i1, f1) - max(i0, f0), 0) * max(min(j1, g1) - max(j0, g0), 0)
+        return (i1 - i0) * (j1 - j0) - inside
 
     def obstacles(self, unknown_is_obstacle: bool) -> np.ndarray:
         s = self.states()
         return (s == CellState.OCCUPIED) | ((s == CellState.UNKNOWN) if unknown_is_obstacle else False)
 
     def clearance_m(self, unknown_is_obstacle: bool = True) -> np.ndarray:
-        """Distance (m) from each cell centre to the nearest obstacle cell or the map border (cached)."""
+        """Distance (m) from each cell centre to the nearest obstacle cell or the map border (cached; a
+        dense array of the grid's shape: :meth:`clearance_window` is the bounded form)."""
         cached = self._clearance_cache.get(unknown_is_obstacle)
         if cached is not None and cached[0] == self.version:
             return cached[1]
@@ -255,9 +492,10 @@ class OccupancyGrid:
         free_len = np.maximum(np.where(hit, r - res, r), 0.0)
         k = np.ceil(free_len / step).astype(np.int64)
         total = int(k.sum())
-        touched = 0
         m = self.model
         nx, ny = self.spec.shape
+        free_i = free_j = np.zeros(0, dtype=np.int64)
+        free_cnt = np.zeros(0, dtype=np.int64)
         if total:
             beam = np.repeat(np.arange(n), k)
             start = np.repeat(np.cumsum(k) - k, k)
@@ -268,20 +506,31 @@ class OccupancyGrid:
             ok = (cells[:, 0] >= 0) & (cells[:, 0] < nx) & (cells[:, 1] >= 0) & (cells[:, 1] < ny)
             # one update per (beam, cell)
             key = np.unique(np.column_stack([beam[ok], cells[ok]]), axis=0)
-            flat = np.unique(key[:, 1] * ny + key[:, 2], return_counts=True)
-            idx, cnt = flat
-            lo = self.log_odds.reshape(-1)
-            lo[idx] += m.log_odds_free * cnt
-            touched += len(idx)
+            idx, free_cnt = np.unique(key[:, 1] * ny + key[:, 2], return_counts=True)
+            free_i, free_j = idx // ny, idx % ny
+        hit_i = hit_j = np.zeros(0, dtype=np.int64)
+        hit_w = np.zeros(0, dtype=np.float32)
         if hit.any():
             ends = o[hit] + d[hit] * r[hit, None]
-            touched += self._add_hits(ends, position_sigma_m)
-        np.clip(self.log_odds, -m.clamp, m.clamp, out=self.log_odds)
+            hit_i, hit_j, hit_w = self._hit_cells(ends, position_sigma_m)
+        touched = len(free_i) + len(np.unique(hit_i * ny + hit_j))
+        rows, cols = np.concatenate([free_i, hit_i]), np.concatenate([free_j, hit_j])
+        if len(rows):
+            # the box of cells touched, read once, updated, written back
+            i0, i1, j0, j1 = int(rows.min()), int(rows.max()) + 1, int(cols.min()), int(cols.max()) + 1
+            block = self._store.read(i0, i1, j0, j1)
+            w = j1 - j0
+            flat = block.reshape(-1)
+            flat[(free_i - i0) * w + (free_j - j0)] += m.log_odds_free * free_cnt
+            np.add.at(flat, (hit_i - i0) * w + (hit_j - j0), (m.log_odds_occupied * hit_w).astype(np.float32))
+            np.clip(block, -m.clamp, m.clamp, out=block)
+            self._store.write(i0, j0, block)
         self.version += 1
         return touched
 
-    def _add_hits(self, ends_ne_m: np.ndarray, sigma_m: float) -> int:
-        m = self.model
+    def _hit_cells(self, ends_ne_m: np.ndarray, sigma_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The cells (rows, columns, inside the grid) over which hits at ``ends_ne_m`` are spread, and
+        each one's weight."""
         nx, ny = self.spec.shape
         res = self.spec.resolution_m
         rad = int(np.ceil(2.0 * sigma_m / res)) if sigma_m > 0 else 0
@@ -297,9 +546,7 @@ class OccupancyGrid:
         all_c = (cells[:, None, :] + offs[None, :, :]).reshape(-1, 2)
         all_w = np.tile(w, len(cells))
         ok = (all_c[:, 0] >= 0) & (all_c[:, 0] < nx) & (all_c[:, 1] >= 0) & (all_c[:, 1] < ny)
-        flat = all_c[ok, 0] * ny + all_c[ok, 1]
-        np.add.at(self.log_odds.reshape(-1), flat, (m.log_odds_occupied * all_w[ok]).astype(np.float32))
-        return len(np.unique(flat))
+        return all_c[ok, 0], all_c[ok, 1], all_w[ok]
 
     def update_points(
         self,

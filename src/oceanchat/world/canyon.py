@@ -232,7 +232,7 @@ def generate_canyon(params: CanyonParams, rng: np.random.Generator) -> CanyonWor
     before = core[0] - t[::-1, None] * head0
     after = core[-1] + t[:, None] * head1
     line = np.vstack([before, core, after])
-    s_line = np.concatenate([-t[::-1], s_core, s_core[-1] + t])
+    s_line: FloatArray = np.concatenate([-t[::-1], s_core, s_core[-1] + t]).astype(np.float64)
     tangent = np.gradient(line, axis=0)
     tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
 
