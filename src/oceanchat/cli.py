@@ -100,9 +100,18 @@ def _registered_names() -> set[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the `oceanchat` script: the command's exit code (see the module docstring)."""
-    _register(argv)
+    """Entry point of the `oceanchat` script: the command's exit code (see the module docstring). A
+    Ctrl-C anywhere in it, even while an error is being reported, is exit code 130, never a traceback."""
     try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        typer.secho("interrupted", err=True)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: list[str] | None) -> int:
+    try:
+        _register(argv)
         rv = app(args=argv, standalone_mode=False)  # returns the exit code of typer.Exit / Ctrl-C
     except OceanChatError as exc:
         return _error(str(exc))

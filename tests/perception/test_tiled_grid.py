@@ -74,7 +74,7 @@ def test_a_ten_kilometre_area_costs_only_what_was_seen():
     the tiled grid holds only the tiles the lasers reached, and its fence costs nothing."""
     spec = GridSpec((0.0, 0.0), 2.0, (5000, 5000))
     g = OccupancyGrid(spec)
-    assert g.allocated_bytes == 0
+    assert g.allocated_tiles == 0 and g.allocated_bytes < 100_000  # only the index of tiles
     assert g.set_fence((5, 4995, 5, 4995)) == 5000 * 5000 - 4990 * 4990
     rng = np.random.default_rng(0)
     for k in range(200):  # a 2 km leg with 60 m beams all round

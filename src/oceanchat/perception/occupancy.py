@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import IntEnum
 
+import numba
 import numpy as np
 from numpy.typing import DTypeLike
 from scipy import ndimage
@@ -120,37 +121,100 @@ TILE_CELLS = 64
 """Side of one stored tile of the belief grid, in cells (128 m at the missions' 2 m cells)."""
 
 
+@numba.njit(cache=True)
+def _tiles_read(pool: np.ndarray, index: np.ndarray, t: int, i0: int, i1: int, j0: int, j1: int,
+                out: np.ndarray) -> None:  # pragma: no cover - compiled
+    for ti in range(i0 // t, (i1 - 1) // t + 1):
+        r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
+        for tj in range(j0 // t, (j1 - 1) // t + 1):
+            c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
+            k = index[ti, tj]
+            if k >= 0:
+                out[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0] = pool[k, r0 - ti * t : r1 - ti * t, c0 - tj * t : c1 - tj * t]
+            else:
+                out[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0] = 0.0
+
+
+@numba.njit(cache=True)
+def _tiles_write(pool: np.ndarray, index: np.ndarray, t: int, i0: int, j0: int,
+                 block: np.ndarray) -> None:  # pragma: no cover - compiled
+    i1, j1 = i0 + block.shape[0], j0 + block.shape[1]
+    for ti in range(i0 // t, (i1 - 1) // t + 1):
+        r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
+        for tj in range(j0 // t, (j1 - 1) // t + 1):
+            c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
+            k = index[ti, tj]
+            if k >= 0:
+                pool[k, r0 - ti * t : r1 - ti * t, c0 - tj * t : c1 - tj * t] = block[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
+
+
+@numba.njit(cache=True)
+def _tiles_missing(index: np.ndarray, t: int, i0: int, j0: int, block: np.ndarray) -> np.ndarray:  # pragma: no cover
+    """The tiles (rows of tile row, tile column) a write of ``block`` at (i0, j0) would put something
+    other than 0 in and that are not allocated yet."""
+    i1, j1 = i0 + block.shape[0], j0 + block.shape[1]
+    out = np.empty((((i1 - 1) // t - i0 // t + 1) * ((j1 - 1) // t - j0 // t + 1), 2), dtype=np.int64)
+    n = 0
+    for ti in range(i0 // t, (i1 - 1) // t + 1):
+        r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
+        for tj in range(j0 // t, (j1 - 1) // t + 1):
+            if index[ti, tj] >= 0:
+                continue
+            c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
+            if np.any(block[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0] != 0.0):
+                out[n, 0] = ti
+                out[n, 1] = tj
+                n += 1
+    return out[:n]
+
+
+@numba.njit(cache=True)
+def _tiles_gather(pool: np.ndarray, index: np.ndarray, t: int, ii: np.ndarray, jj: np.ndarray,
+                  out: np.ndarray) -> None:  # pragma: no cover - compiled
+    for q in range(ii.shape[0]):
+        k = index[ii[q] // t, jj[q] // t]
+        out[q] = pool[k, ii[q] % t, jj[q] % t] if k >= 0 else 0.0
+
+
 class _TileStore:
-    """A 2-D float32 array of a fixed shape kept as square tiles, each allocated when something is first
-    written to it; cells of a tile never written read 0. Memory grows with the area observed, not
-    with the area the grid spans (a 10 km operating area costs nothing until the vehicle sees it)."""
+    """A 2-D float32 array of a fixed shape kept as square tiles, each allocated when something other
+    than 0 is first written to it; cells of a tile never written read 0. Memory grows with the area
+    observed, not with the area the grid spans (a 10 km operating area costs nothing until the vehicle
+    sees it). The tiles sit in one pool (tiles x T x T) found through a small index of tile rows and
+    columns, so that boxes are read and written by compiled loops."""
 
     def __init__(self, shape: tuple[int, int], tile: int = TILE_CELLS) -> None:
         self.shape = (int(shape[0]), int(shape[1]))
-        self.tile = int(tile)
-        self.tiles: dict[tuple[int, int], np.ndarray] = {}
+        self.tile = t = int(tile)
+        self.index = np.full((-(-self.shape[0] // t), -(-self.shape[1] // t)), -1, dtype=np.int64)
+        self.pool = np.zeros((4, t, t), dtype=np.float32)
+        self.count = 0
 
-    def _span(self, i0: int, i1: int, j0: int, j1: int) -> list[tuple[int, int, slice, slice, slice, slice]]:
-        """The tiles a box overlaps: (ti, tj, box rows, box cols, tile rows, tile cols)."""
-        t = self.tile
-        out = []
-        for ti in range(i0 // t, (i1 - 1) // t + 1):
-            r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
-            for tj in range(j0 // t, (j1 - 1) // t + 1):
-                c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
-                out.append((ti, tj, slice(r0 - i0, r1 - i0), slice(c0 - j0, c1 - j0),
-                            slice(r0 - ti * t, r1 - ti * t), slice(c0 - tj * t, c1 - tj * t)))
-        return out
+    def __len__(self) -> int:
+        return self.count
+
+    def keys(self) -> list[tuple[int, int]]:
+        """The (tile row, tile column) of every allocated tile."""
+        ti, tj = np.nonzero(self.index >= 0)
+        return list(zip(ti.tolist(), tj.tolist(), strict=True))
+
+    def tile_at(self, ti: int, tj: int) -> np.ndarray | None:
+        k = int(self.index[ti, tj])
+        return None if k < 0 else self.pool[k]
+
+    def _allocate(self, ti: int, tj: int) -> None:
+        if self.count == len(self.pool):
+            grown = np.zeros((2 * len(self.pool), self.tile, self.tile), dtype=np.float32)
+            grown[: self.count] = self.pool[: self.count]
+            self.pool = grown
+        self.index[ti, tj] = self.count
+        self.count += 1
 
     def read(self, i0: int, i1: int, j0: int, j1: int) -> np.ndarray:
         """A copy of the box [i0, i1) x [j0, j1) (inside the shape)."""
-        out = np.zeros((max(i1 - i0, 0), max(j1 - j0, 0)), dtype=np.float32)
-        if i1 <= i0 or j1 <= j0:
-            return out
-        for ti, tj, br, bc, tr, tc in self._span(i0, i1, j0, j1):
-            tile = self.tiles.get((ti, tj))
-            if tile is not None:
-                out[br, bc] = tile[tr, tc]
+        out = np.empty((max(i1 - i0, 0), max(j1 - j0, 0)), dtype=np.float32)
+        if out.size:
+            _tiles_read(self.pool, self.index, self.tile, i0, i1, j0, j1, out)
         return out
 
     def write(self, i0: int, j0: int, block: np.ndarray) -> None:
@@ -160,47 +224,30 @@ class _TileStore:
         if i1 <= i0 or j1 <= j0:
             return
         t = self.tile
-        for ti, tj, br, bc, tr, tc in self._span(i0, i1, j0, j1):
-            part = block[br, bc]
-            tile = self.tiles.get((ti, tj))
-            if tile is None:
-                if not part.any():
-                    continue
-                tile = self.tiles[(ti, tj)] = np.zeros((t, t), dtype=np.float32)
-            tile[tr, tc] = part
+        block = np.ascontiguousarray(block, dtype=np.float32)
+        for ti, tj in _tiles_missing(self.index, t, i0, j0, block).tolist():
+            self._allocate(ti, tj)
+        _tiles_write(self.pool, self.index, t, i0, j0, block)
 
     def gather(self, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
         """The values at cells (ii, jj) (inside the shape)."""
-        out = np.zeros(len(ii), dtype=np.float32)
-        if len(ii) == 0 or not self.tiles:
-            return out
-        t = self.tile
-        ti, tj = ii // t, jj // t
-        key = ti * (self.shape[1] // t + 1) + tj
-        order = np.argsort(key, kind="stable")
-        _, starts = np.unique(key[order], return_index=True)
-        ends = np.append(starts[1:], len(order))
-        for a, b in zip(starts.tolist(), ends.tolist(), strict=True):
-            sel = order[a:b]
-            ri, rj = int(ti[sel[0]]), int(tj[sel[0]])
-            tile = self.tiles.get((ri, rj))
-            if tile is not None:
-                out[sel] = tile[ii[sel] - ri * t, jj[sel] - rj * t]
+        out = np.empty(len(ii), dtype=np.float32)
+        if len(ii):
+            _tiles_gather(self.pool, self.index, self.tile, np.ascontiguousarray(ii, dtype=np.int64),
+                          np.ascontiguousarray(jj, dtype=np.int64), out)
         return out
+
+    def copy(self) -> _TileStore:
+        c = _TileStore(self.shape, self.tile)
+        c.index = self.index.copy()
+        c.pool = self.pool[: max(self.count, 1)].copy()
+        c.count = self.count
+        return c
 
     @property
     def nbytes(self) -> int:
-        return sum(a.nbytes for a in self.tiles.values())
-
-    def allocated_box(self) -> tuple[int, int, int, int] | None:
-        """The cell box (i0, i1, j0, j1) of every allocated tile (clipped to the shape), None when empty."""
-        if not self.tiles:
-            return None
-        t = self.tile
-        ti = [k[0] for k in self.tiles]
-        tj = [k[1] for k in self.tiles]
-        return (min(ti) * t, min((max(ti) + 1) * t, self.shape[0]),
-                min(tj) * t, min((max(tj) + 1) * t, self.shape[1]))
+        """Memory held: the allocated tiles and the index."""
+        return self.count * self.tile * self.tile * 4 + self.index.nbytes
 
 
 class OccupancyGrid:
@@ -235,7 +282,7 @@ class OccupancyGrid:
 
     @property
     def allocated_tiles(self) -> int:
-        return len(self._store.tiles)
+        return len(self._store)
 
     def clip_box(self, i0: int, i1: int, j0: int, j1: int) -> tuple[int, int, int, int]:
         """A box of cells cut to the grid."""
@@ -313,7 +360,9 @@ class OccupancyGrid:
         new = _TileStore(self.spec.shape, old.tile)
         nx, ny = self.spec.shape
         t = old.tile
-        for (ti, tj), tile in old.tiles.items():
+        for ti, tj in old.keys():
+            tile = old.tile_at(ti, tj)
+            assert tile is not None
             i0, j0 = ti * t, tj * t
             block = tile[: min(t, nx - i0), : min(t, ny - j0)].copy()
             self._apply_fence(block, i0, j0, 0.0)  # the fence is not moved
@@ -363,7 +412,7 @@ class OccupancyGrid:
 
     def copy(self) -> OccupancyGrid:
         g = OccupancyGrid(self.spec, self.model)
-        g._store.tiles = {k: v.copy() for k, v in self._store.tiles.items()}
+        g._store = self._store.copy()
         g._fence = self._fence
         g.version = self.version
         return g
@@ -415,7 +464,7 @@ class OccupancyGrid:
         known = 0
         fenced_stored = 0
         t = self._store.tile
-        for ti, tj in self._store.tiles:
+        for ti, tj in self._store.keys():
             i0, i1, j0, j1 = self.clip_box(ti * t, (ti + 1) * t, tj * t, (tj + 1) * t)
             known += int(np.count_nonzero(self._classify(self.window(i0, i1, j0, j1)) != CellState.UNKNOWN))
             fenced_stored += self._fenced_in(i0, i1, j0, j1)
