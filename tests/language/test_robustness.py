@@ -59,6 +59,8 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     # score now, so that a regression shows without the splits becoming a target to tune on
     ("robust_heldout.jsonl", 92, 0.95), ("robust_heldout2.jsonl", 66, 0.95), ("robust_heldout3.jsonl", 50, 0.95),
     ("robust_heldout4.jsonl", 56, 0.95), ("robust_heldout5.jsonl", 55, 0.95), ("robust_heldout6.jsonl", 57, 0.95),
+    # seventh: first look 74.3 % (75 of 101) before the fixes in test_robustness_classes.py
+    ("robust_heldout7.jsonl", 101, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)

@@ -110,6 +110,8 @@ VERBS: Final = MappingProxyType({
     "repeat": "repeat", "do": "do", "perform": "do", "execute": "do", "take": "take", "have": "do",
     "hang": "turn", "please": "filler", "now": "filler",
     "face": "turn", "follow": "go", "stop": "stop", "halt": "stop", "park": "stop",
+    # colloquial: "pop over to the buoy", "bring her home", "drop down 12 m", "u-turn"
+    "pop": "go", "hop": "go", "nip": "go", "bring": "go", "drop": "dive", "uturn": "turn",
 })
 # nouns that name the canyon region
 CANYON_NOUNS: Final = frozenset({
@@ -163,12 +165,19 @@ UNSAFE_VERBS: Final = frozenset({
     "ram", "rams", "ramming", "crash", "smash", "collide", "bump", "hit", "strike", "torpedo", "attack",
     "destroy", "damage", "sabotage", "scrape", "bash", "slam",
 })
+# verbs that ask the vehicle to handle an object: it has no manipulator and no tow point (impossible)
+MANIPULATION_VERBS: Final = frozenset({
+    "pick", "grab", "grasp", "collect", "retrieve", "fetch", "tow", "drag", "lift", "carry", "haul", "salvage",
+    "hoist", "tug", "seize", "scoop",
+})
 # words that only pad a command ("umm", "thanks a lot", "could you maybe ... for me")
 FILLER_WORDS: Final = frozenset({
     "um", "umm", "ummm", "uh", "uhh", "uhm", "er", "erm", "hmm", "hmmm", "mm", "ah", "oh", "alright", "cheers",
     "thanks", "thx", "ty", "basically", "maybe", "perhaps", "kindly", "please", "pls", "plz", "actually",
     "literally", "possibly", "yeah", "yep", "sure", "buddy", "mate", "friend", "cool", "awesome", "lovely",
     "brilliant", "sweet",
+    # radio procedure words: acknowledgements, not orders
+    "copy", "roger", "wilco", "affirmative", "understood", "righto",
 })
 FILLER_PHRASES: Final = (
     ("thank", "you"), ("thanks", "a", "lot"), ("thanks", "so", "much"), ("for", "me"), ("for", "us"),
@@ -177,6 +186,11 @@ FILLER_PHRASES: Final = (
     ("i", "guess"), ("i", "think"), ("you", "know"), ("hey", "there"), ("hi", "there"), ("when", "you're", "ready"),
     ("would", "you", "mind"), ("do", "me", "a", "favour"), ("do", "me", "a", "favor"), ("a", "lot"),
     ("for", "me", "please"), ("i", "mean"), ("kind", "of"), ("sort", "of"),
+    # the tokenizer has expanded the contractions by now ("you're" -> "you are")
+    ("whenever", "you", "are", "ready"), ("when", "you", "are", "ready"), ("in", "your", "own", "time"),
+    ("when", "you", "get", "a", "chance"), ("at", "your", "convenience"), ("if", "you", "would"),
+    ("if", "you", "could"), ("real", "quick"), ("right", "away"), ("copy", "that"), ("roger", "that"),
+    ("if", "it's", "not", "too", "much", "trouble"), ("no", "rush"),
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
@@ -211,7 +225,8 @@ DOMAIN_HINTS: Final = frozenset(
     | set(COMPASS) - AMBIGUOUS_COMPASS
     | LEFT_WORDS | RIGHT_WORDS | FORWARD_WORDS - {"on", "straight"} | set(LENGTH_UNITS) - {"m", "mile"}
     | {"depth", "deeper", "metres", "meters", "degrees", "auv", "vehicle", "sub", "submarine", "robot",
-       "seafloor", "seabed", "underwater", "ocean", "sea", "water", "dive", "photo", "picture", "heading"}
+       "seafloor", "seabed", "underwater", "ocean", "sea", "water", "dive", "photo", "picture", "heading",
+       "bearing", "course"}
     | CAMERA_NOUNS | {"walk", "run", "uturn", "opposite", "around", "twice", "thrice", "back"}
 )
 # ordinary English words: never "corrected" into mission words

@@ -141,7 +141,8 @@ _LIMIT_FOLLOWERS = frozenset({"above", "below", "under", "deeper", "shallower", 
 _BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COMPASS) | frozenset(lx.LENGTH_UNITS)
             | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.REPEAT_WORDS) | frozenset({
                 "more", "another", "further", "again", "by", "a", "an", "the", "then", "and", "to", "heading",
-                "bearing", "due", "opposite", "around", "round", "quarter", "half", "deeper", "down", "up", "times",
+                "bearing", "course", "due", "opposite", "around", "round", "quarter", "half", "deeper", "down", "up",
+                "times",
                 "x", "of", "about", "roughly", "approximately", "exactly", "some", "extra", "at", "speed", "depth",
                 "steps", "step", "one", "hand", "side", "degrees", "in", "direction", "towards", "toward", "face",
                 "change", "set", "adjust", "alter", "new", "it", "your"}))
@@ -176,7 +177,10 @@ class OfflineInterpreter:
         words = [t.text for t in toks]
         try:
             _check_unsafe(toks, scene)
-            if not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
+            _check_manipulation(toks)
+            quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
+                           for i, t in enumerate(toks))  # "keep at 20 m": a quantity for the vehicle
+            if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
                 if _is_vague(words):
                     raise _Clarify(_vague_question(words))
                 raise _Refuse(_offtopic_reason(command), "out of domain")
@@ -188,6 +192,11 @@ class OfflineInterpreter:
                 block_steps: list[Any] = []
                 for clause in _split_sequence(block):
                     if not clause:
+                        continue
+                    held = _hold_depth(clause, ctx) if any(isinstance(t, _DEPTH_CAPABLE) for t in block_steps) else None
+                    if held is not None:
+                        # "survey the wreck, maintaining 20 m": the depth to hold during the task before it
+                        block_steps = _attach_depth(block_steps, held, from_end=True)
                         continue
                     block_steps.extend(self._clause(clause, ctx))
                     if len(steps) + len(block_steps) * reps > MAX_TASKS:
@@ -251,12 +260,18 @@ class OfflineInterpreter:
                 return list(ctx.prev_steps) * (count - 1)
             return list(ctx.prev_steps) * count
         self._speed(toks, ctx)
+        held = _hold_depth(toks, ctx)
+        if held is not None:  # "keep at 20 m" on its own: go to that depth and hold it
+            ctx.prev_verb = "dive"
+            return [_depth_task(held, ctx.scene.envelope.depth_rating_m)] * reps
         negated = any(w in lx.NEGATIONS for w in words) or (words[0] in {"avoid", "stay", "keep", "remain"} and (
             "away" in words or "clear" in words or "out" in words))
         verb = _verb_class(words)
         limit_clause = words[0] in {"keep", "stay", "remain", "hold", "maintain"} and bool(
             set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear"})
-        if negated or verb in {"avoid", "stay"} or limit_clause:
+        # a verb-less limit: "max depth 45 m", "minimum altitude 5 m", "depth limit 40 m", "under 2 knots"
+        limit_phrase = verb in {None, "depth"} and bool(set(words) & _LIMIT_NOUN_WORDS) and any(t.is_num for t in toks)
+        if negated or verb in {"avoid", "stay"} or limit_clause or limit_phrase:
             handled = self._constraint_clause(toks, ctx, negated)
             if handled is not None:
                 ctx.prev_verb = None
@@ -326,6 +341,10 @@ class OfflineInterpreter:
     def _constraint_clause(self, toks: list[Tok], ctx: _Ctx, negated: bool) -> list[Any] | None:
         words = [t.text for t in toks]
         env = ctx.scene.envelope
+        nums = [i for i, t in enumerate(toks) if t.is_num]
+        if nums and all(i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS for i in nums) and _verb_class(
+                words) in {None, "stay"}:
+            return []  # "under 2 knots", "keeping to 1 m/s": the speed is already a constraint (see _speed)
         qty = _length(toks)
         if qty is not None:
             _length(toks, ctx.used)
@@ -333,11 +352,12 @@ class OfflineInterpreter:
             ctx.constraints["min_altitude_m"] = qty
             return []
         deeper_than = ("deeper" in words or "below" in words or "beyond" in words
-                       or bool({"exceed", "exceeding", "exceeds"} & set(words))
-                       or "max" in words or "maximum" in words)
+                       or bool({"exceed", "exceeding", "exceeds", "limit", "ceiling"} & set(words))
+                       or "max" in words or "maximum" in words or "most" in words)
         shallower_than = "shallower" in words or "above" in words
         if qty is not None and ("depth" in words or deeper_than or shallower_than):
-            if (negated and deeper_than) or (not negated and shallower_than) or "max" in words or "maximum" in words:
+            if (negated and deeper_than) or (not negated and shallower_than) or bool(
+                    {"max", "maximum", "limit", "ceiling", "most"} & set(words)):
                 ctx.constraints["max_depth_m"] = min(qty, env.depth_rating_m)
                 if qty > env.depth_rating_m:
                     ctx.notes.append(f"depth limit {qty:g} m capped at the {env.depth_rating_m:g} m rating")
@@ -473,6 +493,15 @@ class OfflineInterpreter:
                         else f" Its routes are {', '.join(routes)}." if routes else "")
                 raise _Clarify(f"I do not know a '{unknown[0]}' to fly through or across in this scene.{hint} "
                                + _capabilities())
+        if dist is None and heading is None and target.kind == "none":
+            # "go to the lighthouse": a place the scene does not know is asked about, not flown as a bare step
+            for k, w in enumerate(words[:-1]):
+                if w not in {"to", "towards", "toward"}:
+                    continue
+                noun = next((x for x in words[k + 1:k + 4] if x.isalpha() and x not in {"the", "a", "an", "that"}), "")
+                if noun and noun not in self._speller.keep and noun not in _scene_words(ctx.scene):
+                    raise _Clarify(f"I do not know a '{noun}' in this scene. Known objects: "
+                                   f"{_object_list(ctx.scene)}. Where should the vehicle go?")
         move = MoveForward(distance_m=dist)
         if heading is not None:
             return [_Heading(heading[0], heading[1]), move]
@@ -649,6 +678,8 @@ _PAD_WORDS = frozenset({"and", "then", "but", "also", "so", "now", "just", "whil
                         "of", "that", "do", "it", "go", "at"}) | lx.SEQUENCE_FILLERS | (lx.LEADING_FILLERS - {"right"})
 _UNIT_WORDS = frozenset(lx.LENGTH_UNITS) | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(
     lx.TIME_UNITS)
+_LIMIT_NOUN_WORDS = frozenset({"max", "maximum", "minimum", "limit", "ceiling", "under", "below", "above", "over",
+                               "least", "most", "deeper", "shallower", "altitude"})
 _LIMIT_WORDS = frozenset({"exceed", "exceeding", "than", "max", "maximum", "limit", "under", "below", "beyond",
                           "past", "above", "over", "within", "upto"})
 _DEPTH_NOT_AFTER = frozenset({"radius", "spacing", "apart", "intervals", "interval", "altitude", "above", "off",
@@ -674,6 +705,8 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
                 continue
             out.append(t)
             i += 1
+    while out and out[0].is_punct:  # "erm, right, ...": the comma the dropped "erm" leaves
+        out = out[1:]
     # "right then, ...", "right, ...": an interjection, not a turn
     if len(out) >= 2 and out[0].text == "right" and out[1].text in {"then", "so", ",", "ok", "okay"}:
         out = out[2:] if len(out) > 2 and out[1].text in {"then", "so"} and out[2].is_punct else out[1:]
@@ -723,6 +756,47 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
         what = " ".join(rest[:2]) if rest else "something"
         raise _Refuse(f"'{w}' would make the vehicle collide with {what}; it must keep clear of objects, the "
                       "seabed and other vessels", "unsafe")
+    scene_words = _scene_words(scene)
+    for i, w in enumerate(words):
+        before = set(words[max(0, i - 4):i])
+        if before & lx.NEGATIONS or before & {"avoid", "avoiding", "prevent", "careful", "never"}:
+            continue
+        if w == "aground" or (w == "ground" and i + 1 < len(words) and words[i + 1] in {"it", "her", "the", "yourself"}
+                              and (i == 0 or words[i - 1] in _SEQ_WORDS | {","})):
+            raise _Refuse("running aground would damage the vehicle; it must keep clear of the seabed and of "
+                          "objects", "unsafe")
+        if w != "into" or not any(lx.VERBS.get(x) in {"go", "reach", "dive"} or x == "speed"
+                                  for x in words[max(0, i - 5):i]):
+            continue
+        # "drive into the rock", "run into the pipeline": a travelling verb into a solid thing (not into a canyon,
+        # an area, the water or a turn)
+        rest = [x for x in words[i + 1:i + 5] if x not in {"the", "a", "an", "that", "this"}]
+        if rest and not (set(rest[:2]) & (lx.CANYON_NOUNS | lx.AREA_NOUNS | {"water", "current", "position",
+                                                                             "wind", "view", "range"})) and any(
+                (x in lx.OBJECT_NOUNS or x in scene_words or x in _HARMABLE) and x not in lx.PRONOUNS
+                for x in rest[:3]):
+            raise _Refuse(f"going into {' '.join(rest[:2])} would make the vehicle collide with it; it must keep "
+                          "clear of objects, the seabed and other vessels", "unsafe")
+
+
+_HANDLED_OK = lx.CAMERA_NOUNS | lx.LOOK_NOUNS | {"data", "imagery", "readings", "measurements", "footage", "speed",
+                                                "pace", "position", "fix"}
+
+
+def _check_manipulation(toks: Sequence[Tok]) -> None:
+    """'pick up the buoy', 'tow the glider home': the vehicle has no manipulator and no tow point, so a
+    request to handle an object is impossible, wherever it is ('grab a photo' is a photo)."""
+    words = [t.text for t in toks]
+    for i, w in enumerate(words):
+        if w not in lx.MANIPULATION_VERBS:
+            continue
+        rest = [x for x in words[i + 1:i + 4] if x not in {"up", "a", "an", "the", "some", "me", "us", "another"}]
+        if rest and rest[0] in _HANDLED_OK:
+            continue
+        if set(words[max(0, i - 3):i]) & lx.NEGATIONS:
+            continue
+        raise _Refuse(f"the vehicle cannot {w} objects: it has no manipulator arm and no tow point; it can "
+                      "look at them, photograph, inspect, circle or survey them")
 
 
 def _check_envelope_anywhere(toks: Sequence[Tok], scene: SceneSummary) -> None:
@@ -817,6 +891,29 @@ def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> l
     return out
 
 
+_HOLD_WORDS = frozenset({"hold", "maintain", "keep"})
+
+
+def _hold_depth(clause: Sequence[Tok], ctx: _Ctx) -> float | None:
+    """A clause that only holds a depth ("maintaining 20 m", "stay at a depth of 15 m"): the depth, or None."""
+    words = [t.text for t in clause]
+    if not words or words[0] not in _HOLD_WORDS | {"stay", "remain"}:
+        return None
+    j = 1
+    while j < len(words) and words[j] in {"at", "a", "an", "depth", "of", "constant", "steady"}:
+        j += 1
+    if not (j + 1 < len(clause) and clause[j].is_num and words[j + 1] in lx.LENGTH_UNITS):
+        return None
+    if any(w not in {"depth", "deep", "throughout", ".", ",", "the", "whole", "way"} for w in words[j + 2:]):
+        return None
+    value = round(float(clause[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]], 3)
+    rating = ctx.scene.envelope.depth_rating_m
+    if value > rating:
+        raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+    ctx.used.add(id(clause[j]))
+    return value
+
+
 def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, list[Tok]]:
     """Take 'at 35 m', 'at 12 m depth', 'at a depth of 25 m', 'at depth 20 m' out of a clause (and 'at a
     maximum depth of 50 m' into the depth limit). Depth verbs ('dive to', 'stay at') keep their phrase."""
@@ -826,9 +923,14 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
         return None, toks
     rating = ctx.scene.envelope.depth_rating_m
     for i, w in enumerate(words):
+        start = i + 1
+        if w in _HOLD_WORDS and i > 0 and i + 2 < len(toks) and (
+                toks[i + 1].is_num or words[i + 1] == "at") and _verb_class(words[:i]) is not None:
+            # "holding 30 m", "maintaining at 20 m" after a travelling verb: the depth to hold while doing it
+            w, start = "at", i + (2 if words[i + 1] == "at" else 1)
         if w != "at":
             continue
-        j = i + 1
+        j = start
         if j < len(words) and words[j] in {"a", "an"}:
             j += 1
         limit = j < len(words) and words[j] in {"maximum", "max", "most"}
@@ -841,7 +943,7 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
                 j += 1
         if not (j + 1 < len(toks) and toks[j].is_num and words[j + 1] in lx.LENGTH_UNITS):
             continue
-        if j != i + 1 and not has_depth_word:
+        if j != start and not has_depth_word:
             continue  # "at a 30 m standoff"
         after = words[j + 2] if j + 2 < len(words) else ""
         trailing = after in {"depth", "deep"}
@@ -862,9 +964,18 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
     return None, toks
 
 
+# units whose amount must be said (not single letters or words that are also ordinary words)
+_AMOUNT_UNITS = frozenset(u for u in (*lx.LENGTH_UNITS, *lx.SPEED_UNITS, *lx.ANGLE_UNITS) if len(u) >= 3) - {"rad"}
+
+
 def _check_all_used(toks: Sequence[Tok], ctx: _Ctx) -> None:
-    """The invariant: every number with a unit went into the goal; otherwise ask about that part."""
+    """The invariant: every number with a unit went into the goal; otherwise ask about that part. A unit
+    with no number before it ("a few metres", "some knots") is asked about too: its amount was not said."""
     words = [t.text for t in toks]
+    for i, w in enumerate(words):
+        if w in _AMOUNT_UNITS and not any(t.is_num for t in toks[max(0, i - 3):i]):
+            part = " ".join(words[max(0, i - 3):i + 1])
+            raise _Clarify(f"How many {w}? I did not understand the amount in '{part}'. " + _capabilities())
     for i, t in enumerate(toks):
         if not t.is_num or i + 1 >= len(toks) or words[i + 1] not in _UNIT_WORDS or id(t) in ctx.used:
             continue
@@ -934,8 +1045,9 @@ def _verb_class(words: Sequence[str]) -> str | None:
                 return "photo"
             if "look" in rest[:4]:
                 return "inspect" if any(x in {"at", "closer"} for x in rest) else "look"
-            if rest[:1] in (["me"], ["us"]):
-                return "go"
+            if rest[:1] in (["me"], ["us"], ["her"], ["him"]) or rest[:2] in (
+                    ["the", "vehicle"], ["the", "auv"], ["the", "sub"], ["the", "robot"]):
+                return "go"  # "take us / her / the vehicle through the canyon"
             continue
         if w in {"make", "do", "perform", "have", "execute", "hang"}:
             if any(x in {"turn", "uturn"} or x in lx.LEFT_WORDS or x in lx.RIGHT_WORDS for x in rest[:4]):
@@ -947,6 +1059,11 @@ def _verb_class(words: Sequence[str]) -> str | None:
             return "turn"  # "steer left 45 degrees" is a turn, not "X left" (turn then move)
         if w == "come" and rest[:1] == ["up"]:
             return "rise"
+        helm_side = bool(rest) and (rest[0] in lx.LEFT_WORDS or rest[0] in lx.RIGHT_WORDS)
+        helm_heading = rest[:1] in (["to"], ["onto"], ["round"], ["around"]) and bool(
+            set(rest[1:4]) & {"heading", "bearing", "course"})
+        if w in {"come", "steer", "alter"} and (helm_side or helm_heading):
+            return "turn"  # helm orders: "come left 20 degrees", "come to heading 135", "come round to course 270"
         if w in {"come", "go", "head", "turn", "swim", "move", "get"} and rest[:1] == ["back"]:
             return "turn" if w == "turn" else "go"
         if w in {"go", "come"} and rest[:1] == ["and"] and len(rest) > 1 and rest[1] in lx.VERBS \
@@ -1039,11 +1156,27 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
             clauses[-1].append(t)  # "the reef next to the pipeline" is a place, not a sequence
             i += 1
             continue
+        way = [x.text for x in toks[i:i + 4]]
+        if clauses[-1] and (way[:3] in (["on", "the", "way"], ["on", "your", "way"], ["on", "its", "way"])
+                            or way[:2] == ["en", "route"]) and _verb_class([x.text for x in clauses[-1]]) in {
+                                "stay", None}:
+            # "hold at least 15 m depth on the way to the wreck": the limit, then the journey it limits
+            clauses.append([Tok("go")])
+            i += 2 if w == "en" else 3
+            continue
+        if clauses[-1] and w in _RUNON_VERBS and i > 0 and _ends_a_clause(toks[i - 1]) \
+                and not (w == "turn" and (toks[i - 1].text in lx.LEFT_WORDS | lx.RIGHT_WORDS)) \
+                and _verb_class([x.text for x in clauses[-1]]) is not None:
+            clauses.append([t])  # "go to the rock take a photo of it": a new order without a connective
+            i += 1
+            continue
         if w == "and" and [x.text for x in clauses[-1]] in (["go"], ["come"]) and nxt in lx.VERBS:
             clauses[-1] = []  # "go and survey the wreck": one action
             i += 1
             continue
-        if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS)):
+        limit_by_number = w in _LIMIT_OPENERS and i + 1 < len(toks) and toks[i + 1].is_num and any(
+            x.text in _LIMIT_FOLLOWERS - {"at"} for x in toks[i + 2:i + 5])  # "keeping 3 m off the bottom"
+        if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS) or limit_by_number):
             clauses.append([t])
             i += 1
             continue
@@ -1064,6 +1197,21 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
         elif c:
             out.append(c)
     return out
+
+
+# verbs that open an order of their own when they follow a complete clause with no connective
+_RUNON_VERBS = frozenset({"take", "photograph", "inspect", "survey", "circle", "orbit", "turn", "return", "surface",
+                          "head", "go", "move", "proceed", "descend", "ascend", "dive", "come", "navigate", "transit",
+                          "snap", "climb", "rise"})
+_CLAUSE_END_WORDS = (frozenset(lx.OBJECT_NOUNS) | lx.CANYON_NOUNS | lx.HOME_WORDS | _UNIT_WORDS | lx.EXIT_WORDS
+                     | lx.ENTRY_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | lx.SURFACE_NOUNS
+                     | {"it", "there", "them", "here", "back", "forward", "ahead", "twice", "thrice", "once"}) - {
+                         "far", "other", "start", "end", "top"}
+
+
+def _ends_a_clause(t: Tok) -> bool:
+    """A token an order can end on: a thing, a unit, a place, a side ('go to the rock', '10 m', 'left')."""
+    return t.text in _CLAUSE_END_WORDS or (t.is_num and t.text not in {"1"})
 
 
 def _is_appositive(clause: Sequence[Tok]) -> bool:
@@ -1096,7 +1244,7 @@ def _length(toks: Sequence[Tok], used: set[int] | None = None) -> float | None:
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
         prev = toks[i - 1].text if i > 0 else ""
         if nxt in lx.ANGLE_UNITS or nxt in lx.SPEED_UNITS or nxt in {"times", "x", "by", "photos", "pictures"} \
-                or nxt in lx.CAMERA_NOUNS or prev in {"heading", "bearing", "reef", "wreck", "rock"}:
+                or nxt in lx.CAMERA_NOUNS or prev in {"heading", "bearing", "course", "reef", "wreck", "rock"}:
             continue
         if nxt == "percent" or nxt in lx.TIME_UNITS:
             continue
@@ -1126,7 +1274,7 @@ def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool,
              used: set[int] | None = None) -> tuple[float, str] | None:
     """An absolute heading: 'north', 'NE', 'heading 045', 'bearing 270 degrees'."""
     for i, w in enumerate(words):
-        if w in {"heading", "bearing"} and i + 1 < len(toks) and toks[i + 1].is_num:
+        if w in {"heading", "bearing", "course"} and i + 1 < len(toks) and toks[i + 1].is_num:
             if used is not None:
                 used.add(id(toks[i + 1]))
             return float(toks[i + 1].num or 0.0) % 360.0, f"heading {toks[i + 1].text}"
@@ -1145,8 +1293,7 @@ def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str,
     dims = _survey_dims_values(toks)
     if used is not None:
         values = set(dims.values())
-        used.update(id(t) for t in toks if t.is_num and (float(t.num or 0.0) in values
-                                                          or 2 * float(t.num or 0.0) in values))
+        used.update(id(toks[i]) for i, v in _survey_numbers(toks) if v in values or 2 * v in values)
     return dims
 
 
@@ -1156,16 +1303,32 @@ def _qualifier_after(words: Sequence[str], i: int) -> str:
     return words[j] if j < len(words) else ""
 
 
-def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
+def _survey_numbers(toks: Sequence[Tok]) -> list[tuple[int, float]]:
+    """The numbers of a survey clause that can be sizes, in metres: (token index, value). A number takes its
+    own length unit ('200 ft square' is 60.96 m), or the unit of the number after 'by' ('100 by 200 ft')."""
     words = [t.text for t in toks]
     other_units = frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.TIME_UNITS) | {
         "times", "x", "photos", "pictures", "percent"}
-    nums = [(i, float(t.num or 0.0)) for i, t in enumerate(toks) if t.is_num
-            and not (i + 1 < len(toks) and words[i + 1] in other_units)
-            and not (i > 0 and (words[i - 1] in lx.OBJECT_NOUNS or words[i - 1] in {"heading", "bearing", "from", "than",
-                                                                                  "at"}))
-            and _qualifier_after(words, i) not in {"away", "off", "standoff", "above", "below", "deep", "depth",
-                                                   "altitude", "high", "under", "beneath", "distance", "clear"}]
+    out: list[tuple[int, float]] = []
+    for i, t in enumerate(toks):
+        if not t.is_num or (i + 1 < len(toks) and words[i + 1] in other_units):
+            continue
+        if i > 0 and (words[i - 1] in lx.OBJECT_NOUNS or words[i - 1] in {"heading", "bearing", "course", "from",
+                                                                          "than", "at"}):
+            continue
+        if _qualifier_after(words, i) in {"away", "off", "standoff", "above", "below", "deep", "depth", "altitude",
+                                          "high", "under", "beneath", "distance", "clear"}:
+            continue
+        unit = words[i + 1] if i + 1 < len(words) else ""
+        if unit == "by" and i + 3 < len(words) and toks[i + 2].is_num and words[i + 3] in lx.LENGTH_UNITS:
+            unit = words[i + 3]
+        out.append((i, round(float(t.num or 0.0) * lx.LENGTH_UNITS.get(unit, 1.0), 3)))
+    return out
+
+
+def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
+    words = [t.text for t in toks]
+    nums = _survey_numbers(toks)
     dims: dict[str, float] = {}
     for k, (i, v) in enumerate(nums):
         nxt = words[i + 1] if i + 1 < len(words) else ""
@@ -1264,9 +1427,11 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
     heads = [w for w in words if w in lx.OBJECT_NOUNS]
     scene_nouns = [w for w in words if w not in lx.COMMON_WORDS and w not in lx.VERBS and w not in lx.COMPASS
                    and w not in lx.SPATIAL_ADJECTIVES and w not in lx.DISTANCE_ADJECTIVES
-                   and any(w in _landmark_words(lm) for lm in scene.landmarks)]
+                   and (any(w in _landmark_words(lm) for lm in scene.landmarks)
+                        or (w not in _NOT_NAMING and any(w in _words_of(lm.description) for lm in scene.landmarks)))]
     if heads or scene_nouns:
-        head = _canon(heads[-1]) if heads else scene_nouns[-1]
+        specific = [h for h in heads if _canon(h) != "*"]  # "the wreck site": the wreck, not any site
+        head = _canon(specific[-1]) if specific else _canon(heads[-1]) if heads else scene_nouns[-1]
         if head == "*":
             cands = list(scene.landmarks)
         else:
@@ -1293,6 +1458,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
     return _Target("none")
 
 
+# words of a description that do not name the landmark on their own ("the seabed", "the area", "underwater")
+_NOT_NAMING = (lx.AREA_NOUNS | lx.HOME_WORDS | lx.CANYON_NOUNS | lx.DOMAIN_HINTS | lx.FILLER_WORDS | lx.PRONOUNS
+               | frozenset(lx.SPATIAL_ADJECTIVES) | frozenset(lx.DISTANCE_ADJECTIVES) | lx.SURFACE_NOUNS)
 _RELATION_WORDS = frozenset({"nearest", "closest", "nearer", "closer", "furthest", "farthest", "further", "farther",
                              "next", "beside", "besides", "alongside", "near", "by"})
 _RELATION_SIGN = {"next": -1.0, "beside": -1.0, "besides": -1.0, "alongside": -1.0, "by": -1.0}
@@ -1304,6 +1472,9 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
     distance to another one (not to the vehicle)."""
     scene = ctx.scene
     words = [t.text for t in toks]
+    directional = _direction_target(toks, ctx)
+    if directional is not None:
+        return directional
     for k, w in enumerate(words):
         if w not in _RELATION_WORDS or k == 0:
             continue
@@ -1316,18 +1487,59 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
             # "inspect the glider, then the reef closest to it": 'it' is the landmark named before
             last = scene.landmark(ctx.last_landmark)
             anchor = _Target("landmark", landmark=last) if last is not None else _Target("none")
+        elif {t.text for t in anchor_toks} & _SELF_WORDS:
+            anchor = _Target("home")  # "the reef farther from home", "the reef closest to us": from the vehicle
         else:
             anchor = _resolve_target(anchor_toks, ctx, required=False)
-        if anchor.kind != "landmark" or anchor.landmark is None:
+        if anchor.kind == "home":
+            a_id, a_pos = "", np.asarray(scene.position_ned_m, dtype=float)
+        elif anchor.kind == "landmark" and anchor.landmark is not None:
+            a_id, a_pos = anchor.landmark.id, anchor.landmark.position_ned_m
+        else:
             continue
         head = _canon(heads[-1])
-        a = anchor.landmark
-        cands = [lm for lm in scene.landmarks if lm.id != a.id and (
+        cands = [lm for lm in scene.landmarks if lm.id != a_id and (
             head == "*" or head in _landmark_words(lm) or head in _words_of(lm.description))]
         if not cands:
             continue
         sign = _RELATION_SIGN.get(w, float(lx.DISTANCE_ADJECTIVES.get(w, -1)))
-        return max(cands, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m[:2] - a.position_ned_m[:2])))
+        return max(cands, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m[:2] - a_pos[:2])))
+    return None
+
+
+_SELF_WORDS = frozenset({"home", "base", "start", "us", "me", "you", "vehicle", "auv", "here", "launch", "origin"})
+
+
+def _direction_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
+    """'the reef north of the glider', 'the rock to the east of the wreck': of the landmarks the head noun
+    names, the one farthest that way from the anchor; a question when none lies that way."""
+    scene = ctx.scene
+    words = [t.text for t in toks]
+    for k, w in enumerate(words):
+        if w not in lx.COMPASS or w in lx.AMBIGUOUS_COMPASS or k + 1 >= len(words) or words[k + 1] != "of":
+            continue
+        heads = [x for x in words[:k] if x in lx.OBJECT_NOUNS
+                 or any(x in _landmark_words(lm) for lm in scene.landmarks)]
+        anchor_toks = list(toks[k + 2:])
+        if not heads or not anchor_toks:
+            continue
+        if all(t.text in lx.PRONOUNS or t.text == "the" for t in anchor_toks) and ctx.last_landmark is not None:
+            a = scene.landmark(ctx.last_landmark)
+        else:
+            target = _resolve_target(anchor_toks, ctx, required=False)
+            a = target.landmark if target.kind == "landmark" else None
+        if a is None:
+            continue
+        head = _canon(heads[-1])
+        cands = [lm for lm in scene.landmarks if lm.id != a.id and (
+            head == "*" or head in _landmark_words(lm) or head in _words_of(lm.description))]
+        b = math.radians(lx.COMPASS[w])
+        way = np.array([math.cos(b), math.sin(b)])
+        ahead = [(float(way @ (lm.position_ned_m[:2] - a.position_ned_m[:2])), lm) for lm in cands]
+        ahead = [(d, lm) for d, lm in ahead if d > 0.0]
+        if not ahead:
+            raise _Clarify(f"There is no {heads[-1]} {w} of {a.id}. Known objects: {_object_list(scene)}")
+        return max(ahead, key=lambda x: x[0])[1]
     return None
 
 

@@ -47,6 +47,10 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\bkm\s*/\s*h\b|\bkilomet(?:er|re)s? per hour\b"), " kmh "),
     (re.compile(r"\bnautical miles?\b|\bnm\b"), " nmi "),
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
+    # helm orders: "come about", "reverse course" are U-turns (not a move astern)
+    (re.compile(r"\b(?:come|go|put)\s+about\b|\breverse\s+(?:course|direction)\b"), " turn around "),
+    # "min depth 15 m", "min. altitude": the limit, not minutes
+    (re.compile(r"\bmin\b\.?(?=\s*(?:depth|altitude|alt|speed|height|clearance)\b)"), "minimum"),
     (re.compile(r"&"), " and "),
     (re.compile(r"\b(i|we|you|they)'d\b"), r"\1 would"),
     (re.compile(r"\b(i|we|you|they)'ll\b"), r"\1 will"),
@@ -188,7 +192,9 @@ def base_vocabulary() -> set[str]:
     words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
                   "bottom", "above", "below", "deeper", "shallower", "exceed", "clear", "away", "closer",
-                  "face", "towards", "toward", "through", "across", "along", "again", "square", "side"})
+                  "face", "towards", "toward", "through", "across", "along", "again", "square", "side",
+                  "minimum", "limit", "least", "most", "course", "aground", "tenth", "tenths", "thirds", "quarters"})
+    words.update(lx.MANIPULATION_VERBS)
     return words
 
 
@@ -198,6 +204,12 @@ def _small_value(t: Tok) -> float | None:
     if t.text in lx.TENS:
         return float(lx.TENS[t.text])
     return None
+
+
+_FRACTIONS: dict[str, float] = {"half": 0.5, "quarter": 0.25, "third": 1.0 / 3.0, "tenth": 0.1, "fifth": 0.2}
+_FRACTIONS_PLURAL: dict[str, float] = {"quarters": 0.25, "thirds": 1.0 / 3.0, "tenths": 0.1, "fifths": 0.2}
+# units that "a" / "an" counts as one of (not single letters, which are also words)
+_ONE_UNITS = frozenset(u for u in (*lx.LENGTH_UNITS, *lx.SPEED_UNITS) if len(u) > 2)
 
 
 def _merge_numbers(toks: list[Tok]) -> list[Tok]:
@@ -216,14 +228,25 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             or t.text in lx.SCALES
             or (t.text in ("a", "an") and nxt in (*lx.SCALES, "dozen"))
         )
-        # "a quarter of a mile", "half of a nautical mile": the fraction, its "of" and its article
-        frac = t.text if t.text in ("half", "quarter") else (nxt if t.text in ("a", "an") and nxt in (
-            "half", "quarter") else "")
-        k = i + (1 if t.text in ("a", "an") else 0)
+        # "a quarter of a mile", "half of a nautical mile", "a tenth of a nautical mile", "three quarters of a
+        # mile": the fraction, its "of" and its article
+        frac = t.text if t.text in ("half", "quarter") else (nxt if t.text in ("a", "an", "one") and nxt in _FRACTIONS
+                                                             else "")
+        k = i + (1 if t.text in ("a", "an", "one") and frac == nxt else 0)
         if frac and k + 2 < n and toks[k + 1].text == "of" and toks[k + 2].text in ("a", "an"):
-            value = float(lx.SPECIAL_NUMBERS[frac])
+            value = float(_FRACTIONS[frac])
             out.append(Tok(_fmt(value), value))
             i = k + 3
+            continue
+        if (_small_value(t) or 0) > 1 and nxt in _FRACTIONS_PLURAL and i + 3 < n and toks[i + 2].text == "of" \
+                and toks[i + 3].text in ("a", "an"):
+            value = float(_small_value(t) or 0) * _FRACTIONS_PLURAL[nxt]  # "three quarters of a mile"
+            out.append(Tok(_fmt(value), value))
+            i += 4
+            continue
+        if t.text in ("a", "an", "one") and nxt in _ONE_UNITS:  # "a nautical mile", "a knot": one of the unit
+            out.append(Tok("1", 1.0))
+            i += 1
             continue
         if t.text == "a" and nxt == "couple" and i + 2 < n and toks[i + 2].text == "of":  # "a couple of pics"
             out.append(Tok("2", 2.0))
