@@ -15,7 +15,7 @@ from scipy.io import netcdf_file
 from oceanchat.core.errors import ConfigError, DEMError
 from oceanchat.world import bathymetry_sources as bs
 from oceanchat.world.canyon import free_width_m
-from oceanchat.world.dem import auv_scale_region, juan_de_fuca
+from oceanchat.world.dem import AuvScale, auv_scale_region, juan_de_fuca
 from oceanchat.world.scenario import RealBathymetryWorld, get_scenario
 from oceanchat.world.world import build_world
 
@@ -124,7 +124,7 @@ def test_an_isobath_package_without_its_file_is_named(tmp_path: Path, monkeypatc
 
 
 def test_the_generic_pipeline_routes_through_a_synthetic_strait() -> None:
-    parts = auv_scale_region(LAT, LON, strait(LAT, LON), np.random.default_rng(0), resolution_m=8.0)
+    parts = auv_scale_region(LAT, LON, strait(LAT, LON), np.random.default_rng(0), AuvScale(resolution_m=8.0))
     b, r = parts.bathymetry, parts.route_ned_m
     n0, n1, e0, e1 = b.bounds
     assert e1 - e0 == pytest.approx(3000.0, abs=8.0)
@@ -170,4 +170,4 @@ def test_the_lakshadweep_scenario_builds_a_world_at_its_declared_depth() -> None
         assert np.all(floor >= w.operating_depth_m + 8.0)
         assert w.hull_clearance_m(w.start_position_ned_m)[0] > 2.0
     with pytest.raises(DEMError, match=r"world.operating_depth_m = 60 m .* at most 3\d m does"):
-        bs.lakshadweep(np.random.default_rng(0), operating_depth_m=60.0)
+        bs.lakshadweep(np.random.default_rng(0), AuvScale(operating_depth_m=60.0))

@@ -10,7 +10,7 @@ import pytest
 
 from oceanchat.core.errors import DEMError
 from oceanchat.world.canyon import free_width_m
-from oceanchat.world.dem import juan_de_fuca, load_dem, resample
+from oceanchat.world.dem import AuvScale, juan_de_fuca, load_dem, resample
 
 
 def ramp(nx: int = 20, ny: int = 30) -> np.ndarray:
@@ -166,4 +166,4 @@ def test_the_scenario_declares_the_operating_depth_and_the_world_checks_it() -> 
         assert scene_from_world(sim.world, sim.params).operating_depth_m == declared
     rng = np.random.default_rng(np.random.SeedSequence(0))
     with pytest.raises(DEMError, match=r"world.operating_depth_m = 80 m .* at most 4\d m does"):
-        juan_de_fuca(rng, operating_depth_m=80.0)
+        juan_de_fuca(rng, AuvScale(operating_depth_m=80.0))

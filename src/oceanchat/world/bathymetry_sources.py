@@ -32,7 +32,7 @@ import numpy as np
 
 from oceanchat.core.errors import ConfigError, DEMError
 from oceanchat.core.frames import FloatArray
-from oceanchat.world.dem import RealWorldParts, auv_scale_region, juan_de_fuca
+from oceanchat.world.dem import AuvScale, RealWorldParts, auv_scale_region, juan_de_fuca
 
 Region = tuple[FloatArray, FloatArray, FloatArray]
 """(lat (deg, increasing), lon (deg east, increasing), elevation (m, positive up)) of one region."""
@@ -45,7 +45,7 @@ class RealSource:
     name: str
     description: str
     build: Callable[..., RealWorldParts]
-    """(rng, extent_east_m, resolution_m, max_depth_m, detail_amplitude_m, min_width_m, *, operating_depth_m)."""
+    """(rng, scale: AuvScale | None) -> the world's parts."""
 
 
 # ------------------------------------------------------------------------------- lakshadweep
@@ -132,21 +132,10 @@ def lakshadweep_region(path: str | Path | None = None) -> Region:
     return cut_region(read_elevation_nc(p), LAKSHADWEEP_BOX, str(p))
 
 
-def lakshadweep(
-    rng: np.random.Generator,
-    extent_east_m: float = 3000.0,
-    resolution_m: float = 4.0,
-    max_depth_m: float = 90.0,
-    detail_amplitude_m: float = 1.0,
-    min_width_m: float = 60.0,
-    operating_depth_m: float | None = None,
-) -> RealWorldParts:
+def lakshadweep(rng: np.random.Generator, scale: AuvScale | None = None) -> RealWorldParts:
     """The Lakshadweep plateau between Kavaratti and Kalpeni shrunk to AUV scale (module docstring)."""
     lat, lon, elev = lakshadweep_region()
-    return auv_scale_region(
-        lat, lon, elev, rng, extent_east_m, resolution_m, max_depth_m, detail_amplitude_m, min_width_m,
-        operating_depth_m,
-    )
+    return auv_scale_region(lat, lon, elev, rng, scale)
 
 
 # ------------------------------------------------------------------------------------ registry
@@ -169,18 +158,6 @@ def real_source(name: str) -> RealSource:
         raise ConfigError("world.source", f"unknown real bathymetry {name!r}; known: {', '.join(SOURCES)}") from None
 
 
-def real_bathymetry(
-    source: str,
-    rng: np.random.Generator,
-    extent_east_m: float = 3000.0,
-    resolution_m: float = 4.0,
-    max_depth_m: float = 90.0,
-    detail_amplitude_m: float = 1.0,
-    min_width_m: float = 60.0,
-    operating_depth_m: float | None = None,
-) -> RealWorldParts:
-    """Build the registered real source ``source`` at AUV scale."""
-    return real_source(source).build(
-        rng, extent_east_m, resolution_m, max_depth_m, detail_amplitude_m, min_width_m,
-        operating_depth_m=operating_depth_m,
-    )
+def real_bathymetry(source: str, rng: np.random.Generator, scale: AuvScale | None = None) -> RealWorldParts:
+    """Build the registered real source ``source`` at AUV scale (:class:`~oceanchat.world.dem.AuvScale`)."""
+    return real_source(source).build(rng, scale)

@@ -60,21 +60,38 @@ class RealWorldParts:
     """Real metres of depth per model metre."""
 
 
-def juan_de_fuca(
-    rng: np.random.Generator,
-    extent_east_m: float = 3000.0,
-    resolution_m: float = 4.0,
-    max_depth_m: float = 90.0,
-    detail_amplitude_m: float = 1.0,
-    min_width_m: float = 60.0,
-    operating_depth_m: float | None = None,
-) -> RealWorldParts:
-    """The Strait of Juan de Fuca shrunk to AUV scale (see the module docstring for every step).
+@dataclass(frozen=True)
+class AuvScale:
+    """How a real region is shrunk to AUV scale (steps 2-5 of the module docstring).
 
-    ``operating_depth_m``: the depth the scenario declares for the transit (what the planners are told);
-    it must leave ``min_width_m`` of free width and 8 m above the seabed along the route, or a
-    DEMError names the deepest depth that does. None: that deepest depth (a suggestion for a scenario's
-    author; the scenario files declare theirs)."""
+    ``extent_east_m``: the model's west-east extent (m). ``resolution_m``: its grid spacing (m).
+    ``max_depth_m``: the model depth of the region's 99th-percentile water depth (m).
+    ``detail_amplitude_m``: fractal detail added to the wet cells (m). ``min_width_m``: the free width
+    the operating depth must leave along the route (m). ``operating_depth_m``: the depth the scenario
+    declares for the transit (what the planners are told); it must leave ``min_width_m`` of free width
+    and 8 m above the seabed along the route, or a DEMError names the deepest depth that does. None:
+    that deepest depth (a suggestion for a scenario's author; the scenario files declare theirs)."""
+
+    extent_east_m: float = 3000.0
+    resolution_m: float = 4.0
+    max_depth_m: float = 90.0
+    detail_amplitude_m: float = 1.0
+    min_width_m: float = 60.0
+    operating_depth_m: float | None = None
+
+    def __post_init__(self) -> None:
+        check_range("extent_east_m", self.extent_east_m, 1000.0, 6000.0, "m")
+        check_range("resolution_m", self.resolution_m, 2.0, 10.0, "m")
+        check_range("max_depth_m", self.max_depth_m, 20.0, 100.0, "m")
+        check_range("detail_amplitude_m", self.detail_amplitude_m, 0.0, 5.0, "m")
+        check_range("min_width_m", self.min_width_m, 60.0, 300.0, "m")
+        if self.operating_depth_m is not None:
+            check_range("operating_depth_m", self.operating_depth_m, 1.0, 100.0, "m")
+
+
+def juan_de_fuca(rng: np.random.Generator, scale: AuvScale | None = None) -> RealWorldParts:
+    """The Strait of Juan de Fuca shrunk to AUV scale (see the module docstring for every step, and
+    :class:`AuvScale` for ``scale``; None: the defaults)."""
     from matplotlib import cbook
 
     data: Any = cbook.get_sample_data("topobathy.npz")
@@ -84,10 +101,7 @@ def juan_de_fuca(
     topo = np.asarray(data["topo"], dtype=float)
     rows = (lat >= 48.15) & (lat <= 48.60)
     cols = (lon >= -124.95) & (lon <= -123.60)
-    return auv_scale_region(
-        lat[rows], lon[cols], topo[np.ix_(rows, cols)], rng, extent_east_m, resolution_m, max_depth_m,
-        detail_amplitude_m, min_width_m, operating_depth_m,
-    )
+    return auv_scale_region(lat[rows], lon[cols], topo[np.ix_(rows, cols)], rng, scale)
 
 
 def auv_scale_region(
@@ -95,22 +109,16 @@ def auv_scale_region(
     lon: FloatArray,
     elevation_m: FloatArray,
     rng: np.random.Generator,
-    extent_east_m: float = 3000.0,
-    resolution_m: float = 4.0,
-    max_depth_m: float = 90.0,
-    detail_amplitude_m: float = 1.0,
-    min_width_m: float = 60.0,
-    operating_depth_m: float | None = None,
+    scale: AuvScale | None = None,
 ) -> RealWorldParts:
     """Steps 2-5 of the module docstring for any real region: ``lat`` (deg, increasing, evenly spaced),
     ``lon`` (deg east, increasing, evenly spaced), ``elevation_m`` (len(lat), len(lon)) in metres,
-    positive up (the seabed below sea level is negative). :func:`juan_de_fuca` is this applied to its
-    cut of ``topobathy.npz``; :mod:`oceanchat.world.bathymetry_sources` registers other regions."""
-    check_range("extent_east_m", extent_east_m, 1000.0, 6000.0, "m")
-    check_range("resolution_m", resolution_m, 2.0, 10.0, "m")
-    check_range("max_depth_m", max_depth_m, 20.0, 100.0, "m")
-    check_range("detail_amplitude_m", detail_amplitude_m, 0.0, 5.0, "m")
-    check_range("min_width_m", min_width_m, 60.0, 300.0, "m")
+    positive up (the seabed below sea level is negative), shrunk as ``scale`` says (None: the
+    :class:`AuvScale` defaults). :func:`juan_de_fuca` is this applied to its cut of ``topobathy.npz``;
+    :mod:`oceanchat.world.bathymetry_sources` registers other regions."""
+    sc = AuvScale() if scale is None else scale
+    extent_east_m, resolution_m, max_depth_m = sc.extent_east_m, sc.resolution_m, sc.max_depth_m
+    detail_amplitude_m, min_width_m, operating_depth_m = sc.detail_amplitude_m, sc.min_width_m, sc.operating_depth_m
     lat = np.asarray(lat, dtype=float)
     lon = np.asarray(lon, dtype=float)
     depth_real = -np.asarray(elevation_m, dtype=float)
@@ -142,7 +150,7 @@ def auv_scale_region(
     deepest_ok = _choose_operating_depth(bathy, route, min_width_m, floor_clearance_m=8.0)
     op = deepest_ok
     if operating_depth_m is not None:
-        op = float(check_range("operating_depth_m", operating_depth_m, 1.0, 100.0, "m"))
+        op = float(operating_depth_m)
         if op > deepest_ok:
             raise DEMError(
                 f"world.operating_depth_m = {op:g} m leaves less than {min_width_m:g} m of free width or 8 m "

@@ -14,13 +14,16 @@ from __future__ import annotations
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from oceanchat.core.errors import ConfigError, ParameterRangeError, ScenarioFileError, ScenarioNotFoundError
 from oceanchat.world.canyon import CanyonParams, canyon_preset
 from oceanchat.world.landmarks import LandmarkKind, ShapeName
+
+if TYPE_CHECKING:
+    from oceanchat.world.dem import AuvScale
 
 ID_PATTERN = r"^[a-z0-9][a-z0-9-]*-v[0-9]+$"
 Vec2 = tuple[float, float]
@@ -88,6 +91,13 @@ class RealBathymetryWorld(_Model):
     #: The depth the transit is flown at, declared as an operator picks it from the chart (the planners
     #: read it from the scene summary); the world checks it against the seabed when it is built.
     operating_depth_m: float = Field(..., ge=1.0, le=100.0)
+
+    def auv_scale(self) -> AuvScale:
+        """How the region is shrunk to AUV scale (:class:`oceanchat.world.dem.AuvScale`)."""
+        from oceanchat.world.dem import AuvScale
+
+        return AuvScale(self.extent_east_m, self.resolution_m, self.max_depth_m, self.detail_amplitude_m,
+                        self.min_width_m, self.operating_depth_m)
 
 
 class OpenWaterWorld(_Model):

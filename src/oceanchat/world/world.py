@@ -149,10 +149,7 @@ def build_world(spec: ScenarioSpec, seed: int) -> World:
         bathy, route, op = parts.bathymetry, parts.route_ned_m, parts.operating_depth_m
         entry, exit_ = parts.entry_ned_m, parts.exit_ned_m
     elif isinstance(w, RealBathymetryWorld):
-        real = real_bathymetry(
-            w.source, terrain_rng, w.extent_east_m, w.resolution_m, w.max_depth_m, w.detail_amplitude_m,
-            w.min_width_m, operating_depth_m=w.operating_depth_m,
-        )
+        real = real_bathymetry(w.source, terrain_rng, w.auv_scale())
         bathy, route, op = real.bathymetry, real.route_ned_m, real.operating_depth_m
         entry, exit_ = real.entry_ned_m, real.exit_ned_m
     elif isinstance(w, OpenWaterWorld):
