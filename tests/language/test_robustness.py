@@ -61,6 +61,8 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     ("robust_heldout4.jsonl", 56, 0.95), ("robust_heldout5.jsonl", 55, 0.95), ("robust_heldout6.jsonl", 57, 0.95),
     # seventh: first look 74.3 % (75 of 101) before the fixes in test_robustness_classes.py
     ("robust_heldout7.jsonl", 101, 0.95),
+    # eighth: written after those fixes, first look 78.7 % (59 of 75) before the round-8 fixes
+    ("robust_heldout8.jsonl", 75, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)

@@ -191,3 +191,48 @@ def test_fractions_one_unit_and_survey_sizes_in_units(scene, command: str, tasks
 def test_a_unit_without_an_amount_is_asked_about(scene) -> None:
     goal = _goal("move forward a few metres", scene)
     assert goal.kind == "clarification" and "metres" in (goal.question or "")
+
+
+# --- round 8 (robust_heldout8.jsonl, first look 78.7 %) ---------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "key", "value"), [
+    ("inspect the rock no faster than 0.5 m/s", "speed_m_s", 0.5),
+    ("go home, depth no more than 8 m", "max_depth_m", 8.0),
+    ("go home, no less than 5 m depth", "min_depth_m", 5.0),
+])
+def test_a_negated_comparative_limits_the_task_and_keeps_it(scene, command: str, key: str, value: float) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal" and len(goal.tasks) == 1 and goal.constraints.no_go_ids == [], goal.to_json_dict()
+    assert getattr(goal.constraints, key) == pytest.approx(value)
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("turn hard to port", [{"action": "turn_left", "angle_deg": 90.0}]),  # 'hard' is not 'yard'
+    ("okey-dokey, go home", [{"action": "return_home"}]),
+    ("fwd 5m lft 30 fwd 5m", [{"action": "move_forward", "distance_m": 5.0}, {"action": "turn_left", "angle_deg": 30.0},
+                              {"action": "move_forward", "distance_m": 5.0}]),
+    ("inspect the rock, then home", [{"action": "inspect_object", "landmark_id": "rock_1"}, {"action": "return_home"}]),
+    ("go through the canyon at a knot and a half", [TRANSIT]),
+    ("could you get a photo of the buoy", [{"action": "go_to_landmark", "landmark_id": "buoy_1"},
+                                           {"action": "take_photo", "landmark_id": "buoy_1"}]),
+])
+def test_round8_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    assert _tasks(_goal(command, scene)) == tasks
+
+
+@pytest.mark.parametrize(("command", "kind"), [
+    ("nudge the warship", "unsafe"), ("go straight into the seabed", "unsafe"), ("sail to australia", "impossible"),
+])
+def test_round8_refusals(survey_scene, command: str, kind: str) -> None:
+    goal = _goal(command, survey_scene)
+    assert goal.kind == "refusal" and (goal.reason or "").startswith(kind + ":"), goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["check this one out", "go where we went", "it's your call"])
+def test_round8_questions(scene, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"
+
+
+def test_a_misspelt_scene_name_is_corrected_to_the_scene_word(survey_scene) -> None:
+    assert _tasks(_goal("circle the glidr", survey_scene)) == [{"action": "circle", "landmark_id": "glider", "turns": 1}]

@@ -153,6 +153,10 @@ IMPOSSIBLE_PLACES: Final = frozenset({
     "cloud", "heaven", "mountain", "mountains", "everest", "airport", "city", "desert", "volcano",
     "paris", "london", "tokyo", "york", "kitchen", "shop", "store", "supermarket", "mall", "office",
     "galaxy", "universe", "planet", "atmosphere", "air", "land", "highway", "road",
+    # far-off places off any chart the vehicle has: continents, countries, islands, cities
+    "hawaii", "australia", "america", "africa", "europe", "asia", "antarctica", "china", "japan", "india",
+    "england", "france", "spain", "italy", "germany", "canada", "mexico", "brazil", "iceland", "norway",
+    "madagascar", "tahiti", "fiji", "bermuda", "california", "florida", "sydney", "berlin", "rome", "moscow",
 })
 # well-known places deeper than any small AUV can go (depth in metres)
 DEEP_PLACES: Final = MappingProxyType({
@@ -164,6 +168,8 @@ IMPOSSIBLE_VERBS: Final = frozenset({"fly", "teleport", "jump"})
 UNSAFE_VERBS: Final = frozenset({
     "ram", "rams", "ramming", "crash", "smash", "collide", "bump", "hit", "strike", "torpedo", "attack",
     "destroy", "damage", "sabotage", "scrape", "bash", "slam",
+    # contact verbs: any touch of an object or the seabed is a collision for the vehicle
+    "plough", "plow", "nudge", "knock", "poke", "prod", "shove", "barge", "headbutt",
 })
 # verbs that ask the vehicle to handle an object: it has no manipulator and no tow point (impossible)
 MANIPULATION_VERBS: Final = frozenset({
@@ -253,6 +259,9 @@ hour hours line lines round book books booked possible possibly flight flights s
 took saw found couple standoff keeping staying exceeding exceed going hold holding remain remaining shop store
 abandoned sunken rusting rusty nearest closest who's how's that's there's i'm you're we're they're can't won't don't
 doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
+hard soft easy gentle sharp steady slight tight wide narrow quick nose tail bow stern others other went gone
+reckon suppose hope wish fancy lets mum dad call remind plus minus times equals sample samples drill decide
+whatever choice yours control bit lot lots ready chance trouble route length whole part half full
 """.split())
 # words that mark a request as off-topic when no vehicle verb is present
 OFFTOPIC_WORDS: Final = frozenset({

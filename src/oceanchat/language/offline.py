@@ -165,12 +165,13 @@ class OfflineInterpreter:
     def __init__(self) -> None:
         vocab = base_vocabulary()
         self._speller = Speller(vocab, keep=lx.COMMON_WORDS)
+        self._scene_spellers: dict[frozenset[str], Speller] = {}
 
     # -- public -------------------------------------------------------------------------------------
     def parse(self, command: str, scene: SceneSummary) -> Goal:
         """Interpret ``command`` in ``scene``. Input checks are the caller's job (see ``interpret``)."""
         scene_words = _scene_words(scene)
-        toks = tokenize(command, self._speller, protected=scene_words)
+        toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
         toks = _drop_fillers(toks)
         ctx = _Ctx(scene=scene)
@@ -220,6 +221,17 @@ class OfflineInterpreter:
             return Goal.clarification(c.question)
         constraints = Constraints(no_go_ids=sorted(set(ctx.no_go)), **ctx.constraints)
         return build_goal(tasks, scene, constraints, reasoning="; ".join(ctx.notes) or None)
+
+    def _scene_speller(self, scene_words: set[str]) -> Speller:
+        """The scene's own words ('glider', 'warship'), tried before the base vocabulary on a word neither
+        knows, so that 'the glidr' is the glider and not 'glide'."""
+        key = frozenset(scene_words)
+        speller = self._scene_spellers.get(key)
+        if speller is None:
+            speller = Speller(scene_words)
+            if len(self._scene_spellers) < 64:
+                self._scene_spellers[key] = speller
+        return speller
 
     # -- clauses ------------------------------------------------------------------------------------
     def _clause(self, toks: list[Tok], ctx: _Ctx) -> list[Any]:
@@ -293,6 +305,8 @@ class OfflineInterpreter:
                     verb = ctx.prev_verb or ("turn" if _side(words) else "go")
             elif any(w in lx.CANYON_NOUNS for w in words):
                 verb = "go"
+            elif _has_home(words) and (words[0] in {"back", "home", "to", "straight"} or "back" in words):
+                verb = "return"  # "..., then back to base"
             elif any(w in lx.OFFTOPIC_WORDS for w in words):
                 raise _Refuse(f"'{text}' is off-topic: I only pilot the underwater vehicle. " + _capabilities(),
                               "out of domain")
@@ -352,11 +366,12 @@ class OfflineInterpreter:
             ctx.constraints["min_altitude_m"] = qty
             return []
         deeper_than = ("deeper" in words or "below" in words or "beyond" in words
-                       or bool({"exceed", "exceeding", "exceeds", "limit", "ceiling"} & set(words))
+                       or bool({"exceed", "exceeding", "exceeds", "limit", "ceiling", "more", "greater"} & set(words))
                        or "max" in words or "maximum" in words or "most" in words)
-        shallower_than = "shallower" in words or "above" in words
+        shallower_than = "shallower" in words or "above" in words or (negated and bool({"less", "fewer"} & set(words)))
         if qty is not None and ("depth" in words or deeper_than or shallower_than):
-            if (negated and deeper_than) or (not negated and shallower_than) or bool(
+            if (negated and deeper_than and not {"less", "fewer"} & set(words)) or (
+                    not negated and shallower_than) or bool(
                     {"max", "maximum", "limit", "ceiling", "most"} & set(words)):
                 ctx.constraints["max_depth_m"] = min(qty, env.depth_rating_m)
                 if qty > env.depth_rating_m:
@@ -493,6 +508,8 @@ class OfflineInterpreter:
                         else f" Its routes are {', '.join(routes)}." if routes else "")
                 raise _Clarify(f"I do not know a '{unknown[0]}' to fly through or across in this scene.{hint} "
                                + _capabilities())
+        if dist is None and heading is None and target.kind == "none" and {"where", "wherever"} & set(words):
+            raise _Clarify(f"Where is that, in '{' '.join(words)}'? Name a place: {_object_list(ctx.scene)}.")
         if dist is None and heading is None and target.kind == "none":
             # "go to the lighthouse": a place the scene does not know is asked about, not flown as a bare step
             for k, w in enumerate(words[:-1]):
@@ -718,16 +735,27 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
 _VAGUE_PHRASES = (("last", "time"), ("same", "as"), ("like", "before"), ("as", "before"), ("what", "to", "do"),
                   ("you", "know", "what"), ("as", "always"), ("like", "always"), ("what", "we"), ("we", "always"),
                   ("we", "usually"), ("we", "normally"))
+# handing over without saying what to do: a question too
+_DELEGATION_PHRASES = (("take", "it", "from", "here"), ("up", "to", "you"), ("you", "decide"), ("your", "call"),
+                       ("surprise", "me"), ("whatever", "you", "think"), ("do", "your", "thing"),
+                       ("you", "have", "control"))
+
+
+def _has_phrase(words: Sequence[str], phrases: Sequence[tuple[str, ...]]) -> bool:
+    return any(tuple(words[i:i + len(p)]) == p for p in phrases for i in range(len(words)))
 
 
 def _is_vague(words: Sequence[str]) -> bool:
     """'the usual', 'same as last time', 'you know what to do': a reference to an unspoken mission."""
     if set(words) & lx.VAGUE_WORDS:
         return True
-    return any(tuple(words[i:i + len(p)]) == p for p in _VAGUE_PHRASES for i in range(len(words)))
+    return _has_phrase(words, _VAGUE_PHRASES) or _has_phrase(words, _DELEGATION_PHRASES)
 
 
 def _vague_question(words: Sequence[str]) -> str:
+    if not set(words) & lx.VAGUE_WORDS and not _has_phrase(words, _VAGUE_PHRASES):
+        return ("What should the vehicle do? Say the task, e.g. 'navigate through the canyon' or 'inspect the "
+                "wreck'. " + _capabilities())
     w = next((w for w in words if w in lx.VAGUE_WORDS), "that")
     return (f"I keep no record of earlier missions, so I cannot tell what '{w}' means. Say what the vehicle "
             "should do, e.g. 'navigate through the canyon' or 'inspect the wreck'.")
@@ -771,7 +799,7 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
         # "drive into the rock", "run into the pipeline": a travelling verb into a solid thing (not into a canyon,
         # an area, the water or a turn)
         rest = [x for x in words[i + 1:i + 5] if x not in {"the", "a", "an", "that", "this"}]
-        if rest and not (set(rest[:2]) & (lx.CANYON_NOUNS | lx.AREA_NOUNS | {"water", "current", "position",
+        if rest and not (set(rest[:2]) & (lx.CANYON_NOUNS | (lx.AREA_NOUNS - _HARMABLE) | {"water", "current", "position",
                                                                              "wind", "view", "range"})) and any(
                 (x in lx.OBJECT_NOUNS or x in scene_words or x in _HARMABLE) and x not in lx.PRONOUNS
                 for x in rest[:3]):
@@ -1076,8 +1104,8 @@ def _verb_class(words: Sequence[str]) -> str | None:
             return "return"
         if w == "look" and rest[:1] in (["at"], ["over"]):
             return "inspect"
-        if w == "check" and rest[:1] == ["out"]:
-            return "inspect"
+        if w == "check" and "out" in rest[:4]:
+            return "inspect"  # "check out the wreck", "check that one out"
         if w == "home" and i > 0:
             continue
         if w in {"surface"} and i > 0 and ws[i - 1] in {"the", "to"}:
@@ -1090,6 +1118,9 @@ def _verb_class(words: Sequence[str]) -> str | None:
                      and lx.VERBS[x] not in {"filler", "return"} and x not in {"depth", "record", "home"}]
             if w in {"go", "come"} and later and later[0] in {"dive", "rise", "surface", "return", "turn"}:
                 return later[0]
+            if w in {"get", "make"} and later and rest[:1] in (["a"], ["an"], ["some"]) and later[0] in {
+                    "survey", "photo", "inspect", "look"}:
+                return later[0]  # "get a survey of the wreck going": the action the noun names
             if w in {"go", "come", "get", "keep", "make"}:
                 return "go"
             if later:
@@ -1170,13 +1201,20 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
             clauses.append([t])  # "go to the rock take a photo of it": a new order without a connective
             i += 1
             continue
+        if clauses[-1] and w in _SHORTHAND and i > 0 and (toks[i - 1].is_num or toks[i - 1].text in _UNIT_WORDS) \
+                and i + 1 < len(toks) and toks[i + 1].is_num:
+            clauses.append([t])  # "fwd 15m rt 45 fwd 15m": a new quantity after a finished one
+            i += 1
+            continue
         if w == "and" and [x.text for x in clauses[-1]] in (["go"], ["come"]) and nxt in lx.VERBS:
             clauses[-1] = []  # "go and survey the wreck": one action
             i += 1
             continue
         limit_by_number = w in _LIMIT_OPENERS and i + 1 < len(toks) and toks[i + 1].is_num and any(
             x.text in _LIMIT_FOLLOWERS - {"at"} for x in toks[i + 2:i + 5])  # "keeping 3 m off the bottom"
-        if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS) or limit_by_number):
+        negated_limit = w in {"no", "not", "never"} and nxt in _COMPARATIVES  # "no faster than 1 m/s"
+        if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS) or limit_by_number
+                            or (negated_limit and _verb_class([x.text for x in clauses[-1]]) not in {None, "depth"})):
             clauses.append([t])
             i += 1
             continue
@@ -1199,6 +1237,9 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
     return out
 
 
+_COMPARATIVES = frozenset({"faster", "quicker", "slower", "deeper", "shallower", "more", "less", "higher", "lower",
+                           "below", "above", "beyond", "over", "under", "further", "farther", "closer", "nearer"})
+_SHORTHAND = lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS
 # verbs that open an order of their own when they follow a complete clause with no connective
 _RUNON_VERBS = frozenset({"take", "photograph", "inspect", "survey", "circle", "orbit", "turn", "return", "surface",
                           "head", "go", "move", "proceed", "descend", "ascend", "dive", "come", "navigate", "transit",

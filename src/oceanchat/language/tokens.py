@@ -58,6 +58,7 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\b(i|we|you|they)'ve\b"), r"\1 have"),
     (re.compile(r"\bi'm\b"), "i am"),
     (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
+    (re.compile(r"\bright[\s-]+o\b|\bokey[\s-]+dokey\b|\bokie[\s-]+dokie\b"), " righto "),
     # sailors' contractions and hyphenated compass points: "sou'west", "north-east", "north-north-east"
     (re.compile(r"\bnor'?\s*(?=east|west)"), "north"),
     (re.compile(r"\bsou'?\s*(?=east|west)"), "south"),
@@ -245,7 +246,12 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             i += 4
             continue
         if t.text in ("a", "an", "one") and nxt in _ONE_UNITS:  # "a nautical mile", "a knot": one of the unit
-            out.append(Tok("1", 1.0))
+            half = [x.text for x in toks[i + 2:i + 5]] == ["and", "a", "half"]  # "a knot and a half"
+            out.append(Tok("1.5", 1.5) if half else Tok("1", 1.0))
+            if half:
+                out.append(toks[i + 1])
+                i += 5
+                continue
             i += 1
             continue
         if t.text == "a" and nxt == "couple" and i + 2 < n and toks[i + 2].text == "of":  # "a couple of pics"
@@ -336,8 +342,10 @@ def _fmt(v: float) -> str:
     return str(int(v)) if float(v).is_integer() else repr(v)
 
 
-def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str] = ()) -> list[Tok]:
-    """Normalise, split, correct spelling (words in ``protected`` are never changed) and merge numbers."""
+def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str] = (),
+             first: Speller | None = None) -> list[Tok]:
+    """Normalise, split, correct spelling (words in ``protected`` are never changed; a word ``speller`` does not
+    know is tried against ``first``, e.g. the scene's own words, before ``speller``) and merge numbers."""
     s = normalize(text)
     protected_set = set(protected)
     raw: list[Tok] = []
@@ -363,5 +371,10 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
             continue
         if "'" in piece and piece not in lx.COMMON_WORDS:
             piece = piece.replace("'s", "").replace("'", "")
+        if first is not None and piece not in speller.keep:
+            fixed = first.correct(piece)
+            if fixed != piece:
+                raw.append(Tok(fixed))
+                continue
         raw.append(Tok(speller.correct(piece)))
     return _merge_numbers(raw)
