@@ -122,30 +122,24 @@ TILE_CELLS = 64
 
 
 @numba.njit(cache=True)
-def _tiles_read(pool: np.ndarray, index: np.ndarray, t: int, i0: int, i1: int, j0: int, j1: int,
-                out: np.ndarray) -> None:  # pragma: no cover - compiled
-    for ti in range(i0 // t, (i1 - 1) // t + 1):
-        r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
-        for tj in range(j0 // t, (j1 - 1) // t + 1):
-            c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
-            k = index[ti, tj]
-            if k >= 0:
-                out[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0] = pool[k, r0 - ti * t : r1 - ti * t, c0 - tj * t : c1 - tj * t]
-            else:
-                out[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0] = 0.0
-
-
-@numba.njit(cache=True)
-def _tiles_write(pool: np.ndarray, index: np.ndarray, t: int, i0: int, j0: int,
-                 block: np.ndarray) -> None:  # pragma: no cover - compiled
+def _tiles_copy(pool: np.ndarray, index: np.ndarray, t: int, i0: int, j0: int, block: np.ndarray,
+                to_tiles: bool) -> None:  # pragma: no cover - compiled
+    """Copy between ``block`` (the box of cells from row ``i0``, column ``j0``) and the tiles: into the
+    allocated tiles when ``to_tiles``, else out of them (0 where a tile is not allocated)."""
     i1, j1 = i0 + block.shape[0], j0 + block.shape[1]
     for ti in range(i0 // t, (i1 - 1) // t + 1):
         r0, r1 = max(i0, ti * t), min(i1, (ti + 1) * t)
         for tj in range(j0 // t, (j1 - 1) // t + 1):
             c0, c1 = max(j0, tj * t), min(j1, (tj + 1) * t)
             k = index[ti, tj]
-            if k >= 0:
-                pool[k, r0 - ti * t : r1 - ti * t, c0 - tj * t : c1 - tj * t] = block[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
+            box = block[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
+            if k < 0:
+                if not to_tiles:
+                    box[:, :] = 0.0
+            elif to_tiles:
+                pool[k, r0 - ti * t : r1 - ti * t, c0 - tj * t : c1 - tj * t] = box
+            else:
+                box[:, :] = pool[k, r0 - ti * t : r1 - ti * t, c0 - tj * t : c1 - tj * t]
 
 
 @numba.njit(cache=True)
@@ -214,7 +208,7 @@ class _TileStore:
         """A copy of the box [i0, i1) x [j0, j1) (inside the shape)."""
         out = np.empty((max(i1 - i0, 0), max(j1 - j0, 0)), dtype=np.float32)
         if out.size:
-            _tiles_read(self.pool, self.index, self.tile, i0, i1, j0, j1, out)
+            _tiles_copy(self.pool, self.index, self.tile, i0, j0, out, False)
         return out
 
     def write(self, i0: int, j0: int, block: np.ndarray) -> None:
@@ -227,7 +221,7 @@ class _TileStore:
         block = np.ascontiguousarray(block, dtype=np.float32)
         for ti, tj in _tiles_missing(self.index, t, i0, j0, block).tolist():
             self._allocate(ti, tj)
-        _tiles_write(self.pool, self.index, t, i0, j0, block)
+        _tiles_copy(self.pool, self.index, t, i0, j0, block, True)
 
     def gather(self, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
         """The values at cells (ii, jj) (inside the shape)."""
