@@ -29,8 +29,10 @@ a question naming the part not understood. Refusals start with their kind: ``uns
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -222,7 +224,7 @@ class OfflineInterpreter:
         constraints = Constraints(no_go_ids=sorted(set(ctx.no_go)), **ctx.constraints)
         return build_goal(tasks, scene, constraints, reasoning="; ".join(ctx.notes) or None)
 
-    def _scene_speller(self, scene_words: set[str]) -> Speller:
+    def _scene_speller(self, scene_words: frozenset[str]) -> Speller:
         """The scene's own words ('glider', 'warship'), tried before the base vocabulary on a word neither
         knows, so that 'the glidr' is the glider and not 'glide'."""
         key = frozenset(scene_words)
@@ -710,7 +712,7 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     out: list[Tok] = []
     i = 0
     while i < len(toks):
-        for phrase in lx.FILLER_PHRASES:
+        for phrase in _FILLER_BY_FIRST.get(toks[i].text, ()):
             n = len(phrase)
             if tuple(t.text for t in toks[i:i + n]) == phrase and all(t.num is None for t in toks[i:i + n]):
                 i += n
@@ -741,19 +743,33 @@ _DELEGATION_PHRASES = (("take", "it", "from", "here"), ("up", "to", "you"), ("yo
                        ("you", "have", "control"))
 
 
-def _has_phrase(words: Sequence[str], phrases: Sequence[tuple[str, ...]]) -> bool:
-    return any(tuple(words[i:i + len(p)]) == p for p in phrases for i in range(len(words)))
+def _by_first(phrases: Sequence[tuple[str, ...]]) -> dict[str, tuple[tuple[str, ...], ...]]:
+    """Phrases indexed by their first word (built once, so a lookup tries only the phrases that can start there)."""
+    out: dict[str, tuple[tuple[str, ...], ...]] = {}
+    for p in phrases:
+        out[p[0]] = (*out.get(p[0], ()), p)
+    return out
+
+
+_FILLER_BY_FIRST = _by_first(lx.FILLER_PHRASES)
+_VAGUE_INDEX = _by_first(_VAGUE_PHRASES)
+_DELEGATION_INDEX = _by_first(_DELEGATION_PHRASES)
+
+
+def _has_phrase(words: Sequence[str], index: dict[str, tuple[tuple[str, ...], ...]]) -> bool:
+    """Whether ``words`` hold one of the phrases of ``index`` (see :func:`_by_first`)."""
+    return any(tuple(words[i:i + len(p)]) == p for i, w in enumerate(words) for p in index.get(w, ()))
 
 
 def _is_vague(words: Sequence[str]) -> bool:
     """'the usual', 'same as last time', 'you know what to do': a reference to an unspoken mission."""
     if set(words) & lx.VAGUE_WORDS:
         return True
-    return _has_phrase(words, _VAGUE_PHRASES) or _has_phrase(words, _DELEGATION_PHRASES)
+    return _has_phrase(words, _VAGUE_INDEX) or _has_phrase(words, _DELEGATION_INDEX)
 
 
 def _vague_question(words: Sequence[str]) -> str:
-    if not set(words) & lx.VAGUE_WORDS and not _has_phrase(words, _VAGUE_PHRASES):
+    if not set(words) & lx.VAGUE_WORDS and not _has_phrase(words, _VAGUE_INDEX):
         return ("What should the vehicle do? Say the task, e.g. 'navigate through the canyon' or 'inspect the "
                 "wreck'. " + _capabilities())
     w = next((w for w in words if w in lx.VAGUE_WORDS), "that")
@@ -1394,29 +1410,40 @@ def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
     return dims
 
 
-def _scene_words(scene: SceneSummary) -> set[str]:
+def _scene_words(scene: SceneSummary) -> frozenset[str]:
+    """The scene's own words (ids, kinds, descriptions), built once per distinct scene content."""
+    return _scene_words_of(tuple((lm.id, lm.kind, lm.description) for lm in scene.landmarks)
+                           + tuple((r.id, r.kind, "") for r in scene.regions))
+
+
+@lru_cache(maxsize=256)
+def _scene_words_of(items: tuple[tuple[str, str, str], ...]) -> frozenset[str]:
     words: set[str] = set()
-    for lm in scene.landmarks:
-        words.add(lm.id.lower())
-        words.update(_words_of(lm.id) | _words_of(lm.kind) | _words_of(lm.description))
-    for r in scene.regions:
-        words.add(r.id.lower())
-        words.update(_words_of(r.id) | _words_of(r.kind))
-    return {w for w in words if len(w) > 2}
+    for ident, kind, description in items:
+        words.add(ident.lower())
+        words.update(_words_of(ident) | _words_of(kind) | _words_of(description))
+    return frozenset(w for w in words if len(w) > 2)
 
 
-def _words_of(text: str) -> set[str]:
-    import re
+_WORD_RE = re.compile(r"[a-z]+")
 
-    return set(re.findall(r"[a-z]+", text.lower()))
+
+@lru_cache(maxsize=4096)
+def _words_of(text: str) -> frozenset[str]:
+    return frozenset(_WORD_RE.findall(text.lower()))
 
 
 def _canon(word: str) -> str:
     return lx.OBJECT_NOUNS.get(word, word)
 
 
-def _landmark_words(lm: Landmark) -> set[str]:
-    ws = _words_of(lm.id) | _words_of(lm.kind)
+def _landmark_words(lm: Landmark) -> frozenset[str]:
+    return _id_kind_words(lm.id, lm.kind)
+
+
+@lru_cache(maxsize=1024)
+def _id_kind_words(ident: str, kind: str) -> frozenset[str]:
+    ws = _words_of(ident) | _words_of(kind)
     return ws | {_canon(w) for w in ws}
 
 
