@@ -63,6 +63,8 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     ("robust_heldout7.jsonl", 101, 0.95),
     # eighth: written after those fixes, first look 78.7 % (59 of 75) before the round-8 fixes
     ("robust_heldout8.jsonl", 75, 0.95),
+    # ninth: written after the round-8 fixes, first look 83.0 % (78 of 94; kind 89.4 %) before the round-9 fixes
+    ("robust_heldout9.jsonl", 94, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
@@ -580,3 +582,87 @@ def test_round8_questions(scene, command: str) -> None:
 
 def test_a_misspelt_scene_name_is_corrected_to_the_scene_word(survey_scene) -> None:
     assert _tasks(_goal("circle the glidr", survey_scene)) == [{"action": "circle", "landmark_id": "glider", "turns": 1}]
+
+
+# --- round 9 (robust_heldout9.jsonl, first look 83.0 %) ---------------------------------------------
+
+ROCK = {"action": "go_to_landmark", "landmark_id": "rock_1"}
+
+
+@pytest.mark.parametrize(("command", "tasks", "no_go"), [
+    # a participle or idiom that keeps away from something, inside the clause of the task it limits
+    ("head for the rock steering clear of the wreck", [ROCK], ["wreck_1"]),
+    ("go to the rock giving the wreck a wide berth", [ROCK], ["wreck_1"]),
+    ("survey reef 1 avoiding the pipeline and the buoy",
+     [{"action": "survey_area", "target_id": "reef_1", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}],
+     ["buoy_1", "pipeline_1"]),
+    ("go to the rock, avoid the buoy and the wreck", [ROCK], ["buoy_1", "wreck_1"]),
+])
+def test_keeping_away_inside_a_clause_constrains_its_task(scene, command: str, tasks: list[Any],
+                                                          no_go: list[str]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks and goal.constraints.no_go_ids == no_go, goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    # radio procedure, thanks with their intensifiers and words of address are padding
+    ("transit the canyon, over", [TRANSIT]),
+    ("surface, over and out", [{"action": "surface"}]),
+    ("ok guys, go to the rock", [ROCK]),
+    ("cheers for that, now go to the rock", [ROCK]),
+    ("go to the rock, thanks a bunch", [ROCK]),
+    # helm orders: no verb, shorthand sides, courses as bare numbers
+    ("hard over to starboard", [{"action": "turn_right", "angle_deg": 90.0}]),
+    ("rt 45, fwd 10 m, lt 45", [{"action": "turn_right", "angle_deg": 45.0}, {"action": "move_forward", "distance_m": 10.0},
+                                {"action": "turn_left", "angle_deg": 45.0}]),
+    ("steer 135", [{"action": "turn_right", "angle_deg": 135.0}]),
+    ("come to 180 then go 50 m", [{"action": "turn_right", "angle_deg": 180.0},
+                                  {"action": "move_forward", "distance_m": 50.0}]),
+    ("head 090 for 2 km", [{"action": "turn_right", "angle_deg": 90.0}, {"action": "move_forward", "distance_m": 2000.0}]),
+    ("head 100 m", [{"action": "move_forward", "distance_m": 100.0}]),  # a unit: a distance, not a course
+    # back up / down after come or go is a depth (from 10 m), not a move astern
+    ("come back up to 5 m then surface", [{"action": "change_depth", "depth_m": 5.0}, {"action": "surface"}]),
+    ("go back down 5 m", [{"action": "change_depth", "depth_m": 15.0}]),
+    ("go grab a photo of the rock", [ROCK, {"action": "take_photo", "landmark_id": "rock_1"}]),
+    # ordinary words after a determiner are not unknown things
+    ("go forward at a leisurely pace", [{"action": "move_forward"}]),
+    ("head out into the open water", [{"action": "move_forward"}]),
+])
+def test_round9_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    assert _tasks(_goal(command, scene)) == tasks
+
+
+@pytest.mark.parametrize(("command", "noun"), [
+    ("photograph the shark", "shark"), ("take a photo of the submarine", "submarine"),
+    ("circle the oil rig", "rig"), ("approach the zeppelin slowly", "zeppelin"),
+    ("swim past the lighthouse", "lighthouse"), ("check out the jellyfish", "jellyfish"),
+    ("go to the island", "island"), ("inspect the glider", "glider"), ("circle the submarine", "submarine"),
+])
+def test_a_thing_the_scene_lacks_is_asked_about_by_name_after_any_verb(scene, command: str, noun: str) -> None:
+    """These used to be a photo straight ahead or a bare step forward, accepted: now a question naming it."""
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification" and noun in (goal.question or ""), goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["go to Tasmania", "head for Fraser Island", "sail to the Gulf of Carpentaria",
+                                     "take us to the Bahamas"])
+def test_a_far_off_place_by_name_is_refused_for_range(scene, command: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "refusal" and (goal.reason or "").startswith("impossible:"), goal.to_json_dict()
+    assert "range" in (goal.reason or "")
+
+
+def test_a_far_off_place_only_avoided_is_not_refused(scene) -> None:
+    assert _tasks(_goal("avoid hawaii and go to the rock", scene)) == [ROCK]
+
+
+@pytest.mark.parametrize("command", ["it's all yours", "your choice", "take the helm", "over to you, skipper",
+                                     "go anywhere you like"])
+def test_handing_over_is_a_question(scene, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"
+
+
+def test_the_speller_adds_or_drops_no_letter_in_front() -> None:
+    speller = Speller(base_vocabulary(), keep=lx.COMMON_WORDS)
+    assert speller.correct("wing") == "wing"  # not 'swing' (a turn)
+    assert speller.correct("cirlce") == "circle"

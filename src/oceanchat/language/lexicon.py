@@ -112,6 +112,8 @@ VERBS: Final = MappingProxyType({
     "face": "turn", "follow": "go", "stop": "stop", "halt": "stop", "park": "stop",
     # colloquial: "pop over to the buoy", "bring her home", "drop down 12 m", "u-turn"
     "pop": "go", "hop": "go", "nip": "go", "bring": "go", "drop": "dive", "uturn": "turn",
+    # "grab a photo": a photo (grabbing an object is refused before verbs are read: no manipulator)
+    "grab": "take",
 })
 # nouns that name the canyon region
 CANYON_NOUNS: Final = frozenset({
@@ -139,6 +141,16 @@ OBJECT_NOUNS: Final = MappingProxyType({
     "kelp": "kelp", "seagrass": "seagrass", "seamount": "seamount", "mound": "mound",
     "sensor": "sensor", "station": "station", "instrument": "sensor", "lander": "lander",
     "cave": "cave", "arch": "arch", "sponge": "sponge", "sponges": "sponge", "garden": "garden",
+    # things an operator may name that a scene may or may not have: named, so that a scene without one asks
+    "glider": "glider", "gliders": "glider", "container": "container", "containers": "container",
+    "barrel": "barrel", "barrels": "barrel", "drum": "barrel", "crate": "crate", "crates": "crate",
+    "tyre": "tyre", "tire": "tyre", "tyres": "tyre", "net": "net", "nets": "net", "trap": "trap", "traps": "trap",
+    "cannon": "cannon", "cannons": "cannon", "statue": "statue", "aircraft": "aircraft", "plane": "aircraft",
+    "airplane": "aircraft", "car": "car", "chain": "chain", "rope": "rope", "pier": "pier", "jetty": "pier",
+    "piling": "pier", "pylon": "pier", "platform": "platform", "rig": "platform", "wellhead": "wellhead",
+    "turbine": "turbine", "hydrophone": "sensor", "crater": "crater", "sinkhole": "crater", "ledge": "ledge",
+    "turtle": "turtle", "shark": "shark", "dolphin": "dolphin", "seal": "seal", "octopus": "octopus",
+    "jellyfish": "jellyfish", "lighthouse": "lighthouse",
     "object": "*", "objects": "*", "target": "*", "landmark": "*", "thing": "*", "feature": "*",
     "structure": "*", "site": "*", "poi": "*",
 })
@@ -153,11 +165,32 @@ IMPOSSIBLE_PLACES: Final = frozenset({
     "cloud", "heaven", "mountain", "mountains", "everest", "airport", "city", "desert", "volcano",
     "paris", "london", "tokyo", "york", "kitchen", "shop", "store", "supermarket", "mall", "office",
     "galaxy", "universe", "planet", "atmosphere", "air", "land", "highway", "road",
-    # far-off places off any chart the vehicle has: continents, countries, islands, cities
+})
+# far-off places by name (continents, countries, oceans, islands, coastal cities): water, perhaps, but far
+# outside any operating area, so refused for range ("sail to hawaii", "head to Iceland")
+FAR_PLACES: Final = frozenset({
     "hawaii", "australia", "america", "africa", "europe", "asia", "antarctica", "china", "japan", "india",
     "england", "france", "spain", "italy", "germany", "canada", "mexico", "brazil", "iceland", "norway",
     "madagascar", "tahiti", "fiji", "bermuda", "california", "florida", "sydney", "berlin", "rome", "moscow",
+    "bahamas", "caribbean", "maldives", "azores", "canaries", "galapagos", "philippines", "indonesia", "portugal",
+    "greece", "ireland", "scotland", "wales", "chile", "peru", "argentina", "zealand", "singapore", "alaska",
+    "greenland", "cuba", "jamaica", "egypt", "atlantic", "pacific", "mediterranean", "arctic", "antarctic",
+    "baltic", "seattle", "vancouver", "boston", "miami", "lisbon", "oslo", "dubai", "mumbai", "shanghai",
+    "honolulu", "panama", "suez", "gibraltar", "tasmania", "bali", "okinawa", "sicily", "crete", "cyprus",
+    "malta", "corsica", "sardinia", "newfoundland", "labrador", "siberia", "korea", "taiwan", "vietnam",
+    "thailand", "malaysia", "denmark", "sweden", "finland", "netherlands", "holland", "belgium", "russia",
+    "turkey", "croatia", "morocco", "kenya", "somalia", "seychelles", "mauritius", "antilles", "polynesia",
+    "micronesia", "melanesia", "samoa", "tonga", "guam", "barbados", "aruba", "oregon", "texas", "maine",
 })
+# kinds of geographic place: after a name the scene does not know ("Rottnest Island", "the Bay of Biscay")
+# a far-off place; on their own ("the island") a place the scene does not have
+GEO_NOUNS: Final = frozenset({
+    "harbour", "harbor", "island", "islands", "isle", "isles", "bay", "coast", "coastline", "gulf", "ocean",
+    "peninsula", "cape", "atoll", "archipelago", "mainland", "continent", "country", "city", "town", "marina",
+    "lagoon", "estuary", "fjord", "lake", "river", "beach", "shore",
+})
+# places that name no place ("go somewhere interesting"): a question, not a bare step
+INDEFINITE_PLACES: Final = frozenset({"somewhere", "anywhere", "someplace", "anyplace", "elsewhere", "everywhere"})
 # well-known places deeper than any small AUV can go (depth in metres)
 DEEP_PLACES: Final = MappingProxyType({
     "mariana": 10_935.0, "challenger": 10_935.0, "titanic": 3_800.0, "abyss": 4_000.0,
@@ -184,7 +217,11 @@ FILLER_WORDS: Final = frozenset({
     "brilliant", "sweet",
     # radio procedure words: acknowledgements, not orders
     "copy", "roger", "wilco", "affirmative", "understood", "righto",
+    # words of address: who is spoken to, not what to do ("alright team, ...", "ok guys")
+    "team", "guys", "folks", "everyone", "everybody", "skipper", "boss", "sir",
 })
+# thanks: with the words that only strengthen them ("thanks heaps", "cheers for that")
+GRATITUDE_WORDS: Final = frozenset({"thanks", "thank", "thx", "ty", "cheers", "ta", "appreciated", "appreciate"})
 FILLER_PHRASES: Final = (
     ("thank", "you"), ("thanks", "a", "lot"), ("thanks", "so", "much"), ("for", "me"), ("for", "us"),
     ("if", "you", "don't", "mind"), ("if", "you", "dont", "mind"), ("if", "that's", "ok"), ("if", "that's", "okay"),
@@ -224,7 +261,7 @@ SEQUENCE_FILLERS: Final = frozenset({
 })
 # words that show the sentence is about piloting the vehicle
 DOMAIN_HINTS: Final = frozenset(
-    set(VERBS) - {"make", "do", "get", "take", "have", "keep", "come", "please", "now", "find", "run",
+    set(VERBS) - {"make", "do", "get", "take", "grab", "have", "keep", "come", "please", "now", "find", "run",
                   "record", "test", "picture", "image", "meet", "join", "sense", "watch", "listen", "film",
                   "study", "cover", "map"}
     | CANYON_NOUNS | set(OBJECT_NOUNS) - {"thing", "object", "objects", "target", "site", "float", "stone"}
@@ -262,6 +299,7 @@ doesn't isn't aren't wasn't weren't shouldn't couldn't wouldn't
 hard soft easy gentle sharp steady slight tight wide narrow quick nose tail bow stern others other went gone
 reckon suppose hope wish fancy lets mum dad call remind plus minus times equals sample samples drill decide
 whatever choice yours control bit lot lots ready chance trouble route length whole part half full
+current currents direction pace water open tad smidge touch spot place point moment opportunity while
 """.split())
 # words that mark a request as off-topic when no vehicle verb is present
 OFFTOPIC_WORDS: Final = frozenset({

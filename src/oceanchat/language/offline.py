@@ -115,6 +115,9 @@ class _Ctx:
     used: set[int] = field(default_factory=set)
     #: a depth phrase of a clause that had no task of its own ("at 30 m, go through the canyon")
     pending_depth_m: float | None = None
+    #: the words the interpreter knows (vocabulary and ordinary English) and the scene's own words
+    keep: frozenset[str] = frozenset()
+    scene_words: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -147,12 +150,14 @@ _BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COM
                 "times",
                 "x", "of", "about", "roughly", "approximately", "exactly", "some", "extra", "at", "speed", "depth",
                 "steps", "step", "one", "hand", "side", "degrees", "in", "direction", "towards", "toward", "face",
-                "change", "set", "adjust", "alter", "new", "it", "your"}))
+                "change", "set", "adjust", "alter", "new", "it", "your",
+                # helm orders without a verb: "hard to port", "hard over to starboard", "helm left 20"
+                "hard", "helm", "rudder", "over"}))
 # words that ask to fly through or across something (a route feature must then be named and known)
 _TRAVERSE = frozenset({"transit", "cross", "traverse", "through", "across", "thru"})
 # the words of such a command that are not the feature's name
 _TRAVERSE_KNOWN = lx.COMMON_WORDS | lx.DOMAIN_HINTS | _TRAVERSE | lx.ENTRY_WORDS | lx.EXIT_WORDS | lx.SEQUENCE_FILLERS
-_ABBREV = {"lft": "left", "rt": "right", "rgt": "right", "fwd": "forward", "thru": "through", "fwrd": "forward",
+_ABBREV = {"lft": "left", "lt": "left", "rt": "right", "rgt": "right", "stbd": "starboard", "hdg": "heading", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
            "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
            "keeping": "keep", "staying": "stay", "remaining": "remain", "holding": "hold", "maintaining": "maintain"}
@@ -167,6 +172,8 @@ class OfflineInterpreter:
     def __init__(self) -> None:
         vocab = base_vocabulary()
         self._speller = Speller(vocab, keep=lx.COMMON_WORDS)
+        # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
+        self._known = self._speller.keep | lx.DOMAIN_HINTS | frozenset(_ABBREV)
         self._scene_spellers: dict[frozenset[str], Speller] = {}
 
     # -- public -------------------------------------------------------------------------------------
@@ -176,13 +183,13 @@ class OfflineInterpreter:
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
         toks = _drop_fillers(toks)
-        ctx = _Ctx(scene=scene)
+        ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words)
         words = [t.text for t in toks]
         try:
             _check_unsafe(toks, scene)
             _check_manipulation(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
-                           for i, t in enumerate(toks))  # "keep at 20 m": a quantity for the vehicle
+                           for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
             if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
                 if _is_vague(words):
                     raise _Clarify(_vague_question(words))
@@ -285,10 +292,15 @@ class OfflineInterpreter:
             set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear"})
         # a verb-less limit: "max depth 45 m", "minimum altitude 5 m", "depth limit 40 m", "under 2 knots"
         limit_phrase = verb in {None, "depth"} and bool(set(words) & _LIMIT_NOUN_WORDS) and any(t.is_num for t in toks)
-        if negated or verb in {"avoid", "stay"} or limit_clause or limit_phrase:
-            handled = self._constraint_clause(toks, ctx, negated)
+        # "avoid the rock and the wreck": a bare object right after an avoided one is avoided too
+        avoid_more = verb is None and ctx.prev_verb == "avoid" and any(
+            w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words)
+        if negated or verb in {"avoid", "stay"} or limit_clause or limit_phrase or avoid_more:
+            n_go = len(ctx.no_go)
+            handled = self._constraint_clause([Tok("avoid"), *toks] if avoid_more else toks, ctx,
+                                              negated or avoid_more)
             if handled is not None:
-                ctx.prev_verb = None
+                ctx.prev_verb = "avoid" if len(ctx.no_go) > n_go else None
                 return handled
         if verb is None:
             if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
@@ -384,7 +396,7 @@ class OfflineInterpreter:
                 ctx.constraints["min_depth_m"] = qty
             return []
         if negated or words[0] in {"avoid", "stay", "keep", "remain"}:
-            target = _resolve_target(toks, ctx, required=False)
+            target = _resolve_target(toks, ctx, required=False, avoiding=True)
             if target.kind == "landmark" and target.landmark is not None:
                 ctx.no_go.append(target.landmark.id)
                 return []
@@ -437,6 +449,15 @@ class OfflineInterpreter:
 
     def _v_go(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         env = ctx.scene.envelope
+        course = _course_number(toks)
+        if course is not None:
+            # "steer 045", "come to 270 and go 30 m": a helm order to a course, and a distance if one is said
+            k, value = course
+            ctx.used.add(id(toks[k]))
+            rest = [*toks[:k], *toks[k + 1:]]
+            dist = _length(rest, ctx.used) if any(t.is_num for t in rest) else None
+            steps: list[Any] = [_Heading(value, f"heading {toks[k].text}")]
+            return [*steps, MoveForward(distance_m=dist)] if dist is not None else steps
         if "back" in words and ctx.prev_steps and isinstance(ctx.prev_steps[-1], TurnLeft | TurnRight) \
                 and ctx.prev_steps[-1].angle_deg == 180.0 and not _has_home(words):
             # "turn around and head back 40 m": after a U-turn, back is forward
@@ -510,7 +531,8 @@ class OfflineInterpreter:
                         else f" Its routes are {', '.join(routes)}." if routes else "")
                 raise _Clarify(f"I do not know a '{unknown[0]}' to fly through or across in this scene.{hint} "
                                + _capabilities())
-        if dist is None and heading is None and target.kind == "none" and {"where", "wherever"} & set(words):
+        if dist is None and heading is None and target.kind == "none" and (
+                {"where", "wherever"} | lx.INDEFINITE_PLACES) & set(words):
             raise _Clarify(f"Where is that, in '{' '.join(words)}'? Name a place: {_object_list(ctx.scene)}.")
         if dist is None and heading is None and target.kind == "none":
             # "go to the lighthouse": a place the scene does not know is asked about, not flown as a bare step
@@ -531,7 +553,13 @@ class OfflineInterpreter:
         return [GoToLandmark(landmark_id=lm.id)]
 
     def _v_reach(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
-        return self._v_go(toks, words, ctx)
+        steps = self._v_go(toks, words, ctx)
+        if words[0] in _REACH_ONLY and steps == [MoveForward()]:
+            # "approach the submarine", "find the lighthouse": a place to reach, not a bare step forward
+            named = _named_object(words)
+            raise _Clarify((f"There is no {named} in this scene. " if named else "")
+                           + f"Where should the vehicle go? Known objects: {_object_list(ctx.scene)}")
+        return steps
 
     def _v_fly(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         if words[0] == "fly" or ("fly" in words and not ({"teleport", "walk", "jump"} & set(words))):
@@ -613,7 +641,9 @@ class OfflineInterpreter:
             return self._inspect(target.landmark, ctx)
         if target.kind == "canyon" and target.region is not None:
             return [SurveyArea.model_validate({"target_id": target.region.id, **_survey_dims(toks, ctx.used)})]
-        raise _Clarify("Which object should the vehicle inspect? Known objects: " + _object_list(ctx.scene))
+        named = _named_object(words)
+        raise _Clarify((f"There is no {named} in this scene. " if named else "")
+                       + "Which object should the vehicle inspect? Known objects: " + _object_list(ctx.scene))
 
     def _v_photo(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         if not ctx.scene.envelope.has_camera:
@@ -633,6 +663,11 @@ class OfflineInterpreter:
                 return [*self._goto_landmark(target.landmark, ctx), *shots]
             if target.kind == "canyon" and target.region is not None and target.part == "exit":
                 return [TransitCanyon(region_id=target.region.id), *shots]
+            named = _named_object(words[words.index("of") + 1:] if "of" in words else words[1:])
+            if target.kind == "none" and named is not None and named not in lx.CAMERA_NOUNS:
+                # "photograph the submarine": not a photo of whatever is ahead
+                raise _Clarify(f"There is no {named} in this scene. Known objects: {_object_list(ctx.scene)}. "
+                               "What should the vehicle photograph?")
         return _modified(shots, words)
 
     def _v_survey(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
@@ -646,7 +681,9 @@ class OfflineInterpreter:
             ctx.last_landmark = target.landmark.id
             return [Circle(landmark_id=target.landmark.id)]
         if orbit is not None and target.kind not in {"canyon"} and words[0] in {"circle", "orbit", "encircle"}:
-            raise _Clarify(f"Which object should the vehicle circle? Known objects: {_object_list(ctx.scene)}")
+            named = _named_object(words)
+            raise _Clarify((f"There is no {named} in this scene. " if named else "")
+                           + f"Which object should the vehicle circle? Known objects: {_object_list(ctx.scene)}")
         if target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [SurveyArea.model_validate({"target_id": target.landmark.id, **dims})]
@@ -709,6 +746,7 @@ _DEPTH_NOT_AFTER = frozenset({"radius", "spacing", "apart", "intervals", "interv
 
 def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     """Drop padding ("umm", "thanks a lot", "could you maybe ... for me") wherever it is."""
+    toks = _drop_thanks(toks)
     out: list[Tok] = []
     i = 0
     while i < len(toks):
@@ -724,6 +762,16 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
                 continue
             out.append(t)
             i += 1
+    # radio procedure at the end of a message: "..., over", "..., over and out", "..., out"
+    while len(out) >= 2:
+        tail = next((n for n in (3, 2, 1) if len(out) > n and tuple(t.text for t in out[-n:]) in _PROWORD_TAILS
+                     and out[-n - 1].is_punct), 0)
+        if tail:
+            out = out[:-tail - 1]
+        elif out[-1].is_punct and len(out) > 2 and out[-2].text in {"over", "out"} and out[-3].is_punct:
+            out = out[:-3]
+        else:
+            break
     while out and out[0].is_punct:  # "erm, right, ...": the comma the dropped "erm" leaves
         out = out[1:]
     # "right then, ...", "right, ...": an interjection, not a turn
@@ -734,13 +782,42 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     return out
 
 
+_THANKS_STOP = lx.DOMAIN_HINTS | lx.HOME_WORDS | frozenset(lx.VERBS) | frozenset(lx.OBJECT_NOUNS) | _SEQ_WORDS
+_PROWORD_TAILS = frozenset({("over",), ("out",), ("over", "and", "out"), ("over", "out")})
+
+
+def _drop_thanks(toks: list[Tok]) -> list[Tok]:
+    """'thanks heaps', 'cheers for that', 'thank you so very much': thanks and the words after them up to
+    the next punctuation, as long as none of them is about the vehicle (a number, a mission word)."""
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        t = toks[i]
+        if t.num is None and t.text in lx.GRATITUDE_WORDS:
+            j = i + 1
+            while j < len(toks) and not toks[j].is_punct and toks[j].num is None and toks[j].text not in _THANKS_STOP:
+                j += 1
+            i = j
+            continue
+        out.append(t)
+        i += 1
+    return out
+
+
 _VAGUE_PHRASES = (("last", "time"), ("same", "as"), ("like", "before"), ("as", "before"), ("what", "to", "do"),
                   ("you", "know", "what"), ("as", "always"), ("like", "always"), ("what", "we"), ("we", "always"),
                   ("we", "usually"), ("we", "normally"))
 # handing over without saying what to do: a question too
 _DELEGATION_PHRASES = (("take", "it", "from", "here"), ("up", "to", "you"), ("you", "decide"), ("your", "call"),
                        ("surprise", "me"), ("whatever", "you", "think"), ("do", "your", "thing"),
-                       ("you", "have", "control"))
+                       ("you", "have", "control"), ("over", "to", "you"), ("all", "yours"), ("hand", "over"),
+                       ("handing", "over"), ("take", "over"), ("take", "the", "helm"), ("take", "the", "wheel"),
+                       ("take", "the", "con"), ("take", "the", "conn"), ("as", "you", "see", "fit"),
+                       ("leave", "it", "to", "you"), ("on", "your", "own"), ("dealer's", "choice"))
+# handing over by its words: "you" with a word of control or choice ("you have the helm", "your choice")
+_HANDOVER_YOU = frozenset({"you", "your", "yours"})
+_HANDOVER_WORDS = frozenset({"control", "charge", "helm", "con", "conn", "wheel", "call", "choice", "choose",
+                             "decide", "discretion", "judgement", "judgment", "pick", "command"})
 
 
 def _by_first(phrases: Sequence[tuple[str, ...]]) -> dict[str, tuple[tuple[str, ...], ...]]:
@@ -764,6 +841,8 @@ def _has_phrase(words: Sequence[str], index: dict[str, tuple[tuple[str, ...], ..
 def _is_vague(words: Sequence[str]) -> bool:
     """'the usual', 'same as last time', 'you know what to do': a reference to an unspoken mission."""
     if set(words) & lx.VAGUE_WORDS:
+        return True
+    if set(words) & _HANDOVER_YOU and set(words) & _HANDOVER_WORDS:
         return True
     return _has_phrase(words, _VAGUE_INDEX) or _has_phrase(words, _DELEGATION_INDEX)
 
@@ -1084,7 +1163,7 @@ def _verb_class(words: Sequence[str]) -> str | None:
             continue
         cls = lx.VERBS[w]
         rest = ws[i + 1:]
-        if w == "take":
+        if w in {"take", "grab"}:
             if any(x in lx.CAMERA_NOUNS for x in rest[:4]):
                 return "photo"
             if "look" in rest[:4]:
@@ -1108,6 +1187,9 @@ def _verb_class(words: Sequence[str]) -> str | None:
             set(rest[1:4]) & {"heading", "bearing", "course"})
         if w in {"come", "steer", "alter"} and (helm_side or helm_heading):
             return "turn"  # helm orders: "come left 20 degrees", "come to heading 135", "come round to course 270"
+        if w in {"come", "go", "head", "swim", "move", "get"} and rest[:1] == ["back"] and rest[1:2] in (
+                ["up"], ["down"]) and not set(rest[2:]) & lx.HOME_WORDS:
+            return "rise" if rest[1] == "up" else "dive"  # "come back up to 10 m": a depth, not a move astern
         if w in {"come", "go", "head", "turn", "swim", "move", "get"} and rest[:1] == ["back"]:
             return "turn" if w == "turn" else "go"
         if w in {"go", "come"} and rest[:1] == ["and"] and len(rest) > 1 and rest[1] in lx.VERBS \
@@ -1229,7 +1311,9 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
         limit_by_number = w in _LIMIT_OPENERS and i + 1 < len(toks) and toks[i + 1].is_num and any(
             x.text in _LIMIT_FOLLOWERS - {"at"} for x in toks[i + 2:i + 5])  # "keeping 3 m off the bottom"
         negated_limit = w in {"no", "not", "never"} and nxt in _COMPARATIVES  # "no faster than 1 m/s"
-        if clauses[-1] and (w == "without" or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS) or limit_by_number
+        avoid_after_task = w == "avoid" and _verb_class([x.text for x in clauses[-1]]) not in {None, "avoid", "stay"}
+        if clauses[-1] and (w == "without" or avoid_after_task or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS)
+                            or limit_by_number
                             or (negated_limit and _verb_class([x.text for x in clauses[-1]]) not in {None, "depth"})):
             clauses.append([t])
             i += 1
@@ -1346,6 +1430,29 @@ def _compass(toks: Sequence[Tok], words: Sequence[str], allow_letters: bool,
     return None
 
 
+_REACH_ONLY = frozenset({"reach", "approach", "visit", "find", "locate", "join", "rendezvous", "meet"})
+_COURSE_VERBS = frozenset({"steer", "head", "come", "helm"})
+
+
+def _course_number(toks: Sequence[Tok]) -> tuple[int, float] | None:
+    """A course given as a bare number: zero-padded ('steer 045', 'head 090'), or three digits right after a
+    helm verb ('steer 270', 'come to 270', 'head 180'); never a number with a unit ('head 100 m')."""
+    words = [t.text for t in toks]
+    for k, t in enumerate(toks):
+        if not t.is_num or t.num is None or not 0.0 <= t.num < 360.0:
+            continue
+        nxt = words[k + 1] if k + 1 < len(words) else ""
+        if nxt in _UNIT_WORDS or nxt in {"times", "x", "by", "percent"} or nxt in lx.CAMERA_NOUNS:
+            continue
+        padded = len(t.text) == 3 and t.text.isdigit() and t.text[0] == "0"
+        before = [w for w in words[max(0, k - 3):k] if w not in {"to", "onto", "round", "around", "a", "course",
+                                                                  "due", "now"}]
+        after_helm = bool(before) and before[-1] in _COURSE_VERBS and (len(t.text) == 3 or before[-1] == "steer")
+        if padded or after_helm:
+            return k, float(t.num)
+    return None
+
+
 def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str, float]:
     dims = _survey_dims_values(toks)
     if used is not None:
@@ -1447,11 +1554,18 @@ def _id_kind_words(ident: str, kind: str) -> frozenset[str]:
     return ws | {_canon(w) for w in ws}
 
 
-def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
-    """Find what a clause refers to, against the scene."""
+def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bool = False) -> _Target:
+    """Find what a clause refers to, against the scene. A far-off place by name is refused for range (unless
+    it is only to be avoided); a thing the scene does not have is asked about, by name."""
     scene = ctx.scene
     words = [t.text for t in toks]
     wset = set(words)
+    far = None if avoiding else _far_place(words, ctx)
+    if far is not None:
+        env = scene.envelope
+        raise _Refuse(f"{far} is far outside the vehicle's operating area, beyond its range of about "
+                      f"{env.max_range_m / 1000:.0f} km ({env.endurance_h:g} h at {env.cruise_speed_m_s:g} m/s); it "
+                      f"can reach only the places of this scene: {_object_list(scene)}")
     for w in words:
         if w in lx.DEEP_PLACES:
             return _Target("deep", word=w if w != "challenger" else "challenger deep", depth_m=lx.DEEP_PLACES[w])
@@ -1521,9 +1635,88 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool) -> _Target:
                 return _Target("landmark", landmark=lm2)
         raise _Clarify("Where do you mean by '" + next(w for w in words if w in lx.PRONOUNS) + "'? Known objects: "
                        + _object_list(scene))
+    # (a feature to fly through or across is asked about by the travelling verb, naming the scene's route)
+    unknown = None if avoiding or wset & _TRAVERSE else _unknown_object(words, ctx)
+    if unknown is not None:
+        raise _Clarify(f"I do not know {_article(unknown)} '{unknown}' in this scene. Known objects: {_object_list(scene)}. "
+                       "Which one do you mean?")
     if required:
+        named = _named_object(words)
+        if named is not None:
+            raise _Clarify(f"There is no {named} in this scene. Known objects: {_object_list(scene)}. "
+                           "Which one do you mean?")
         raise _Clarify("Which object do you mean? Known objects: " + _object_list(scene))
     return _Target("none")
+
+
+def _article(word: str) -> str:
+    return "an" if word[:1] in set("aeiou") else "a"
+
+
+def _is_unknown(word: str, ctx: _Ctx) -> bool:
+    """A word neither the interpreter nor the scene knows (a name, or a thing it has no word for)."""
+    return word.isalpha() and len(word) > 2 and word not in ctx.keep and word not in ctx.scene_words
+
+
+def _far_place(words: Sequence[str], ctx: _Ctx) -> str | None:
+    """A far-off place by name: a known one ('hawaii', 'the bahamas'), or a name the scene does not know
+    with a kind of geographic place ('rottnest island', 'the bay of biscay', 'sydney harbour')."""
+    for k, w in enumerate(words):
+        if w in lx.FAR_PLACES:
+            return w.capitalize()
+        if w not in lx.GEO_NOUNS or w in ctx.scene_words:
+            continue
+        if k > 0 and (_is_unknown(words[k - 1], ctx) or words[k - 1] in lx.FAR_PLACES):
+            return f"{words[k - 1].capitalize()} {w}"
+        if words[k + 1:k + 2] == ["of"] and k + 2 < len(words) and _is_unknown(words[k + 2], ctx):
+            return f"the {w} of {words[k + 2].capitalize()}"
+    return None
+
+
+# words after which a noun names the thing a clause is about ("the X", "past X", "a picture of X")
+_OBJECT_CUES = frozenset({"the", "a", "an", "that", "this", "those", "these", "to", "towards", "toward", "past",
+                          "around", "round", "near", "beside", "behind", "under", "over", "into", "onto", "for",
+                          "of", "at", "by", "approach", "visit", "find", "locate"})
+
+
+def _unknown_object(words: Sequence[str], ctx: _Ctx) -> str | None:
+    """The thing a clause names that the scene does not have and no word of the vocabulary means ('the
+    lighthouse', 'past the shipping container'), or a kind of geographic place ('the island'): the head
+    noun of a phrase after a determiner or a preposition of place (its last word, not an adjective)."""
+    for k, w in enumerate(words):
+        if w not in _OBJECT_CUES:
+            continue
+        run: list[str] = []
+        for x in words[k + 1:k + 4]:
+            if not x.isalpha() or x in _SEQ_WORDS or x in _PHRASE_STOP:
+                break
+            run.append(x)
+        while run and run[-1] in _TRAILING_MODIFIERS:
+            run.pop()
+        if run and (_is_unknown(run[-1], ctx) or (run[-1] in lx.GEO_NOUNS and run[-1] not in ctx.scene_words)):
+            return run[-1]
+    return None
+
+
+_PHRASE_STOP = frozenset({"of", "to", "in", "on", "at", "by", "with", "for", "from", "into", "onto", "near", "past",
+                          "towards", "toward", "through", "via", "the", "a", "an"})
+_TRAILING_MODIFIERS = lx.SLOW_WORDS | lx.FAST_WORDS | frozenset(lx.REPEAT_WORDS) | frozenset({
+    "again", "now", "please", "too", "also", "first", "next", "straight", "directly", "ahead", "forward"})
+
+
+def _named_object(words: Sequence[str]) -> str | None:
+    """The noun a clause names after its determiner ('circle the submarine' -> 'submarine'), if any."""
+    for k, w in enumerate(words):
+        if w not in {"the", "a", "an", "that", "this"}:
+            continue
+        phrase = []
+        for x in words[k + 1:k + 4]:
+            if not x.isalpha() or x in _FUNCTION_WORDS or x in lx.PRONOUNS or x in _SEQ_WORDS:
+                break
+            phrase.append(x)
+        if phrase:
+            return phrase[-1]
+    return None
 
 
 # words of a description that do not name the landmark on their own ("the seabed", "the area", "underwater")

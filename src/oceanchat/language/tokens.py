@@ -52,6 +52,10 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # "min depth 15 m", "min. altitude": the limit, not minutes
     (re.compile(r"\bmin\b\.?(?=\s*(?:depth|altitude|alt|speed|height|clearance)\b)"), "minimum"),
     (re.compile(r"&"), " and "),
+    # ways to say keep away from: "steering clear of the wreck", "give the rock a wide berth"
+    (re.compile(r"\bsteer(?:ing)?\s+clear\b"), "keep clear"),
+    (re.compile(r"\bgiv(?:e|ing)\s+((?:the\s+|a\s+)?[a-z0-9_-]+(?:\s+[a-z0-9_-]+)?)\s+a\s+(?:wide|good|big)\s+berth\b"),
+     r"avoid \1"),
     (re.compile(r"\b(i|we|you|they)'d\b"), r"\1 would"),
     (re.compile(r"\b(i|we|you|they)'ll\b"), r"\1 will"),
     (re.compile(r"\b(we|you|they)'re\b"), r"\1 are"),
@@ -149,8 +153,8 @@ class Speller:
         ranked: tuple[int, int, int, str] | None = None
         for d in self._deletes(word):
             for cand in self._index.get(d, ()):
-                if not _plausible_typo(word, cand):
-                    continue
+                if not _plausible_typo(word, cand) or (cand[0] != word[0] and len(cand) != len(word)):
+                    continue  # a letter added or lost in front is not a typo ('team' is not 'steam')
                 dist = _osa_distance(word, cand, 1)
                 key = (dist, int(cand[0] != word[0]), abs(len(cand) - len(word)), cand)
                 if dist <= 1 and (ranked is None or key < ranked):
@@ -188,7 +192,7 @@ def base_vocabulary() -> set[str]:
               lx.SURFACE_NOUNS, lx.AREA_NOUNS, lx.PRONOUNS, lx.IMPOSSIBLE_PLACES, lx.CAMERA_NOUNS,
               lx.LOOK_NOUNS, lx.OBSTACLE_NOUNS, lx.FORWARD_WORDS, lx.BACKWARD_WORDS, lx.NEGATIONS,
               lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS, lx.UNSAFE_VERBS, lx.FILLER_WORDS, lx.VAGUE_WORDS,
-              lx.LEADING_FILLERS):
+              lx.LEADING_FILLERS, lx.FAR_PLACES, lx.GEO_NOUNS, lx.INDEFINITE_PLACES, lx.GRATITUDE_WORDS):
         words.update(s)
     words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
@@ -333,7 +337,9 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
             current += 0.5
             j += 3
         value = total + current
-        out.append(Tok(_fmt(value), value))
+        # a zero-padded course keeps its spelling ("steer 045"): the padding says it is a heading
+        padded = j == i + 1 and t.is_num and len(t.text) > 1 and t.text[0] == "0" and t.text[1].isdigit()
+        out.append(t if padded else Tok(_fmt(value), value))
         i = max(j, i + 1)
     return out
 
