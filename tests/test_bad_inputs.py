@@ -382,3 +382,18 @@ def test_a_bad_frame_gets_one_error_and_the_session_lives_on(ws_server: _Server,
         assert says.lower() in err["message"].lower() and "\n" not in err["message"], err
         ws.send('{"type": "ping"}')
         next_of("pong")
+
+
+def test_a_ctrl_c_during_the_flight_is_a_request_to_stop_not_an_exception() -> None:
+    """Ctrl-C while the mission flies is taken between two control steps: raising KeyboardInterrupt
+    inside a compiled kernel turned it into a SystemError traceback (seen under load). A second
+    Ctrl-C raises at once; the previous handler is back afterwards."""
+    from oceanchat.cli import _OperatorStop
+
+    before = signal.getsignal(signal.SIGINT)
+    with _OperatorStop() as stop:
+        signal.raise_signal(signal.SIGINT)
+        assert stop.requested
+        with pytest.raises(KeyboardInterrupt):
+            signal.raise_signal(signal.SIGINT)
+    assert signal.getsignal(signal.SIGINT) is before

@@ -342,6 +342,36 @@ def _new_run_dir(out: Path, name: str) -> Path:
     return run_dir
 
 
+class _OperatorStop:
+    """While a mission flies, Ctrl-C asks it to stop between two control steps instead of raising
+    KeyboardInterrupt wherever the interpreter happens to be: inside a compiled (numba) kernel that
+    turned it into a SystemError traceback, and in other native code it could escape the handlers.
+    A second Ctrl-C raises at once (for a step that hangs)."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: Any = None
+
+    def __enter__(self) -> _OperatorStop:
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGINT, self._on_sigint)
+        return self
+
+    def _on_sigint(self, signum: int, frame: Any) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __exit__(self, *exc: object) -> None:
+        import signal
+
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 def _fly(cfg: Any, out: Path, name: str,
          progress: Any = None) -> tuple[Any, Path | None, bool]:
     """Fly the mission as :func:`oceanchat.harness.run_mission` does, but make the run folder only once
@@ -353,21 +383,27 @@ def _fly(cfg: Any, out: Path, name: str,
     mission: Any = None
     run_dir: Path | None = None
     try:
-        mission = Mission(cfg)
-        mission.interpret()
-        run_dir = _new_run_dir(out, name)
-        early = mission.begin(run_dir=run_dir)
-        if early is not None:
-            return early, run_dir, False
-        ctx = mission.ctx
-        last_progress = time.perf_counter()
-        while mission.step():
-            if progress is not None and time.perf_counter() - last_progress >= 1.0:
-                last_progress = time.perf_counter()
-                progress({"time_s": ctx.time_s, "distance_to_go_m": ctx.distance_to_go_m(), "task": ctx.task,
-                          "replans": ctx.replans, "pipeline": cfg.pipeline})
-        return mission.finish(), run_dir, False
-    except KeyboardInterrupt:
+        with _OperatorStop() as stop:
+            mission = Mission(cfg)
+            if not stop.requested:
+                mission.interpret()
+            if stop.requested:
+                return None, None, True
+            run_dir = _new_run_dir(out, name)
+            early = mission.begin(run_dir=run_dir)
+            if early is not None:
+                return early, run_dir, stop.requested
+            ctx = mission.ctx
+            last_progress = time.perf_counter()
+            while not stop.requested and mission.step():
+                if progress is not None and time.perf_counter() - last_progress >= 1.0:
+                    last_progress = time.perf_counter()
+                    progress({"time_s": ctx.time_s, "distance_to_go_m": ctx.distance_to_go_m(), "task": ctx.task,
+                              "replans": ctx.replans, "pipeline": cfg.pipeline})
+            if stop.requested:
+                return _stopped(mission, run_dir), run_dir, True
+            return mission.finish(), run_dir, False
+    except KeyboardInterrupt:  # a second Ctrl-C, or one outside the flight
         if mission is None or run_dir is None:
             return None, None, True
         return _stopped(mission, run_dir), run_dir, True

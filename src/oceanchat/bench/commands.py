@@ -37,13 +37,16 @@ def sim(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
     """Simulator speed: dynamics alone at 50 Hz, with 8 lasers at 10 Hz + a 64x48 depth camera at 2 Hz,
-    and time per 160x120 RGB frame. Targets: >= 1000x and >= 200x real time."""
+    and time per 160x120 RGB frame and per photo. Targets: >= 1000x and >= 200x real time, a photo
+    under 200 ms."""
     from oceanchat.bench.sim_bench import bench_dynamics, bench_rgb, bench_simulator
+    from oceanchat.harness.photos import PHOTO_HEIGHT_PX, PHOTO_WIDTH_PX
 
     out = {
         "dynamics": bench_dynamics(preset, sim_seconds=max(seconds, 60.0)),
         "with_sensors": bench_simulator(scenario, sim_seconds=seconds),
         "rgb_160x120": bench_rgb(scenario),
+        "photo": bench_rgb(scenario, frames=5, width=PHOTO_WIDTH_PX, height=PHOTO_HEIGHT_PX),
     }
     if as_json:
         typer.echo(json.dumps(out))
@@ -64,6 +67,8 @@ def sim(
     )
     t.add_row("  world build (mesh, BVH)", f"{out['with_sensors']['world_build_s']:.2f} s", "")
     t.add_row("RGB frame 160x120", f"{out['rgb_160x120']['ms_per_frame']:.1f} ms", "")
+    t.add_row(f"photo {PHOTO_WIDTH_PX}x{PHOTO_HEIGHT_PX} (the pan-tilt camera's frame)",
+              f"{out['photo']['ms_per_frame']:.0f} ms", "< 200 ms")
     Console().print(t)
 
 

@@ -529,10 +529,14 @@ def plan(
     problem: Problem,
     *,
     max_expansions: int = 100_000,
-    time_limit_s: float = 5.0,
+    time_limit_s: float = 600.0,
     max_trace: int = 200,
 ) -> PlanResult:
-    """Find a plan for ``problem`` by depth-first decomposition with backtracking."""
+    """Find a plan for ``problem`` by depth-first decomposition with backtracking.
+
+    ``max_expansions`` bounds the search, the same on every machine; ``time_limit_s`` is only a last
+    resort for a stalled one (a 5 s default once made a loaded machine's plan a TIMEOUT that a quiet
+    machine found: an outcome must not depend on how busy the machine is)."""
     if max_expansions <= 0:
         raise ConfigError("max_expansions", f"must be positive, got {max_expansions}")
     if time_limit_s <= 0:
