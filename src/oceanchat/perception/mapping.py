@@ -39,7 +39,7 @@ import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
-from oceanchat.perception.occupancy import GridSpec, InverseSensorModel, OccupancyGrid
+from oceanchat.perception.occupancy import GridSpec, InverseSensorModel, OccupancyGrid, hit_kernel
 
 
 @numba.njit(cache=True)
@@ -113,18 +113,6 @@ def _integrate_beams(
                     log_odds[a, c] = v if v < clamp else clamp
                     touched += 1
     return touched, missed
-
-
-def _hit_kernel(sigma_m: float, res: float) -> tuple[np.ndarray, np.ndarray]:
-    """Cell offsets and weights over which one hit is spread (as OccupancyGrid._add_hits does)."""
-    rad = int(np.ceil(2.0 * sigma_m / res)) if sigma_m > 0 else 0
-    offs = np.array([(i, j) for i in range(-rad, rad + 1) for j in range(-rad, rad + 1)], dtype=np.int64)
-    if rad == 0:
-        return offs.reshape(-1, 2), np.ones(1)
-    d2 = (offs[:, 0] ** 2 + offs[:, 1] ** 2) * res * res
-    w = np.exp(-0.5 * d2 / (sigma_m * sigma_m))
-    keep = w > 0.1
-    return offs[keep], w[keep] / w[keep].max()
 
 
 @dataclass(frozen=True)
@@ -459,7 +447,7 @@ class BeliefMapper:
         key = round(sigma_m / res * 4.0) / 4.0  # spread kernels on a quarter-cell lattice
         kern = self._kernels.get(key)
         if kern is None:
-            kern = _hit_kernel(key * res, res)
+            kern = hit_kernel(key * res, res)
             self._kernels[key] = kern
         reach = ranges_m[np.isfinite(ranges_m) & (ranges_m >= 0.0)]
         if len(reach) == 0:

@@ -117,6 +117,20 @@ def _logit(p: float) -> float:
     return float(np.log(p / (1.0 - p)))
 
 
+def hit_kernel(sigma_m: float, res: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cell offsets (K, 2) and weights (K,) over which one hit is spread for a position uncertainty of
+    ``sigma_m`` on cells of ``res`` m: the cells within 2 sigma whose Gaussian weight exceeds 0.1 of the
+    centre's (the centre cell alone, weight 1, without uncertainty)."""
+    rad = int(np.ceil(2.0 * sigma_m / res)) if sigma_m > 0 else 0
+    offs = np.array([(i, j) for i in range(-rad, rad + 1) for j in range(-rad, rad + 1)], dtype=np.int64)
+    if rad == 0:
+        return offs.reshape(-1, 2), np.ones(1)
+    d2 = (offs[:, 0] ** 2 + offs[:, 1] ** 2) * res * res
+    w = np.exp(-0.5 * d2 / (sigma_m * sigma_m))
+    keep = w > 0.1
+    return offs[keep], w[keep] / w[keep].max()
+
+
 TILE_CELLS = 64
 """Side of one stored tile of the belief grid, in cells (128 m at the missions' 2 m cells)."""
 
@@ -271,7 +285,7 @@ class OccupancyGrid:
 
     @property
     def allocated_bytes(self) -> int:
-        """Memory held by the stored tiles (bytes)."""
+        """Memory held by the stored tiles and their index (bytes)."""
         return self._store.nbytes
 
     @property
@@ -324,11 +338,6 @@ class OccupancyGrid:
         if count == 0:
             self._fence = None
         return count
-
-    @property
-    def fence(self) -> tuple[int, int, int, int] | None:
-        """The box of cells inside the fence (rows i0..i1, columns j0..j1, ends excluded), or None."""
-        return self._fence
 
     def _apply_fence(self, block: np.ndarray, i0: int, j0: int, value: float | None = None) -> None:
         """Set the cells of ``block`` (the box from row ``i0``, column ``j0``) outside the fence to
@@ -389,17 +398,6 @@ class OccupancyGrid:
         lo = np.zeros(spec.shape, dtype=np.float32)
         lo[kn] = -c
         lo[occ] = c
-        g.write_window(0, 0, lo)
-        g.version = 1
-        return g
-
-    @classmethod
-    def from_log_odds(cls, spec: GridSpec, log_odds: np.ndarray, model: InverseSensorModel | None = None) -> OccupancyGrid:
-        """A grid holding ``log_odds`` (an array of the grid's shape)."""
-        lo = np.asarray(log_odds, dtype=np.float32)
-        if lo.shape != spec.shape:
-            raise ConfigError("log_odds", f"an array of shape {lo.shape} does not match grid shape {spec.shape}")
-        g = cls(spec, model)
         g.write_window(0, 0, lo)
         g.version = 1
         return g
@@ -479,7 +477,8 @@ class OccupancyGrid:
 
     def clearance_m(self, unknown_is_obstacle: bool = True) -> np.ndarray:
         """Distance (m) from each cell centre to the nearest obstacle cell or the map border (cached; a
-        dense array of the grid's shape: :meth:`clearance_window` is the bounded form)."""
+        dense array of the grid's shape: the executive's ``LocalBelief.clearance_window`` is the bounded
+        form a short-horizon planner uses)."""
         cached = self._clearance_cache.get(unknown_is_obstacle)
         if cached is not None and cached[0] == self.version:
             return cached[1]
@@ -575,16 +574,7 @@ class OccupancyGrid:
         """The cells (rows, columns, inside the grid) over which hits at ``ends_ne_m`` are spread, and
         each one's weight."""
         nx, ny = self.spec.shape
-        res = self.spec.resolution_m
-        rad = int(np.ceil(2.0 * sigma_m / res)) if sigma_m > 0 else 0
-        offs = np.array([(i, j) for i in range(-rad, rad + 1) for j in range(-rad, rad + 1)], dtype=np.int64)
-        if rad:
-            dist2 = (offs[:, 0] ** 2 + offs[:, 1] ** 2) * res * res
-            w = np.exp(-0.5 * dist2 / (sigma_m * sigma_m))
-            keep = w > 0.1
-            offs, w = offs[keep], w[keep] / w.max()
-        else:
-            w = np.ones(1)
+        offs, w = hit_kernel(sigma_m, self.spec.resolution_m)
         cells = self.cell_of(ends_ne_m)
         all_c = (cells[:, None, :] + offs[None, :, :]).reshape(-1, 2)
         all_w = np.tile(w, len(cells))
