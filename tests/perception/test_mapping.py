@@ -202,7 +202,9 @@ def test_shift_moves_the_belief_with_a_navigation_fix_and_keeps_the_fence(sim: S
     pose = _true_pose(sim)
     n, e = float(pose.position_ned_m[0]), float(pose.position_ned_m[1])
     m.set_fence((n - 50.0, n + 50.0, e - 50.0, e + 50.0), inset_m=0.0)
-    fence = m.grid.log_odds >= m.grid.model.clamp
+    bare = _mapper(sim)  # the fence alone: walls the lasers mapped at the clamp inside it move with a shift
+    bare.set_fence((n - 50.0, n + 50.0, e - 50.0, e + 50.0), inset_m=0.0)
+    fence = bare.grid.log_odds >= bare.grid.model.clamp
     m.shift(np.array([-20.0, 20.0]))
     assert np.all(m.grid.log_odds[fence] == m.grid.model.clamp)
 
