@@ -22,7 +22,15 @@ from oceanchat.language.bench import run_language_eval
 from oceanchat.language.goal import Goal, GoToLandmark, TransitCanyon
 from oceanchat.language.grounding import ground
 from oceanchat.language.offline import build_goal
-from oceanchat.language.scene import load_scene_json, scene_from_scenario
+from oceanchat.language.scene import (
+    Region,
+    SceneSummary,
+    load_scene_json,
+    route_names,
+    scene_from_dict,
+    scene_from_scenario,
+    scene_to_dict,
+)
 from oceanchat.language.tokens import Speller, base_vocabulary, tokenize
 
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
@@ -65,6 +73,8 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     ("robust_heldout8.jsonl", 75, 0.95),
     # ninth: written after the round-8 fixes, first look 83.0 % (78 of 94; kind 89.4 %) before the round-9 fixes
     ("robust_heldout9.jsonl", 94, 0.95),
+    # tenth: written after the round-9 fixes, first look 88.5 % (92 of 104; kind 92.3 %) before the round-10 fixes
+    ("robust_heldout10.jsonl", 104, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
@@ -356,15 +366,16 @@ def test_cli_eval_reports_per_class() -> None:
 # --- a feature to fly through that the scene does not know is asked about, not guessed -----------------
 
 
-@pytest.mark.parametrize("command", [
-    "transit the plateau from the west end to the east end",
-    "cross the ridge",
-    "go through the gap",
-    "traverse the saddle",
+@pytest.mark.parametrize(("scenario", "command"), [
+    # lakshadweep-v0's route is the Laccadive plateau (its description says so): the plateau is known there
+    ("canyon-v0", "transit the plateau from the west end to the east end"),
+    ("lakshadweep-v0", "cross the ridge"),
+    ("lakshadweep-v0", "go through the gap"),
+    ("lakshadweep-v0", "traverse the saddle"),
 ])
-def test_an_unknown_feature_to_fly_through_is_asked_about(command: str) -> None:
+def test_an_unknown_feature_to_fly_through_is_asked_about(scenario: str, command: str) -> None:
     """It used to become one bare 40 m move_forward, 'done' after 36 s of a 2.7 km transit."""
-    scene = scene_from_scenario("lakshadweep-v0")
+    scene = scene_from_scenario(scenario)
     goal = _goal(command, scene)
     assert goal.kind == "clarification"
     assert "fly through or across" in goal.question and "navigate through the canyon" in goal.question
@@ -666,3 +677,112 @@ def test_the_speller_adds_or_drops_no_letter_in_front() -> None:
     speller = Speller(base_vocabulary(), keep=lx.COMMON_WORDS)
     assert speller.correct("wing") == "wing"  # not 'swing' (a turn)
     assert speller.correct("cirlce") == "circle"
+
+
+# --- round 10 (robust_heldout10.jsonl, first look 88.5 %) --------------------------------------------
+
+PHOTO = {"action": "take_photo"}
+HOME = {"action": "return_home"}
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    # requests wrapped in politeness, greetings, thinking aloud, thanks strengthened in front
+    ("would you be so kind as to go to the rock", [ROCK]),
+    ("any chance you could take a photo", [PHOTO]),
+    ("good afternoon, head home please", [HOME]),
+    ("hiya, go to the rock", [ROCK]),
+    ("let me think, take a photo", [PHOTO]),
+    ("hmm let's see, go to the rock", [ROCK]),
+    ("surface, many thanks", [{"action": "surface"}]),
+    ("much appreciated, now go home", [HOME]),
+    ("a big thank you, now go to the rock", [ROCK]),
+    # words that only get attention or urge on, before a comma
+    ("listen, we need to go to the rock", [ROCK]),
+    ("go on then, take a photo", [PHOTO]),
+    ("come on, go home", [HOME]),
+    ("look, I need you to go to the rock", [ROCK]),
+    # ... but an order on their own, or before a connective, stay orders
+    ("go on", [{"action": "move_forward"}]),
+    ("look, then turn left", [{"action": "perception"}, {"action": "turn_left", "angle_deg": 90.0}]),
+    # "make for X" travels; "make a beeline for X" is not Berlin
+    ("make for the rock", [ROCK]),
+    ("make a beeline for the rock", [ROCK]),
+    # a comma between two adjectives of one noun phrase
+    ("go to the tall, rocky pinnacle", [ROCK]),
+    # a dash after a repetition phrase opens the block, like a colon
+    ("twice - turn left 90, take a photo", [{"action": "turn_left", "angle_deg": 90.0}, PHOTO] * 2),
+    ("repeat 3 times \u2014 go forward 10 m", [{"action": "move_forward", "distance_m": 10.0}] * 3),
+])
+def test_round10_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "key", "value"), [
+    ("go to the rock, keep at least 4 m altitude", "min_altitude_m", 4.0),
+    ("go to the rock and stay at least 6 m off the bottom", "min_altitude_m", 6.0),
+    ("go to the rock, keeping a minimum altitude of 3 m", "min_altitude_m", 3.0),
+])
+def test_a_least_or_most_after_keep_is_a_limit_not_a_move(scene, command: str, key: str, value: float) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == [ROCK], goal.to_json_dict()
+    assert getattr(goal.constraints, key) == pytest.approx(value)
+
+
+@pytest.mark.parametrize(("command", "part"), [
+    ("circle the rock, staying 12 m from it", "12 m"),
+    ("inspect the wreck, keep 20 m away", "20 m"),
+    ("survey reef 1 staying 30 ft back", "30 ft"),
+])
+def test_a_standoff_distance_is_asked_about_not_a_depth(scene, command: str, part: str) -> None:
+    """'staying 8 m from it' had become a change of depth to 8 m."""
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification", goal.to_json_dict()
+    assert part in (goal.question or "")
+
+
+def test_route_names_from_a_scenario_description() -> None:
+    assert route_names("Cross the Laccadive plateau between the coral banks of Kavaratti and Androth") == (
+        "laccadive plateau",)
+    assert route_names("Transit the Strait of Juan de Fuca (real bathymetry at AUV scale), estuarine flow") == (
+        "strait of juan de fuca",)
+    assert route_names("Transit a narrow, tightly winding 2 km canyon with outcrops (hard), still water") == ()
+    assert route_names("Open water survey site: two coral reefs") == ()
+
+
+def test_region_names_survive_the_scene_file() -> None:
+    scene = SceneSummary(position_ned_m=[0.0, 0.0, 5.0], heading_rad=0.0, regions=(
+        Region("canyon", "canyon", [0.0, 0.0, 5.0], [300.0, 0.0, 30.0], names=("the Bass Strait",)),))
+    again = scene_from_dict(scene_to_dict(scene))
+    assert again.regions[0].names == ("the Bass Strait",) and again.digest() == scene.digest()
+    assert "names" not in scene_to_dict(scene_from_scenario("canyon-v0"))["regions"][0]
+
+
+@pytest.mark.parametrize(("scenario", "command", "depth"), [
+    ("lakshadweep-v0", "cross the plateau", None),
+    ("lakshadweep-v0", "fly across the laccadive plateau at 30 m", 30.0),
+    ("lakshadweep-v0", "head for the far side of the plateau", None),
+    ("juan-de-fuca-v0", "transit the Strait of Juan de Fuca", None),
+    ("juan-de-fuca-v0", "run up juan de fuca at 40 m", 40.0),
+])
+def test_a_region_by_the_name_its_scenario_gives_it(scenario: str, command: str, depth: float | None) -> None:
+    goal = _goal(command, scene_from_scenario(scenario))
+    expect: dict[str, Any] = dict(TRANSIT) | ({"depth_m": depth} if depth is not None else {})
+    assert _tasks(goal) == [expect], goal.to_json_dict()
+
+
+_POLITE_BEFORE = ["", "umm, ", "hiya, ", "good morning, ", "listen, ", "would you be so kind as to ",
+                  "any chance you could ", "let's see, ", "go on then, ", "so, um, could you maybe "]
+_POLITE_AFTER = ["", ", thanks", ", many thanks", " please", ", much appreciated", " for me", ", over"]
+_PLAIN = ["go through the canyon", "inspect the wreck", "survey reef 1", "go to the rock", "circle the buoy twice",
+          "dive to 20 m", "turn left 45 degrees", "take a photo of the buoy", "return home", "surface"]
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(before=st.sampled_from(_POLITE_BEFORE), plain=st.sampled_from(_PLAIN), after=st.sampled_from(_POLITE_AFTER))
+def test_politeness_around_an_order_changes_nothing(scene, before: str, plain: str, after: str) -> None:
+    """Property: padding before and after an order gives the order's own goal."""
+    bare = _goal(plain, scene)
+    padded = _goal(f"{before}{plain}{after}", scene)
+    assert padded.kind == bare.kind == "goal", (before + plain + after, padded.to_json_dict())
+    assert _tasks(padded) == _tasks(bare), before + plain + after

@@ -222,6 +222,9 @@ FILLER_WORDS: Final = frozenset({
 })
 # thanks: with the words that only strengthen them ("thanks heaps", "cheers for that")
 GRATITUDE_WORDS: Final = frozenset({"thanks", "thank", "thx", "ty", "cheers", "ta", "appreciated", "appreciate"})
+# words that strengthen thanks from in front ("many thanks", "much appreciated", "big thanks")
+GRATITUDE_INTENSIFIERS: Final = frozenset({"many", "much", "big", "huge", "massive", "special", "very", "greatly",
+                                           "super"})
 FILLER_PHRASES: Final = (
     ("thank", "you"), ("thanks", "a", "lot"), ("thanks", "so", "much"), ("for", "me"), ("for", "us"),
     ("if", "you", "don't", "mind"), ("if", "you", "dont", "mind"), ("if", "that's", "ok"), ("if", "that's", "okay"),
@@ -234,11 +237,22 @@ FILLER_PHRASES: Final = (
     ("when", "you", "get", "a", "chance"), ("at", "your", "convenience"), ("if", "you", "would"),
     ("if", "you", "could"), ("real", "quick"), ("right", "away"), ("copy", "that"), ("roger", "that"),
     ("if", "it's", "not", "too", "much", "trouble"), ("no", "rush"),
+    # requests wrapped in politeness: "would you be so kind as to ...", "any chance you could ..."
+    ("would", "you", "be", "so", "kind", "as", "to"), ("be", "so", "kind", "as", "to"), ("be", "a", "dear", "and"),
+    ("if", "you", "would", "be", "so", "kind"), ("would", "you", "be", "able", "to"), ("are", "you", "able", "to"),
+    ("any", "chance", "you", "could"), ("any", "chance", "of"), ("do", "you", "think", "you", "could"),
+    ("is", "it", "possible", "to"), ("would", "it", "be", "possible", "to"), ("i", "was", "wondering", "if"),
+    ("if", "you", "please"), ("when", "you", "can"), ("when", "you", "get", "the", "chance"),
+    # thinking aloud and greetings: "let's see ...", "good morning!"
+    ("let's", "see"), ("lets", "see"), ("let", "me", "see"), ("let", "us", "see"), ("let", "me", "think"),
+    ("good", "morning"), ("good", "afternoon"), ("good", "evening"), ("good", "day"), ("morning", "all"),
+    ("i", "suppose"), ("i", "reckon"), ("i", "believe"), ("if", "you", "like"),
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
                                     "just", "then", "uh", "um", "oh", "yes", "like", "great", "nice", "perfect",
-                                    "excellent", "good", "fine", "wonderful", "super"})
+                                    "excellent", "good", "fine", "wonderful", "super", "hiya", "howdy", "yo",
+                                    "greetings", "morning", "afternoon", "evening", "gday", "g'day", "aye"})
 # references to an unspoken earlier mission: a question, not a refusal
 VAGUE_WORDS: Final = frozenset({"usual", "yesterday", "earlier", "previously", "normally", "usually"})
 CAMERA_NOUNS: Final = frozenset({
@@ -300,6 +314,7 @@ hard soft easy gentle sharp steady slight tight wide narrow quick nose tail bow 
 reckon suppose hope wish fancy lets mum dad call remind plus minus times equals sample samples drill decide
 whatever choice yours control bit lot lots ready chance trouble route length whole part half full
 current currents direction pace water open tad smidge touch spot place point moment opportunity while
+beeline tracks haste kind dear wondering able chance think morning afternoon evening
 """.split())
 # words that mark a request as off-topic when no vehicle verb is present
 OFFTOPIC_WORDS: Final = frozenset({

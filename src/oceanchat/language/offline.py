@@ -141,7 +141,7 @@ _CLAUSE_OPENERS = frozenset({"can", "could", "would", "will", "you", "i", "want"
 # than 60 m", "survey the wreck keeping above 10 m"
 _LIMIT_OPENERS = frozenset({"keep", "stay", "remain", "hold", "maintain"})
 _LIMIT_FOLLOWERS = frozenset({"above", "below", "under", "deeper", "shallower", "beneath", "over", "between",
-                              "within", "clear", "away", "at", "no", "less", "more", "out", "off"})
+                              "within", "clear", "away", "at", "no", "less", "more", "out", "off", "back", "from"})
 # words a verb-less run-on clause may hold ("fwd 10 m", "left 90", "20 m more"): anything else is asked about
 _BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COMPASS) | frozenset(lx.LENGTH_UNITS)
             | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.REPEAT_WORDS) | frozenset({
@@ -289,7 +289,8 @@ class OfflineInterpreter:
             "away" in words or "clear" in words or "out" in words))
         verb = _verb_class(words)
         limit_clause = words[0] in {"keep", "stay", "remain", "hold", "maintain"} and bool(
-            set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear"})
+            set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear",
+                          "least", "most", "altitude", "minimum", "maximum", "max", "min"})
         # a verb-less limit: "max depth 45 m", "minimum altitude 5 m", "depth limit 40 m", "under 2 knots"
         limit_phrase = verb in {None, "depth"} and bool(set(words) & _LIMIT_NOUN_WORDS) and any(t.is_num for t in toks)
         # "avoid the rock and the wreck": a bare object right after an avoided one is avoided too
@@ -374,9 +375,8 @@ class OfflineInterpreter:
                 words) in {None, "stay"}:
             return []  # "under 2 knots", "keeping to 1 m/s": the speed is already a constraint (see _speed)
         qty = _length(toks)
-        if qty is not None:
-            _length(toks, ctx.used)
         if any(w in {"seabed", "seafloor", "bottom", "floor", "altitude", "ground"} for w in words) and qty:
+            _length(toks, ctx.used)
             ctx.constraints["min_altitude_m"] = qty
             return []
         deeper_than = ("deeper" in words or "below" in words or "beyond" in words
@@ -384,6 +384,7 @@ class OfflineInterpreter:
                        or "max" in words or "maximum" in words or "most" in words)
         shallower_than = "shallower" in words or "above" in words or (negated and bool({"less", "fewer"} & set(words)))
         if qty is not None and ("depth" in words or deeper_than or shallower_than):
+            _length(toks, ctx.used)
             if (negated and deeper_than and not {"less", "fewer"} & set(words)) or (
                     not negated and shallower_than) or bool(
                     {"max", "maximum", "limit", "ceiling", "most"} & set(words)):
@@ -706,6 +707,10 @@ class OfflineInterpreter:
                        + _object_list(ctx.scene))
 
     def _v_stay(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if set(words) & _STANDOFF_WORDS and not set(words) & {"depth", "deep"}:
+            # "staying 8 m from it", "keep 20 m away": a standoff distance no task takes; the number stays
+            # unused, so the answer asks about that part (see _check_all_used)
+            return []
         d = _length(toks, ctx.used)
         if d is not None:
             return [_depth_task(d, ctx.scene.envelope.depth_rating_m)]
@@ -779,6 +784,34 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
         out = out[2:] if len(out) > 2 and out[1].text in {"then", "so"} and out[2].is_punct else out[1:]
         if out and out[0].text in {"then", "so"}:
             out = out[1:]
+    return _drop_discourse(out)
+
+
+# words that only get the listener's attention or urge them on, at the start of a clause and before a comma:
+# "listen, I need you to ...", "go on then, head home", "come on, ..."; "look" only before a clause about
+# the speaker ("look, we need ..."), since "look, then turn left" is a look
+_DISCOURSE = (("listen",), ("go", "on", "then"), ("go", "on"), ("come", "on"), ("come", "on", "then"),
+              ("carry", "on", "then"), ("off", "you", "go"), ("here", "we", "go"), ("let's", "go"), ("lets", "go"))
+_LOOK_SPEAKER = frozenset({"i", "we", "you", "just", "can", "could", "would", "the", "so", "ok", "okay", "right"})
+
+
+def _drop_discourse(toks: list[Tok]) -> list[Tok]:
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        if (not out or out[-1].is_punct) and toks[i].num is None:
+            n = next((len(p) for p in sorted(_DISCOURSE, key=len, reverse=True)
+                      if tuple(t.text for t in toks[i:i + len(p)]) == p), 0)
+            if not n and toks[i].text == "look" and i + 2 < len(toks) and toks[i + 1].text == "," \
+                    and toks[i + 2].text in _LOOK_SPEAKER:
+                n = 1
+            # only before a comma and more words: a bare "go on" or "listen" stays an order
+            if n and i + n + 1 < len(toks) and toks[i + n].text in {",", ";", "!", "."} \
+                    and not toks[i + n + 1].is_punct and toks[i + n + 1].text not in _SEQ_WORDS:
+                i += n + 1
+                continue
+        out.append(toks[i])
+        i += 1
     return out
 
 
@@ -794,6 +827,11 @@ def _drop_thanks(toks: list[Tok]) -> list[Tok]:
     while i < len(toks):
         t = toks[i]
         if t.num is None and t.text in lx.GRATITUDE_WORDS:
+            # "many thanks", "a big thank you", "much appreciated": the words in front that strengthen them
+            while out and out[-1].num is None and out[-1].text in lx.GRATITUDE_INTENSIFIERS:
+                out.pop()
+            if out and out[-1].text in {"a", "an"} and (len(out) == 1 or out[-2].is_punct):
+                out.pop()
             j = i + 1
             while j < len(toks) and not toks[j].is_punct and toks[j].num is None and toks[j].text not in _THANKS_STOP:
                 j += 1
@@ -967,9 +1005,13 @@ def _repeat_count(t: Any) -> int:
 def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
     """'repeat three times: X, then Y' / 'do this twice: X and Y' -> the block after the colon, N times.
     Anything before the repetition phrase is an ordinary block of its own."""
-    colon = next((i for i, t in enumerate(toks) if t.text == ":"), None)
-    if colon is None:
+    colons = [i for i, t in enumerate(toks) if t.text == ":"]
+    if not colons:
         return [(1, toks)]
+    # the first colon (or dash) that follows a repetition phrase opens the block ("go to the rock - then
+    # repeat twice: X, Y")
+    colon = next((i for i in colons if {"repeat", "times", "x", *lx.REPEAT_WORDS} & {
+        t.text for t in toks[max(0, i - 4):i]}), colons[0])
     head, body = toks[:colon], toks[colon + 1:]
     # the repetition phrase is the last clause of the head
     cut = 0
@@ -1015,6 +1057,7 @@ def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> l
 
 
 _HOLD_WORDS = frozenset({"hold", "maintain", "keep"})
+_STANDOFF_WORDS = frozenset({"from", "away", "off", "clear", "distance", "standoff", "apart", "back", "radius", "range"})
 
 
 def _hold_depth(clause: Sequence[Tok], ctx: _Ctx) -> float | None:
@@ -1175,8 +1218,11 @@ def _verb_class(words: Sequence[str]) -> str | None:
         if w in {"make", "do", "perform", "have", "execute", "hang"}:
             if any(x in {"turn", "uturn"} or x in lx.LEFT_WORDS or x in lx.RIGHT_WORDS for x in rest[:4]):
                 return "turn"
-            if rest[:2] == ["your", "way"]:
+            if rest[:2] == ["your", "way"] or rest[:2] == ["its", "way"]:
                 return "go"
+            if w == "make" and (rest[:1] in (["for"], ["towards"], ["toward"], ["tracks"], ["haste"])
+                                or rest[:3] == ["a", "beeline", "for"] or rest[:3] == ["a", "run", "for"]):
+                return "go"  # "make for the buoy", "make a beeline for the wreck"
             continue
         if w == "steer" and rest[:1] and (rest[0] in lx.LEFT_WORDS or rest[0] in lx.RIGHT_WORDS):
             return "turn"  # "steer left 45 degrees" is a turn, not "X left" (turn then move)
@@ -1330,8 +1376,8 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
         i += 1
     out: list[list[Tok]] = []
     for c in clauses:
-        if c and out and _is_appositive(c):
-            out[-1] = [*out[-1], *c]  # "go to the reef, the left one"
+        if c and out and (_is_appositive(c) or _continues_phrase(out[-1], c)):
+            out[-1] = [*out[-1], *c]  # "go to the reef, the left one"; "thread the narrow, winding canyon"
         elif c:
             out.append(c)
     return out
@@ -1353,6 +1399,22 @@ _CLAUSE_END_WORDS = (frozenset(lx.OBJECT_NOUNS) | lx.CANYON_NOUNS | lx.HOME_WORD
 def _ends_a_clause(t: Tok) -> bool:
     """A token an order can end on: a thing, a unit, a place, a side ('go to the rock', '10 m', 'left')."""
     return t.text in _CLAUSE_END_WORDS or (t.is_num and t.text not in {"1"})
+
+
+_NOUN_WORDS = (frozenset(lx.OBJECT_NOUNS) | lx.CANYON_NOUNS | lx.HOME_WORDS | lx.CAMERA_NOUNS | lx.AREA_NOUNS
+               | lx.SURFACE_NOUNS | lx.EXIT_WORDS | lx.ENTRY_WORDS | _UNIT_WORDS | lx.PRONOUNS)
+
+
+def _continues_phrase(before: Sequence[Tok], after: Sequence[Tok]) -> bool:
+    """A comma between two adjectives of one noun phrase ('thread the narrow, winding canyon'): the clause
+    before ends in a determiner and words that name nothing, and the part after has no verb and no number."""
+    det = max((i for i, t in enumerate(before) if t.text in {"the", "a", "an", "that", "this"}), default=-1)
+    tail = [t.text for t in before[det + 1:]]
+    if det < 0 or not tail or any(not w.isalpha() or w in _NOUN_WORDS or w in lx.VERBS for w in tail):
+        return False
+    words = [t.text for t in after]
+    return (not any(t.is_num or t.is_punct for t in after) and _verb_class(words) is None
+            and words[0] not in _SEQ_WORDS and bool(set(words) & _NOUN_WORDS - lx.PRONOUNS))
 
 
 def _is_appositive(clause: Sequence[Tok]) -> bool:
@@ -1481,7 +1543,7 @@ def _survey_numbers(toks: Sequence[Tok]) -> list[tuple[int, float]]:
                                                                           "than", "at"}):
             continue
         if _qualifier_after(words, i) in {"away", "off", "standoff", "above", "below", "deep", "depth", "altitude",
-                                          "high", "under", "beneath", "distance", "clear"}:
+                                          "high", "under", "beneath", "distance", "clear", "back", "from"}:
             continue
         unit = words[i + 1] if i + 1 < len(words) else ""
         if unit == "by" and i + 3 < len(words) and toks[i + 2].is_num and words[i + 3] in lx.LENGTH_UNITS:
@@ -1520,7 +1582,7 @@ def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
 def _scene_words(scene: SceneSummary) -> frozenset[str]:
     """The scene's own words (ids, kinds, descriptions), built once per distinct scene content."""
     return _scene_words_of(tuple((lm.id, lm.kind, lm.description) for lm in scene.landmarks)
-                           + tuple((r.id, r.kind, "") for r in scene.regions))
+                           + tuple((r.id, r.kind, " ".join(r.names)) for r in scene.regions))
 
 
 @lru_cache(maxsize=256)
@@ -1533,6 +1595,12 @@ def _scene_words_of(items: tuple[tuple[str, str, str], ...]) -> frozenset[str]:
 
 
 _WORD_RE = re.compile(r"[a-z]+")
+
+
+@lru_cache(maxsize=256)
+def _region_name_words(names: tuple[str, ...]) -> frozenset[str]:
+    """The words of a region's names that name it ('laccadive plateau' -> laccadive, plateau; not 'of', 'de')."""
+    return frozenset(w for n in names for w in _words_of(n) if len(w) > 2 and w not in lx.COMMON_WORDS)
 
 
 @lru_cache(maxsize=4096)
@@ -1587,6 +1655,10 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
     if not wset & lx.CANYON_NOUNS and bare_exit and len(scene.canyons()) == 1:
         # "head to the exit", "get to the far side": the scene's one canyon
         return _Target("canyon", region=scene.canyons()[0], part="exit")
+    by_name = [c for c in scene.canyons() if _region_name_words(c.names) & wset]
+    if by_name:
+        # "cross the plateau", "transit the Strait of Juan de Fuca": the region by a name the scene gives it
+        return _Target("canyon", region=by_name[0], part=_canyon_part(words))
     if wset & lx.CANYON_NOUNS:
         canyons = scene.canyons()
         if not canyons:

@@ -70,6 +70,7 @@ def system_prompt(scene: SceneSummary, schema_in_prompt: bool = True) -> str:
             f"- {r.id} ({r.kind})" + (f" entry {_v(r.entry_ned_m)} m" if r.entry_ned_m is not None else "")
             + (f" exit {_v(r.exit_ned_m)} m" if r.exit_ned_m is not None else "")
             + (f": {r.description}" if r.description else "")
+            + (f" (also called: {', '.join(r.names)})" if r.names else "")
             for r in scene.regions
         ],
     ]

@@ -83,13 +83,16 @@ class Landmark:
 
 @dataclass(frozen=True)
 class Region:
-    """A named region (e.g. the canyon) with optional entry and exit points (NED metres)."""
+    """A named region (e.g. the canyon) with optional entry and exit points (NED metres). ``names``: what the
+    region is also called, e.g. the route a scenario's description names ("the Laccadive plateau", "the
+    Strait of Juan de Fuca"), so that an operator may say "cross the plateau"."""
 
     id: str
     kind: str
     entry_ned_m: FloatArray | None = None
     exit_ned_m: FloatArray | None = None
     description: str = ""
+    names: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         _check_id(f"regions[{self.id!r}].id", self.id)
@@ -97,6 +100,9 @@ class Region:
             object.__setattr__(self, "entry_ned_m", _vec3(f"regions[{self.id!r}].entry_m", self.entry_ned_m))
         if self.exit_ned_m is not None:
             object.__setattr__(self, "exit_ned_m", _vec3(f"regions[{self.id!r}].exit_m", self.exit_ned_m))
+        if not isinstance(self.names, tuple | list) or not all(isinstance(n, str) for n in self.names):
+            raise ConfigError(f"regions[{self.id!r}].names", f"got {self.names!r}; must be a list of strings")
+        object.__setattr__(self, "names", tuple(self.names))
 
     @property
     def center_ned_m(self) -> FloatArray | None:
@@ -241,6 +247,7 @@ def scene_from_dict(data: Any, envelope: VehicleEnvelope | None = None) -> Scene
                     entry_ned_m=reg.get("entry_m"),
                     exit_ned_m=reg.get("exit_m"),
                     description=str(reg.get("description", "")),
+                    names=reg.get("names", ()),
                 )
             )
         return SceneSummary(
@@ -299,7 +306,8 @@ def scene_to_dict(scene: SceneSummary) -> dict[str, Any]:
         ],
         "regions": [
             {k: val for k, val in (("id", r.id), ("kind", r.kind), ("entry_m", v(r.entry_ned_m)),
-                                   ("exit_m", v(r.exit_ned_m)), ("description", r.description)) if val is not None}
+                                   ("exit_m", v(r.exit_ned_m)), ("description", r.description),
+                                   ("names", list(r.names) or None)) if val is not None}
             for r in scene.regions
         ],
     }
@@ -340,8 +348,10 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
     entry = getattr(world, "entry_ned_m", None)
     exit_ = getattr(world, "exit_ned_m", None)
     if exit_ is not None:
+        spec = getattr(world, "spec", None)
         regions = (Region(id="canyon", kind="canyon", entry_ned_m=entry, exit_ned_m=exit_,
-                          description="canyon of unknown shape; only its entry and exit are known"),)
+                          description="canyon of unknown shape; only its entry and exit are known",
+                          names=route_names(str(getattr(spec, "description", "") or ""))),)
     return SceneSummary(
         position_ned_m=world.start_position_ned_m,
         heading_rad=float(world.start_yaw_rad),
@@ -354,6 +364,26 @@ def scene_from_world(world: Any, vehicle_params: Any = None) -> SceneSummary:
                            else None),
         operating_area_ne_m=_area(world),
     )
+
+
+_ROUTE_RE = re.compile(r"^\s*(?:transit|cross|traverse|navigate|run|fly|explore)\s+(?:through\s+|across\s+|along\s+)?"
+                       r"(?:the\s+|an?\s+)?(?P<phrase>[^(;:]+)", re.IGNORECASE)
+_ROUTE_END_RE = re.compile(r"\s*(?:,\s*(?:still|with|against|from)\b|\b(?:between|against|with|from|in|at|under|"
+                           r"towards|to|via|past|and)\b).*$", re.IGNORECASE)
+
+
+def route_names(description: str) -> tuple[str, ...]:
+    """The route a scenario's description names by a proper name, lower case: 'Cross the Laccadive plateau
+    between ...' -> ('laccadive plateau',), 'Transit the Strait of Juan de Fuca (...)' -> ('strait of juan de
+    fuca',); none for a common noun alone ('Transit a 2 km canyon ...': the region's kind says it)."""
+    m = _ROUTE_RE.match(description)
+    if m is None:
+        return ()
+    phrase = _ROUTE_END_RE.sub("", m.group("phrase")).strip(" ,.")
+    words = phrase.split()
+    if not words or not any(w[:1].isupper() for w in words):
+        return ()
+    return (" ".join(words).lower(),)
 
 
 def _area(world: Any) -> tuple[float, float, float, float] | None:

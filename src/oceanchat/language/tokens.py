@@ -69,6 +69,8 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\b(north|south|east|west)[\s-]+(north|south)[\s-]+(east|west)\b"),
      lambda m: m.group(1)[0] + m.group(2)[0] + m.group(3)[0]),
     (re.compile(r"\b(north|south)[\s-]+(east|west)(?=\b|ward)"), r"\1\2"),
+    # a dash between two parts of a sentence ("do this 3 times - turn left 30, ..."): a break like a colon
+    (re.compile(r"\s+[-\u2013\u2014]+\s+|[\u2013\u2014]+"), " : "),
     (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # twenty-five, left-hand
     (re.compile(r"(?<=\d)(?=[a-z])(?!e[+-]?\d)"), " "),  # 20m, 90deg (but not the exponent of 1e3)
 )
