@@ -18,13 +18,14 @@ states; :meth:`Autopilot.reset` clears them.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from oceanchat.core.errors import check_range
-from oceanchat.core.frames import wrap_to_pi
+from oceanchat.core.frames import FloatArray, wrap_to_pi
 from oceanchat.vehicle.dynamics import ActuatorCommand, VehicleState
 from oceanchat.vehicle.params import VehicleParams
 
@@ -66,16 +67,26 @@ class AutopilotGains:
     pitch_kd: float = 1.5
 
 
+@functools.lru_cache(maxsize=16)
+def _speed_rpm_table(params: VehicleParams) -> tuple[FloatArray, FloatArray]:
+    """The steady speed map of ``params`` tabulated (speed m/s, rpm), read-only; kept per parameter
+    set, since every simulator reset builds an autopilot."""
+    top = params.steady_surge_m_s(params.max_rpm)
+    speed_m_s = np.linspace(0.0, top, 129)
+    rpm = np.array([params.rpm_for_speed(s) for s in speed_m_s])
+    rpm[-1] = params.max_rpm
+    speed_m_s.setflags(write=False)
+    rpm.setflags(write=False)
+    return speed_m_s, rpm
+
+
 class Autopilot:
     """Heading, depth and speed autopilot producing :class:`ActuatorCommand` s for ``params``."""
 
     def __init__(self, params: VehicleParams, gains: AutopilotGains | None = None) -> None:
         self.params = params
         self.gains = gains or AutopilotGains()
-        top = params.steady_surge_m_s(params.max_rpm)
-        self._speed_table_m_s = np.linspace(0.0, top, 129)
-        self._rpm_table = np.array([params.rpm_for_speed(s) for s in self._speed_table_m_s])
-        self._rpm_table[-1] = params.max_rpm
+        self._speed_table_m_s, self._rpm_table = _speed_rpm_table(params)
         self.reset()
 
     def reset(self) -> None:

@@ -14,6 +14,7 @@ the through-water diameter is the meaningful one. It is ``None`` when |r| < 1e-3
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -175,7 +176,16 @@ def identify_planning_model(
     params = _resolve(preset)
     rpm_v = params.cruise_rpm if rpm is None else check_range("rpm", rpm, 0.0, params.max_rpm, "rpm")
     if rpm_v <= 0.0:
-        raise ConfigError("rpm", "the planning model needs a positive rpm (the vehicle does not move at 0 rpm)")
+        raise ConfigError(
+            "rpm", "the planning model needs a positive rpm (the vehicle does not move at 0 rpm)"
+        )
+    return _identify(params, float(rpm_v), float(duration_s))
+
+
+@functools.lru_cache(maxsize=32)
+def _identify(params: VehicleParams, rpm_v: float, duration_s: float) -> PlanningModel:
+    """:func:`identify_planning_model` once per (parameters, rpm, duration): the manoeuvres are
+    deterministic and every mission identifies its planning model."""
     straight = run_maneuver(params, rpm_v, 0.0, duration_s=duration_s)
     turn = run_maneuver(params, rpm_v, params.max_fin_deg, duration_s=duration_s)
     if turn.turning_diameter_m is None:

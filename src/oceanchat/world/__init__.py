@@ -32,7 +32,7 @@ from oceanchat.world.scenario import (
     resolve_scenario,
     scenario_ids,
 )
-from oceanchat.world.world import World, build_world
+from oceanchat.world.world import World, build_world, clear_world_cache
 
 __all__ = [
     "CANYON_PRESETS",
@@ -52,6 +52,7 @@ __all__ = [
     "World",
     "build_world",
     "canyon_preset",
+    "clear_world_cache",
     "free_width_m",
     "generate_canyon",
     "get_scenario",

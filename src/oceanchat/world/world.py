@@ -7,6 +7,7 @@ exit that the operator gives them. Frames: NED metres, yaw clockwise from north 
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -135,10 +136,49 @@ class World:
 
 
 # -------------------------------------------------------------------------------------- building
+# The worlds built last in this process, by (the scenario's JSON, seed): a World is immutable and the
+# same spec and seed build the same one, so a sweep's runs of one scenario and seed (one per mission
+# and pipeline) share one, ray caster included. DEM-file worlds are keyed by the file's size and
+# modification time as well.
+WORLD_CACHE_SIZE = 3
+_WORLD_CACHE: OrderedDict[tuple[str, int, tuple[int, int] | None], World] = OrderedDict()
+
+
+def _world_key(spec: ScenarioSpec, seed: int) -> tuple[str, int, tuple[int, int] | None]:
+    w = spec.world
+    stamp = None
+    if isinstance(w, DemFileWorld):
+        st = Path(w.path).stat()
+        stamp = (st.st_size, st.st_mtime_ns)
+    return spec.model_dump_json(), int(seed), stamp
+
+
 def build_world(spec: ScenarioSpec, seed: int) -> World:
-    """Build the ground truth of ``spec``; the same spec and seed give the same world."""
+    """Build the ground truth of ``spec``; the same spec and seed give the same world (the last
+    :data:`WORLD_CACHE_SIZE` built in this process are kept and handed out again: call
+    :func:`clear_world_cache` to drop them)."""
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ConfigError("seed", f"must be a non-negative integer (got {seed!r})")
+    if isinstance(spec.world, DemFileWorld) and not Path(spec.world.path).exists():
+        raise DEMError(f"{spec.world.path}: no such file (world.path of scenario {spec.id})")
+    key = _world_key(spec, int(seed))
+    world = _WORLD_CACHE.get(key)
+    if world is None:
+        world = _build_world(spec, int(seed))
+        _WORLD_CACHE[key] = world
+        while len(_WORLD_CACHE) > WORLD_CACHE_SIZE:
+            _WORLD_CACHE.popitem(last=False)
+    else:
+        _WORLD_CACHE.move_to_end(key)
+    return world
+
+
+def clear_world_cache() -> None:
+    """Forget the worlds :func:`build_world` kept (their memory is freed once nobody holds them)."""
+    _WORLD_CACHE.clear()
+
+
+def _build_world(spec: ScenarioSpec, seed: int) -> World:
     terrain_rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
     w = spec.world
     entry: FloatArray | None = None
@@ -155,9 +195,7 @@ def build_world(spec: ScenarioSpec, seed: int) -> World:
     elif isinstance(w, OpenWaterWorld):
         bathy = _open_water(w, terrain_rng)
         op = w.operating_depth_m
-    elif isinstance(w, DemFileWorld):
-        if not Path(w.path).exists():
-            raise DEMError(f"{w.path}: no such file (world.path of scenario {spec.id})")
+    elif isinstance(w, DemFileWorld):  # build_world checked that the file exists
         bathy = load_dem(
             w.path, w.resolution_m, spacing_m=w.spacing_m, positive=w.positive, variable=w.variable
         )
@@ -186,8 +224,9 @@ def build_world(spec: ScenarioSpec, seed: int) -> World:
         if not bathy.contains(start[0], start[1]):
             raise OutOfMapError(f"vehicle.start {start.tolist()} is outside the map {bathy.bounds}")
     yaw = _toward_exit(start, route) if v.heading == "toward_exit" else math.radians(float(v.heading))
-    for a in (start, route):
-        a.setflags(write=False)
+    for shared in (start, route, entry, exit_):
+        if shared is not None:
+            shared.setflags(write=False)  # a World is shared (see build_world): nobody may change it
     return World(
         scenario_id=spec.id,
         seed=int(seed),
