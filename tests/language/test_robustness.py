@@ -786,3 +786,51 @@ def test_politeness_around_an_order_changes_nothing(scene, before: str, plain: s
     padded = _goal(f"{before}{plain}{after}", scene)
     assert padded.kind == bare.kind == "goal", (before + plain + after, padded.to_json_dict())
     assert _tasks(padded) == _tasks(bare), before + plain + after
+
+
+@settings(max_examples=200, deadline=None)
+@given(word=st.sampled_from(sorted(lx.ENGLISH_WORDS | lx.COMMON_WORDS)))
+def test_the_speller_never_changes_an_ordinary_word(word: str) -> None:
+    """Property: 'step' stays 'step' (not 'stop'), 'none' not 'nine', 'against' not 'again', 'hint' not 'hit'."""
+    speller = Speller(base_vocabulary(), keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS)
+    assert speller.correct(word) == word
+
+
+@pytest.mark.parametrize(("command", "tasks", "constraints"), [
+    # a visit said with a turning or stopping verb
+    ("swing by the rock", [ROCK], {}),
+    ("stop by the rock then go home", [ROCK, HOME], {}),
+    # depth phrases after 'from' / 'with' when they say 'depth'; a minimum depth is a floor
+    ("inspect the rock from a depth of 30 m", [{"action": "inspect_object", "landmark_id": "rock_1", "depth_m": 30.0}],
+     {}),
+    ("go to the rock with a max depth of 40 m", [ROCK], {"max_depth_m": 40.0}),
+    ("go to the rock at a minimum depth of 15 m", [ROCK], {"min_depth_m": 15.0}),
+    # words of address and apologies that open a request
+    ("right, lads, go to the rock", [ROCK], {}),
+    ("sorry, can you go home", [HOME], {}),
+    ("excuse me, go to the rock", [ROCK], {}),
+    # ordinary words the speller used to turn into mission words
+    ("go to the rock against the current", [ROCK], {}),
+])
+def test_round10_probe_phrasings(scene, command: str, tasks: list[Any], constraints: dict[str, float]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+    for key, value in constraints.items():
+        assert getattr(goal.constraints, key) == pytest.approx(value)
+
+
+@pytest.mark.parametrize(("command", "part"), [
+    ("survey the submarine", "submarine"), ("survey the oil rig", "rig"), ("circle the buoy at 10 m distance", "10 m"),
+    ("do that again", "nothing to repeat"), ("go to the rock from 5 m away", "5 m"),
+])
+def test_round10_probe_questions(scene, command: str, part: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification", goal.to_json_dict()
+    assert part in (goal.question or "")
+
+
+@pytest.mark.parametrize("command", ["survey the area", "survey a 100 m square", "run a lawnmower survey pattern",
+                                     "survey the seabed here"])
+def test_a_survey_of_an_area_is_not_asked_about(scene, command: str) -> None:
+    goal = _goal(command, scene)
+    assert [t.action for t in goal.tasks] == ["survey_area"], goal.to_json_dict()

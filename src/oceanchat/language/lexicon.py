@@ -218,7 +218,8 @@ FILLER_WORDS: Final = frozenset({
     # radio procedure words: acknowledgements, not orders
     "copy", "roger", "wilco", "affirmative", "understood", "righto",
     # words of address: who is spoken to, not what to do ("alright team, ...", "ok guys")
-    "team", "guys", "folks", "everyone", "everybody", "skipper", "boss", "sir",
+    "team", "guys", "folks", "everyone", "everybody", "skipper", "boss", "sir", "lads", "gents", "chaps", "gang",
+    "crew", "y'all", "yall", "mates", "pal", "madam", "captain", "cap'n", "capn", "chief", "dude",
 })
 # thanks: with the words that only strengthen them ("thanks heaps", "cheers for that")
 GRATITUDE_WORDS: Final = frozenset({"thanks", "thank", "thx", "ty", "cheers", "ta", "appreciated", "appreciate"})
@@ -247,12 +248,15 @@ FILLER_PHRASES: Final = (
     ("let's", "see"), ("lets", "see"), ("let", "me", "see"), ("let", "us", "see"), ("let", "me", "think"),
     ("good", "morning"), ("good", "afternoon"), ("good", "evening"), ("good", "day"), ("morning", "all"),
     ("i", "suppose"), ("i", "reckon"), ("i", "believe"), ("if", "you", "like"),
+    ("excuse", "me"), ("sorry", "to", "bother", "you"), ("my", "bad"),
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
                                     "just", "then", "uh", "um", "oh", "yes", "like", "great", "nice", "perfect",
                                     "excellent", "good", "fine", "wonderful", "super", "hiya", "howdy", "yo",
-                                    "greetings", "morning", "afternoon", "evening", "gday", "g'day", "aye"})
+                                    "greetings", "morning", "afternoon", "evening", "gday", "g'day", "aye",
+                                    # apologies that only open a request ("sorry, can you ...", "oops, ...")
+                                    "sorry", "apologies", "pardon", "oops", "whoops"})
 # references to an unspoken earlier mission: a question, not a refusal
 VAGUE_WORDS: Final = frozenset({"usual", "yesterday", "earlier", "previously", "normally", "usually"})
 CAMERA_NOUNS: Final = frozenset({
@@ -315,6 +319,67 @@ reckon suppose hope wish fancy lets mum dad call remind plus minus times equals 
 whatever choice yours control bit lot lots ready chance trouble route length whole part half full
 current currents direction pace water open tad smidge touch spot place point moment opportunity while
 beeline tracks haste kind dear wondering able chance think morning afternoon evening
+pattern patterns transect transects mosaic coverage
+""".split())
+# more ordinary English words, one edit away from a mission word ('step' is not 'stop', 'none' not 'nine',
+# 'against' not 'again', 'mission' not 'million', 'hint' not 'hit'): the speller never changes them. They
+# are only protected, not given a meaning: a thing among them that the scene lacks ('the tree') is still
+# asked about by name
+ENGLISH_WORDS: Final = frozenset("""
+distance distances closely circles orbits sweeps loops laps legs passes rounds visibility murky shelf shoal silt
+sandy muddy steadily safely smoothly precisely elevation margin buffer interval footage hover loiter pause resume
+abort cancel ahead battery batteries sonar strobe propeller tanker ferry yacht kayak canoe slope ridge valley
+able about above accept across act action add address after again against age agree ahead aim air allow almost
+alone along already although always amount angle animal answer anyone apart appear area argue arm army arrive
+art ask asleep attempt avoid awake bag ball band banks bar bare bark barn bat bath beach beam bean bear beat
+bed bee beer bell belt bend bent best bet big bill bird bit bite black blade blind block blow blue board body
+bold bolt bone book boot bore born boss both bottle bound bowl box brain brake branch brave bread break breath
+brick bridge brief bright bring broad broke brown brush buck build bulk bull bunch burn burst bush busy butter
+button buy cab cage cake call calm camp cap car card care cargo carpet cart case cash cast cat catch cause
+cave cell chain chair chalk chance change chart chase cheap check chest chief child chip choice church circuit
+city claim class clean clear clerk click cliff climb clock close cloth club coach coal coast coat code coin
+cold comb come cook cool cope copy cord core corn corner cost couch count court cover cow crack craft crane
+crash crawl cream crew crop cross crowd crown cry cup cure curl curve cut cycle dam damp dare dark dash data
+date dawn day dead deal dear debt decide deck deed deep deer delay deny desk dial diet dig dim dine dip dirt
+dish disk dive diver divers dock doll door dose dot dove down drag drain draw dream dress drift drill drink
+drip drop drum dry duck dull dust duty each ear earn earth ease east easy edge egg else empty end enemy enjoy
+enough enter equal error even event ever exact exam exit expect eye face fact fade fail fair fall false fame
+fan fare farm fast fat fault fear feed feel fell felt fence few field fight file fill film final find fine
+fire firm fish fist fit fix flag flame flash flat fleet flesh flight float flock flood flow flower fly foam
+fog fold folk food fool foot force fork form fort frame free fresh friend front frost fruit fuel full fun fund
+fur fuse gain game gang gap gas gate gather gear gents gift girl give glad glass glove glow glue goal gold
+golf gone good grab grade grain grand grant grass grave gravel gray great green grey grid grin grip ground
+group grow guard guess guest guide gulf gun habit hair half hall hand handle hang happen happy hard harm hat
+hate haul head heal heap hear heart heat heavy heel hell help herb herd hide high hill hint hire hold hole
+holy home hook hope horn horse host hot house huge hull hunt hurry hurt ice idea idle inch ink iron item jam
+jar jaw job join joint joke judge juice jump just keel keen key kick kid kill kind king kiss kit knee knife
+knock knot know lab lace lack lad ladder lady lake lamb lamp land lane lap large last late laugh law lawn lay
+lazy lead leaf lean leap learn least leave left leg lend lens less lesson let level lid lie life lift light
+like limb limit line linger link lip list live load loan lock log lone long look loop loose lord lose loss
+lost loud love low luck lump lunch mad mail main make male mall man map mark mass mat match mate meal mean
+meat meet melt member mend mess metal mild mile milk mill mind mine miss mission missions mist mix mode model
+mood moon more most motor mount mouse mouth move much mud mug nail name narrow navy near neat neck need nest
+net never new news nice night node noise none noon norm nose note noun oak odd off offer oil old once only
+open order other out oven own pace pack page pain paint pair pale palm pan panel park part party pass past
+path pay peak pen pet pick piece pile pin pine pink pipe pit pitch place plain plan plane plans plant plate
+play plot plug plus pole pond pool poor pop port post pot pour power press previous price pride print prize
+probe pull pump pure push put quest quick quiet quite race rack rail rain raise ramp range rank rare rate raw
+ray reach read real rear rent rest rice rich ride rig right rim ring rings rise risk road roar rock rocky rod
+role roll roof room root rope rose rough round route row rub rude rule run rush rust sack safe sail salt same
+sand save saw scale scan scar scene school score sea seal seat seed seek seem sell send sense set shade shadow
+shake shall shape share sharp sheet shelf shell shift shine ship shirt shock shoe shoot shop shore short shot
+shout show shut sick side sign silk silly sing sink sir sit site size skin sky slide slim slip slope slot slow
+small smell smile smoke snake snow soap sock soft soil soldier sole solid song soon sore sort soul sound soup
+sour south space spare speak speed spell spend spin spot spray spread spring square stack staff stage stair
+stake stamp stand star start state stay steal steam steel steep stem step stick stiff still stock stone stool
+store storm story stove strap straw stream street strip stroke strong stuck study stuff style such suit sum
+sun sure swap sweep sweet swell swim swing switch table tag tail tale talk tall tank tap tape task taste tax
+team tear tell tend tent term test text thank thick thin thing think throw tick tide tides tie tight tile time
+tin tip tire title toe ton tone tool tooth top torch total touch tour town toy track trade trail train tram
+trap tray treat tree trial trick trip truck true trust truth try tube tune turn twin type ugly unit upon urge
+use vain van vast verb view visit voice vote wage wait wake walk wall want war warm warn wash waste watch wave
+way weak wear week weigh well west wet wheel whip white whole wide wife wild will win wind wine wing wipe wire
+wise wish wood wool word work world worm worry wrap yard year yell young zone
 """.split())
 # words that mark a request as off-topic when no vehicle verb is present
 OFFTOPIC_WORDS: Final = frozenset({

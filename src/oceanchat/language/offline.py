@@ -171,9 +171,9 @@ class OfflineInterpreter:
 
     def __init__(self) -> None:
         vocab = base_vocabulary()
-        self._speller = Speller(vocab, keep=lx.COMMON_WORDS)
+        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS)
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
-        self._known = self._speller.keep | lx.DOMAIN_HINTS | frozenset(_ABBREV)
+        self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
         self._scene_spellers: dict[frozenset[str], Speller] = {}
 
     # -- public -------------------------------------------------------------------------------------
@@ -193,6 +193,9 @@ class OfflineInterpreter:
             if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
                 if _is_vague(words):
                     raise _Clarify(_vague_question(words))
+                if _asks_to_repeat(words):
+                    raise _Clarify("There is nothing to repeat yet: this is the first order. What should the "
+                                   "vehicle do? " + _capabilities())
                 raise _Refuse(_offtopic_reason(command), "out of domain")
             _check_envelope_anywhere(toks, scene)
             if _is_vague(words):
@@ -541,7 +544,7 @@ class OfflineInterpreter:
                 if w not in {"to", "towards", "toward"}:
                     continue
                 noun = next((x for x in words[k + 1:k + 4] if x.isalpha() and x not in {"the", "a", "an", "that"}), "")
-                if noun and noun not in self._speller.keep and noun not in _scene_words(ctx.scene):
+                if noun and noun not in self._known and noun not in _scene_words(ctx.scene):
                     raise _Clarify(f"I do not know a '{noun}' in this scene. Known objects: "
                                    f"{_object_list(ctx.scene)}. Where should the vehicle go?")
         move = MoveForward(distance_m=dist)
@@ -692,6 +695,11 @@ class OfflineInterpreter:
             return [SurveyArea.model_validate({"target_id": target.region.id, **dims})]
         if target.kind in {"impossible", "deep"}:
             raise _Refuse(f"the vehicle cannot survey the {target.word}")
+        named = _named_object(words) if target.kind == "none" else None
+        if named is not None and named not in _SURVEYABLE and named not in lx.COMMON_WORDS and named not in lx.VERBS:
+            # "survey the submarine": a thing the scene does not have, not an area around wherever the vehicle is
+            raise _Clarify(f"There is no {named} in this scene. Known objects: {_object_list(ctx.scene)}. "
+                           "What should the vehicle survey?")
         return [SurveyArea.model_validate(dims)]
 
     def _v_return(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
@@ -885,6 +893,12 @@ def _is_vague(words: Sequence[str]) -> bool:
     return _has_phrase(words, _VAGUE_INDEX) or _has_phrase(words, _DELEGATION_INDEX)
 
 
+def _asks_to_repeat(words: Sequence[str]) -> bool:
+    """'do that again', 'repeat', 'same again', 'once more': a repetition of something not said."""
+    return bool({"again", "repeat", "encore"} & set(words)) or words[:2] in (["do", "that"], ["do", "it"]) or (
+        "once" in words and "more" in words) or words[:2] == ["same", "again"]
+
+
 def _vague_question(words: Sequence[str]) -> str:
     if not set(words) & lx.VAGUE_WORDS and not _has_phrase(words, _VAGUE_INDEX):
         return ("What should the vehicle do? Say the task, e.g. 'navigate through the canyon' or 'inspect the "
@@ -1057,6 +1071,10 @@ def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> l
 
 
 _HOLD_WORDS = frozenset({"hold", "maintain", "keep"})
+# what a survey may cover without a landmark: an area, or the pattern itself ("a lawnmower pattern")
+_SURVEYABLE = lx.AREA_NOUNS | lx.CAMERA_NOUNS | lx.LOOK_NOUNS | frozenset({
+    "pattern", "patterns", "lines", "tracks", "transects", "transect", "lanes", "whole", "entire", "local",
+    "general", "survey", "surveys", "sweep", "scan", "mosaic", "map", "site", "spot", "place", "sea"})
 _STANDOFF_WORDS = frozenset({"from", "away", "off", "clear", "distance", "standoff", "apart", "back", "radius", "range"})
 
 
@@ -1094,13 +1112,14 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
                 toks[i + 1].is_num or words[i + 1] == "at") and _verb_class(words[:i]) is not None:
             # "holding 30 m", "maintaining at 20 m" after a travelling verb: the depth to hold while doing it
             w, start = "at", i + (2 if words[i + 1] == "at" else 1)
-        if w != "at":
+        if w not in {"at", "from", "with"}:
             continue
         j = start
         if j < len(words) and words[j] in {"a", "an"}:
             j += 1
         limit = j < len(words) and words[j] in {"maximum", "max", "most"}
-        if limit:
+        floor = j < len(words) and words[j] in {"minimum", "min", "least"}
+        if limit or floor:
             j += 1
         has_depth_word = j < len(words) and words[j] == "depth"
         if has_depth_word:
@@ -1115,6 +1134,8 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
         trailing = after in {"depth", "deep"}
         if not has_depth_word and not trailing and after in _DEPTH_NOT_AFTER:
             continue
+        if w != "at" and not (has_depth_word or trailing):
+            continue  # "from 5 m away", "with a 15 m radius": not a depth ("from a depth of 30 m" is)
         value = round(float(toks[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]], 3)
         if value < 0.0:
             raise _Refuse(f"a depth of {value:g} m is above the surface; depths are in [0, {rating:g}] m")
@@ -1123,6 +1144,11 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
         rest = toks[:i] + toks[end:]
         if limit:
             ctx.constraints["max_depth_m"] = min(value, rating)
+            return None, rest
+        if floor:
+            if value > rating:
+                raise _Refuse(f"staying below {value:g} m is outside the depth rating of {rating:g} m")
+            ctx.constraints["min_depth_m"] = value
             return None, rest
         if value > rating:
             raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
@@ -1224,6 +1250,14 @@ def _verb_class(words: Sequence[str]) -> str | None:
                                 or rest[:3] == ["a", "beeline", "for"] or rest[:3] == ["a", "run", "for"]):
                 return "go"  # "make for the buoy", "make a beeline for the wreck"
             continue
+        if w in {"swing", "stop", "drop", "pop", "call", "nip", "swoop"} and rest[:1] in (["by"], ["past"], ["in"]) \
+                and len(rest) > 1:
+            return "go"  # "swing by the buoy", "stop by the wreck", "drop in at the rock": a visit
+        if w in {"run", "conduct", "start", "begin", "launch"} and rest[:1] in (["a"], ["an"], ["another"]):
+            named = next((lx.VERBS[x] for x in rest[1:4] if lx.VERBS.get(x) in {"survey", "photo", "inspect", "look"}),
+                         None)
+            if named is not None:
+                return named  # "run a lawnmower survey", "conduct an inspection": the action the noun names
         if w == "steer" and rest[:1] and (rest[0] in lx.LEFT_WORDS or rest[0] in lx.RIGHT_WORDS):
             return "turn"  # "steer left 45 degrees" is a turn, not "X left" (turn then move)
         if w == "come" and rest[:1] == ["up"]:
