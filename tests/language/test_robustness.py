@@ -834,3 +834,13 @@ def test_round10_probe_questions(scene, command: str, part: str) -> None:
 def test_a_survey_of_an_area_is_not_asked_about(scene, command: str) -> None:
     goal = _goal(command, scene)
     assert [t.action for t in goal.tasks] == ["survey_area"], goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "metres"), [
+    ("go forward 1/2 km", 500.0), ("go forward 1 1/2 km", 1500.0), ("advance 3/4 nmi", 1389.0),
+    ("go forward 10/2 m", 5.0),
+])
+def test_a_fraction_with_a_slash_is_its_value(scene, command: str, metres: float) -> None:
+    """'1/2 km' had been read as 2 km (the '1/' dropped): silently wrong."""
+    goal = _goal(command, scene)
+    assert _tasks(goal) == [{"action": "move_forward", "distance_m": metres}], goal.to_json_dict()

@@ -36,7 +36,8 @@ class Tok:
 
 _EXP = r"(?:e[+-]?\d+)?"  # scientific notation: "1e3 m" is 1000 m, "2.5e-1" is 0.25
 _TOKEN_RE = re.compile(
-    rf"(?<![a-z0-9])-\d+(?:\.\d+)?{_EXP}|\d{{1,3}}(?:,\d{{3}})+(?:\.\d+)?{_EXP}|\d+(?:\.\d+)?{_EXP}|\.\d+{_EXP}"
+    rf"\d+/\d+(?![\d.])|(?<![a-z0-9])-\d+(?:\.\d+)?{_EXP}|\d{{1,3}}(?:,\d{{3}})+(?:\.\d+)?{_EXP}|\d+(?:\.\d+)?{_EXP}"
+    rf"|\.\d+{_EXP}"
     r"|[a-z][a-z0-9_']*|[,;.!?:]"
 )
 _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
@@ -362,6 +363,18 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
         if piece[0].isdigit() or piece[0] == "." or (piece[0] == "-" and len(piece) > 1):
             if piece in {".", ","}:
                 raw.append(Tok(piece))
+                continue
+            if "/" in piece:
+                # a fraction ("1/2 km" is 500 m, not 2 km); after a whole number a mixed number ("1 1/2 miles")
+                num, den = (int(x) for x in piece.split("/"))
+                if den == 0:
+                    raw.append(Tok(piece))
+                    continue
+                value = num / den
+                if raw and raw[-1].is_num and float(raw[-1].num or 0.0).is_integer() and num < den \
+                        and "/" not in raw[-1].text:
+                    value += float(raw.pop().num or 0.0)
+                raw.append(Tok(_fmt(value), value))
                 continue
             try:
                 value = float(piece.replace(",", ""))
