@@ -53,3 +53,20 @@ def test_rigid_body_state_velocity_in_ned():
     s = RigidBodyState(0.0, np.zeros(3), np.array([0, 0, np.pi / 2]), velocity_body_m_s=np.array([2.0, 0, 0]))
     assert np.allclose(s.velocity_ned_m_s(), [0, 2, 0], atol=1e-12)
     assert s.yaw_rad == np.pi / 2
+
+
+@given(angles, st.floats(-1.4, 1.4), angles)
+def test_a_repeated_attitude_gives_a_fresh_equal_matrix(phi, theta, psi):
+    # rotation_body_to_ned keeps the last few matrices: a caller changing its copy changes nothing
+    a = rotation_body_to_ned(phi, theta, psi)
+    a[0, 0] = 99.0
+    b = rotation_body_to_ned(phi, theta, psi)
+    assert b is not a and b.flags.writeable
+    psi_s = np.sin(psi)
+    assert b[1, 0] == psi_s * np.cos(theta)  # the same floats as the formula, not the changed copy
+
+
+def test_signed_zeros_are_not_confused_by_the_kept_matrices():
+    pos = rotation_body_to_ned(0.0, 0.3, 0.2)
+    neg = rotation_body_to_ned(-0.0, 0.3, 0.2)
+    assert np.signbit(pos[2, 1]) != np.signbit(neg[2, 1])  # cos(theta) * sin(phi): +0 and -0

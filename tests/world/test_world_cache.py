@@ -3,11 +3,14 @@ caller holds can change it, and a DEM file that changed on disk is read again.""
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from oceanchat.core.errors import DEMError
 from oceanchat.world import build_world, clear_world_cache, load_scenario_file, resolve_scenario
@@ -73,3 +76,39 @@ def test_a_dem_file_changed_on_disk_is_read_again(tmp_path: Path) -> None:
     (tmp_path / "flat.npz").unlink()
     with pytest.raises(DEMError, match="no such file"):
         build_world(spec, 0)
+
+
+def _brute_hull_clearance(w, p: np.ndarray) -> np.ndarray:
+    d = w.terrain_clearance_m(p)
+    for lm in w.landmarks:
+        near = np.linalg.norm(p - lm.position_ned_m, axis=1) < lm.bounding_radius_m + 20.0
+        if near.any():
+            d[near] = np.minimum(d[near], lm.signed_distance(p[near]))
+    return d
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.integers(0, 3),
+    st.floats(-60.0, 60.0),
+    st.floats(-60.0, 60.0),
+    st.floats(-10.0, 10.0),
+    st.floats(0.0, 2.0),
+)
+def test_hull_clearance_near_landmarks_is_every_landmarks_exact_distance(k, dn, de, dz, spread) -> None:
+    # hull_clearance_m skips the landmarks out of reach of the points' bounding box: around each of
+    # reef-survey-v0's landmarks, it gives what checking every landmark at every point gives
+    w = build_world(resolve_scenario("reef-survey-v0"), 0)
+    lm = w.landmarks[k % len(w.landmarks)]
+    centre = lm.position_ned_m + np.array([dn, de, dz])
+    p = centre + np.linspace(-spread, spread, 5)[:, None] * np.array([1.0, 0.5, 0.0])
+    np.testing.assert_array_equal(w.hull_clearance_m(p), _brute_hull_clearance(w, p))
+
+
+def test_a_point_on_the_map_edge_is_inside_whether_asked_as_floats_or_arrays() -> None:
+    b = build_world(resolve_scenario("reef-survey-v0"), 0).bathymetry
+    n0, n1, e0, e1 = b.bounds
+    for n, e, inside in ((n0, e0, True), (n1, e1, True), (n1 + 1e-9, e0, False), (math.nan, e0, False)):
+        assert bool(b.contains(n, e)) is inside
+        assert bool(b.contains(np.array(n), np.array(e))) is inside
+        assert b.contains(n, e).shape == ()

@@ -18,8 +18,30 @@ def wrap_to_pi(angle_rad: ArrayLike) -> FloatArray | float:
     return float(a) if a.ndim == 0 else a
 
 
+# The last few attitudes rotation_body_to_ned was asked for, and their matrices (read-only): in one
+# control step the simulator, the sensors and the autopilot ask for the same attitude several times.
+_ROTATIONS: dict[tuple[float, float, float], FloatArray] = {}
+
+
 def rotation_body_to_ned(phi_rad: float, theta_rad: float, psi_rad: float) -> FloatArray:
-    """Rotation matrix R such that v_ned = R @ v_body (ZYX Euler angles)."""
+    """Rotation matrix R such that v_ned = R @ v_body (ZYX Euler angles). A new array each call."""
+    if not (type(phi_rad) is float and type(theta_rad) is float and type(psi_rad) is float):
+        return _rotation_body_to_ned(phi_rad, theta_rad, psi_rad)
+    # a zero is not a key: 0.0 == -0.0, but their sines differ in sign
+    key = (phi_rad, theta_rad, psi_rad) if phi_rad and theta_rad and psi_rad else None
+    if key is not None:
+        hit = _ROTATIONS.get(key)
+        if hit is not None:
+            return hit.copy()
+    r = _rotation_body_to_ned(phi_rad, theta_rad, psi_rad)
+    if key is not None:
+        if len(_ROTATIONS) >= 8:
+            _ROTATIONS.clear()
+        _ROTATIONS[key] = r.copy()
+    return r
+
+
+def _rotation_body_to_ned(phi_rad: float, theta_rad: float, psi_rad: float) -> FloatArray:
     cphi, sphi = np.cos(phi_rad), np.sin(phi_rad)
     cth, sth = np.cos(theta_rad), np.sin(theta_rad)
     cpsi, spsi = np.cos(psi_rad), np.sin(psi_rad)

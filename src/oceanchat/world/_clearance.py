@@ -77,3 +77,33 @@ def terrain_clearance(
                         best = cand
         out[k] = best
     return out
+
+
+@numba.njit(cache=True)
+def landmarks_within(points: FloatArray, centres: FloatArray, reach_m: FloatArray) -> np.ndarray:
+    """Indices of the landmarks (centres (L,3), reach (L,)) whose centre lies closer than its reach to
+    the bounding box of ``points`` (N,3): only these can have a point closer than the reach."""
+    lo = np.empty(3)
+    hi = np.empty(3)
+    for a in range(3):
+        lo[a] = points[0, a]
+        hi[a] = points[0, a]
+    for k in range(1, points.shape[0]):
+        for a in range(3):
+            v = points[k, a]
+            if v < lo[a]:
+                lo[a] = v
+            if v > hi[a]:
+                hi[a] = v
+    out = np.empty(centres.shape[0], dtype=np.int64)
+    m = 0
+    for i in range(centres.shape[0]):
+        d2 = 0.0
+        for a in range(3):
+            c = centres[i, a]
+            g = lo[a] - c if c < lo[a] else (c - hi[a] if c > hi[a] else 0.0)
+            d2 += g * g
+        if math.sqrt(d2) < reach_m[i]:
+            out[m] = i
+            m += 1
+    return out[:m]

@@ -101,6 +101,9 @@ class Bathymetry:
 
     def contains(self, north_m: ArrayLike, east_m: ArrayLike) -> np.ndarray:
         """Boolean mask (same shape as the broadcast inputs): inside the grid, edges included."""
+        if type(north_m) is float and type(east_m) is float:  # one point (the simulator's every step)
+            b0, b1, c0, c1 = self.bounds
+            return np.asarray(b0 <= north_m <= b1 and c0 <= east_m <= c1)
         n = np.asarray(north_m, dtype=float)
         e = np.asarray(east_m, dtype=float)
         n0, n1, e0, e1 = self.bounds

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from types import MappingProxyType
 from typing import Literal, get_args
 
@@ -123,7 +124,7 @@ class Landmark:
         p = np.atleast_2d(np.asarray(points_ned_m, dtype=float)) - self.position_ned_m
         return np.asarray(p @ _yaw_matrix(self.yaw_rad))  # row-vector form of R^T p
 
-    @property
+    @cached_property
     def bounding_radius_m(self) -> float:
         """Radius of a sphere around ``position_ned_m`` that contains the shape."""
         return float(0.5 * np.linalg.norm(self.size_m))

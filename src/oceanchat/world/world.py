@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from oceanchat.core.errors import ConfigError, DEMError, OutOfMapError
 from oceanchat.core.frames import FloatArray
-from oceanchat.world._clearance import terrain_clearance
+from oceanchat.world._clearance import landmarks_within, terrain_clearance
 from oceanchat.world.bathymetry import Bathymetry
 from oceanchat.world.bathymetry_sources import real_bathymetry
 from oceanchat.world.canyon import generate_canyon
@@ -56,6 +56,9 @@ ROCK_RGB = (0.36, 0.34, 0.31)
 # Horizontal rays of the neighbourhood search used by hull_clearance_m (radii in metres).
 _CLEARANCE_RADII_M = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0)
 _CLEARANCE_DIRECTIONS = 16
+_CLEARANCE_RADII = np.asarray(_CLEARANCE_RADII_M)
+# Landmarks nearer than their bounding radius plus this get their exact signed distance (m).
+_NEAR_LANDMARK_M = 20.0
 
 
 def _empty_route() -> FloatArray:
@@ -110,9 +113,7 @@ class World:
         n0, _, e0, _ = b.bounds
         dn, de = b.spacing_m
         return np.asarray(
-            terrain_clearance(
-                b.seabed_depth_m, n0, e0, dn, de, p, np.asarray(_CLEARANCE_RADII_M), _CLEARANCE_DIRECTIONS
-            )
+            terrain_clearance(b.seabed_depth_m, n0, e0, dn, de, p, _CLEARANCE_RADII, _CLEARANCE_DIRECTIONS)
         )
 
     def hull_clearance_m(self, points_ned_m: ArrayLike) -> FloatArray:
@@ -120,11 +121,27 @@ class World:
         :meth:`terrain_clearance_m`) or a landmark (exact). Negative means inside."""
         p = np.atleast_2d(np.asarray(points_ned_m, dtype=float))
         d = self.terrain_clearance_m(p)
-        for lm in self.landmarks:
-            near = np.linalg.norm(p - lm.position_ned_m, axis=1) < lm.bounding_radius_m + 20.0
+        if not self.landmarks or not p.shape[0]:
+            return d
+        centres, reach = self._landmark_reach
+        # only the landmarks within reach of the points' bounding box can be near any point (the
+        # kernel's slack keeps every one the exact test below might find)
+        for i in landmarks_within(np.ascontiguousarray(p), centres, reach):
+            lm = self.landmarks[i]
+            near = np.linalg.norm(p - lm.position_ned_m, axis=1) < lm.bounding_radius_m + _NEAR_LANDMARK_M
             if near.any():
                 d[near] = np.minimum(d[near], lm.signed_distance(p[near]))
         return d
+
+    @cached_property
+    def _landmark_reach(self) -> tuple[FloatArray, FloatArray]:
+        """The landmarks' centres (L,3) and the distance (L,) within which hull_clearance_m computes
+        their exact signed distance (their bounding radius + 20 m, and a micrometre of slack)."""
+        centres = np.array([lm.position_ned_m for lm in self.landmarks], dtype=float).reshape(-1, 3)
+        reach = np.array(
+            [lm.bounding_radius_m + _NEAR_LANDMARK_M + 1e-6 for lm in self.landmarks], dtype=float
+        )
+        return centres, reach
 
     def landmark(self, landmark_id: str) -> Landmark:
         for lm in self.landmarks:
