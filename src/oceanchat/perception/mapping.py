@@ -490,10 +490,12 @@ class BeliefMapper:
         g = self.grid
         res = g.spec.resolution_m
         k = math.ceil(rad / res)
-        c = g.cell_of(centre_ne[None, :])[0]
+        n0, e0 = g.spec.origin_ne_m
+        ci = math.floor((float(centre_ne[0]) - n0) / res)  # = g.cell_of(centre_ne), for one point
+        cj = math.floor((float(centre_ne[1]) - e0) / res)
         nx, ny = g.spec.shape
-        i0, i1 = max(c[0] - k, 0), min(c[0] + k + 1, nx)
-        j0, j1 = max(c[1] - k, 0), min(c[1] + k + 1, ny)
+        i0, i1 = max(ci - k, 0), min(ci + k + 1, nx)
+        j0, j1 = max(cj - k, 0), min(cj + k + 1, ny)
         if i0 >= i1 or j0 >= j1:
             return 0
         # cell centres (as OccupancyGrid.center_of computes them) relative to the vehicle, by row and

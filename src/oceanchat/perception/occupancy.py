@@ -348,6 +348,8 @@ class OccupancyGrid:
         h, w = block.shape
         a, b = min(max(f0 - i0, 0), h), min(max(f1 - i0, 0), h)
         c, d = min(max(g0 - j0, 0), w), min(max(g1 - j0, 0), w)
+        if a == 0 and b == h and c == 0 and d == w:
+            return  # the box lies inside the fence
         v = np.float32(self.model.clamp if value is None else value)
         block[:a, :] = v
         block[b:, :] = v
