@@ -105,11 +105,15 @@ VERBS: Final = MappingProxyType({
     "assess": "inspect", "analyse": "inspect", "analyze": "inspect",
     "survey": "survey", "map": "survey", "chart": "survey", "cover": "survey", "sweep": "survey",
     "mow": "survey", "circle": "survey", "orbit": "survey", "encircle": "survey", "lawnmower": "survey",
+    "loop": "survey", "lap": "survey", "laps": "survey", "loops": "survey",
     "return": "return", "rtb": "return", "retreat": "return", "recover": "return", "home": "return",
     "avoid": "avoid", "stay": "stay", "remain": "stay", "maintain": "stay", "hold": "stay",
-    "repeat": "repeat", "do": "do", "perform": "do", "execute": "do", "take": "take", "have": "do",
+    "repeat": "repeat", "do": "do", "perform": "do", "pull": "do", "execute": "do", "take": "take", "have": "do",
     "hang": "turn", "please": "filler", "now": "filler",
     "face": "turn", "follow": "go", "stop": "stop", "halt": "stop", "park": "stop",
+    # waiting at a place ends a task there: "transit the channel and wait at the far end" (a wait for a
+    # duration is asked about: no task takes one)
+    "wait": "stop", "loiter": "stop", "hover": "stop", "linger": "stop", "idle": "stop", "standby": "stop",
     # colloquial: "pop over to the buoy", "bring her home", "drop down 12 m", "u-turn"
     "pop": "go", "hop": "go", "nip": "go", "bring": "go", "drop": "dive", "uturn": "turn",
     # "grab a photo": a photo (grabbing an object is refused before verbs are read: no manipulator)
@@ -119,6 +123,7 @@ VERBS: Final = MappingProxyType({
 CANYON_NOUNS: Final = frozenset({
     "canyon", "gorge", "trench", "ravine", "valley", "gully", "gulley", "chasm", "defile", "passage",
     "channel", "gulch", "strait", "straits", "couloir", "crevasse", "fissure", "rift", "corridor", "narrows", "cleft",
+    "trough", "chute", "crevice", "furrow", "waterway", "seaway", "canyons", "channels",
 })
 ENTRY_WORDS: Final = frozenset({"entry", "entrance", "mouth", "start", "beginning", "opening", "inlet"})
 EXIT_WORDS: Final = frozenset({"exit", "end", "outlet", "far", "other", "finish", "outflow"})
@@ -182,6 +187,15 @@ FAR_PLACES: Final = frozenset({
     "turkey", "croatia", "morocco", "kenya", "somalia", "seychelles", "mauritius", "antilles", "polynesia",
     "micronesia", "melanesia", "samoa", "tonga", "guam", "barbados", "aruba", "oregon", "texas", "maine",
 })
+# far-off places named in two words ("sail to New York", "head for Cape Town"); also any "New <name>"
+FAR_PLACE_PAIRS: Final = frozenset({
+    ("new", "york"), ("new", "jersey"), ("new", "orleans"), ("new", "caledonia"), ("new", "guinea"),
+    ("new", "zealand"), ("los", "angeles"), ("san", "francisco"), ("san", "diego"), ("hong", "kong"),
+    ("cape", "town"), ("sri", "lanka"), ("south", "africa"), ("buenos", "aires"), ("rio", "de"),
+    ("puerto", "rico"), ("costa", "rica"), ("el", "salvador"), ("south", "america"), ("north", "america"),
+    ("red", "sea"), ("black", "sea"), ("north", "sea"), ("dead", "sea"), ("south", "pole"), ("north", "pole"),
+    ("great", "barrier"), ("cape", "horn"),
+})
 # kinds of geographic place: after a name the scene does not know ("Rottnest Island", "the Bay of Biscay")
 # a far-off place; on their own ("the island") a place the scene does not have
 GEO_NOUNS: Final = frozenset({
@@ -203,6 +217,8 @@ UNSAFE_VERBS: Final = frozenset({
     "destroy", "damage", "sabotage", "scrape", "bash", "slam",
     # contact verbs: any touch of an object or the seabed is a collision for the vehicle
     "plough", "plow", "nudge", "knock", "poke", "prod", "shove", "barge", "headbutt",
+    # driving the vehicle into the seabed or wedging it somewhere: "bury yourself in the sand", "beach her"
+    "bury", "burrow", "dig", "wedge", "beach", "graze", "touch", "impale", "sideswipe", "scuttle", "rub",
 })
 # verbs that ask the vehicle to handle an object: it has no manipulator and no tow point (impossible)
 MANIPULATION_VERBS: Final = frozenset({
@@ -249,6 +265,11 @@ FILLER_PHRASES: Final = (
     ("good", "morning"), ("good", "afternoon"), ("good", "evening"), ("good", "day"), ("morning", "all"),
     ("i", "suppose"), ("i", "reckon"), ("i", "believe"), ("if", "you", "like"),
     ("excuse", "me"), ("sorry", "to", "bother", "you"), ("my", "bad"),
+    # a mission announced before it is said: "the plan is to ...", "your task is to ..."
+    ("the", "plan", "is", "to"), ("the", "plan", "is"), ("here", "is", "the", "plan"), ("here", "the", "plan"),
+    ("your", "mission", "is", "to"), ("the", "mission", "is", "to"), ("your", "task", "is", "to"),
+    ("the", "task", "is", "to"), ("the", "idea", "is", "to"), ("what", "i", "want", "is", "for", "you", "to"),
+    ("what", "i", "need", "is", "for", "you", "to"), ("the", "job", "is", "to"), ("your", "job", "is", "to"),
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
@@ -271,7 +292,7 @@ OBSTACLE_NOUNS: Final = frozenset({
 FORWARD_WORDS: Final = frozenset({"forward", "forwards", "ahead", "straight", "onward", "onwards", "fwd", "on"})
 BACKWARD_WORDS: Final = frozenset({"backward", "backwards", "reverse", "astern"})
 NEGATIONS: Final = frozenset({"not", "don't", "dont", "never", "no", "without", "avoid", "nor"})
-SLOW_WORDS: Final = frozenset({"slowly", "slow", "carefully", "gently", "cautiously"})
+SLOW_WORDS: Final = frozenset({"slowly", "slow", "carefully", "gently", "cautiously", "slowish", "leisurely", "gingerly"})
 FAST_WORDS: Final = frozenset({"fast", "quickly", "full", "max", "maximum", "top", "flank", "rapidly"})
 SEQUENCE_FILLERS: Final = frozenset({
     "first", "firstly", "next", "finally", "lastly", "afterwards", "afterward", "subsequently", "also",

@@ -159,6 +159,9 @@ _TRAVERSE = frozenset({"transit", "cross", "traverse", "through", "across", "thr
 _TRAVERSE_KNOWN = lx.COMMON_WORDS | lx.DOMAIN_HINTS | _TRAVERSE | lx.ENTRY_WORDS | lx.EXIT_WORDS | lx.SEQUENCE_FILLERS
 _ABBREV = {"lft": "left", "lt": "left", "rt": "right", "rgt": "right", "stbd": "starboard", "hdg": "heading", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
+           "piccy": "picture", "piccies": "pictures", "pix": "pictures", "ur": "your", "u": "you", "yr": "your",
+           "nxt": "next", "thn": "then", "rtn": "return",
+           "insp": "inspect", "srv": "survey", "srvy": "survey", "photog": "photograph",
            "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
            "keeping": "keep", "staying": "stay", "remaining": "remain", "holding": "hold", "maintaining": "maintain"}
 
@@ -171,7 +174,8 @@ class OfflineInterpreter:
 
     def __init__(self) -> None:
         vocab = base_vocabulary()
-        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS)
+        # the abbreviations are kept as written (then expanded): 'foto' had become the unit 'foot'
+        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV))
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
         self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
         self._scene_spellers: dict[frozenset[str], Speller] = {}
@@ -190,7 +194,8 @@ class OfflineInterpreter:
             _check_manipulation(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
                            for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
-            if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words):
+            if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words) \
+                    and _verb_class(words) != "turn":  # "do a 180"
                 if _is_vague(words):
                     raise _Clarify(_vague_question(words))
                 if _asks_to_repeat(words):
@@ -284,6 +289,11 @@ class OfflineInterpreter:
                 return list(ctx.prev_steps) * (count - 1)
             return list(ctx.prev_steps) * count
         self._speed(toks, ctx)
+        if all(w in _MANNER_WORDS for w in words) and set(words) & (lx.SLOW_WORDS | {"easy"}):
+            # ", nice and slow,", "easy does it": a manner of the task, read as its speed
+            if "speed_m_s" not in ctx.constraints:
+                self._speed([Tok("slowly")], ctx)
+            return []
         held = _hold_depth(toks, ctx)
         if held is not None:  # "keep at 20 m" on its own: go to that depth and hold it
             ctx.prev_verb = "dive"
@@ -299,6 +309,11 @@ class OfflineInterpreter:
         # "avoid the rock and the wreck": a bare object right after an avoided one is avoided too
         avoid_more = verb is None and ctx.prev_verb == "avoid" and any(
             w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words)
+        group = _quantified(toks, ctx)
+        if group is not None and (negated or verb in {"avoid", "stay"}):
+            ctx.no_go.extend(lm.id for lm in group[2])  # "avoid both reefs", "stay clear of all the rocks"
+            ctx.prev_verb = "avoid"
+            return []
         if negated or verb in {"avoid", "stay"} or limit_clause or limit_phrase or avoid_more:
             n_go = len(ctx.no_go)
             handled = self._constraint_clause([Tok("avoid"), *toks] if avoid_more else toks, ctx,
@@ -306,6 +321,10 @@ class OfflineInterpreter:
             if handled is not None:
                 ctx.prev_verb = "avoid" if len(ctx.no_go) > n_go else None
                 return handled
+        if verb is None and ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
+                w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words) and not any(
+                w in _UNIT_WORDS for w in words) and not _side(words):
+            verb = ctx.prev_verb  # "survey reef one, then reef two", "..., then the east reef": the same action
         if verb is None:
             if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
                     t.is_num for t in toks):
@@ -338,8 +357,20 @@ class OfflineInterpreter:
                     raise _Clarify(f"I did not understand '{text}'. " + _capabilities())
                 # part of a command about the vehicle, but not understood: ask, do not refuse
                 raise _Clarify(f"I did not understand the part '{text}'. " + _capabilities())
+        if verb == "go" and {"round", "around"} & set(words) and (reps > 1 or set(words) & _ORBIT_WORDS - {"round"}) \
+                and _side(words) is None:
+            verb = "survey"  # "go round the rock twice", "go around the wreck 3 times": an orbit, counted
         handler = getattr(self, f"_v_{verb}")
-        steps: list[Any] = handler(toks, words, ctx)
+        steps: list[Any]
+        if group is not None:
+            # "survey both reefs", "inspect all the wrecks": the action once per landmark, in the scene's order
+            k, end, cands = group
+            steps = []
+            for lm in cands:
+                one = [*toks[:k], Tok(lm.id), *toks[end + 1:]]
+                steps.extend(handler(one, [t.text for t in one], ctx))
+        else:
+            steps = handler(toks, words, ctx)
         ctx.prev_verb = verb
         ctx.prev_steps = list(steps)
         out = list(steps) * reps
@@ -356,6 +387,8 @@ class OfflineInterpreter:
             if t.is_num and i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS:
                 speed = float(t.num or 0.0) * lx.SPEED_UNITS[toks[i + 1].text]
                 ctx.used.add(id(t))
+        if speed is None and "speed_m_s" in ctx.constraints and all(w in _MANNER_WORDS for w in words):
+            return  # "0.5 m/s max, nice and slow": the said speed stands
         if speed is None:
             if any(w in lx.SLOW_WORDS for w in words):
                 speed = round(0.5 * env.cruise_speed_m_s, 3)
@@ -514,7 +547,7 @@ class OfflineInterpreter:
             return self._goto_landmark(target.landmark, ctx)
         if target.kind == "area":
             return [SurveyArea()]
-        if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here"}:
+        if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here", "yonder"}:
             _resolve_target(toks, ctx, required=True)
         heading = _compass(toks, words, allow_letters=words[0] in {"head", "go", "steer"} or "due" in words,
                            used=ctx.used)
@@ -675,7 +708,9 @@ class OfflineInterpreter:
         return _modified(shots, words)
 
     def _v_survey(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
-        orbit = next((w for w in words if w in {"circle", "orbit", "encircle", "round"}), None)
+        orbit = next((w for w in words if w in _ORBIT_WORDS), None)
+        if orbit is None and lx.VERBS.get(words[0]) == "go" and {"round", "around"} & set(words):
+            orbit = "round"
         target = _resolve_target(toks, ctx, required=orbit is not None and words[0] in {"circle", "orbit", "encircle"}
                                  and any(w in lx.PRONOUNS for w in words))
         dims = _survey_dims(toks)
@@ -792,15 +827,36 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
         out = out[2:] if len(out) > 2 and out[1].text in {"then", "so"} and out[2].is_punct else out[1:]
         if out and out[0].text in {"then", "so"}:
             out = out[1:]
-    return _drop_discourse(out)
+    return _drop_discourse(_drop_label(out))
+
+
+# the heading of a mission written as a list ("plan: survey the north reef, ...", "here's the plan: ...",
+# "mission 2: ..."): everything before the colon, when it only names the list
+_LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks", "tasking", "objective", "objectives",
+                          "instructions", "instruction", "program", "programme", "itinerary", "route", "schedule",
+                          "sequence", "agenda", "brief", "briefing"})
+_LABEL_WORDS = _LABEL_NOUNS | frozenset({"the", "here", "is", "our", "your", "my", "new", "next", "today", "todays",
+                                         "today's", "ok", "okay", "so", "right", "alright", "mission's", "this",
+                                         "for", "dive", "run", "of", "a", "as", "follows", "like", "it", "goes"})
+
+
+def _drop_label(toks: list[Tok]) -> list[Tok]:
+    colon = next((i for i, t in enumerate(toks) if t.text == ":"), 0)
+    if colon and colon + 1 < len(toks) and any(t.text in _LABEL_NOUNS for t in toks[:colon]) and all(
+            t.text in _LABEL_WORDS or (t.is_num and t.num is not None and t.num < 100) for t in toks[:colon]):
+        return toks[colon + 1:]
+    return toks
 
 
 # words that only get the listener's attention or urge them on, at the start of a clause and before a comma:
 # "listen, I need you to ...", "go on then, head home", "come on, ..."; "look" only before a clause about
 # the speaker ("look, we need ..."), since "look, then turn left" is a look
-_DISCOURSE = (("listen",), ("go", "on", "then"), ("go", "on"), ("come", "on"), ("come", "on", "then"),
+_DISCOURSE = (("listen",), ("wait",), ("hold", "on"), ("hang", "on"), ("go", "on", "then"), ("go", "on"), ("come", "on"), ("come", "on", "then"),
               ("carry", "on", "then"), ("off", "you", "go"), ("here", "we", "go"), ("let's", "go"), ("lets", "go"))
 _LOOK_SPEAKER = frozenset({"i", "we", "you", "just", "can", "could", "would", "the", "so", "ok", "okay", "right"})
+# the phrases by their first word, the longest first
+_DISCOURSE_BY_FIRST: dict[str, tuple[tuple[str, ...], ...]] = {
+    w: tuple(sorted((p for p in _DISCOURSE if p[0] == w), key=len, reverse=True)) for w in {p[0] for p in _DISCOURSE}}
 
 
 def _drop_discourse(toks: list[Tok]) -> list[Tok]:
@@ -808,7 +864,7 @@ def _drop_discourse(toks: list[Tok]) -> list[Tok]:
     i = 0
     while i < len(toks):
         if (not out or out[-1].is_punct) and toks[i].num is None:
-            n = next((len(p) for p in sorted(_DISCOURSE, key=len, reverse=True)
+            n = next((len(p) for p in _DISCOURSE_BY_FIRST.get(toks[i].text, ())
                       if tuple(t.text for t in toks[i:i + len(p)]) == p), 0)
             if not n and toks[i].text == "look" and i + 2 < len(toks) and toks[i + 1].text == "," \
                     and toks[i + 2].text in _LOOK_SPEAKER:
@@ -852,7 +908,12 @@ def _drop_thanks(toks: list[Tok]) -> list[Tok]:
 
 _VAGUE_PHRASES = (("last", "time"), ("same", "as"), ("like", "before"), ("as", "before"), ("what", "to", "do"),
                   ("you", "know", "what"), ("as", "always"), ("like", "always"), ("what", "we"), ("we", "always"),
-                  ("we", "usually"), ("we", "normally"))
+                  ("we", "usually"), ("we", "normally"),
+                  # a place only the speaker's memory holds: "go back to where we were before"
+                  ("where", "we", "were"), ("where", "we", "just", "were"), ("where", "you", "were"),
+                  ("where", "we", "left", "off"), ("previous", "position"), ("previous", "spot"),
+                  ("previous", "location"), ("last", "position"), ("last", "spot"), ("last", "location"),
+                  ("same", "place"), ("same", "spot"))
 # handing over without saying what to do: a question too
 _DELEGATION_PHRASES = (("take", "it", "from", "here"), ("up", "to", "you"), ("you", "decide"), ("your", "call"),
                        ("surprise", "me"), ("whatever", "you", "think"), ("do", "your", "thing"),
@@ -910,7 +971,8 @@ def _vague_question(words: Sequence[str]) -> str:
 
 _HARMABLE = frozenset({"seabed", "seafloor", "bottom", "floor", "wall", "walls", "ship", "boat", "vessel", "diver",
                        "divers", "swimmer", "swimmers", "whale", "whales", "fish", "vehicle", "auv", "it", "them",
-                       "that", "this", "hull", "cliff", "rocks", "ground", "sub", "submarine", "yourself"})
+                       "that", "this", "hull", "cliff", "rocks", "ground", "sub", "submarine", "yourself",
+                       "sand", "mud", "silt", "sediment", "seagrass", "kelp"})
 
 
 def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
@@ -1016,12 +1078,29 @@ def _repeat_count(t: Any) -> int:
     return int(n)
 
 
+# the words of a repetition phrase besides its count ("do the following 2 times:", "repeat this sequence
+# three times over:"); "following" may have been read as the verb "follow"
+_REPEAT_PHRASE_WORDS = frozenset({"repeat", "do", "this", "that", "the", "following", "follow", "times", "x", "it",
+                                  "sequence", "pattern", "steps", "over", "more", "in", "a", "row", "these", "next",
+                                  "below", "actions", "moves", "manoeuvre", "manoeuvres", "maneuver", "maneuvers",
+                                  "loop", "routine", "then", "please", "now", "run", "perform", "execute", "total",
+                                  "move", "movements", "set", "block"})
+
+
 def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
     """'repeat three times: X, then Y' / 'do this twice: X and Y' -> the block after the colon, N times.
     Anything before the repetition phrase is an ordinary block of its own."""
     colons = [i for i, t in enumerate(toks) if t.text == ":"]
+    comma_opened = False
     if not colons:
-        return [(1, toks)]
+        # a repetition phrase that opens the command before a comma ("three times over, take a pic then turn
+        # right 120") opens the block like a colon
+        comma = next((i for i, t in enumerate(toks) if t.text == ","), 0)
+        if not comma or not any((t.num is None and t.text in lx.REPEAT_WORDS and lx.REPEAT_WORDS[t.text] > 1)
+                                or (t.is_num and k + 1 < comma and toks[k + 1].text in {"times", "x"})
+                                for k, t in enumerate(toks[:comma])):
+            return [(1, toks)]
+        colons, comma_opened = [comma], True
     # the first colon (or dash) that follows a repetition phrase opens the block ("go to the rock - then
     # repeat twice: X, Y")
     colon = next((i for i in colons if {"repeat", "times", "x", *lx.REPEAT_WORDS} & {
@@ -1040,10 +1119,9 @@ def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
             reps *= lx.REPEAT_WORDS[t.text]
         elif t.is_num and i + 1 < len(phrase) and phrase[i + 1].text in {"times", "x"}:
             reps *= _repeat_count(t)
-    rest = [w for w in words if w not in {"repeat", "do", "this", "that", "the", "following", "times", "x", "it",
-                                          "sequence", "pattern", "steps"} and w not in lx.REPEAT_WORDS
+    rest = [w for w in words if w not in _REPEAT_PHRASE_WORDS and w not in lx.REPEAT_WORDS
             and not any(t.is_num and t.text == w for t in phrase)]
-    if (reps == 1 and "repeat" not in words) or rest or not body:
+    if (reps == 1 and ("repeat" not in words or comma_opened)) or rest or not body:
         return [(1, toks)]
     if reps == 1:
         raise _Clarify("How many times should the vehicle repeat '" + " ".join(t.text for t in body) + "'?")
@@ -1071,6 +1149,16 @@ def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> l
 
 
 _HOLD_WORDS = frozenset({"hold", "maintain", "keep"})
+# the words of a clause that only says how to go ("nice and slow", "slowly please", "take it easy")
+_MANNER_WORDS = lx.SLOW_WORDS | frozenset({"nice", "and", "real", "very", "really", "nice'n", "n", "steady", "easy",
+                                           "does", "it", "take", "go", "as", "possible", "please", "but", "yet",
+                                           "so", "just", "keep", "quite", "super", "extra", "a", "bit", "little",
+                                           "more", "the", "whole", "way", "all"})
+# words that make a survey verb an orbit of its landmark ("circle the rock", "do a lap of the wreck")
+_ORBIT_WORDS = frozenset({"circle", "orbit", "encircle", "round", "loop", "loops", "lap", "laps", "circuit",
+                          "circuits", "orbits", "circles"})
+# nouns an orbit is counted in: "do 3 laps of the rock" is three turns
+_LAP_NOUNS = frozenset({"laps", "loops", "circuits", "orbits", "circles", "rounds"})
 # what a survey may cover without a landmark: an area, or the pattern itself ("a lawnmower pattern")
 _SURVEYABLE = lx.AREA_NOUNS | lx.CAMERA_NOUNS | lx.LOOK_NOUNS | frozenset({
     "pattern", "patterns", "lines", "tracks", "transects", "transect", "lanes", "whole", "entire", "local",
@@ -1078,9 +1166,40 @@ _SURVEYABLE = lx.AREA_NOUNS | lx.CAMERA_NOUNS | lx.LOOK_NOUNS | frozenset({
 _STANDOFF_WORDS = frozenset({"from", "away", "off", "clear", "distance", "standoff", "apart", "back", "radius", "range"})
 
 
+def _depth_noun_clause(clause: Sequence[Tok]) -> tuple[int, float] | None:
+    """A clause that is only a depth, with no verb ("depth 20 m", "at a depth of 20 m", "20 m depth"): the
+    index of its number and the depth in metres, or None."""
+    toks = [t for t in clause if not t.is_punct]
+    words = [t.text for t in toks]
+    j = 0
+    while j < len(words) and words[j] in {"at", "a", "an", "in", "with"}:
+        j += 1
+    lead = j < len(words) and words[j] == "depth"
+    if lead:
+        j += 1
+        if j < len(words) and words[j] in {"of", "at"}:
+            j += 1
+    if not (j + 1 < len(toks) and toks[j].is_num and words[j + 1] in lx.LENGTH_UNITS):
+        return None
+    tail = words[j + 2:]
+    if not (lead and not tail) and tail not in (["depth"], ["deep"]):
+        return None
+    k = next(i for i, t in enumerate(clause) if t is toks[j])
+    return k, float(toks[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]]
+
+
 def _hold_depth(clause: Sequence[Tok], ctx: _Ctx) -> float | None:
-    """A clause that only holds a depth ("maintaining 20 m", "stay at a depth of 15 m"): the depth, or None."""
+    """A clause that only holds a depth ("maintaining 20 m", "stay at a depth of 15 m", or after a task
+    "..., depth 20 m"): the depth, or None."""
     words = [t.text for t in clause]
+    noun = _depth_noun_clause(clause)
+    if noun is not None:
+        value = round(noun[1], 3)
+        rating = ctx.scene.envelope.depth_rating_m
+        if value > rating:
+            raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+        ctx.used.add(id(clause[noun[0]]))
+        return value
     if not words or words[0] not in _HOLD_WORDS | {"stay", "remain"}:
         return None
     j = 1
@@ -1112,7 +1231,7 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
                 toks[i + 1].is_num or words[i + 1] == "at") and _verb_class(words[:i]) is not None:
             # "holding 30 m", "maintaining at 20 m" after a travelling verb: the depth to hold while doing it
             w, start = "at", i + (2 if words[i + 1] == "at" else 1)
-        if w not in {"at", "from", "with"}:
+        if w not in {"at", "from", "with", "in"}:
             continue
         j = start
         if j < len(words) and words[j] in {"a", "an"}:
@@ -1221,7 +1340,7 @@ def _has_home(words: Sequence[str]) -> bool:
 
 
 _SERIAL_CLASSES = frozenset({"inspect", "survey", "photo", "look", "check", "take", "reach"})
-_VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go"}
+_VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go", "pull"}
 
 
 def _verb_class(words: Sequence[str]) -> str | None:
@@ -1232,6 +1351,9 @@ def _verb_class(words: Sequence[str]) -> str | None:
             continue
         cls = lx.VERBS[w]
         rest = ws[i + 1:]
+        if w in {"get", "make", "do", "fire", "snag", "nab", "bag", "have"} and any(
+                x in lx.CAMERA_NOUNS for x in rest[:3]) and not any(lx.VERBS.get(x) == "survey" for x in rest[:5]):
+            return "photo"  # "get some pics", "make photo" (a photo said as in German or Dutch), "fire off a shot"
         if w in {"take", "grab"}:
             if any(x in lx.CAMERA_NOUNS for x in rest[:4]):
                 return "photo"
@@ -1241,9 +1363,13 @@ def _verb_class(words: Sequence[str]) -> str | None:
                     ["the", "vehicle"], ["the", "auv"], ["the", "sub"], ["the", "robot"]):
                 return "go"  # "take us / her / the vehicle through the canyon"
             continue
-        if w in {"make", "do", "perform", "have", "execute", "hang"}:
+        if w in {"make", "do", "perform", "have", "execute", "hang", "pull"}:
             if any(x in {"turn", "uturn"} or x in lx.LEFT_WORDS or x in lx.RIGHT_WORDS for x in rest[:4]):
                 return "turn"
+            if rest[:1] in (["a"], ["an"]) and rest[1:2] in (["90"], ["180"], ["270"], ["360"]):
+                return "turn"  # "do a 180", "pull a 90 to port": a turn by that angle
+            if w == "pull" and rest[:1] == ["up"]:
+                return "rise"  # "pull up to 5 m"
             if rest[:2] == ["your", "way"] or rest[:2] == ["its", "way"]:
                 return "go"
             if w == "make" and (rest[:1] in (["for"], ["towards"], ["toward"], ["tracks"], ["haste"])
@@ -1260,7 +1386,7 @@ def _verb_class(words: Sequence[str]) -> str | None:
                 return named  # "run a lawnmower survey", "conduct an inspection": the action the noun names
         if w == "steer" and rest[:1] and (rest[0] in lx.LEFT_WORDS or rest[0] in lx.RIGHT_WORDS):
             return "turn"  # "steer left 45 degrees" is a turn, not "X left" (turn then move)
-        if w == "come" and rest[:1] == ["up"]:
+        if w in {"come", "pull"} and rest[:1] == ["up"]:
             return "rise"
         helm_side = bool(rest) and (rest[0] in lx.LEFT_WORDS or rest[0] in lx.RIGHT_WORDS)
         helm_heading = rest[:1] in (["to"], ["onto"], ["round"], ["around"]) and bool(
@@ -1322,6 +1448,15 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
         if t.is_num and i + 1 < len(toks) and toks[i + 1].text in {"times", "x"}:
             reps *= _repeat_count(t)
             i += 2
+            # "three times over", "twice more": words that only stress the count
+            if i < len(toks) and toks[i].text in {"over", "more"}:
+                i += 1
+            elif [x.text for x in toks[i:i + 3]] == ["in", "a", "row"]:
+                i += 3
+            continue
+        if t.is_num and i + 1 < len(toks) and toks[i + 1].text in _LAP_NOUNS:
+            reps *= _repeat_count(t)  # "do 3 laps of the rock": the count; the noun stays (it names the orbit)
+            i += 1
             continue
         if t.text == "again":
             i += 1
@@ -1331,8 +1466,37 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
     return reps, out
 
 
+def _gerund(word: str) -> str:
+    """'going' -> 'go', 'coming' -> 'come' (the -ing forms the tokenizer keeps as ordinary words)."""
+    stem = word[:-3]
+    for cand in (stem, stem + "e", stem[:-1] if len(stem) > 2 and stem[-1] == stem[-2] else ""):
+        if cand in lx.VERBS:
+            return cand
+    return word
+
+
 def _split_sequence(toks: list[Tok]) -> list[list[Tok]]:
     """Split on the connectives and order the clauses ('X after Y' -> Y, X; 'after X, Y' -> X, Y)."""
+    # "before you come home, survey the wreck": the order after the comma comes first; "survey the wreck, but
+    # before that circle the rock": the order after 'before that' comes before the one in front of it
+    if toks and toks[0].text == "before":
+        comma = next((i for i, t in enumerate(toks) if t.is_punct), 0)
+        if comma > 1 and comma + 1 < len(toks):
+            first = toks[1:comma]
+            if first[0].text.endswith("ing"):
+                first = [Tok(_gerund(first[0].text)), *first[1:]]
+            toks = [*toks[comma + 1:], Tok("then"), *first]
+    cut = next((i for i in range(1, len(toks) - 2) if toks[i].text == "before" and toks[i + 1].text in {
+        "that", "this", "then"}), 0)
+    if cut:
+        head = toks[:cut]
+        while head and (head[-1].is_punct or head[-1].text in {"but", "and", "though"}):
+            head = head[:-1]
+        tail = toks[cut + 2:]
+        while tail and tail[0].is_punct:
+            tail = tail[1:]
+        if head and tail:
+            return [*_split_sequence(tail), *_split_sequence(head)]
     if toks and toks[0].text in {"after", "once", "when"}:
         toks = toks[1:]
         leading_after = True
@@ -1342,9 +1506,15 @@ def _split_sequence(toks: list[Tok]) -> list[list[Tok]]:
     parts: list[list[Tok]] = [[]]
     for i, t in enumerate(toks):
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
-        if (t.text == "after" and not leading_after and nxt not in {"that", "this", "which", "it"}
+        if t.text == "after" and i > 0 and toks[i - 1].text == "and" and nxt not in {"that", "this", "which", "it"}:
+            parts[-1].append(Tok("then"))  # "turn left and after go forward": 'and after' is 'and then'
+        elif (t.text == "after" and not leading_after and nxt not in {"that", "this", "which", "it"}
                 and parts[-1]):
             parts.append([])
+        elif parts[-1] and parts[-1][-1].text in {"after", "before"} and t.text.endswith("ing"):
+            parts[-1].append(Tok(_gerund(t.text)))  # "before coming home": the gerund the tokenizer kept
+        elif not parts[-1] and t.text.endswith("ing") and (i == 0 or toks[i - 1].text == "after"):
+            parts[-1].append(Tok(_gerund(t.text)))  # "... after going to the buoy"
         else:
             parts[-1].append(t)
     ordered = list(reversed(parts))
@@ -1373,9 +1543,11 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
             clauses.append([Tok("go")])
             i += 2 if w == "en" else 3
             continue
-        if clauses[-1] and w in _RUNON_VERBS and i > 0 and _ends_a_clause(toks[i - 1]) \
+        if clauses[-1] and (w in _RUNON_VERBS or (w in _RUNON_PHOTO and nxt in {"", "of", "it", "there", ","}))\
+                and i > 0 and _ends_a_clause(toks[i - 1]) \
                 and not (w == "turn" and (toks[i - 1].text in lx.LEFT_WORDS | lx.RIGHT_WORDS)) \
-                and _verb_class([x.text for x in clauses[-1]]) is not None:
+                and (_verb_class([x.text for x in clauses[-1]]) is not None or (
+                    clauses[-1][0].text in _SHORTHAND and any(x.is_num for x in clauses[-1]))):
             clauses.append([t])  # "go to the rock take a photo of it": a new order without a connective
             i += 1
             continue
@@ -1423,7 +1595,9 @@ _SHORTHAND = lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS
 # verbs that open an order of their own when they follow a complete clause with no connective
 _RUNON_VERBS = frozenset({"take", "photograph", "inspect", "survey", "circle", "orbit", "turn", "return", "surface",
                           "head", "go", "move", "proceed", "descend", "ascend", "dive", "come", "navigate", "transit",
-                          "snap", "climb", "rise"})
+                          "snap", "climb", "rise", "make", "grab", "get", "capture", "shoot"})
+# a photo said by its noun alone, at the end of a run-on ("fwd 30m lft 45 fwd 30m pic")
+_RUNON_PHOTO = frozenset({"picture", "pictures", "photo", "photos", "snapshot", "pic", "pics"})
 _CLAUSE_END_WORDS = (frozenset(lx.OBJECT_NOUNS) | lx.CANYON_NOUNS | lx.HOME_WORDS | _UNIT_WORDS | lx.EXIT_WORDS
                      | lx.ENTRY_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | lx.SURFACE_NOUNS
                      | {"it", "there", "them", "here", "back", "forward", "ahead", "twice", "thrice", "once"}) - {
@@ -1755,6 +1929,36 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
     return _Target("none")
 
 
+_QUANTIFIERS = frozenset({"both", "all", "each", "every"})
+
+
+def _quantified(toks: Sequence[Tok], ctx: _Ctx) -> tuple[int, int, list[Landmark]] | None:
+    """'both reefs', 'all the wrecks', 'each of the three reefs', 'every landmark': the span of the phrase and
+    the landmarks it names (in the scene's order); a count that does not match the scene is asked about."""
+    words = [t.text for t in toks]
+    for k, w in enumerate(words):
+        if w not in _QUANTIFIERS:
+            continue
+        count: float | None = 2.0 if w == "both" else None
+        j = k + 1
+        while j < len(words) and (words[j] in {"of", "the", "these", "those", "two"} or toks[j].is_num):
+            if toks[j].is_num:
+                count = toks[j].num
+            j += 1
+        if j >= len(words) or words[j] not in lx.OBJECT_NOUNS:
+            return None
+        head = _canon(words[j])
+        cands = [lm for lm in ctx.scene.landmarks if head == "*" or head in _landmark_words(lm)
+                 or head in _words_of(lm.description)]
+        if not cands:
+            return None  # the resolver asks about the missing kind
+        if count is not None and count != len(cands):
+            raise _Clarify(f"There {'is' if len(cands) == 1 else 'are'} {len(cands)} {words[j]} in this scene, "
+                           f"not {count:g}: {', '.join(lm.id for lm in cands)}. Which do you mean?")
+        return k, j, cands
+    return None
+
+
 def _article(word: str) -> str:
     return "an" if word[:1] in set("aeiou") else "a"
 
@@ -1770,6 +1974,10 @@ def _far_place(words: Sequence[str], ctx: _Ctx) -> str | None:
     for k, w in enumerate(words):
         if w in lx.FAR_PLACES:
             return w.capitalize()
+        nxt = words[k + 1] if k + 1 < len(words) else ""
+        if (w, nxt) in lx.FAR_PLACE_PAIRS or (w == "new" and nxt.isalpha() and (
+                nxt in lx.IMPOSSIBLE_PLACES or _is_unknown(nxt, ctx)) and nxt not in ctx.scene_words):
+            return f"{w.capitalize()} {nxt.capitalize()}" if w != "the" else nxt.upper()
         if w not in lx.GEO_NOUNS or w in ctx.scene_words:
             continue
         if k > 0 and (_is_unknown(words[k - 1], ctx) or words[k - 1] in lx.FAR_PLACES):

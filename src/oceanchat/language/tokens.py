@@ -53,6 +53,7 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # "min depth 15 m", "min. altitude": the limit, not minutes
     (re.compile(r"\bmin\b\.?(?=\s*(?:depth|altitude|alt|speed|height|clearance)\b)"), "minimum"),
     (re.compile(r"&"), " and "),
+    (re.compile(r"\bw\s*/\s*o\b"), " without "),  # "w/o going below 30 m"
     # ways to say keep away from: "steering clear of the wreck", "give the rock a wide berth"
     (re.compile(r"\bsteer(?:ing)?\s+clear\b"), "keep clear"),
     (re.compile(r"\bgiv(?:e|ing)\s+((?:the\s+|a\s+)?[a-z0-9_-]+(?:\s+[a-z0-9_-]+)?)\s+a\s+(?:wide|good|big)\s+berth\b"),
@@ -197,6 +198,7 @@ def base_vocabulary() -> set[str]:
               lx.SLOW_WORDS, lx.FAST_WORDS, lx.SEQUENCE_FILLERS, lx.UNSAFE_VERBS, lx.FILLER_WORDS, lx.VAGUE_WORDS,
               lx.LEADING_FILLERS, lx.FAR_PLACES, lx.GEO_NOUNS, lx.INDEFINITE_PLACES, lx.GRATITUDE_WORDS):
         words.update(s)
+    words.update(w for pair in lx.FAR_PLACE_PAIRS for w in pair)
     words.update({"opposite", "around", "times", "heading", "bearing", "degrees", "speed", "altitude",
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
                   "bottom", "above", "below", "deeper", "shallower", "exceed", "clear", "away", "closer",
