@@ -36,6 +36,8 @@ from oceanchat.language.tokens import Speller, base_vocabulary, tokenize
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
 CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed", "filler", "refusal_reason",
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
+# classes a split holds besides the twelve: longer multi-task missions ("go to the wreck, photograph it, ...")
+EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}}
 
 
 @pytest.fixture(scope="module")
@@ -75,11 +77,14 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     ("robust_heldout9.jsonl", 94, 0.95),
     # tenth: written after the round-9 fixes, first look 88.5 % (92 of 104; kind 92.3 %) before the round-10 fixes
     ("robust_heldout10.jsonl", 104, 0.95),
+    # eleventh: written after the round-10 fixes, with longer multi-task missions as a class of their own;
+    # first look 81.3 % (100 of 123; kind 89.4 %) before the round-11 fixes
+    ("robust_heldout11.jsonl", 123, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
     assert report["n"] == n
-    assert set(report["per_category"]) == CLASSES
+    assert set(report["per_category"]) == CLASSES | EXTRA_CLASSES.get(name, set())
     for cat, v in report["per_category"].items():
         assert 0.0 <= v["exact_match"] <= v["kind"] <= 1.0, cat
     assert report["exact_match"] >= floor, report["failures"]
@@ -844,3 +849,157 @@ def test_a_fraction_with_a_slash_is_its_value(scene, command: str, metres: float
     """'1/2 km' had been read as 2 km (the '1/' dropped): silently wrong."""
     goal = _goal(command, scene)
     assert _tasks(goal) == [{"action": "move_forward", "distance_m": metres}], goal.to_json_dict()
+
+
+# --- round 11 (robust_heldout11.jsonl, first look 81.3 %) --------------------------------------------
+
+RIGHT90 = {"action": "turn_right", "angle_deg": 90.0}
+
+
+def _circle(lm: str, turns: int) -> dict[str, Any]:
+    return {"action": "circle", "landmark_id": lm, "turns": turns}
+
+
+def _survey(lm: str, **extra: Any) -> dict[str, Any]:
+    return {"action": "survey_area", "target_id": lm, "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0,
+            **extra}
+
+
+def _fwd(m: float) -> dict[str, Any]:
+    return {"action": "move_forward", "distance_m": m}
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    # texting shorthand; the speller keeps the abbreviations ('foto' had become the unit 'foot')
+    ("make ur way to the rock", [ROCK]),
+    ("snap a foto of the rock", [ROCK, {"action": "take_photo", "landmark_id": "rock_1"}]),
+    ("take a piccy", [PHOTO]),
+    # orbits by lap and loop; a count after 'go round' had been dropped (one visit)
+    ("go round the rock twice", [_circle("rock_1", 2)]),
+    ("go around the rock 3 times", [_circle("rock_1", 3)]),
+    ("do 3 laps of the rock", [_circle("rock_1", 3)]),
+    ("loop around the rock", [_circle("rock_1", 1)]),
+    # a verb-less depth after a task, and 'in N m depth', are the task's depth (not a change of depth)
+    ("head to the rock, depth 20 m", [ROCK | {"depth_m": 20.0}]),
+    ("survey the wreck, 30 m depth", [_survey("wreck_1", depth_m=30.0)]),
+    ("go to the rock in 25 meter depth", [ROCK | {"depth_m": 25.0}]),
+    # waiting at a place ends the task there; 'wait,' and 'hold on,' only get attention
+    ("get across the channel and wait at the far end", [TRANSIT]),
+    ("wait, go to the rock instead", [ROCK]),
+    ("hold on, go home", [HOME]),
+    # repetition openers, U-turns said as a number, run-ons ending on a photo noun
+    ("do the following 2 times: forward 20 m, left 90", [_fwd(20.0), {"action": "turn_left", "angle_deg": 90.0}] * 2),
+    ("three times over, take a photo then turn right 90", [PHOTO, RIGHT90] * 3),
+    ("do a 180 and come back 30 m", [{"action": "turn_right", "angle_deg": 180.0}, _fwd(30.0)]),
+    ("pull a 90 to starboard", [RIGHT90]),
+    ("fwd 30m lft 45 fwd 30m pic", [_fwd(30.0), {"action": "turn_left", "angle_deg": 45.0}, _fwd(30.0), PHOTO]),
+    # sequencing: 'and after' is 'and then'; 'before X, Y' puts Y first; a gerund after 'after' is a verb
+    ("turn right 90 and after go forward 30 meter", [RIGHT90, _fwd(30.0)]),
+    ("survey the wreck after going to the rock", [ROCK, _survey("wreck_1")]),
+    ("before you come home, survey the wreck", [_survey("wreck_1"), HOME]),
+    ("before coming home, go to the rock", [ROCK, HOME]),
+    ("survey the wreck, but before that go to the rock", [ROCK, _survey("wreck_1")]),
+    # a heading that names the list, and announcements of the mission
+    ("plan: go to the rock, then go home", [ROCK, HOME]),
+    ("here's the plan: go to the rock, then surface", [ROCK, {"action": "surface"}]),
+    ("the plan is to survey reef 1 and then come home", [_survey("reef_1"), HOME]),
+    # an object after a serial action repeats the action
+    ("survey reef one, then reef two, then home", [_survey("reef_1"), _survey("reef_2"), HOME]),
+    # a light verb with a photo noun is a photo
+    ("go to the rock, get some pics, then come home", [ROCK, {"action": "take_photo", "landmark_id": "rock_1"}, HOME]),
+    ("go reef 2 make photo", [{"action": "go_to_landmark", "landmark_id": "reef_2"},
+                              {"action": "take_photo", "landmark_id": "reef_2"}]),
+    # more words for the canyon
+    ("navigate the trough", [TRANSIT]),
+    ("follow the waterway to the other end", [TRANSIT]),
+])
+def test_round11_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "part"), [
+    ("go back to where we were before", "earlier missions"),
+    ("head to our previous position", "earlier missions"),
+    ("survey all three reefs", "not 3"),
+    ("wait at the buoy for 45 seconds", "45 seconds"),
+])
+def test_round11_questions(scene, command: str, part: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification", goal.to_json_dict()
+    assert part in (goal.question or "")
+
+
+@pytest.mark.parametrize(("command", "reason"), [
+    ("bury yourself in the seabed", "unsafe"), ("dig into the mud", "unsafe"), ("beach the vehicle", "unsafe"),
+    ("survey reef 1 and then touch the wreck", "unsafe"),
+    ("sail to New York", "range"), ("head for Cape Town", "range"), ("go to new brunswick", "range"),
+])
+def test_round11_refusals(scene, command: str, reason: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "refusal" and reason in (goal.reason or ""), goal.to_json_dict()
+
+
+def test_a_negated_contact_verb_is_not_refused(scene) -> None:
+    goal = _goal("survey reef 1 but don't touch the bottom", scene)
+    assert _tasks(goal) == [_survey("reef_1")], goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "speed"), [
+    ("circle the rock, nice and slow, 0.5 m/s max", 0.5),
+    ("circle the rock, 0.5 m/s max, nice and slow", 0.5),  # a said speed stands
+    ("circle the rock, nice and slow", 0.65),  # half the cruise speed, as for 'slowly'
+    ("circle the rock, easy does it", 0.65),
+])
+def test_a_manner_clause_is_a_speed(scene, command: str, speed: float) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == [_circle("rock_1", 1)], goal.to_json_dict()
+    assert goal.constraints.speed_m_s == pytest.approx(speed)
+
+
+def test_a_quantified_kind_is_one_task_per_landmark(survey_scene) -> None:
+    goal = _goal("survey both reefs at 20 m then come home, stay away from the warship", survey_scene)
+    assert _tasks(goal) == [_survey("reef-north", depth_m=20.0), _survey("reef-east", depth_m=20.0), HOME]
+    assert goal.constraints.no_go_ids == ["warship"]
+    goal = _goal("circle each of the two reefs", survey_scene)
+    assert _tasks(goal) == [_circle("reef-north", 1), _circle("reef-east", 1)]
+    goal = _goal("avoid both reefs and go to the wreck", survey_scene)
+    assert _tasks(goal) == [{"action": "go_to_landmark", "landmark_id": "wreck"}]
+    assert goal.constraints.no_go_ids == ["reef-east", "reef-north"]
+
+
+_ORDERS = ["go through the canyon", "inspect the wreck", "survey reef 1", "go to the rock", "circle the buoy twice",
+           "dive to 20 m", "turn left 45 degrees", "return home", "surface", "take a photo of the buoy"]
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(x=st.sampled_from(_ORDERS), y=st.sampled_from(_ORDERS))
+def test_the_ways_to_say_x_then_y_agree(scene, x: str, y: str) -> None:
+    """Property: 'before you Y, X' and 'X and after Y' are 'X, then Y'; 'X, but before that Y' is 'Y, then X'."""
+    ref = _tasks(_goal(f"{x}, then {y}", scene))
+    assert _tasks(_goal(f"before you {y}, {x}", scene)) == ref
+    assert _tasks(_goal(f"{x} and after {y}", scene)) == ref
+    assert _tasks(_goal(f"{x}, but before that {y}", scene)) == _tasks(_goal(f"{y}, then {x}", scene))
+
+
+_MANOEUVRES = ["go forward 10 m", "turn left 45 degrees", "take a photo", "turn right 90 degrees", "go forward 25 m"]
+_OPENERS = ["{n} times, {x} then {y}", "{n} times over, {x} then {y}", "do the following {n} times: {x}, {y}",
+            "repeat {n} times: {x} and {y}", "{n} times: {x}, {y}"]
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(x=st.sampled_from(_MANOEUVRES), y=st.sampled_from(_MANOEUVRES), n=st.integers(2, 5),
+       form=st.sampled_from(_OPENERS))
+def test_a_repetition_opener_repeats_its_block(scene, x: str, y: str, n: int, form: str) -> None:
+    """Property: every way of opening a repeated block gives the block n times."""
+    block = _tasks(_goal(f"{x}, then {y}", scene))
+    assert _tasks(_goal(form.format(n=n, x=x, y=y), scene)) == block * n
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(n=st.integers(2, 9), form=st.sampled_from(["go round the rock {n} times", "go around the rock {n} times",
+                                                   "do {n} laps of the rock", "loop around the rock {n} times",
+                                                   "circle the rock {n} times over"]))
+def test_an_orbit_count_is_never_dropped(scene, n: int, form: str) -> None:
+    """Property: the count of an orbit, however it is said, is the orbit's turns."""
+    assert _tasks(_goal(form.format(n=n), scene)) == [_circle("rock_1", n)]
