@@ -877,6 +877,7 @@ def _fwd(m: float) -> dict[str, Any]:
     # orbits by lap and loop; a count after 'go round' had been dropped (one visit)
     ("go round the rock twice", [_circle("rock_1", 2)]),
     ("go around the rock 3 times", [_circle("rock_1", 3)]),
+    ("swing round the rock 2 times", [_circle("rock_1", 2)]),  # not two U-turns
     ("do 3 laps of the rock", [_circle("rock_1", 3)]),
     ("loop around the rock", [_circle("rock_1", 1)]),
     # a verb-less depth after a task, and 'in N m depth', are the task's depth (not a change of depth)

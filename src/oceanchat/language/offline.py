@@ -357,9 +357,11 @@ class OfflineInterpreter:
                     raise _Clarify(f"I did not understand '{text}'. " + _capabilities())
                 # part of a command about the vehicle, but not understood: ask, do not refuse
                 raise _Clarify(f"I did not understand the part '{text}'. " + _capabilities())
-        if verb == "go" and {"round", "around"} & set(words) and (reps > 1 or set(words) & _ORBIT_WORDS - {"round"}) \
-                and _side(words) is None:
-            verb = "survey"  # "go round the rock twice", "go around the wreck 3 times": an orbit, counted
+        if verb in {"go", "turn"} and {"round", "around"} & set(words) and (
+                reps > 1 or set(words) & _ORBIT_WORDS - {"round"}) and _side(words) is None and (
+                verb == "go" or any(w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words)):
+            # "go round the rock twice", "swing round the buoy 3 times": an orbit, counted (not U-turns)
+            verb = "survey"
         handler = getattr(self, f"_v_{verb}")
         steps: list[Any]
         if group is not None:
@@ -709,7 +711,7 @@ class OfflineInterpreter:
 
     def _v_survey(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
         orbit = next((w for w in words if w in _ORBIT_WORDS), None)
-        if orbit is None and lx.VERBS.get(words[0]) == "go" and {"round", "around"} & set(words):
+        if orbit is None and lx.VERBS.get(words[0]) in {"go", "turn"} and {"round", "around"} & set(words):
             orbit = "round"
         target = _resolve_target(toks, ctx, required=orbit is not None and words[0] in {"circle", "orbit", "encircle"}
                                  and any(w in lx.PRONOUNS for w in words))
