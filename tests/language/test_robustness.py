@@ -1004,3 +1004,32 @@ def test_a_repetition_opener_repeats_its_block(scene, x: str, y: str, n: int, fo
 def test_an_orbit_count_is_never_dropped(scene, n: int, form: str) -> None:
     """Property: the count of an orbit, however it is said, is the orbit's turns."""
     assert _tasks(_goal(form.format(n=n), scene)) == [_circle("rock_1", n)]
+
+
+# -- every object the operator names is in the goal (lead, session 8) ------------------------------------
+# "photograph the warship, then the glider" had lost the warship: the comma rule for two adjectives of one
+# noun phrase ("the narrow, winding canyon") took 'warship' for an adjective and 'then the glider' joined it.
+_NAMED_VERBS = {"go to": "go_to_landmark", "photograph": "take_photo", "inspect": "inspect_object",
+                "take a picture of": "take_photo", "head to": "go_to_landmark"}
+
+
+def _targets(goal: Goal, action: str) -> list[str]:
+    return [str(t.get("landmark_id")) for t in _tasks(goal) if t["action"] == action]
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.sampled_from(sorted(_NAMED_VERBS)),
+       st.permutations(["warship", "glider", "wreck"]).map(lambda p: p[:2]),
+       st.sampled_from([" and ", ", then ", " then ", " and then ", ", and then ", ", "]),
+       st.booleans())
+def test_two_named_objects_are_both_in_the_goal_in_the_order_said(survey_scene, verb, pair, joint, home) -> None:
+    command = f"{verb} the {pair[0]}{joint}the {pair[1]}" + (", then go home" if home else "")
+    goal = _goal(command, survey_scene)
+    assert goal.kind.value == "goal", (command, goal)
+    assert _targets(goal, _NAMED_VERBS[verb]) == list(pair), (command, _tasks(goal))
+    assert (_tasks(goal)[-1]["action"] == "return_home") is home
+
+
+def test_two_adjectives_of_one_noun_phrase_still_join(survey_scene) -> None:
+    goal = _goal("photograph the rusting, old wreck", survey_scene)
+    assert _targets(goal, "take_photo") == ["wreck"]

@@ -208,7 +208,7 @@ class OfflineInterpreter:
             steps: list[Any] = []
             for reps, block in _repeat_blocks(toks):
                 block_steps: list[Any] = []
-                for clause in _split_sequence(block):
+                for clause in _split_sequence(block, _scene_nouns(scene)):
                     if not clause:
                         continue
                     held = _hold_depth(clause, ctx) if any(isinstance(t, _DEPTH_CAPABLE) for t in block_steps) else None
@@ -325,6 +325,9 @@ class OfflineInterpreter:
                 w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words) and not any(
                 w in _UNIT_WORDS for w in words) and not _side(words):
             verb = ctx.prev_verb  # "survey reef one, then reef two", "..., then the east reef": the same action
+            if verb == "photo":  # "photograph the warship, then the glider": a photo of the glider
+                toks = [Tok("photograph"), *toks]
+                words = ["photograph", *words]
         if verb is None:
             if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
                     t.is_num for t in toks):
@@ -1477,7 +1480,7 @@ def _gerund(word: str) -> str:
     return word
 
 
-def _split_sequence(toks: list[Tok]) -> list[list[Tok]]:
+def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> list[list[Tok]]:
     """Split on the connectives and order the clauses ('X after Y' -> Y, X; 'after X, Y' -> X, Y)."""
     # "before you come home, survey the wreck": the order after the comma comes first; "survey the wreck, but
     # before that circle the rock": the order after 'before that' comes before the one in front of it
@@ -1498,7 +1501,7 @@ def _split_sequence(toks: list[Tok]) -> list[list[Tok]]:
         while tail and tail[0].is_punct:
             tail = tail[1:]
         if head and tail:
-            return [*_split_sequence(tail), *_split_sequence(head)]
+            return [*_split_sequence(tail, nouns), *_split_sequence(head, nouns)]
     if toks and toks[0].text in {"after", "once", "when"}:
         toks = toks[1:]
         leading_after = True
@@ -1522,12 +1525,14 @@ def _split_sequence(toks: list[Tok]) -> list[list[Tok]]:
     ordered = list(reversed(parts))
     out: list[list[Tok]] = []
     for part in ordered:
-        out.extend(_split_connectives(part))
+        out.extend(_split_connectives(part, nouns))
     return out
 
 
-def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
+def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> list[list[Tok]]:
+    """The clauses of ``toks``; ``nouns``: the scene's words for its things ('warship'), which end a noun phrase."""
     clauses: list[list[Tok]] = [[]]
+    seps = [""]  # the connective (or punctuation) that opened each clause
     i = 0
     while i < len(toks):
         t = toks[i]
@@ -1543,6 +1548,7 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
                                 "stay", None}:
             # "hold at least 15 m depth on the way to the wreck": the limit, then the journey it limits
             clauses.append([Tok("go")])
+            seps.append("")
             i += 2 if w == "en" else 3
             continue
         if clauses[-1] and (w in _RUNON_VERBS or (w in _RUNON_PHOTO and nxt in {"", "of", "it", "there", ","}))\
@@ -1551,11 +1557,13 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
                 and (_verb_class([x.text for x in clauses[-1]]) is not None or (
                     clauses[-1][0].text in _SHORTHAND and any(x.is_num for x in clauses[-1]))):
             clauses.append([t])  # "go to the rock take a photo of it": a new order without a connective
+            seps.append("")
             i += 1
             continue
         if clauses[-1] and w in _SHORTHAND and i > 0 and (toks[i - 1].is_num or toks[i - 1].text in _UNIT_WORDS) \
                 and i + 1 < len(toks) and toks[i + 1].is_num:
             clauses.append([t])  # "fwd 15m rt 45 fwd 15m": a new quantity after a finished one
+            seps.append("")
             i += 1
             continue
         if w == "and" and [x.text for x in clauses[-1]] in (["go"], ["come"]) and nxt in lx.VERBS:
@@ -1570,6 +1578,7 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
                             or limit_by_number
                             or (negated_limit and _verb_class([x.text for x in clauses[-1]]) not in {None, "depth"})):
             clauses.append([t])
+            seps.append("")
             i += 1
             continue
         if t.is_punct or w in _SEQ_WORDS or w == "before" or (w == "after" and nxt in {"that", "this", "which",
@@ -1578,13 +1587,14 @@ def _split_connectives(toks: list[Tok]) -> list[list[Tok]]:
                 i += 1  # skip 'that'
             if clauses[-1]:
                 clauses.append([])
+                seps.append(w)
             i += 1
             continue
         clauses[-1].append(t)
         i += 1
     out: list[list[Tok]] = []
-    for c in clauses:
-        if c and out and (_is_appositive(c) or _continues_phrase(out[-1], c)):
+    for c, sep in zip(clauses, seps, strict=True):
+        if c and out and (_is_appositive(c) or (sep in {",", "and"} and _continues_phrase(out[-1], c, nouns))):
             out[-1] = [*out[-1], *c]  # "go to the reef, the left one"; "thread the narrow, winding canyon"
         elif c:
             out.append(c)
@@ -1615,12 +1625,12 @@ _NOUN_WORDS = (frozenset(lx.OBJECT_NOUNS) | lx.CANYON_NOUNS | lx.HOME_WORDS | lx
                | lx.SURFACE_NOUNS | lx.EXIT_WORDS | lx.ENTRY_WORDS | _UNIT_WORDS | lx.PRONOUNS)
 
 
-def _continues_phrase(before: Sequence[Tok], after: Sequence[Tok]) -> bool:
+def _continues_phrase(before: Sequence[Tok], after: Sequence[Tok], nouns: frozenset[str] = frozenset()) -> bool:
     """A comma between two adjectives of one noun phrase ('thread the narrow, winding canyon'): the clause
     before ends in a determiner and words that name nothing, and the part after has no verb and no number."""
     det = max((i for i, t in enumerate(before) if t.text in {"the", "a", "an", "that", "this"}), default=-1)
     tail = [t.text for t in before[det + 1:]]
-    if det < 0 or not tail or any(not w.isalpha() or w in _NOUN_WORDS or w in lx.VERBS for w in tail):
+    if det < 0 or not tail or any(not w.isalpha() or w in _NOUN_WORDS or w in nouns or w in lx.VERBS for w in tail):
         return False
     words = [t.text for t in after]
     return (not any(t.is_num or t.is_punct for t in after) and _verb_class(words) is None
@@ -1802,6 +1812,12 @@ def _scene_words_of(items: tuple[tuple[str, str, str], ...]) -> frozenset[str]:
         words.add(ident.lower())
         words.update(_words_of(ident) | _words_of(kind) | _words_of(description))
     return frozenset(w for w in words if len(w) > 2)
+
+
+def _scene_nouns(scene: SceneSummary) -> frozenset[str]:
+    """The words that name the scene's things: the landmarks' ids and kinds ('warship', 'glider', 'reef'),
+    not their descriptions' adjectives."""
+    return frozenset(w for lm in scene.landmarks for w in _landmark_words(lm) if len(w) > 2)
 
 
 _WORD_RE = re.compile(r"[a-z]+")
