@@ -154,7 +154,9 @@ def plan_route(grid: OccupancyGrid, start_ne_m: FloatArray, goal_ne_m: FloatArra
     c0 = max(min(int(cols_any[0]), int(cells[:, 1].min()) - k), 0)
     c1 = min(max(int(cols_any[-1]), int(cells[:, 1].max()) + k) + 1, ny)
     box = states[r0:r1, c0:c1]
-    clear = clearance_from_states(box, res, unknown_is_obstacle=True, border_is_obstacle=True)
+    # the route reads the clearance only against margin_m and prefer_m: beyond both, any value will do
+    clear = clearance_from_states(box, res, unknown_is_obstacle=True, border_is_obstacle=True,
+                                  cap_m=max(margin_m, prefer_m) + res)
     passable = (clear >= margin_m) & (clear > 0.0)  # an obstacle cell has clearance 0
     rows = spec.origin_ne_m[0] + (np.arange(r0, r1) + 0.5) * res
     cols = spec.origin_ne_m[1] + (np.arange(c0, c1) + 0.5) * res

@@ -16,6 +16,7 @@ local window (:class:`oceanchat.executive.context.LocalBelief`) and A*'s known-o
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import IntEnum
 
@@ -81,6 +82,7 @@ def clearance_from_states(
     *,
     border_is_obstacle: bool | tuple[bool, bool, bool, bool] = True,
     dtype: DTypeLike = np.float32,
+    cap_m: float | None = None,
 ) -> np.ndarray:
     """Distance (m) from each cell centre of ``states`` (an array of :class:`CellState` values) to the
     edge of the nearest obstacle cell: occupied cells, and unknown ones when ``unknown_is_obstacle``.
@@ -91,7 +93,11 @@ def clearance_from_states(
     False free water; a tuple gives it per side (north-min row, north-max row, east-min column,
     east-max column), for a window cut out of a larger map that reaches the map border on some
     sides only. The result has ``dtype`` (float32 for the grids' caches; the distances are computed
-    in float64 and rounded once)."""
+    in float64 and rounded once).
+
+    ``cap_m``: only clearances below it are needed (a route that cares about walls nearer than
+    ``prefer_m``); they come out the same, every larger one comes out as ``cap_m``. The transform then
+    runs tile by tile on the cells within reach of free water, skipping the solid ones."""
     st = np.asarray(states)
     occ = CellState.OCCUPIED.value
     obst = (st == occ) | (st == CellState.UNKNOWN.value) if unknown_is_obstacle else st == occ
@@ -107,10 +113,40 @@ def clearance_from_states(
         free[:, 0] = False
     if sides[3]:
         free[:, -1] = False
-    dist = ndimage.distance_transform_edt(free)[1:-1, 1:-1]
+    if cap_m is None:
+        dist = ndimage.distance_transform_edt(free)[1:-1, 1:-1]
+    else:
+        dist = _capped_edt(free, float(cap_m) / float(resolution_m) + 0.5)[1:-1, 1:-1]
     clear = np.maximum(dist - 0.5, 0.0) * float(resolution_m)
     clear[obst] = 0.0
     return clear.astype(dtype, copy=False)
+
+
+_EDT_TILE = 64
+
+
+def _capped_edt(free: np.ndarray, cap_cells: float) -> FloatArray:
+    """``ndimage.distance_transform_edt(free)`` where it is below ``cap_cells`` (the same floats), and
+    ``cap_cells`` elsewhere. A tile's distances below the cap have their nearest obstacle within the
+    cap, so the transform of the tile and a margin of the cap around it finds the same one."""
+    pad = math.ceil(cap_cells) + 1
+    out = np.zeros(free.shape)
+    nr, nc = free.shape
+    t = _EDT_TILE
+    for r0 in range(0, nr, t):
+        r1 = min(r0 + t, nr)
+        for c0 in range(0, nc, t):
+            c1 = min(c0 + t, nc)
+            if not free[r0:r1, c0:c1].any():
+                continue  # all obstacle: 0
+            a0, a1, b0, b1 = max(r0 - pad, 0), min(r1 + pad, nr), max(c0 - pad, 0), min(c1 + pad, nc)
+            sub = free[a0:a1, b0:b1]
+            if sub.all():
+                out[r0:r1, c0:c1] = cap_cells
+                continue
+            d = ndimage.distance_transform_edt(sub)
+            out[r0:r1, c0:c1] = np.minimum(d[r0 - a0:r1 - a0, c0 - b0:c1 - b0], cap_cells)
+    return out
 
 
 def _logit(p: float) -> float:
