@@ -18,8 +18,9 @@ def wrap_to_pi(angle_rad: ArrayLike) -> FloatArray | float:
     return float(a) if a.ndim == 0 else a
 
 
-# The last few attitudes rotation_body_to_ned was asked for, and their matrices (read-only): in one
-# control step the simulator, the sensors and the autopilot ask for the same attitude several times.
+# The last few attitudes rotation_body_to_ned was asked for, and private copies of their matrices (each
+# caller gets a copy of its own): in one control step the simulator, the sensors and the autopilot ask
+# for the same attitude several times.
 _ROTATIONS: dict[tuple[float, float, float], FloatArray] = {}
 
 

@@ -206,9 +206,10 @@ class OfflineInterpreter:
             if _is_vague(words):
                 raise _Clarify(_vague_question(words))
             steps: list[Any] = []
+            nouns = _scene_nouns(scene)
             for reps, block in _repeat_blocks(toks):
                 block_steps: list[Any] = []
-                for clause in _split_sequence(block, _scene_nouns(scene)):
+                for clause in _split_sequence(block, nouns):
                     if not clause:
                         continue
                     held = _hold_depth(clause, ctx) if any(isinstance(t, _DEPTH_CAPABLE) for t in block_steps) else None
