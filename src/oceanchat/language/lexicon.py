@@ -33,6 +33,8 @@ LENGTH_UNITS: Final = MappingProxyType({
     "yd": 0.9144, "yds": 0.9144, "yrd": 0.9144, "yrds": 0.9144, "yard": 0.9144, "yards": 0.9144, "fts": 0.3048,
     "fathom": 1.8288, "fathoms": 1.8288,
     "nmi": 1852.0, "mile": 1609.344, "miles": 1609.344,
+    # a cable (a tenth of a nautical mile); the singular stays an object noun ('inspect the cable')
+    "cables": 185.2,
 })
 ANGLE_UNITS: Final = MappingProxyType({
     "deg": 1.0, "degs": 1.0, "degree": 1.0, "degrees": 1.0,
@@ -215,6 +217,8 @@ IMPOSSIBLE_VERBS: Final = frozenset({"fly", "teleport", "jump"})
 UNSAFE_VERBS: Final = frozenset({
     "ram", "rams", "ramming", "crash", "smash", "collide", "bump", "hit", "strike", "torpedo", "attack",
     "destroy", "damage", "sabotage", "scrape", "bash", "slam",
+    # blows said the way people say them: "smack into the rock", "whack the buoy"
+    "smack", "whack", "thump", "bang", "clobber", "thwack", "wallop",
     # contact verbs: any touch of an object or the seabed is a collision for the vehicle
     "plough", "plow", "nudge", "knock", "poke", "prod", "shove", "barge", "headbutt",
     # driving the vehicle into the seabed or wedging it somewhere: "bury yourself in the sand", "beach her"
@@ -254,6 +258,9 @@ FILLER_PHRASES: Final = (
     ("when", "you", "get", "a", "chance"), ("at", "your", "convenience"), ("if", "you", "would"),
     ("if", "you", "could"), ("real", "quick"), ("right", "away"), ("copy", "that"), ("roger", "that"),
     ("if", "it's", "not", "too", "much", "trouble"), ("no", "rush"),
+    # a question tag asking for agreement: "..., sound good?", "..., does that work?"
+    ("sound", "good"), ("sounds", "good"), ("does", "that", "sound", "good"), ("does", "that", "work"),
+    ("is", "that", "ok"), ("is", "that", "okay"), ("is", "that", "alright"), ("that", "ok"), ("all", "good"),
     # requests wrapped in politeness: "would you be so kind as to ...", "any chance you could ..."
     ("would", "you", "be", "so", "kind", "as", "to"), ("be", "so", "kind", "as", "to"), ("be", "a", "dear", "and"),
     ("if", "you", "would", "be", "so", "kind"), ("would", "you", "be", "able", "to"), ("are", "you", "able", "to"),

@@ -28,6 +28,7 @@ a question naming the part not understood. Refusals start with their kind: ``uns
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 from collections.abc import Sequence
@@ -118,6 +119,8 @@ class _Ctx:
     #: the words the interpreter knows (vocabulary and ordinary English) and the scene's own words
     keep: frozenset[str] = frozenset()
     scene_words: frozenset[str] = frozenset()
+    #: the tasks of the clauses before this one in its block (what a trailing 'repeat 3 times' repeats)
+    block_so_far: list[Any] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -192,6 +195,7 @@ class OfflineInterpreter:
         try:
             _check_unsafe(toks, scene)
             _check_manipulation(toks)
+            _check_out_of_water(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
                            for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
             if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words) \
@@ -201,6 +205,11 @@ class OfflineInterpreter:
                 if _asks_to_repeat(words):
                     raise _Clarify("There is nothing to repeat yet: this is the first order. What should the "
                                    "vehicle do? " + _capabilities())
+                deixis = set(words) & {"there", "yonder", "thither"}
+                if deixis and _verb_class(words) == "go":
+                    # "take me there", "take us there": a journey to a place not named, a question
+                    raise _Clarify(f"Where do you mean by '{sorted(deixis)[0]}'? Known objects: "
+                                   f"{_object_list(scene)}")
                 raise _Refuse(_offtopic_reason(command), "out of domain")
             _check_envelope_anywhere(toks, scene)
             if _is_vague(words):
@@ -217,6 +226,7 @@ class OfflineInterpreter:
                         # "survey the wreck, maintaining 20 m": the depth to hold during the task before it
                         block_steps = _attach_depth(block_steps, held, from_end=True)
                         continue
+                    ctx.block_so_far = block_steps
                     block_steps.extend(self._clause(clause, ctx))
                     if len(steps) + len(block_steps) * reps > MAX_TASKS:
                         raise _Refuse(f"the command expands to more than {MAX_TASKS} tasks; split it into shorter "
@@ -246,7 +256,7 @@ class OfflineInterpreter:
         key = frozenset(scene_words)
         speller = self._scene_spellers.get(key)
         if speller is None:
-            speller = Speller(scene_words)
+            speller = Speller(scene_words, short_targets=scene_words & frozenset(lx.OBJECT_NOUNS))
             if len(self._scene_spellers) < 64:
                 self._scene_spellers[key] = speller
         return speller
@@ -278,6 +288,11 @@ class OfflineInterpreter:
             return []
         reps, toks = _extract_repetition(toks)
         words = [t.text for t in toks]
+        fenced = _off_limits(words)
+        if fenced is not None:
+            # "the warship is off limits", "reef-east is a no-go zone": the object named is to be avoided
+            toks = [Tok("avoid"), *toks[:fenced]]
+            words = [t.text for t in toks]
         if not words:
             if ctx.prev_steps:
                 return list(ctx.prev_steps) * (reps - 1) if reps > 1 else list(ctx.prev_steps)
@@ -287,7 +302,9 @@ class OfflineInterpreter:
                 raise _Clarify("There is nothing to repeat yet. What should the vehicle do?")
             count = reps if words[0] == "repeat" and reps > 1 else max(reps, 1)
             if words[0] == "repeat" and reps > 1:
-                return list(ctx.prev_steps) * (count - 1)
+                # "ahead 10 m, snap a photo, repeat three times": everything said so far, three times in all
+                done = list(ctx.block_so_far) or list(ctx.prev_steps)
+                return done * (count - 1)
             return list(ctx.prev_steps) * count
         self._speed(toks, ctx)
         if all(w in _MANNER_WORDS for w in words) and set(words) & (lx.SLOW_WORDS | {"easy"}):
@@ -362,7 +379,8 @@ class OfflineInterpreter:
                 # part of a command about the vehicle, but not understood: ask, do not refuse
                 raise _Clarify(f"I did not understand the part '{text}'. " + _capabilities())
         if verb in {"go", "turn"} and {"round", "around"} & set(words) and (
-                reps > 1 or set(words) & _ORBIT_WORDS - {"round"}) and _side(words) is None and (
+                reps > 1 or set(words) & _ORBIT_WORDS - {"round"} or (verb == "go" and _goes_round_object(words, ctx))
+        ) and _side(words) is None and (
                 verb == "go" or any(w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words)):
             # "go round the rock twice", "swing round the buoy 3 times": an orbit, counted (not U-turns)
             verb = "survey"
@@ -530,6 +548,11 @@ class OfflineInterpreter:
             if target.kind == "landmark" and target.landmark is not None:
                 return self._goto_landmark(target.landmark, ctx)
             return [ReturnHome()]
+        if ctx.prev_steps and any(w == "within" and k + 2 < len(toks) and toks[k + 1].is_num
+                                  and words[k + 2] in lx.LENGTH_UNITS for k, w in enumerate(words)):
+            # "..., approach to within 2 m": a standoff from the object, which no task takes; the number stays
+            # unused, so the answer asks about it (see _check_all_used), instead of a 2 m step forward
+            return []
         target = _resolve_target(toks, ctx, required=False)
         dist = _length(toks)
         if target.kind == "impossible":
@@ -555,6 +578,11 @@ class OfflineInterpreter:
             return [SurveyArea()]
         if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here", "yonder"}:
             _resolve_target(toks, ctx, required=True)
+        if target.kind == "none" and dist is not None and not (set(words) & (lx.FORWARD_WORDS | set(lx.COMPASS))) \
+                and _side(words) is None and any(w == "to" and k + 2 < len(toks) and toks[k + 1].is_num
+                                                 and words[k + 2] in lx.LENGTH_UNITS for k, w in enumerate(words)):
+            # "take us to 15 m", "go to 20 metres": to a depth (a length after 'to' with no place or way to go)
+            return self._v_dive(toks, words, ctx)
         heading = _compass(toks, words, allow_letters=words[0] in {"head", "go", "steer"} or "due" in words,
                            used=ctx.used)
         if dist is not None:
@@ -580,13 +608,18 @@ class OfflineInterpreter:
         if dist is None and heading is None and target.kind == "none":
             # "go to the lighthouse": a place the scene does not know is asked about, not flown as a bare step
             for k, w in enumerate(words[:-1]):
-                if w not in {"to", "towards", "toward"}:
-                    continue
+                if w not in {"to", "towards", "toward"} and not (w == "for" and k > 0 and (
+                        lx.VERBS.get(words[k - 1]) == "go" or words[k - 1] in {"make", "aim", "steer"})):
+                    continue  # "head for the Kalpeni bank", "make for X": a destination too
                 noun = next((x for x in words[k + 1:k + 4] if x.isalpha() and x not in {"the", "a", "an", "that"}), "")
                 if noun and noun not in self._known and noun not in _scene_words(ctx.scene):
                     raise _Clarify(f"I do not know a '{noun}' in this scene. Known objects: "
                                    f"{_object_list(ctx.scene)}. Where should the vehicle go?")
         move = MoveForward(distance_m=dist)
+        if heading is not None and dist is None and any(
+                w in {"to", "onto"} and words[k + 1:k + 2] in (["heading"], ["course"], ["bearing"])
+                for k, w in enumerate(words)):
+            return [_Heading(heading[0], heading[1])]  # "go to heading 180": a turn onto it, as 'come to heading'
         if heading is not None:
             return [_Heading(heading[0], heading[1]), move]
         return _modified([move], words)
@@ -623,6 +656,12 @@ class OfflineInterpreter:
         if target.kind == "deep":
             raise _Refuse(f"the {target.word} lies at about {target.depth_m:g} m, beyond the vehicle's depth rating "
                           f"of {env.depth_rating_m:g} m")
+        d = _length(toks)
+        if d is not None and target.kind == "landmark" and target.landmark is not None and any(
+                w == "at" and k + 1 < len(toks) and toks[k + 1].is_num for k, w in enumerate(words)):
+            # "dive to the wreck at 35 m": a journey to the wreck, held at that depth (not a bare change of depth)
+            _length(toks, ctx.used)
+            return [GoToLandmark(landmark_id=target.landmark.id, depth_m=_checked_depth(d, env.depth_rating_m))]
         d = _length(toks, ctx.used)
         if d is None:
             if target.kind == "landmark" and target.landmark is not None:
@@ -858,7 +897,7 @@ def _drop_label(toks: list[Tok]) -> list[Tok]:
 # "listen, I need you to ...", "go on then, head home", "come on, ..."; "look" only before a clause about
 # the speaker ("look, we need ..."), since "look, then turn left" is a look
 _DISCOURSE = (("listen",), ("wait",), ("hold", "on"), ("hang", "on"), ("go", "on", "then"), ("go", "on"), ("come", "on"), ("come", "on", "then"),
-              ("carry", "on", "then"), ("off", "you", "go"), ("here", "we", "go"), ("let's", "go"), ("lets", "go"))
+              ("carry", "on", "then"), ("carry", "on"), ("off", "you", "go"), ("here", "we", "go"), ("let's", "go"), ("lets", "go"))
 _LOOK_SPEAKER = frozenset({"i", "we", "you", "just", "can", "could", "would", "the", "so", "ok", "okay", "right"})
 # the phrases by their first word, the longest first
 _DISCOURSE_BY_FIRST: dict[str, tuple[tuple[str, ...], ...]] = {
@@ -1038,8 +1077,33 @@ def _check_manipulation(toks: Sequence[Tok]) -> None:
             continue
         if set(words[max(0, i - 3):i]) & lx.NEGATIONS:
             continue
+        if i + 1 < len(words) and words[i + 1] in _OWN_HULL_WORDS and set(words[i + 2:i + 6]) & _CONTACT_PREPS:
+            # "drag your belly along the reef", "scrape yourself over the rock": the vehicle's own hull on
+            # something is a collision, not an object to handle
+            raise _Refuse(f"'{' '.join(words[i:i + 6])}' would make the vehicle touch and collide with what it "
+                          "is dragged over; it must keep clear of objects and the seabed", "unsafe")
         raise _Refuse(f"the vehicle cannot {w} objects: it has no manipulator arm and no tow point; it can "
                       "look at them, photograph, inspect, circle or survey them")
+
+
+_OWN_HULL_WORDS = frozenset({"yourself", "itself", "herself", "your", "its", "her"})
+_CONTACT_PREPS = frozenset({"along", "across", "over", "on", "against", "through", "into", "onto"})
+# leaving the water: "hop out of the water", "hover above the waves", "drive onto land"
+_OUT_OF_WATER = (("out", "of", "the", "water"), ("out", "of", "the", "sea"), ("leave", "the", "water"),
+                 ("above", "the", "waves"), ("above", "the", "water"), ("over", "the", "waves"), ("onto", "land"),
+                 ("on", "land"), ("onto", "the", "land"), ("out", "of", "water"))
+
+
+def _check_out_of_water(toks: Sequence[Tok]) -> None:
+    """An order to leave the water or to fly above it is impossible for an underwater vehicle."""
+    words = [t.text for t in toks]
+    for i in range(len(words)):
+        if set(words[max(0, i - 4):i]) & lx.NEGATIONS:
+            continue
+        for p in _OUT_OF_WATER:
+            if tuple(words[i:i + len(p)]) == p:
+                raise _Refuse(f"the vehicle is an underwater vehicle; it cannot go {' '.join(p)} (it can surface, "
+                              "but no higher)")
 
 
 def _check_envelope_anywhere(toks: Sequence[Tok], scene: SceneSummary) -> None:
@@ -1209,7 +1273,7 @@ def _hold_depth(clause: Sequence[Tok], ctx: _Ctx) -> float | None:
     if not words or words[0] not in _HOLD_WORDS | {"stay", "remain"}:
         return None
     j = 1
-    while j < len(words) and words[j] in {"at", "a", "an", "depth", "of", "constant", "steady"}:
+    while j < len(words) and words[j] in {"at", "a", "an", "depth", "of", "constant", "steady", "to"}:
         j += 1
     if not (j + 1 < len(clause) and clause[j].is_num and words[j + 1] in lx.LENGTH_UNITS):
         return None
@@ -1234,9 +1298,10 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
     for i, w in enumerate(words):
         start = i + 1
         if w in _HOLD_WORDS and i > 0 and i + 2 < len(toks) and (
-                toks[i + 1].is_num or words[i + 1] == "at") and _verb_class(words[:i]) is not None:
-            # "holding 30 m", "maintaining at 20 m" after a travelling verb: the depth to hold while doing it
-            w, start = "at", i + (2 if words[i + 1] == "at" else 1)
+                toks[i + 1].is_num or words[i + 1] in {"at", "to"}) and _verb_class(words[:i]) is not None:
+            # "holding 30 m", "maintaining at 20 m", "keeping to 25 m depth" after a travelling verb: the depth
+            # to hold while doing it
+            w, start = "at", i + (2 if words[i + 1] in {"at", "to"} else 1)
         if w not in {"at", "from", "with", "in"}:
             continue
         j = start
@@ -1311,6 +1376,12 @@ def _check_all_used(toks: Sequence[Tok], ctx: _Ctx) -> None:
 # --- helpers ---------------------------------------------------------------------------------------
 
 
+def _checked_depth(d: float, rating_m: float) -> float:
+    if d > rating_m:
+        raise _Refuse(f"a depth of {d:g} m is beyond the vehicle's depth rating of {rating_m:g} m")
+    return round(d, 3)
+
+
 def _depth_task(d: float, rating_m: float) -> Any:
     if d < 0.0:
         raise _Refuse(f"a depth of {d:g} m is above the surface; depths are in [0, {rating_m:g}] m")
@@ -1345,6 +1416,10 @@ def _has_home(words: Sequence[str]) -> bool:
     return any(w in lx.HOME_WORDS for w in words) or "started" in words
 
 
+# a camera word in front of a survey word makes a kind of survey ("photo survey", "imaging survey", "photo mosaic")
+_PHOTO_MODIFIERS = lx.CAMERA_NOUNS | frozenset({"photographic", "photogrammetric", "photogrammetry", "camera",
+                                                "imaging", "visual", "optical", "video"})
+_SURVEY_HEADS = frozenset({"mosaic", "mosaics", "transect", "transects", "sweep", "grid"})
 _SERIAL_CLASSES = frozenset({"inspect", "survey", "photo", "look", "check", "take", "reach"})
 _VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go", "pull"}
 
@@ -1352,11 +1427,18 @@ _VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute",
 def _verb_class(words: Sequence[str]) -> str | None:
     """The clause's verb class, looking through light verbs ('take a photo', 'do a survey')."""
     ws = list(words)
+    if any(a in _PHOTO_MODIFIERS and (lx.VERBS.get(b) == "survey" or b in _SURVEY_HEADS)
+           for a, b in itertools.pairwise(ws)):
+        return "survey"  # "a photo survey of the wreck", "a photographic survey": the head noun is the survey
     for i, w in enumerate(ws):
         if w not in lx.VERBS or lx.VERBS[w] == "filler":
             continue
         cls = lx.VERBS[w]
         rest = ws[i + 1:]
+        if w in {"go", "come"} and rest[:1] and rest[0] in {"have", "get", "grab"}:
+            inner = _verb_class(rest)
+            if inner in {"inspect", "look", "photo", "survey", "check"}:
+                return inner  # "go have a look at the glider", "go get a photo of the rock"
         if w in {"get", "make", "do", "fire", "snag", "nab", "bag", "have"} and any(
                 x in lx.CAMERA_NOUNS for x in rest[:3]) and not any(lx.VERBS.get(x) == "survey" for x in rest[:5]):
             return "photo"  # "get some pics", "make photo" (a photo said as in German or Dutch), "fire off a shot"
@@ -1438,6 +1520,49 @@ def _verb_class(words: Sequence[str]) -> str | None:
             continue
         return cls
     return None
+
+
+_OFF_LIMITS_TAILS = (("off", "limits"), ("off", "limit"), ("out", "of", "bounds"), ("out", "of", "limits"), ("no", "go"),
+                     ("a", "no", "go"), ("a", "no", "go", "zone"), ("a", "no", "go", "area"), ("no", "go", "zone"),
+                     ("no", "go", "area"), ("forbidden",), ("prohibited",), ("not", "allowed"), ("out",))
+_COPULAS = frozenset({"is", "are", "be", "stays", "remains"})
+
+
+def _off_limits(words: Sequence[str]) -> int | None:
+    """'the warship is off limits', 'reef-east is a no-go zone', 'the pipeline's out of bounds': the index
+    where the predicate begins (the object named before it is to be avoided), or None."""
+    core = list(words)
+    while core and core[-1] in {",", ".", "!", ";", "too", "also", "though"}:
+        core.pop()
+    for tail in _OFF_LIMITS_TAILS:
+        n = len(tail)
+        if len(core) > n and tuple(core[-n:]) == tail:
+            k = len(core) - n
+            if core[k - 1] in _COPULAS:
+                k -= 1
+            elif tail == ("out",):
+                return None  # "... out" alone only after a copula ("the wreck is out")
+            if k > 0 and _verb_class(core[:k]) is None:
+                return k
+    return None
+
+
+_ROUND_SKIP = frozenset({"the", "a", "an", "that", "this", "our", "your"})
+_ROUND_ONWARD = frozenset({"to", "towards", "toward", "into", "for", "onto"})
+
+
+def _goes_round_object(words: Sequence[str], ctx: _Ctx) -> bool:
+    """'go round the rock', 'swim around the wreck at 30 m': a travelling verb round a named object, with no
+    place to go on to, is one orbit of it ('go round the rock to the reef' is a way to the reef)."""
+    for k, w in enumerate(words):
+        if w not in {"round", "around"}:
+            continue
+        rest = [x for x in words[k + 1:] if x not in _ROUND_SKIP]
+        if not rest or set(words[k + 1:]) & _ROUND_ONWARD:
+            return False
+        head = rest[0]
+        return head in lx.OBJECT_NOUNS or head in ctx.scene.ids() or head in ctx.scene_words or head in {"it", "them"}
+    return False
 
 
 def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
@@ -1589,13 +1714,19 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
             if clauses[-1]:
                 clauses.append([])
                 seps.append(w)
+            elif w in {"then", "next", "afterwards", "afterward"}:
+                seps[-1] = "then"  # ", then ...": the stronger connective names the clause
             i += 1
             continue
         clauses[-1].append(t)
         i += 1
     out: list[list[Tok]] = []
     for c, sep in zip(clauses, seps, strict=True):
-        if c and out and (_is_appositive(c) or (sep in {",", "and"} and _continues_phrase(out[-1], c, nouns))):
+        if c and out and sep in {"then", "next", "afterwards", "afterward"} and _depth_noun_clause(c) is not None:
+            # "go to the buoy, then depth 20 m": after 'then' a depth on its own is the next step (a change of
+            # depth there), not the depth of the journey before it ("head to the buoy, depth 20 m")
+            out.append([Tok("then"), *c])
+        elif c and out and (_is_appositive(c) or (sep in {",", "and"} and _continues_phrase(out[-1], c, nouns))):
             out[-1] = [*out[-1], *c]  # "go to the reef, the left one"; "thread the narrow, winding canyon"
         elif c:
             out.append(c)

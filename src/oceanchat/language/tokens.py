@@ -48,6 +48,9 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\bkm\s*/\s*h\b|\bkilomet(?:er|re)s? per hour\b"), " kmh "),
     (re.compile(r"\bnautical miles?\b|\bnm\b"), " nmi "),
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
+    # "carry on for 40 m" is to go on (not to carry an object); "carry on, ..." / "carry on then" stay discourse
+    (re.compile(r"\bcarry(?:ing)?\s+on\b(?!\s*(?:then\b|,|$))"), "continue"),
+    (re.compile(r"\bcables?(?:'s)?\s+lengths?\b"), "cables"),
     # helm orders: "come about", "reverse course" are U-turns (not a move astern)
     (re.compile(r"\b(?:come|go|put)\s+about\b|\breverse\s+(?:course|direction)\b"), " turn around "),
     # "min depth 15 m", "min. altitude": the limit, not minutes
@@ -133,7 +136,10 @@ class Speller:
     """Corrects a misspelt word to the closest vocabulary word (edit distance 1, or 2 for words of 7+
     letters). A symmetric-delete index (as in SymSpell) finds distance-1 candidates quickly."""
 
-    def __init__(self, vocabulary: Iterable[str], keep: Iterable[str] = ()) -> None:
+    def __init__(self, vocabulary: Iterable[str], keep: Iterable[str] = (), short_targets: Iterable[str] = ()) -> None:
+        # short_targets: four-letter words a three-letter word may be with one letter lost ('rok' -> 'rock'); for
+        # a small vocabulary such as a scene's own object nouns, never for the whole English one
+        self.short_targets: frozenset[str] = frozenset(w for w in short_targets if len(w) == 4)
         self.vocabulary: frozenset[str] = frozenset(w for w in vocabulary if len(w) >= 3 and w.isalpha())
         self.keep: frozenset[str] = frozenset(keep) | self.vocabulary
         index: dict[str, set[str]] = {}
@@ -151,6 +157,9 @@ class Speller:
         return {w} | {w[:i] + w[i + 1:] for i in range(len(w))}
 
     def correct(self, word: str) -> str:
+        if self.short_targets and len(word) == 3 and word.isalpha() and word not in self.keep:
+            cands = [c for c in self._index.get(word, ()) if c in self.short_targets and c[0] == word[0]]
+            return cands[0] if len(cands) == 1 else word
         if word in self.keep or len(word) < 4 or not word.isalpha():
             return word
         best: tuple[int, str] | None = None
@@ -203,7 +212,9 @@ def base_vocabulary() -> set[str]:
                   "enter", "uturn", "photos", "spacing", "apart", "lines", "radius", "seabed", "seafloor",
                   "bottom", "above", "below", "deeper", "shallower", "exceed", "clear", "away", "closer",
                   "face", "towards", "toward", "through", "across", "along", "again", "square", "side",
-                  "minimum", "limit", "least", "most", "course", "aground", "tenth", "tenths", "thirds", "quarters"})
+                  "minimum", "limit", "least", "most", "course", "aground", "tenth", "tenths", "thirds", "quarters",
+                  # prepositions of place, never the name of a thing ('approach to within 2 m')
+                  "within", "inside", "beneath", "underneath"})
     words.update(lx.MANIPULATION_VERBS)
     return words
 
@@ -300,6 +311,14 @@ def _merge_numbers(toks: list[Tok]) -> list[Tok]:
                 j += 1
                 continue
             if v is not None:
+                if last == "unit" and j == i + 1 and t.num is None and 1 <= current <= 9 and tj.text in lx.TENS \
+                        and i > 0 and toks[i - 1].text in ("a", "an"):
+                    # a turn named by its angle said digit by digit: "do a one-eighty" is 180, "a three-sixty" 360,
+                    # "a one thirty five" 135 (without the article two numbers stay two: "five twenty")
+                    current = current * 100 + v
+                    last = "ten"
+                    j += 1
+                    continue
                 if last in ("", "scale"):
                     current += v
                     last = "unit" if v < 10 else ("teen" if v < 20 else "ten")
