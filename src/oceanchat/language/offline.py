@@ -121,6 +121,8 @@ class _Ctx:
     scene_words: frozenset[str] = frozenset()
     #: the tasks of the clauses before this one in its block (what a trailing 'repeat 3 times' repeats)
     block_so_far: list[Any] = field(default_factory=list)
+    #: a landmark announced as the topic of what follows ("start with the glider: inspect it")
+    topic: str | None = None
 
 
 @dataclass(frozen=True)
@@ -218,7 +220,7 @@ class OfflineInterpreter:
             nouns = _scene_nouns(scene)
             for reps, block in _repeat_blocks(toks):
                 block_steps: list[Any] = []
-                for clause in _split_sequence(block, nouns):
+                for clause in _distribute(_split_sequence(block, nouns), ctx):
                     if not clause:
                         continue
                     held = _hold_depth(clause, ctx) if any(isinstance(t, _DEPTH_CAPABLE) for t in block_steps) else None
@@ -238,6 +240,9 @@ class OfflineInterpreter:
             if not steps:
                 raise _Clarify("What should the vehicle do? I understood only constraints, not an action. "
                                + _capabilities())
+            if ctx.topic is not None and not any(ctx.topic in (getattr(t, "landmark_id", None),
+                                                               getattr(t, "target_id", None)) for t in steps):
+                raise _Clarify(f"What should the vehicle do at the {ctx.topic}? " + _capabilities())
             _check_all_used(toks, ctx)
             tasks = _resolve_relative(steps, scene)
             if not tasks:
@@ -288,6 +293,13 @@ class OfflineInterpreter:
             return []
         reps, toks = _extract_repetition(toks)
         words = [t.text for t in toks]
+        if words[:2] in (["start", "with"], ["begin", "with"], ["first", "with"]) and _verb_class(words[2:]) is None:
+            # "start with the glider: inspect it": the object the next orders are about, not an order itself
+            topic = _resolve_target(toks[2:], ctx, required=True)
+            if topic.kind == "landmark" and topic.landmark is not None:
+                ctx.last_landmark = ctx.topic = topic.landmark.id
+                ctx.prev_verb = None
+                return []
         fenced = _off_limits(words)
         if fenced is not None:
             # "the warship is off limits", "reef-east is a no-go zone": the object named is to be avoided
@@ -1102,8 +1114,8 @@ def _check_out_of_water(toks: Sequence[Tok]) -> None:
             continue
         for p in _OUT_OF_WATER:
             if tuple(words[i:i + len(p)]) == p:
-                raise _Refuse(f"the vehicle is an underwater vehicle; it cannot go {' '.join(p)} (it can surface, "
-                              "but no higher)")
+                raise _Refuse(f"the vehicle is an underwater vehicle; it cannot leave the water ('{' '.join(p)}'): "
+                              "it can surface, but no higher")
 
 
 def _check_envelope_anywhere(toks: Sequence[Tok], scene: SceneSummary) -> None:
@@ -1207,8 +1219,13 @@ def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> l
     """Give the clause's travelling tasks the depth to hold ('fly the canyon at 35 m'); with none,
     the depth becomes a change of depth before the clause's tasks (after them with ``from_end``)."""
     idx = [i for i, t in enumerate(steps) if isinstance(t, _DEPTH_CAPABLE)]
-    if from_end:
-        idx = idx[-1:]
+    if from_end and idx:
+        # the last task, with the copies a count made of it ("circle the wreck three times, depth 30 m": all three)
+        last = idx[-1]
+        first = last
+        while first > 0 and steps[first - 1] == steps[last]:
+            first -= 1
+        idx = list(range(first, last + 1))
     if not idx:
         change = Surface() if depth_m == 0.0 else ChangeDepth(depth_m=round(depth_m, 3))
         return [*steps, change] if from_end else [change, *steps]
@@ -1619,6 +1636,9 @@ def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> lis
             toks = [*toks[comma + 1:], Tok("then"), *first]
     cut = next((i for i in range(1, len(toks) - 2) if toks[i].text == "before" and toks[i + 1].text in {
         "that", "this", "then"}), 0)
+    # "survey the wreck, but first take a picture of the warship": 'but first' puts its order in front too
+    cut = cut or next((i - 1 for i in range(2, len(toks) - 1) if toks[i].text == "first" and toks[i - 1].text == "but"
+                       and not toks[i + 1].is_punct), 0)
     if cut:
         head = toks[:cut]
         while head and (head[-1].is_punct or head[-1].text in {"but", "and", "though"}):
@@ -1722,7 +1742,11 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
         i += 1
     out: list[list[Tok]] = []
     for c, sep in zip(clauses, seps, strict=True):
-        if c and out and sep in {"then", "next", "afterwards", "afterward"} and _depth_noun_clause(c) is not None:
+        if c and out and sep == "," and _bare_length(c) and _takes_a_depth_only(out[-1], nouns):
+            # "circle the wreck three times, 30 m": after a task with a place and no length of its own, a bare
+            # length is the depth to hold (it had been a 30 m survey of nothing)
+            out.append([*[t for t in c if not t.is_punct], Tok("depth")])
+        elif c and out and sep in {"then", "next", "afterwards", "afterward"} and _depth_noun_clause(c) is not None:
             # "go to the buoy, then depth 20 m": after 'then' a depth on its own is the next step (a change of
             # depth there), not the depth of the journey before it ("head to the buoy, depth 20 m")
             out.append([Tok("then"), *c])
@@ -1731,6 +1755,24 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
         elif c:
             out.append(c)
     return out
+
+
+def _bare_length(clause: Sequence[Tok]) -> bool:
+    toks = [t for t in clause if not t.is_punct]
+    return len(toks) == 2 and toks[0].is_num and toks[1].text in lx.LENGTH_UNITS
+
+
+def _takes_a_depth_only(clause: Sequence[Tok], nouns: frozenset[str]) -> bool:
+    """A clause going to, round or through a named place whose task takes no length (not a move, a survey)."""
+    words = [t.text for t in clause]
+    if any(t.is_num and k + 1 < len(clause) and words[k + 1] in _UNIT_WORDS for k, t in enumerate(clause)):
+        return False
+    orbit = bool(set(words) & (_ORBIT_WORDS | {"around"}))
+    if _verb_class(words) not in {"go", "inspect", "look", "check", "return", "reach"} and not orbit:
+        return False
+    if set(words) & lx.FORWARD_WORDS or _side(words) is not None:
+        return False
+    return any(w in lx.OBJECT_NOUNS or w in nouns or w in lx.CANYON_NOUNS or w in lx.HOME_WORDS for w in words)
 
 
 _COMPARATIVES = frozenset({"faster", "quicker", "slower", "deeper", "shallower", "more", "less", "higher", "lower",
@@ -2107,6 +2149,37 @@ def _quantified(toks: Sequence[Tok], ctx: _Ctx) -> tuple[int, int, list[Landmark
                            f"not {count:g}: {', '.join(lm.id for lm in cands)}. Which do you mean?")
         return k, j, cands
     return None
+
+
+def _distribute(clauses: list[list[Tok]], ctx: _Ctx) -> list[list[Tok]]:
+    """'visit each reef, photograph it, then come home': the orders after a quantified object that refer
+    back to it ('it', 'them') are done for each of its landmarks in turn, not once for the last one. The
+    quantified clause is written out per landmark, each followed by the orders that refer back."""
+    out: list[list[Tok]] = []
+    i = 0
+    while i < len(clauses):
+        clause = clauses[i]
+        group = _quantified(clause, ctx) if any(t.text in _QUANTIFIERS for t in clause) else None
+        j = i + 1
+        while group is not None and j < len(clauses) and _refers_back(clauses[j], ctx):
+            j += 1
+        if group is None or j == i + 1:
+            out.append(clause)
+            i += 1
+            continue
+        k, end, cands = group
+        for lm in cands:
+            out.append([*clause[:k], Tok(lm.id), *clause[end + 1:]])
+            out.extend([Tok("it") if t.text in {"them", "each"} else t for t in c] for c in clauses[i + 1:j])
+        i = j
+    return out
+
+
+def _refers_back(clause: Sequence[Tok], ctx: _Ctx) -> bool:
+    """An order whose object is only a pronoun ('photograph it', 'circle them twice'): no place of its own."""
+    words = [t.text for t in clause]
+    return bool(set(words) & {"it", "them"}) and _verb_class(words) is not None and not any(
+        w in ctx.scene.ids() or w in lx.OBJECT_NOUNS or w in lx.HOME_WORDS or w in lx.CANYON_NOUNS for w in words)
 
 
 def _article(word: str) -> str:
