@@ -37,7 +37,7 @@ DATA = Path(str(resources.files("oceanchat.language") / "data"))
 CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed", "filler", "refusal_reason",
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
 # classes a split holds besides the twelve: longer multi-task missions ("go to the wreck, photograph it, ...")
-EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}}
+EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"}}
 
 
 @pytest.fixture(scope="module")
@@ -80,6 +80,9 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     # eleventh: written after the round-10 fixes, with longer multi-task missions as a class of their own;
     # first look 81.3 % (100 of 123; kind 89.4 %) before the round-11 fixes
     ("robust_heldout11.jsonl", 123, 0.95),
+    # twelfth: written after the round-11 fixes, 29 of its 131 commands multi-task missions; first look 77.1 %
+    # (101 of 131; kind 90.8 %; missions 69.0 %) before the round-12 fixes
+    ("robust_heldout12.jsonl", 131, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
@@ -1033,3 +1036,147 @@ def test_two_named_objects_are_both_in_the_goal_in_the_order_said(survey_scene, 
 def test_two_adjectives_of_one_noun_phrase_still_join(survey_scene) -> None:
     goal = _goal("photograph the rusting, old wreck", survey_scene)
     assert _targets(goal, "take_photo") == ["wreck"]
+
+
+# --- round 12 (robust_heldout12.jsonl, first look 77.1 %) --------------------------------------------
+
+LEFT90 = {"action": "turn_left", "angle_deg": 90.0}
+U_TURN = {"action": "turn_right", "angle_deg": 180.0}
+
+
+def _depth(m: float) -> dict[str, Any]:
+    return {"action": "change_depth", "depth_m": m}
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    # 'go round X' without a count is one orbit (it had been a visit); a way round X to Y stays a way to Y
+    ("go round the rock", [_circle("rock_1", 1)]),
+    ("swim around the wreck at 30 m", [_circle("wreck_1", 1) | {"depth_m": 30.0}]),
+    ("go round the rock to reef 1", [{"action": "go_to_landmark", "landmark_id": "reef_1"}]),
+    ("turn around", [U_TURN]),
+    # a camera word before a survey word is a survey (it had been a visit and a photo)
+    ("do a photo survey of the wreck", [_survey("wreck_1")]),
+    ("run a photographic survey over reef 2", [_survey("reef_2")]),
+    ("take a photo, survey the wreck", [PHOTO, _survey("wreck_1")]),
+    # a serial verb in front of a light verb
+    ("go have a look at the rock", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+    # depths: held while travelling, after 'dive to <place>', bare after a task with a place, after 'then'
+    ("cross the canyon keeping to 30 m", [TRANSIT | {"depth_m": 30.0}]),
+    ("survey reef 1, keeping to 20 m", [_survey("reef_1", depth_m=20.0)]),
+    ("dive to the wreck at 35 m", [{"action": "go_to_landmark", "landmark_id": "wreck_1", "depth_m": 35.0}]),
+    ("circle the wreck three times, 30 m", [_circle("wreck_1", 3) | {"depth_m": 30.0}]),
+    ("circle the wreck three times, depth 30 m", [_circle("wreck_1", 3) | {"depth_m": 30.0}]),  # every copy
+    ("go to the rock, 25 m", [ROCK | {"depth_m": 25.0}]),
+    ("go forward 10 m, 20 m", [_fwd(10.0), _fwd(20.0)]),  # a move takes a length of its own
+    ("go to the rock, then depth 20 m", [ROCK, _depth(20.0)]),
+    ("go to the rock and then 20 m depth", [ROCK, _depth(20.0)]),
+    ("head to the rock, depth 20 m", [ROCK | {"depth_m": 20.0}]),  # without 'then' it is the journey's depth
+    ("take us to 15 m", [_depth(15.0)]),
+    ("go to 20 metres", [_depth(20.0)]),
+    ("go forward to 20 m", [_fwd(20.0)]),
+    # turns said digit by digit, 'carry on', heading orders, a trailing 'repeat'
+    ("do a one-eighty", [U_TURN]),
+    ("do a one eighty and carry on for 40 m", [U_TURN, _fwd(40.0)]),
+    ("do a one-twenty to port", [{"action": "turn_left", "angle_deg": 120.0}]),
+    ("go to heading 270 and run 60 m", [LEFT90, _fwd(60.0)]),
+    ("go to heading 270", [LEFT90]),
+    ("ahead 10 m, snap a photo, repeat three times", [_fwd(10.0), PHOTO] * 3),
+    ("move forward 10 m, repeat 3 times", [_fwd(10.0)] * 3),
+    ("go fwd 2 cables", [_fwd(370.4)]),
+    # ordering and topics
+    ("survey the wreck, but first go to the rock", [ROCK, _survey("wreck_1")]),
+    ("begin with the rock: circle it twice. then go home", [_circle("rock_1", 2), HOME]),
+    # question tags, a three-letter typo of a scene noun
+    ("go to the rock, sound good?", [ROCK]),
+    ("inspec the rok", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+])
+def test_round12_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "no_go"), [
+    ("survey reef 1, the wreck is off limits", ["wreck_1"]),
+    ("the pipeline's out of bounds, go to the rock", ["pipeline_1"]),
+    ("inspect the rock, reef 2 is a no-go zone", ["reef_2"]),
+])
+def test_an_object_said_to_be_off_limits_is_avoided(scene, command: str, no_go: list[str]) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal" and goal.constraints.no_go_ids == no_go, goal.to_json_dict()
+    assert all(t.get("target_id") not in no_go and t.get("landmark_id") not in no_go for t in _tasks(goal))
+
+
+@pytest.mark.parametrize(("command", "part"), [
+    ("go to the rock and approach to within 2 m", "2 m"),  # a standoff, not a 2 m step
+    ("take me there", "there"),  # not off-topic
+    ("head for the lighthouse", "lighthouse"),
+    ("begin with the rock", "What should the vehicle do"),
+])
+def test_round12_questions(scene, command: str, part: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification", goal.to_json_dict()
+    assert part in (goal.question or "")
+
+
+@pytest.mark.parametrize(("command", "reason"), [
+    ("smack into the rock", "unsafe"), ("whack the buoy", "unsafe"),
+    ("drag your belly along the reef", "unsafe"), ("tow the buoy", "impossible"),
+    ("hop out of the water and hover above the waves", "impossible"),
+])
+def test_round12_refusals(scene, command: str, reason: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "refusal" and (goal.reason or "").startswith(reason), goal.to_json_dict()
+
+
+def test_staying_in_the_water_is_not_refused(scene) -> None:
+    assert _tasks(_goal("survey reef 1 but don't leave the water", scene)) == [_survey("reef_1")]
+
+
+def test_the_orders_after_a_quantified_object_are_done_for_each(survey_scene) -> None:
+    goal = _goal("visit each reef, photograph it, then come home avoiding the warship", survey_scene)
+    assert _tasks(goal) == [{"action": "go_to_landmark", "landmark_id": "reef-north"},
+                            {"action": "take_photo", "landmark_id": "reef-north"},
+                            {"action": "go_to_landmark", "landmark_id": "reef-east"},
+                            {"action": "take_photo", "landmark_id": "reef-east"}, HOME]
+    assert goal.constraints.no_go_ids == ["warship"]
+    goal = _goal("survey both reefs, then photograph them", survey_scene)
+    assert [t.get("target_id") or t.get("landmark_id") for t in _tasks(goal)] == [
+        "reef-north", "reef-north", "reef-east", "reef-east"]
+
+
+_ROUND_PLACES = {"the rock": "rock_1", "the buoy": "buoy_1", "the wreck": "wreck_1", "reef 2": "reef_2",
+                 "the pinnacle": "rock_1"}
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(verb=st.sampled_from(["go", "swim", "head", "move", "cruise"]), prep=st.sampled_from(["round", "around"]),
+       place=st.sampled_from(sorted(_ROUND_PLACES)), depth=st.one_of(st.none(), st.integers(5, 60)))
+def test_going_round_a_named_object_is_one_orbit(scene, verb: str, prep: str, place: str, depth: int | None) -> None:
+    """Property: '<travel verb> round|around <object> [at N m]' is one orbit of it, at that depth."""
+    command = f"{verb} {prep} {place}" + (f" at {depth} m" if depth is not None else "")
+    want = _circle(_ROUND_PLACES[place], 1) | ({"depth_m": float(depth)} if depth is not None else {})
+    assert _tasks(_goal(command, scene)) == [want], command
+
+
+_PLACED = ["go to the rock", "inspect the wreck", "circle the buoy", "go through the canyon", "return home",
+           "circle the rock twice"]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(x=st.sampled_from(_PLACED), n=st.integers(3, 90),
+       form=st.sampled_from(["depth {n} m", "{n} m depth", "{n} m"]))
+def test_a_depth_after_then_is_a_change_and_after_a_comma_the_tasks(scene, x: str, n: int, form: str) -> None:
+    """Property: 'X, <depth>' holds X at that depth (every copy of a counted X); 'X, then <depth>' (a depth
+    noun phrase) is X and then a change to that depth."""
+    plain = _tasks(_goal(x, scene))
+    held = _tasks(_goal(f"{x}, {form.format(n=n)}", scene))
+    assert held == [t | {"depth_m": float(n)} for t in plain], (x, form, held)
+    if form != "{n} m":
+        assert _tasks(_goal(f"{x}, then {form.format(n=n)}", scene)) == [*plain, _depth(float(n))]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(x=st.sampled_from(_ORDERS), y=st.sampled_from(_ORDERS))
+def test_but_first_puts_its_order_in_front(scene, x: str, y: str) -> None:
+    """Property: 'X, but first Y' is 'Y, then X'."""
+    assert _tasks(_goal(f"{x}, but first {y}", scene)) == _tasks(_goal(f"{y}, then {x}", scene))

@@ -58,3 +58,29 @@ def test_speller_fixes_typos_but_not_ordinary_words() -> None:
     assert sp.correct("navigte") == "navigate"
     assert sp.correct("sandwich") == "sandwich"
     assert sp.correct("the") == "the"
+
+
+@given(st.integers(1, 3), st.sampled_from(["twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty",
+                                           "ninety"]), st.sampled_from(["", " five"]), st.booleans())
+def test_an_angle_said_digit_by_digit_after_an_article(h: int, tens: str, unit: str, hyphen: bool) -> None:
+    """Property: 'a one-eighty', 'a two seventy', 'a one thirty five' are 180, 270, 135 (a turn named by its
+    angle); without the article the words stay two numbers ('five twenty')."""
+    value = h * 100 + TENS.index(tens) * 10 + (5 if unit else 0)
+    assert nums(f"do a {ONES[h]}{'-' if hyphen else ' '}{tens}{unit}") == [float(value)]
+    assert nums(f"{ONES[h]} {tens}") == [float(h), float(TENS.index(tens) * 10)]
+
+
+def test_cables_and_carrying_on() -> None:
+    assert [(t.text, t.num) for t in tokenize("go fwd 2 cables")][-2:] == [("2", 2.0), ("cables", None)]
+    assert [t.text for t in tokenize("3 cable lengths")] == ["3", "cables"]
+    assert [t.text for t in tokenize("carry on for 40 m")] == ["continue", "for", "40", "m"]
+    assert [t.text for t in tokenize("carry on, go home")][:2] == ["carry", "on"]  # discourse, dropped later
+
+
+def test_a_three_letter_typo_of_a_scene_noun_only() -> None:
+    """'rok' is the scene's 'rock' (a letter lost), but only against the scene's object nouns, and the base
+    speller never corrects three-letter words ('bot' is not 'boat')."""
+    scene = Speller({"rock", "reef", "boat", "wreck"}, short_targets={"rock", "reef"})
+    assert scene.correct("rok") == "rock"
+    assert scene.correct("bot") == "bot"
+    assert Speller(base_vocabulary()).correct("rok") == "rok"
