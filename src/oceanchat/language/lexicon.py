@@ -43,7 +43,7 @@ ANGLE_UNITS: Final = MappingProxyType({
 # speeds after normalisation ("m/s" -> "mps", "km/h" -> "kmh")
 SPEED_UNITS: Final = MappingProxyType({
     "mps": 1.0, "kn": 0.514444, "kt": 0.514444, "kts": 0.514444, "knot": 0.514444, "knots": 0.514444,
-    "kmh": 1.0 / 3.6, "kph": 1.0 / 3.6, "mph": 0.44704,
+    "kmh": 1.0 / 3.6, "kph": 1.0 / 3.6, "mph": 0.44704, "cmps": 0.01,
 })
 # durations: no task takes a duration, so "for 2 minutes" must be asked about, never dropped
 TIME_UNITS: Final = MappingProxyType({
@@ -95,6 +95,7 @@ VERBS: Final = MappingProxyType({
     "join": "reach", "rendezvous": "reach", "meet": "reach",
     # depth
     "dive": "dive", "descend": "dive", "sink": "dive", "submerge": "dive", "plunge": "dive",
+    "settle": "dive",
     "rise": "rise", "ascend": "rise", "surface": "surface", "emerge": "surface", "resurface": "surface",
     "depth": "depth",
     # sensing
@@ -121,6 +122,10 @@ VERBS: Final = MappingProxyType({
     # "grab a photo": a photo (grabbing an object is refused before verbs are read: no manipulator)
     "grab": "take",
 })
+# four-letter orders a three-letter word may be with one letter lost ('tun left 45' is 'turn left 45'), for the
+# base speller: only these, since most three-letter words are real words or abbreviations ('rov', 'gps')
+SHORT_ORDER_WORDS: Final = frozenset({"turn", "dive", "move", "head", "rise", "sink", "swim", "look", "snap", "down",
+                                      "left"})
 # nouns that name the canyon region
 CANYON_NOUNS: Final = frozenset({
     "canyon", "gorge", "trench", "ravine", "valley", "gully", "gulley", "chasm", "defile", "passage",

@@ -180,7 +180,8 @@ class OfflineInterpreter:
     def __init__(self) -> None:
         vocab = base_vocabulary()
         # the abbreviations are kept as written (then expanded): 'foto' had become the unit 'foot'
-        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV))
+        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV),
+                                short_targets=lx.SHORT_ORDER_WORDS)
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
         self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
         self._scene_spellers: dict[frozenset[str], Speller] = {}
@@ -191,7 +192,7 @@ class OfflineInterpreter:
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
-        toks = _drop_fillers(toks)
+        toks = _drop_fillers(_drop_list_numbers(toks))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words)
         words = [t.text for t in toks]
         try:
@@ -749,7 +750,9 @@ class OfflineInterpreter:
         if count < 1 or count > MAX_TASKS:
             raise _Refuse(f"{count} photos is outside the allowed range [1, {MAX_TASKS}]")
         shots: list[Any] = [TakePhoto()] * count
-        if any(w in {"of", "at"} for w in words) or words[0] in {"photograph", "photo", "picture", "image"}:
+        # the verb need not open the clause: "go photograph the vent", "maybe we photograph the pinnacle"
+        if any(w in {"of", "at"} for w in words) or words[0] in {"photograph", "photo", "picture", "image"} or (
+                "photograph" in words):
             target = _resolve_target(toks, ctx, required=False)
             if target.kind == "landmark" and target.landmark is not None:
                 if ctx.last_landmark == target.landmark.id and ctx.prev_steps:
@@ -885,6 +888,28 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
         if out and out[0].text in {"then", "so"}:
             out = out[1:]
     return _drop_discourse(_drop_label(out))
+
+
+def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
+    """A numbered list ('1. dive to 25 m 2. transit the canyon 3. surface'): the item numbers 1, 2, 3 ..., each
+    before a '.' or ':' and a word, are breaks between orders (the '1.' had been a 1 m step forward). Only when
+    the command opens with '1.', and only the next number in turn: 'go to reef 1. then ...' keeps its reef."""
+    if len(toks) < 3 or not (toks[0].is_num and toks[0].num == 1.0 and toks[1].text in {".", ":"}):
+        return toks
+    out: list[Tok] = []
+    want, i = 1.0, 0
+    while i < len(toks):
+        t = toks[i]
+        if t.is_num and t.num == want and i + 2 < len(toks) and toks[i + 1].text in {".", ":"} \
+                and not toks[i + 2].is_num and not toks[i + 2].is_punct:
+            if out and not out[-1].is_punct:
+                out.append(Tok(";"))
+            want += 1.0
+            i += 2
+            continue
+        out.append(t)
+        i += 1
+    return out
 
 
 # the heading of a mission written as a list ("plan: survey the north reef, ...", "here's the plan: ...",

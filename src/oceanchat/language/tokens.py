@@ -47,6 +47,14 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\bm\s*/\s*s\b|\bm\s*s\s*-\s*1\b|\bmeters? per second\b|\bmetres? per second\b"), " mps "),
     (re.compile(r"\bkm\s*/\s*h\b|\bkilomet(?:er|re)s? per hour\b"), " kmh "),
     (re.compile(r"\bnautical miles?\b|\bnm\b"), " nmi "),
+    # centimetres per second ("at 75 cm/s"): a speed, not a length and a stray 's'
+    (re.compile(r"\bcm\s*/\s*s(?:ec)?\b|\bcentimet(?:er|re)s? per second\b"), " cmps "),
+    # "@ 20m" is "at 20 m"
+    (re.compile(r"@"), " at "),
+    # a box said with a times sign ("a 100 x 100 m survey", "100 m x 60 m"): its two sides, as 'by' (the 'x'
+    # had been read as a repetition: a hundred surveys); only between two numbers, the second with a length
+    (re.compile(r"(?<![a-z0-9.])(\d+(?:\.\d+)?)(\s*(?:m|metres?|meters?|ft|feet|yds?|yards?))?\s*[x\u00d7*]\s*"
+                r"(?=\d+(?:\.\d+)?\s*(?:m|metres?|meters?|ft|feet|yds?|yards?)\b)"), r"\1\2 by "),
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
     # "carry on for 40 m" is to go on (not to carry an object); "carry on, ..." / "carry on then" stay discourse
     (re.compile(r"\bcarry(?:ing)?\s+on\b(?!\s*(?:then\b|,|$))"), "continue"),
@@ -214,7 +222,9 @@ def base_vocabulary() -> set[str]:
                   "face", "towards", "toward", "through", "across", "along", "again", "square", "side",
                   "minimum", "limit", "least", "most", "course", "aground", "tenth", "tenths", "thirds", "quarters",
                   # prepositions of place, never the name of a thing ('approach to within 2 m')
-                  "within", "inside", "beneath", "underneath"})
+                  "within", "inside", "beneath", "underneath",
+                  # a direction of depth ('go donw 5 m' had been a 5 m step forward)
+                  "down"})
     words.update(lx.MANIPULATION_VERBS)
     return words
 
