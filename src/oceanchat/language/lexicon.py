@@ -109,6 +109,8 @@ VERBS: Final = MappingProxyType({
     "survey": "survey", "map": "survey", "chart": "survey", "cover": "survey", "sweep": "survey",
     "mow": "survey", "circle": "survey", "orbit": "survey", "encircle": "survey", "lawnmower": "survey",
     "loop": "survey", "lap": "survey", "laps": "survey", "loops": "survey",
+    # "make 3 circles around it", "do two orbits of the buoy": the plural noun names the orbit as 'laps' does
+    "circles": "survey", "orbits": "survey", "circuits": "survey",
     "return": "return", "rtb": "return", "retreat": "return", "recover": "return", "home": "return",
     "avoid": "avoid", "stay": "stay", "remain": "stay", "maintain": "stay", "hold": "stay",
     "repeat": "repeat", "do": "do", "perform": "do", "pull": "do", "execute": "do", "take": "take", "have": "do",
@@ -263,6 +265,10 @@ FILLER_PHRASES: Final = (
     ("when", "you", "get", "a", "chance"), ("at", "your", "convenience"), ("if", "you", "would"),
     ("if", "you", "could"), ("real", "quick"), ("right", "away"), ("copy", "that"), ("roger", "that"),
     ("if", "it's", "not", "too", "much", "trouble"), ("no", "rush"),
+    ("when", "convenient"), ("when", "it", "is", "convenient"), ("at", "your", "earliest", "convenience"),
+    ("as", "and", "when", "convenient"),
+    # Indian English: "kindly do the needful and ..." (the request is what follows)
+    ("do", "the", "needful", "and"), ("do", "the", "needful"),
     # a question tag asking for agreement: "..., sound good?", "..., does that work?"
     ("sound", "good"), ("sounds", "good"), ("does", "that", "sound", "good"), ("does", "that", "work"),
     ("is", "that", "ok"), ("is", "that", "okay"), ("is", "that", "alright"), ("that", "ok"), ("all", "good"),

@@ -771,7 +771,9 @@ class OfflineInterpreter:
         orbit = next((w for w in words if w in _ORBIT_WORDS), None)
         if orbit is None and lx.VERBS.get(words[0]) in {"go", "turn"} and {"round", "around"} & set(words):
             orbit = "round"
-        target = _resolve_target(toks, ctx, required=orbit is not None and words[0] in {"circle", "orbit", "encircle"}
+        # an orbit of 'it' wherever the orbit word is ("make 3 circles around it" had surveyed an area)
+        target = _resolve_target(toks, ctx, required=orbit is not None and (
+            words[0] in {"circle", "orbit", "encircle"} or orbit in _LAP_NOUNS | _LAP_SINGULARS | {"round"})
                                  and any(w in lx.PRONOUNS for w in words))
         dims = _survey_dims(toks)
         if orbit is None or target.kind != "landmark":
@@ -880,6 +882,7 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
             out = out[:-3]
         else:
             break
+    out = _drop_call_sign(out)
     while out and out[0].is_punct:  # "erm, right, ...": the comma the dropped "erm" leaves
         out = out[1:]
     # "right then, ...", "right, ...": an interjection, not a turn
@@ -888,6 +891,19 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
         if out and out[0].text in {"then", "so"}:
             out = out[1:]
     return _drop_discourse(_drop_label(out))
+
+
+def _drop_call_sign(toks: list[Tok]) -> list[Tok]:
+    """A radio call that opens the message: 'Vehicle, this is ops.', 'AUV 2, this is control, ...' (who is
+    called and who calls, up to the first stop after 'this is'), not an order."""
+    k = next((i for i in range(1, min(len(toks) - 2, 5)) if toks[i - 1].text == "," and toks[i].text == "this"
+              and toks[i + 1].text == "is"), 0)
+    if not k or any(t.is_punct for t in toks[:k - 1]):
+        return toks
+    end = next((j for j in range(k + 2, min(len(toks), k + 6)) if toks[j].is_punct), 0)
+    if not end or end + 1 >= len(toks) or any(t.text in lx.VERBS for t in toks[k + 2:end]):
+        return toks
+    return toks[end + 1:]
 
 
 def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
@@ -1627,8 +1643,11 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
             elif [x.text for x in toks[i:i + 3]] == ["in", "a", "row"]:
                 i += 3
             continue
-        if t.is_num and i + 1 < len(toks) and toks[i + 1].text in _LAP_NOUNS:
-            reps *= _repeat_count(t)  # "do 3 laps of the rock": the count; the noun stays (it names the orbit)
+        if t.is_num and i + 1 < len(toks) and (toks[i + 1].text in _LAP_NOUNS or (
+                toks[i + 1].text in _LAP_SINGULARS and out and out[-1].text in _LIGHT_VERBS)):
+            # "do 3 laps of the rock", "make 3 circle around it" (the singular after a light verb, as a learner
+            # says it; the count had been dropped): the count; the noun stays (it names the orbit)
+            reps *= _repeat_count(t)
             i += 1
             continue
         if t.text == "again":
@@ -1637,6 +1656,10 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
         out.append(t)
         i += 1
     return reps, out
+
+
+_LAP_SINGULARS = frozenset({"circle", "orbit", "loop", "lap", "circuit"})
+_LIGHT_VERBS = frozenset({"make", "do", "perform", "complete", "fly", "swim", "run"})
 
 
 def _gerund(word: str) -> str:
@@ -1684,6 +1707,9 @@ def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> lis
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
         if t.text == "after" and i > 0 and toks[i - 1].text == "and" and nxt not in {"that", "this", "which", "it"}:
             parts[-1].append(Tok("then"))  # "turn left and after go forward": 'and after' is 'and then'
+        elif t.text == "after" and i > 0 and toks[i - 1].text == "," and nxt in lx.VERBS \
+                and not nxt.endswith("ing") and lx.VERBS[nxt] not in {"filler", "do"}:
+            parts[-1].append(Tok("then"))  # "..., after go home": a learner's 'afterwards', as 'and after'
         elif (t.text == "after" and not leading_after and nxt not in {"that", "this", "which", "it"}
                 and parts[-1]):
             parts.append([])
