@@ -294,9 +294,12 @@ class OfflineInterpreter:
             return []
         reps, toks = _extract_repetition(toks)
         words = [t.text for t in toks]
-        if words[:2] in (["start", "with"], ["begin", "with"], ["first", "with"]) and _verb_class(words[2:]) is None:
-            # "start with the glider: inspect it": the object the next orders are about, not an order itself
-            topic = _resolve_target(toks[2:], ctx, required=True)
+        opener = words[:2] in (["start", "with"], ["begin", "with"], ["first", "with"])
+        if (opener and _verb_class(words[2:]) is None) or (
+                len(words) >= 2 and words[-1] == "first" and _verb_class(words[:-1]) is None):
+            # "start with the glider: inspect it", "wreck first: circle it once": the object the next orders are
+            # about, not an order itself
+            topic = _resolve_target(toks[2:] if opener else toks[:-1], ctx, required=True)
             if topic.kind == "landmark" and topic.landmark is not None:
                 ctx.last_landmark = ctx.topic = topic.landmark.id
                 ctx.prev_verb = None
@@ -702,6 +705,9 @@ class OfflineInterpreter:
         return self._v_dive(toks, words, ctx)
 
     def _v_surface(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
+        if _has_home(words) and not any(w in lx.CANYON_NOUNS for w in words) and not (
+                ctx.prev_steps and isinstance(ctx.prev_steps[-1], ReturnHome)):
+            return [ReturnHome(), Surface()]  # "surface at home": the way home first (it had been dropped)
         return [Surface()]
 
     def _v_depth(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
@@ -759,6 +765,8 @@ class OfflineInterpreter:
                     return shots
                 return [*self._goto_landmark(target.landmark, ctx), *shots]
             if target.kind == "canyon" and target.region is not None and target.part == "exit":
+                if ctx.prev_steps and isinstance(ctx.prev_steps[-1], TransitCanyon):
+                    return shots  # "cross the plateau, take a picture at the far end": there already
                 return [TransitCanyon(region_id=target.region.id), *shots]
             named = _named_object(words[words.index("of") + 1:] if "of" in words else words[1:])
             if target.kind == "none" and named is not None and named not in lx.CAMERA_NOUNS:
@@ -932,10 +940,12 @@ def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
 # "mission 2: ..."): everything before the colon, when it only names the list
 _LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks", "tasking", "objective", "objectives",
                           "instructions", "instruction", "program", "programme", "itinerary", "route", "schedule",
-                          "sequence", "agenda", "brief", "briefing"})
+                          "sequence", "agenda", "brief", "briefing", "pattern", "drill"})
 _LABEL_WORDS = _LABEL_NOUNS | frozenset({"the", "here", "is", "our", "your", "my", "new", "next", "today", "todays",
                                          "today's", "ok", "okay", "so", "right", "alright", "mission's", "this",
-                                         "for", "dive", "run", "of", "a", "as", "follows", "like", "it", "goes"})
+                                         "for", "dive", "run", "of", "a", "as", "follows", "like", "it", "goes",
+                                         # the shape a pattern is named by ("box pattern: ...")
+                                         "box", "square", "search", "zigzag", "triangle", "triangular", "star"})
 
 
 def _drop_label(toks: list[Tok]) -> list[Tok]:
@@ -1215,6 +1225,11 @@ def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
     Anything before the repetition phrase is an ordinary block of its own."""
     colons = [i for i, t in enumerate(toks) if t.text == ":"]
     comma_opened = False
+    lead_n = _leading_count(toks)
+    if lead_n is not None and not colons:
+        # a count that opens the command with no colon or comma ("4 times fwd 25 m then turn right 90"): it
+        # counts the whole sequence after it (it had counted only the first leg of the box)
+        return [(lead_n[0], toks[lead_n[1]:])]
     if not colons:
         # a repetition phrase that opens the command before a comma ("three times over, take a pic then turn
         # right 120") opens the block like a colon
@@ -1249,8 +1264,37 @@ def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
     if reps == 1:
         raise _Clarify("How many times should the vehicle repeat '" + " ".join(t.text for t in body) + "'?")
     out: list[tuple[int, list[Tok]]] = [(1, lead)] if lead else []
+    # the block ends at a full stop before a new order in sequence ("do this twice: X, Y. then come home": the
+    # way home once, after the two rounds; it had been repeated with them)
+    stop = next((i for i in range(len(body) - 1) if body[i].text in {".", ";"} and body[i + 1].text in _BLOCK_ENDERS), 0)
+    if stop:
+        return [*out, (reps, body[:stop]), (1, body[stop + 1:])]
     out.append((reps, body))
     return out
+
+
+def _leading_count(toks: list[Tok]) -> tuple[int, int] | None:
+    """(count, words it takes) of 'twice' / 'N times' / 'N x' opening a sequence of several orders with no
+    punctuation after it; None otherwise (a single order counts itself: "twice circle the rock")."""
+    if not toks:
+        return None
+    if toks[0].num is None and lx.REPEAT_WORDS.get(toks[0].text, 1) > 1:
+        n, k = lx.REPEAT_WORDS[toks[0].text], 1
+    elif toks[0].is_num and len(toks) > 1 and toks[1].text in {"times", "x"}:
+        n, k = _repeat_count(toks[0]), 2
+    else:
+        return None
+    if k < len(toks) and toks[k].text == "over":
+        k += 1
+    rest = [t.text for t in toks[k:]]
+    if not rest or toks[k].is_punct or not ({"then", ",", "and", ";"} & set(rest)):
+        return None
+    if any(w in lx.HOME_WORDS or w == "surface" for w in rest):
+        return None  # "twice circle the rock and go home": an order that ends the mission is not repeated
+    return n, k
+
+
+_BLOCK_ENDERS = frozenset({"then", "finally", "afterwards", "afterward", "lastly", "after", "once", "when"})
 
 
 _DEPTH_CAPABLE = (MoveForward, TransitCanyon, GoToLandmark, SurveyArea, InspectObject, Circle, ReturnHome)
