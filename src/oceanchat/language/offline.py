@@ -447,8 +447,8 @@ class OfflineInterpreter:
         words = [t.text for t in toks]
         env = ctx.scene.envelope
         nums = [i for i, t in enumerate(toks) if t.is_num]
-        if nums and all(i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS for i in nums) and _verb_class(
-                words) in {None, "stay"}:
+        if nums and all(i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS for i in nums) and (_verb_class(
+                words) in {None, "stay"} or words[0] in _LIMIT_OPENERS):  # "keeping under 1 knot": no step forward
             return []  # "under 2 knots", "keeping to 1 m/s": the speed is already a constraint (see _speed)
         qty = _length(toks)
         if any(w in {"seabed", "seafloor", "bottom", "floor", "altitude", "ground"} for w in words) and qty:
@@ -631,6 +631,11 @@ class OfflineInterpreter:
                 if noun and noun not in self._known and noun not in _scene_words(ctx.scene):
                     raise _Clarify(f"I do not know a '{noun}' in this scene. Known objects: "
                                    f"{_object_list(ctx.scene)}. Where should the vehicle go?")
+        if dist is None and heading is None and target.kind == "none" and set(words) & _VAGUE_AMOUNTS and not (
+                set(words) & lx.FORWARD_WORDS):
+            # "move a little": neither how far nor which way is said, a question; "move forward a bit" is one
+            # default step forward (the shipped set's reading)
+            raise _Clarify("How far should the vehicle go? Give a distance, e.g. 'go forward 20 m'.")
         move = MoveForward(distance_m=dist)
         if heading is not None and dist is None and any(
                 w in {"to", "onto"} and words[k + 1:k + 2] in (["heading"], ["course"], ["bearing"])
@@ -1133,6 +1138,13 @@ def _check_manipulation(toks: Sequence[Tok]) -> None:
     request to handle an object is impossible, wherever it is ('grab a photo' is a photo)."""
     words = [t.text for t in toks]
     for i, w in enumerate(words):
+        if w == "bring":
+            # "bring the glider up to the boat": an object carried (the vehicle itself is brought home: 'it', 'her')
+            obj = next((x for x in words[i + 1:i + 4] if x not in {"the", "a", "an", "that", "this"}), "")
+            if obj in lx.OBJECT_NOUNS and obj not in _HANDLED_OK and set(words[i + 2:i + 7]) & _CARRY_TO:
+                raise _Refuse(f"the vehicle cannot carry the {obj}: it has no manipulator arm and no tow point; it "
+                              "can look at it, photograph, inspect, circle or survey it")
+            continue
         if w not in lx.MANIPULATION_VERBS:
             continue
         rest = [x for x in words[i + 1:i + 4] if x not in {"up", "a", "an", "the", "some", "me", "us", "another"}]
@@ -1149,6 +1161,7 @@ def _check_manipulation(toks: Sequence[Tok]) -> None:
                       "look at them, photograph, inspect, circle or survey them")
 
 
+_CARRY_TO = frozenset({"up", "back", "home", "aboard", "onboard", "onto", "ashore", "in"})
 _OWN_HULL_WORDS = frozenset({"yourself", "itself", "herself", "your", "its", "her"})
 _CONTACT_PREPS = frozenset({"along", "across", "over", "on", "against", "through", "into", "onto"})
 # leaving the water: "hop out of the water", "hover above the waves", "drive onto land"
@@ -1320,6 +1333,7 @@ def _attach_depth(steps: list[Any], depth_m: float, from_end: bool = False) -> l
     return out
 
 
+_VAGUE_AMOUNTS = frozenset({"bit", "little", "tad", "touch", "smidge", "slightly", "somewhat", "fraction"})
 _HOLD_WORDS = frozenset({"hold", "maintain", "keep"})
 # the words of a clause that only says how to go ("nice and slow", "slowly please", "take it easy")
 _MANNER_WORDS = lx.SLOW_WORDS | frozenset({"nice", "and", "real", "very", "really", "nice'n", "n", "steady", "easy",
@@ -1840,7 +1854,7 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
         if c and out and sep == "," and _bare_length(c) and _takes_a_depth_only(out[-1], nouns):
             # "circle the wreck three times, 30 m": after a task with a place and no length of its own, a bare
             # length is the depth to hold (it had been a 30 m survey of nothing)
-            out.append([*[t for t in c if not t.is_punct], Tok("depth")])
+            out.append([*[t for t in c if not t.is_punct and t.text not in _DOWN_WORDS], Tok("depth")])
         elif c and out and sep in {"then", "next", "afterwards", "afterward"} and _depth_noun_clause(c) is not None:
             # "go to the buoy, then depth 20 m": after 'then' a depth on its own is the next step (a change of
             # depth there), not the depth of the journey before it ("head to the buoy, depth 20 m")
@@ -1852,9 +1866,14 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
     return out
 
 
+_DOWN_WORDS = frozenset({"down", "deep", "below", "under"})
+
+
 def _bare_length(clause: Sequence[Tok]) -> bool:
+    """'30 m', and '55 m down' / '30 m deep' (a depth said by its direction)."""
     toks = [t for t in clause if not t.is_punct]
-    return len(toks) == 2 and toks[0].is_num and toks[1].text in lx.LENGTH_UNITS
+    return (len(toks) == 2 or (len(toks) == 3 and toks[2].text in _DOWN_WORDS)) and toks[0].is_num \
+        and toks[1].text in lx.LENGTH_UNITS
 
 
 def _takes_a_depth_only(clause: Sequence[Tok], nouns: frozenset[str]) -> bool:
@@ -2296,8 +2315,8 @@ def _far_place(words: Sequence[str], ctx: _Ctx) -> str | None:
         if (w, nxt) in lx.FAR_PLACE_PAIRS or (w == "new" and nxt.isalpha() and (
                 nxt in lx.IMPOSSIBLE_PLACES or _is_unknown(nxt, ctx)) and nxt not in ctx.scene_words):
             return f"{w.capitalize()} {nxt.capitalize()}" if w != "the" else nxt.upper()
-        if w not in lx.GEO_NOUNS or w in ctx.scene_words:
-            continue
+        if (w not in lx.GEO_NOUNS and w != "port") or w in ctx.scene_words:
+            continue  # a port by its name ('Kochi port', 'the port of Spain'); 'to port' stays a side
         if k > 0 and (_is_unknown(words[k - 1], ctx) or words[k - 1] in lx.FAR_PLACES):
             return f"{words[k - 1].capitalize()} {w}"
         if words[k + 1:k + 2] == ["of"] and k + 2 < len(words) and _is_unknown(words[k + 2], ctx):
@@ -2663,8 +2682,8 @@ def normalise_tasks(tasks: Sequence[Any], scene: SceneSummary) -> list[Any]:
             subject = t.landmark_id
         elif isinstance(t, SurveyArea):
             subject = t.target_id if t.target_id and scene.landmark(t.target_id) is not None else None
-        elif isinstance(t, TransitCanyon | ReturnHome | GoToPosition):
-            subject = None
+        elif isinstance(t, TransitCanyon | ReturnHome | GoToPosition | MoveForward | TurnLeft | TurnRight):
+            subject = None  # "go to the rock, then go forward 30 m, take a photo": of what is ahead, not the rock
         out.append(t)
     return out
 
