@@ -11,6 +11,7 @@ Two halves:
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 from types import SimpleNamespace
@@ -144,6 +145,46 @@ def test_a_sequence_of_three_tasks_reports_each(glider_sequence):
         assert isinstance(t["verified"], bool), t
         assert "verification" in t and "evidence" in t, t
     _honest(glider_sequence)
+
+
+@pytest.mark.slow
+def test_a_photo_begun_close_to_a_mid_water_object_is_shot_at_its_photo_depth(tmp_path_factory):
+    """The glider floats mid-water; arriving 12 m from it at the cruise depth, the photo pass used to hold
+    off with a turn it could not make that close, crossed the glider at its own depth, shot it, and the
+    turn home swept within the safety clearance (seed 5 aborted). Now it goes out to the run-in point,
+    settles at the photo depth there, and runs in over the glider: every sample of the photo task within
+    the hold-off distance is at the photo depth, the mission succeeds, and nothing came within 2 m."""
+    from oceanchat.executive.pilots.goal_pilot import PASS_DEPTH_TOLERANCE_M, PASS_HOLD_OFF_M
+
+    result = _mission(tmp_path_factory, "photograph the warship, then the glider, then go home", seed=5)
+    s = result.summary
+    assert [t["action"] for t in _tasks(result)] == ["go_to_landmark", "take_photo", "go_to_landmark",
+                                                     "take_photo", "return_home"], _tasks(result)
+    assert s["success"] is True and s["collisions"] == 0, s
+    assert s["min_clearance_m"] >= 2.0, s
+    _honest(result)
+    run_dir = Path(result.run_dir)
+    events = [json.loads(line) for line in (run_dir / "events.jsonl").read_text().splitlines()]
+    begin = next(e["time_s"] for e in events if e["kind"] == "task_begin" and e["index"] == 3)
+    end = next(e["time_s"] for e in events if e["kind"] == "task_end" and e["index"] == 3)
+    world = build_world(get_scenario(SCENARIO), seed=5)
+    glider = next(lm for lm in world.landmarks if lm.id == "glider")
+    centre = np.asarray(glider.position_ned_m, float)
+    top_m = float(centre[2]) - 0.5 * float(glider.size_m[2])
+    near = []
+    for line in (run_dir / "trajectory.jsonl").read_text().splitlines():
+        r = json.loads(line)
+        if begin <= r["time_s"] <= end:
+            nav = np.asarray(r["nav_position_ned_m"], float)
+            if float(np.hypot(*(nav[:2] - centre[:2]))) < float(glider.bounding_radius_m) + PASS_HOLD_OFF_M:
+                near.append(float(nav[2]))
+    assert near, "the photo pass never came near the glider"
+    # this near, the vehicle is above the glider (at the photo depth) or below it (arriving at the cruise
+    # depth), by the safety clearance at least: it never crosses the glider's own depth this close
+    bottom_m = top_m + float(glider.size_m[2])
+    inside = [z for z in near if top_m - 2.0 < z < bottom_m + 2.0]
+    assert not inside, (inside[:5], top_m, bottom_m)
+    assert min(near) <= top_m - 4.0 + PASS_DEPTH_TOLERANCE_M, (min(near), top_m)  # it was shot from above
 
 
 @pytest.mark.slow

@@ -53,6 +53,14 @@ INSPECT_PHOTOS = 4
 PASS_HIT_M = 4.0
 PASS_CLOSE_M = 6.0
 PASS_TRIES = 3
+#: A photo pass runs in at its photo depth: the run-in may change depth by at most this much per metre
+#: flown before ``PASS_HOLD_OFF_M`` from the object's extent (conservative: the depth autopilot's pitch
+#: limit gives about 0.15 m per m at 1 m/s); a larger change is made first, circling at the run-in
+#: point, well clear of the object, rather than close to it, where a turn to hold off could sweep into it.
+PASS_DEPTH_PER_M = 0.1
+PASS_HOLD_OFF_M = 25.0
+#: Depth within this (m) of the photo depth counts as at it, for running in.
+PASS_DEPTH_TOLERANCE_M = 1.5
 #: Belief routes (ltm): re-planned this often (s); the navigator aims this far along the route (m), and
 #: only when the target is farther than that.
 ROUTE_PERIOD_S = 10.0
@@ -224,6 +232,7 @@ class _PhotoPass(_Skill):
         self.photo_depth_m = max(1.0, top - above)
         self.run_in_m = float(landmark.radius_m) + 60.0
         self.approach = _Navigate(owner, self._run_in_point, owner.cfg.arrive_m, legs)
+        self.settle: _Depth | None = None
         self.photo: _Photo | None = None
         self.phase = "start"
         self.best_h = math.inf
@@ -242,15 +251,48 @@ class _PhotoPass(_Skill):
         dz = max(top - float(p[2]), float(p[2]) - (float(self.centre[2]) + 0.5 * float(self.lm.height_m)), 0.0)
         return float(math.hypot(h, dz))
 
+    def _depth_off_m(self, ctx: MissionContext) -> float:
+        return abs(float(ctx.nav.position_ned_m[2]) - self.photo_depth_m)
+
+    def _rises_past_top(self, ctx: MissionContext) -> bool:
+        """Whether the way to the photo depth crosses the object's own depth: the vehicle is not clear above
+        its top (a mid-water object over the cruise depth). From above, the way down to the photo depth
+        (above the top) never does, and holding off near the object is safe."""
+        top = float(self.centre[2]) - 0.5 * float(self.lm.height_m)
+        z = float(ctx.nav.position_ned_m[2])
+        return z > top - ctx.safety.min_clearance_m and self.photo_depth_m < z - PASS_DEPTH_TOLERANCE_M
+
+    def _run_in_reaches_depth(self, ctx: MissionContext) -> bool:
+        """Whether the run-in from here is safe for depth: from above the object, always; from below its top,
+        when the photo depth is reached before ``PASS_HOLD_OFF_M`` of the object."""
+        off = self._depth_off_m(ctx)
+        if off <= PASS_DEPTH_TOLERANCE_M or not self._rises_past_top(ctx):
+            return True
+        h = float(np.hypot(*(ctx.position_ne_m - self.centre[:2])))
+        runway = h - float(self.lm.radius_m) - PASS_HOLD_OFF_M
+        return runway > 0.0 and off - PASS_DEPTH_TOLERANCE_M <= PASS_DEPTH_PER_M * runway
+
+    def _again(self, ctx: MissionContext, why: str, **detail: Any) -> bool:
+        """A new run-in from the run-in point (False when the tries are spent: the pass has failed)."""
+        self.tries += 1
+        ctx.log.event(ctx.time_s, why, target=self.lm.id, attempt=self.tries, **detail)
+        if self.tries >= PASS_TRIES:
+            return False
+        self.approach = _Navigate(self.owner, self._run_in_point, self.owner.cfg.arrive_m)
+        self.phase, self.best_h = "approach", math.inf
+        return True
+
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         if self.phase == "start":
             if self.from_bearing is not None:
                 near_run_in = float(np.hypot(*(ctx.position_ne_m - self._run_in_point(ctx)))) < self.owner.cfg.arrive_m
-                self.phase = "run" if near_run_in else "approach"
+                self.phase = "settle" if near_run_in else "approach"
             else:
                 close = self.vis is None or self._surface_distance(ctx) <= 0.6 * self.vis
                 far = float(np.hypot(*(ctx.position_ne_m - self.centre[:2]))) > self.run_in_m + 10.0
-                self.phase = "shoot" if close else ("approach" if far else "run")
+                # too close to reach the photo depth on the way in: out to the run-in point first
+                self.phase = "shoot" if close else (
+                    "approach" if far or not self._run_in_reaches_depth(ctx) else "run")
         if self.phase == "approach":
             sp = self.approach.step(ctx)
             if self.approach.status == "active":
@@ -258,7 +300,23 @@ class _PhotoPass(_Skill):
             if self.approach.status == "failed":
                 self.end("failed", f"could not reach the run-in point: {self.approach.reason}")
                 return None
-            self.phase = "run"
+            self.phase = "settle"
+        if self.phase == "settle":
+            # at the run-in point: to the photo depth here, clear of the object, unless the run-in gets there
+            if self.settle is None and self._run_in_reaches_depth(ctx):
+                self.phase = "run"
+            else:
+                if self.settle is None:
+                    ctx.task = f"take_photo({self.lm.id}): to {self.photo_depth_m:.0f} m at the run-in point"
+                    self.settle = _Depth(self.owner, self.photo_depth_m, hold_s=0.0,
+                                         tolerance_m=PASS_DEPTH_TOLERANCE_M - 0.5, sets_operating_depth=False)
+                sp = self.settle.step(ctx)
+                if self.settle.status == "active":
+                    return sp
+                if self.settle.status == "failed":
+                    self.end("failed", f"could not reach the photo depth: {self.settle.reason}")
+                    return None
+                self.settle, self.phase = None, "run"
         if self.phase == "run":
             if not self.owner.clearance_ok(ctx):
                 self.end("failed", ctx.reason)
@@ -269,21 +327,27 @@ class _PhotoPass(_Skill):
                 self.phase = "shoot"
             elif receding and self.best_h < float(self.lm.radius_m) + 30.0:
                 # the pass missed the object (a turn too wide, a current): a new run-in from further out
-                self.tries += 1
-                ctx.log.event(ctx.time_s, "photo_pass_missed", target=self.lm.id,
-                              closest_m=round(self.best_h, 1), attempt=self.tries)
-                if self.tries >= PASS_TRIES:
-                    self.end("failed", f"{PASS_TRIES} run-ins passed {self.lm.id} at {self.best_h:.0f} m at best")
+                best = self.best_h
+                if not self._again(ctx, "photo_pass_missed", closest_m=round(best, 1)):
+                    self.end("failed", f"{PASS_TRIES} run-ins passed {self.lm.id} at {best:.0f} m at best")
                     return None
-                self.approach = _Navigate(self.owner, self._run_in_point, self.owner.cfg.arrive_m)
-                self.phase, self.best_h = "approach", math.inf
+                return self.step(ctx)
+            elif (self._depth_off_m(ctx) > PASS_DEPTH_TOLERANCE_M and self._rises_past_top(ctx)
+                  and h < float(self.lm.radius_m) + PASS_HOLD_OFF_M):
+                # this near, still to rise past the object's top: never run in at it, nor turn away this
+                # close at its depth; out to the run-in point, settle at the photo depth there, run in again
+                off = self._depth_off_m(ctx)
+                if not self._again(ctx, "photo_pass_off_depth", depth_off_m=round(off, 1)):
+                    self.end("failed", f"{PASS_TRIES} run-ins reached {self.lm.id} {off:.1f} m off "
+                                       f"the photo depth ({self.photo_depth_m:.0f} m)")
+                    return None
                 return self.step(ctx)
             else:
                 course = _bearing(ctx.position_ne_m, self.centre)
                 speed = min(1.0, ctx.speed_m_s)
-                off_depth = abs(float(ctx.nav.position_ned_m[2]) - self.photo_depth_m) > 1.5
-                if off_depth and h < float(self.lm.radius_m) + 25.0:
-                    # not at the photo depth yet: hold off (circle away) rather than run in at the object
+                off_depth = self._depth_off_m(ctx) > PASS_DEPTH_TOLERANCE_M
+                if off_depth and h < float(self.lm.radius_m) + PASS_HOLD_OFF_M:
+                    # above the object, not down at the photo depth yet: hold off (circle) while descending
                     ctx.task = f"take_photo({self.lm.id}): reaching {self.photo_depth_m:.0f} m before the run-in"
                     self.best_h = math.inf
                     return AutopilotSetpoint(heading_rad=float(wrap_to_pi(course + math.pi / 2)),
@@ -537,11 +601,14 @@ class _Loiter(_Skill):
 
 
 class _Depth(_Loiter):
-    """Change depth at a safe pitch (the depth autopilot's), circling in place, the floor kept below."""
+    """Change depth at a safe pitch (the depth autopilot's), circling in place, the floor kept below.
+    Done when within ``tolerance_m`` for ``hold_s``; a depth task makes it the operating depth."""
 
-    def __init__(self, owner: GoalPilot, depth_m: float) -> None:
+    def __init__(self, owner: GoalPilot, depth_m: float, hold_s: float = DEPTH_HOLD_S,
+                 tolerance_m: float = DEPTH_TOLERANCE_M, sets_operating_depth: bool = True) -> None:
         super().__init__(owner)
         self.depth_m = float(depth_m)
+        self.hold_s, self.tolerance_m, self.sets_operating_depth = float(hold_s), float(tolerance_m), sets_operating_depth
         self.heading: float | None = None
         self.held_since: float | None = None
 
@@ -558,10 +625,11 @@ class _Depth(_Loiter):
             self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of reach",
                      depth_m=round(z, 2))
             return None
-        if abs(z - self.depth_m) <= DEPTH_TOLERANCE_M:
+        if abs(z - self.depth_m) <= self.tolerance_m:
             self.held_since = ctx.time_s if self.held_since is None else self.held_since
-            if ctx.time_s - self.held_since >= DEPTH_HOLD_S:
-                ctx.operating_depth_m = self.depth_m
+            if ctx.time_s - self.held_since >= self.hold_s:
+                if self.sets_operating_depth:
+                    ctx.operating_depth_m = self.depth_m
                 self.end("done", None, depth_m=round(z, 2))
                 return None
         else:
