@@ -37,7 +37,8 @@ DATA = Path(str(resources.files("oceanchat.language") / "data"))
 CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed", "filler", "refusal_reason",
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
 # classes a split holds besides the twelve: longer multi-task missions ("go to the wreck, photograph it, ...")
-EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"}}
+EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"},
+                 "robust_heldout13.jsonl": {"mission"}}
 
 
 @pytest.fixture(scope="module")
@@ -83,6 +84,9 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     # twelfth: written after the round-11 fixes, 29 of its 131 commands multi-task missions; first look 77.1 %
     # (101 of 131; kind 90.8 %; missions 69.0 %) before the round-12 fixes
     ("robust_heldout12.jsonl", 131, 0.95),
+    # thirteenth: written after the round-12 fixes, 36 of its 132 commands multi-task missions; first look 81.1 %
+    # (107 of 132; kind 90.9 %; missions 72.2 %) before the round-13 fixes
+    ("robust_heldout13.jsonl", 132, 0.95),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
@@ -1180,3 +1184,103 @@ def test_a_depth_after_then_is_a_change_and_after_a_comma_the_tasks(scene, x: st
 def test_but_first_puts_its_order_in_front(scene, x: str, y: str) -> None:
     """Property: 'X, but first Y' is 'Y, then X'."""
     assert _tasks(_goal(f"{x}, but first {y}", scene)) == _tasks(_goal(f"{y}, then {x}", scene))
+
+
+# --- round 13 (robust_heldout13.jsonl, first look 81.1 %) --------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    # a box said with a times sign is its two sides (it had been a hundred surveys)
+    ("survey a 100 x 100 m box around the rock", [_survey("rock_1") | {"width_m": 100.0, "length_m": 100.0}]),
+    ("survey a 80 m x 40 m area around the wreck", [_survey("wreck_1") | {"width_m": 80.0, "length_m": 40.0}]),
+    # '@' is 'at'; a numbered list with dots; the speller's 'down' and three-letter orders
+    ("orbit the buoy @ 6m", [_circle("buoy_1", 1) | {"depth_m": 6.0}]),
+    ("1. go to the rock 2. take a photo 3. go home", [ROCK, {"action": "take_photo", "landmark_id": "rock_1"}, HOME]),
+    ("1. go to reef 1. 2. go home", [{"action": "go_to_landmark", "landmark_id": "reef_1"}, HOME]),
+    ("go donw 8 m", [_depth(18.0)]),
+    ("tun right 30", [{"action": "turn_right", "angle_deg": 30.0}]),
+    ("settle 5 m deeper", [_depth(15.0)]),
+    # a photo verb not first in its clause; a photo after a move is of what is ahead
+    ("go photograph the wreck", [{"action": "go_to_landmark", "landmark_id": "wreck_1"},
+                                 {"action": "take_photo", "landmark_id": "wreck_1"}]),
+    ("go to the rock, turn left, take a photo", [ROCK, LEFT90, PHOTO]),
+    # radio calls, padding
+    ("AUV, this is base. Go to the rock. Over.", [ROCK]),
+    ("when convenient, surface", [{"action": "surface"}]),
+    ("do the needful and go home", [HOME]),
+    # counted orbits said with a noun; a learner's 'after'
+    ("go to the wreck and make 2 circles around it", [{"action": "go_to_landmark", "landmark_id": "wreck_1"},
+                                                       _circle("wreck_1", 2)]),
+    ("do 4 circle around the buoy", [_circle("buoy_1", 4)]),
+    ("circle the rock, after go home", [_circle("rock_1", 1), HOME]),
+    ("circle the rock after going to the buoy", [{"action": "go_to_landmark", "landmark_id": "buoy_1"},
+                                                 _circle("rock_1", 1)]),
+    # places already reached; topics; repeated blocks
+    ("go through the canyon, take a photo at the exit", [TRANSIT, PHOTO]),
+    ("survey reef 2, then surface at base", [_survey("reef_2"), HOME, {"action": "surface"}]),
+    ("rock first: circle it twice. then home", [_circle("rock_1", 2), HOME]),
+    ("twice: go to the rock, take a photo. then go home", [ROCK, {"action": "take_photo", "landmark_id": "rock_1"},
+                                                           ROCK, {"action": "take_photo", "landmark_id": "rock_1"},
+                                                           HOME]),
+    ("square pattern: 4 times fwd 10 m then turn left 90", [_fwd(10.0), LEFT90] * 4),
+    ("twice circle the rock and go home", [_circle("rock_1", 2), HOME]),
+    # depths and speeds after a task
+    ("go to the wreck, 30 m deep", [{"action": "go_to_landmark", "landmark_id": "wreck_1", "depth_m": 30.0}]),
+    ("go forward 10 m, 5 m down", [_fwd(10.0), _depth(15.0)]),
+    ("survey reef 1 keeping under 1 knot", [_survey("reef_1")]),
+    ("move forward a bit", [{"action": "move_forward"}]),
+])
+def test_round13_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+def test_round13_units(scene) -> None:
+    goal = _goal("go to the rock at 50 cm/s", scene)
+    assert _tasks(goal) == [ROCK] and goal.constraints.speed_m_s == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize(("command", "part"), [
+    ("move a little", "How far"),
+])
+def test_round13_questions(scene, command: str, part: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "clarification" and part in (goal.question or ""), goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "reason"), [
+    ("head to Kochi port", "range"), ("go to the port of Spain", "range"),
+    ("bring the glider up to the boat", "impossible"), ("bring the buoy back", "impossible"),
+])
+def test_round13_refusals(survey_scene, command: str, reason: str) -> None:
+    goal = _goal(command, survey_scene)
+    assert goal.kind == "refusal" and reason in (goal.reason or ""), goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["turn to port", "bring her home", "bring it back to the glider"])
+def test_round13_look_alikes_still_fly(survey_scene, command: str) -> None:
+    assert _goal(command, survey_scene).kind == "goal"
+
+
+_BOX_UNITS = {"m": 1.0, "ft": 0.3048, "yards": 0.9144}
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(w=st.integers(10, 300), h=st.integers(10, 300), unit=st.sampled_from(sorted(_BOX_UNITS)),
+       both=st.booleans(), sign=st.sampled_from(["x", "by", "X"]))
+def test_a_box_with_a_times_sign_is_its_two_sides(scene, w: int, h: int, unit: str, both: bool, sign: str) -> None:
+    """Property: 'survey a W x H <unit> box around the rock' (the unit said once or twice, 'x' or 'by') is one
+    survey W by H, never W copies of anything."""
+    first = f"{w} {unit} " if both else f"{w} "
+    goal = _goal(f"survey a {first}{sign} {h} {unit} box around the rock", scene)
+    k = _BOX_UNITS[unit]
+    assert _tasks(goal) == [_survey("rock_1") | {"width_m": round(w * k, 3), "length_m": round(h * k, 3)}], (
+        w, h, unit, both, sign, _tasks(goal))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(items=st.lists(st.sampled_from(_ORDERS), min_size=2, max_size=4), sep=st.sampled_from([". ", ": "]))
+def test_a_numbered_list_is_its_orders_in_turn(scene, items: list[str], sep: str) -> None:
+    """Property: '1. X 2. Y 3. Z' is 'X, then Y, then Z' (the item numbers are no quantities)."""
+    listed = " ".join(f"{i}{sep}{x}" for i, x in enumerate(items, 1))
+    assert _tasks(_goal(listed, scene)) == _tasks(_goal(", then ".join(items), scene)), listed
