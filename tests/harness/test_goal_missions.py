@@ -188,6 +188,29 @@ def test_a_photo_begun_close_to_a_mid_water_object_is_shot_at_its_photo_depth(tm
 
 
 @pytest.mark.slow
+def test_each_pass_of_an_inspection_sees_its_own_side(tmp_path_factory):
+    """The cloverleaf over the mid-water glider: each pass circles at its run-in point onto its line and
+    comes in along it, so that the side each photo sees is within 30 deg of the pass's bearing (seed 8 used
+    to come in up to 65 deg off after settling at the photo depth, and two photos saw the same side)."""
+    from oceanchat.harness.evaluator import photo_bearings_deg
+    from oceanchat.harness.photos import PhotoRecord
+
+    result = _mission(tmp_path_factory, "inspect the glider", seed=8)
+    s = result.summary
+    task = _by_action(result, "inspect_object")
+    assert s["success"] is True and task["verified"] is True, task
+    planned = task["evidence"]["pass_bearings_deg"]
+    run_dir = Path(result.run_dir)
+    records = [PhotoRecord(**{k: tuple(v) if isinstance(v, list) else v for k, v in json.loads(line).items()})
+               for line in (run_dir / "photos.jsonl").read_text().splitlines()]
+    world = build_world(get_scenario(SCENARIO), seed=8)
+    seen = photo_bearings_deg(world, records, "glider", run_dir=run_dir)
+    assert len(seen) == len(planned) == 4, (seen, planned)
+    for want, got in zip(planned, seen, strict=True):
+        assert abs((got - want + 180.0) % 360.0 - 180.0) <= 30.0, (planned, seen)
+
+
+@pytest.mark.slow
 def test_circle_the_glider_twice(circle_glider):
     t = _by_action(circle_glider, "circle")
     assert t["status"] == "done" and t["verified"] is True, t

@@ -22,6 +22,24 @@ def standoff_point(centre_ne_m: FloatArray, from_ne_m: FloatArray, distance_m: f
     return c + distance_m * u
 
 
+def run_in_course(position_ne_m: FloatArray, centre_ne_m: FloatArray, from_bearing_rad: float,
+                  lookahead_m: float, near_m: float) -> float:
+    """Course (rad) onto and along the line into ``centre_ne_m`` from the bearing ``from_bearing_rad`` (the
+    bearing from the centre out to where the run-in starts): line-of-sight guidance aiming
+    ``lookahead_m`` along the line (less when nearer the centre). Within ``near_m`` of the centre along
+    the line, or past it, straight at the centre."""
+    p = np.asarray(position_ne_m, float)[:2]
+    c = np.asarray(centre_ne_m, float)[:2]
+    rel = p - c
+    b = float(from_bearing_rad)
+    along = float(rel[0] * math.cos(b) + rel[1] * math.sin(b))
+    if along <= near_m:
+        return float(math.atan2(-rel[1], -rel[0]))
+    inbound = b + math.pi
+    cross = float(-rel[0] * math.sin(inbound) + rel[1] * math.cos(inbound))  # > 0: right of the line
+    return float(wrap_to_pi(inbound - math.atan2(cross, min(lookahead_m, along))))
+
+
 def orbit_path(centre_ne_m: FloatArray, radius_m: float, start_angle_rad: float, sweep_rad: float,
                spacing_m: float = 3.0) -> FloatArray:
     """Points of a clockwise (seen from above: north to east) orbit of ``radius_m`` around the centre,

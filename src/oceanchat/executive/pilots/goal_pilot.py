@@ -26,7 +26,7 @@ import numpy as np
 from oceanchat.core.frames import FloatArray, wrap_to_pi
 from oceanchat.core.requests import PhotoRequest
 from oceanchat.executive.context import MissionContext, PathTracker, TaskRecord
-from oceanchat.executive.pilots.geometry import lawnmower, orbit_path, standoff_point
+from oceanchat.executive.pilots.geometry import lawnmower, orbit_path, run_in_course, standoff_point
 from oceanchat.executive.pipelines import ExecutiveConfig, LMPilot, LTMPilot
 from oceanchat.motion import UnicycleModel
 from oceanchat.motion.route import Route, plan_route
@@ -61,6 +61,11 @@ PASS_DEPTH_PER_M = 0.1
 PASS_HOLD_OFF_M = 25.0
 #: Depth within this (m) of the photo depth counts as at it, for running in.
 PASS_DEPTH_TOLERANCE_M = 1.5
+#: A pass from a set bearing (an inspection's cloverleaf) steers onto the line in from that bearing,
+#: aiming this far (m) along it.
+PASS_LOS_LOOKAHEAD_M = 15.0
+#: ... and, at its run-in point, circles round first when heading more than this off the line's course.
+PASS_ALIGN_RAD = math.radians(45.0)
 #: Belief routes (ltm): re-planned this often (s); the navigator aims this far along the route (m), and
 #: only when the target is farther than that.
 ROUTE_PERIOD_S = 10.0
@@ -233,6 +238,7 @@ class _PhotoPass(_Skill):
         self.run_in_m = float(landmark.radius_m) + 60.0
         self.approach = _Navigate(owner, self._run_in_point, owner.cfg.arrive_m, legs)
         self.settle: _Depth | None = None
+        self.align: _Realign | None = None
         self.photo: _Photo | None = None
         self.phase = "start"
         self.best_h = math.inf
@@ -272,6 +278,14 @@ class _PhotoPass(_Skill):
         runway = h - float(self.lm.radius_m) - PASS_HOLD_OFF_M
         return runway > 0.0 and off - PASS_DEPTH_TOLERANCE_M <= PASS_DEPTH_PER_M * runway
 
+    def _run_in_course(self, ctx: MissionContext) -> float:
+        """The course of the run-in: at the object's centre; for a pass from a set bearing, along the line
+        in from that bearing (:func:`run_in_course`), so that the side the photo sees is the bearing's,
+        wherever the turn at the run-in point left the vehicle."""
+        if self.from_bearing is None:
+            return _bearing(ctx.position_ne_m, self.centre)
+        return run_in_course(ctx.position_ne_m, self.centre, self.from_bearing, PASS_LOS_LOOKAHEAD_M, PASS_HIT_M)
+
     def _again(self, ctx: MissionContext, why: str, **detail: Any) -> bool:
         """A new run-in from the run-in point (False when the tries are spent: the pass has failed)."""
         self.tries += 1
@@ -304,7 +318,7 @@ class _PhotoPass(_Skill):
         if self.phase == "settle":
             # at the run-in point: to the photo depth here, clear of the object, unless the run-in gets there
             if self.settle is None and self._run_in_reaches_depth(ctx):
-                self.phase = "run"
+                self.phase = "align"
             else:
                 if self.settle is None:
                     ctx.task = f"take_photo({self.lm.id}): to {self.photo_depth_m:.0f} m at the run-in point"
@@ -316,7 +330,25 @@ class _PhotoPass(_Skill):
                 if self.settle.status == "failed":
                     self.end("failed", f"could not reach the photo depth: {self.settle.reason}")
                     return None
-                self.settle, self.phase = None, "run"
+                self.settle, self.phase = None, "align"
+        if self.phase == "align":
+            # a pass from a set bearing: the run-in starts heading in along its line (the circling at the
+            # depth, or the approach, may have left it heading anywhere), else it sees another side
+            if self.align is None:
+                inbound = None if self.from_bearing is None else float(wrap_to_pi(self.from_bearing + math.pi))
+                if inbound is None or abs(float(wrap_to_pi(ctx.nav.yaw_rad - inbound))) <= PASS_ALIGN_RAD:
+                    self.phase = "run"
+                else:
+                    ctx.task = f"take_photo({self.lm.id}): round onto the run-in"
+                    self.align = _Realign(self.owner, inbound, depth_m=self.photo_depth_m)
+            if self.align is not None:
+                sp = self.align.step(ctx)
+                if self.align.status == "active":
+                    return sp
+                if self.align.status == "failed":
+                    self.end("failed", f"could not turn onto the run-in: {self.align.reason}")
+                    return None
+                self.align, self.phase = None, "run"
         if self.phase == "run":
             if not self.owner.clearance_ok(ctx):
                 self.end("failed", ctx.reason)
@@ -343,7 +375,7 @@ class _PhotoPass(_Skill):
                     return None
                 return self.step(ctx)
             else:
-                course = _bearing(ctx.position_ne_m, self.centre)
+                course = self._run_in_course(ctx)
                 speed = min(1.0, ctx.speed_m_s)
                 off_depth = self._depth_off_m(ctx) > PASS_DEPTH_TOLERANCE_M
                 if off_depth and h < float(self.lm.radius_m) + PASS_HOLD_OFF_M:
@@ -642,13 +674,15 @@ CHART_TASKS = ("survey_area", "inspect_object", "circle", "take_photo")
 
 
 class _Realign(_Loiter):
-    """Keep circling (at the cruise depth) until the heading is back within 15 deg of ``heading_rad``: a
+    """Keep circling (at the cruise depth, or ``depth_m``) until the heading is back within 15 deg of ``heading_rad``: a
     loiter circle tangent to the track brings the vehicle back to where it left it, flying the same way
     (at most one more circle, ``max_s``)."""
 
-    def __init__(self, owner: GoalPilot, heading_rad: float, max_s: float = 150.0) -> None:
+    def __init__(self, owner: GoalPilot, heading_rad: float, max_s: float = 150.0,
+                 depth_m: float | None = None) -> None:
         super().__init__(owner)
         self.target_heading, self.max_s = float(heading_rad), float(max_s)
+        self.depth_m = depth_m  # None: the cruise depth
         self.started_s: float | None = None
 
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
@@ -660,7 +694,8 @@ class _Realign(_Loiter):
         if off <= math.radians(15.0) or ctx.time_s - self.started_s > self.max_s:
             self.end("done", None, heading_off_deg=round(math.degrees(off), 1))
             return None
-        return self.hold(ctx, self.loiter_heading(ctx), self.owner.cruise_depth_m)
+        return self.hold(ctx, self.loiter_heading(ctx),
+                         self.owner.cruise_depth_m if self.depth_m is None else self.depth_m)
 
 
 class _Surface(_Loiter):
