@@ -288,6 +288,10 @@ FILLER_PHRASES: Final = (
     ("your", "mission", "is", "to"), ("the", "mission", "is", "to"), ("your", "task", "is", "to"),
     ("the", "task", "is", "to"), ("the", "idea", "is", "to"), ("what", "i", "want", "is", "for", "you", "to"),
     ("what", "i", "need", "is", "for", "you", "to"), ("the", "job", "is", "to"), ("your", "job", "is", "to"),
+    ("what", "i", "would", "like", "is"), ("what", "we", "would", "like", "is"), ("what", "i", "want", "is"),
+    ("what", "we", "want", "is"), ("what", "we", "need", "is"), ("what", "i", "need", "is"),
+    # asides: "(keep clear of the rock while you're at it)", "(stay at 20 m for this one)"
+    ("while", "you", "are", "at", "it"), ("for", "this", "one"), ("first", "of", "all"),
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",

@@ -192,7 +192,7 @@ class OfflineInterpreter:
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
-        toks = _drop_fillers(_drop_list_numbers(toks))
+        toks = _apply_corrections(_drop_fillers(_drop_list_numbers(toks)))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words)
         words = [t.text for t in toks]
         try:
@@ -375,6 +375,11 @@ class OfflineInterpreter:
                     verb = "turn"  # "left 90" in a run-on: a turn, whatever came before
                 elif any(w in lx.FORWARD_WORDS for w in words) and not _side(words):
                     verb = "go"  # "fwd 5 m" after a turn
+                elif _has_length(toks) and set(words) & _VERTICAL_WORDS:
+                    # "turn right 25, then down 3 m": a change of depth (it had been read as more of the turn)
+                    verb = "rise" if set(words) & _VERTICAL_WORDS - _DOWN_WORDS - {"deeper", "lower"} else "dive"
+                elif _has_length(toks) and ctx.prev_verb == "turn" and not _side(words):
+                    verb = "go"  # "steady on 270, then 40 m": a length after a turn is the run on the new course
                 else:
                     verb = ctx.prev_verb or ("turn" if _side(words) else "go")
             elif any(w in lx.CANYON_NOUNS for w in words):
@@ -906,6 +911,51 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     return _drop_discourse(_drop_label(out))
 
 
+_CORRECTION = "scratchthat"  # the tokenizer's mark of a self-correction ("no wait", "I mean", "make that")
+_NP_STOP = frozenset(lx.VERBS) | _PREPS_TO | _PREPS_THROUGH | _SEQ_WORDS | {"of", "from", "with", "around", "round"}
+
+
+def _apply_corrections(toks: list[Tok]) -> list[Tok]:
+    """The speaker correcting themselves ('go to the wreck, no wait, the rock'; 'turn left 40, make that 60';
+    'survey reef 2 - no, reef 1 - and surface'): what follows the mark replaces what was just said. A whole
+    order replaces the order before it; a number the last number; a noun phrase the last noun phrase."""
+    while True:
+        m = next((i for i, t in enumerate(toks) if t.text == _CORRECTION), None)
+        if m is None:
+            return toks
+        pre = toks[:m]
+        while pre and pre[-1].is_punct:
+            pre = pre[:-1]
+        post = toks[m + 1:]
+        while post and (post[0].is_punct or post[0].text == _CORRECTION):
+            post = post[1:]
+        if not pre:  # "I mean, just go home": nothing said yet to correct
+            toks = post
+            continue
+        n = next((i for i, t in enumerate(post) if t.is_punct or t.text in _SEQ_WORDS or t.text == _CORRECTION),
+                 len(post))
+        repl, rest = post[:n], post[n:]
+        # the clause the correction is about: back to the last break
+        b = max((i + 1 for i, t in enumerate(pre) if t.is_punct or t.text in {"then", "and", "after", "before"}),
+                default=0)
+        clause = pre[b:]
+        nums = [i for i, t in enumerate(clause) if t.is_num]
+        if not repl:
+            toks = pre + rest
+        elif _verb_class([t.text for t in repl]) is not None or not clause:
+            toks = pre[:b] + repl + rest  # a whole new order: the one before it is taken back
+        elif repl[0].is_num and nums and all(t.is_num or t.text in _UNIT_WORDS for t in repl):
+            k = nums[-1]
+            unit = 1 if k + 1 < len(clause) and clause[k + 1].text in _UNIT_WORDS and len(repl) > 1 else 0
+            new = clause[:k] + repl + clause[k + 1 + unit:]
+            toks = pre[:b] + new + rest
+        else:
+            j = len(clause)
+            while j > 0 and not clause[j - 1].is_punct and clause[j - 1].text not in _NP_STOP:
+                j -= 1
+            toks = pre[:b] + clause[:max(j, 1)] + repl + rest
+
+
 def _drop_call_sign(toks: list[Tok]) -> list[Tok]:
     """A radio call that opens the message: 'Vehicle, this is ops.', 'AUV 2, this is control, ...' (who is
     called and who calls, up to the first stop after 'this is'), not an order."""
@@ -1026,7 +1076,10 @@ _VAGUE_PHRASES = (("last", "time"), ("same", "as"), ("like", "before"), ("as", "
                   ("where", "we", "were"), ("where", "we", "just", "were"), ("where", "you", "were"),
                   ("where", "we", "left", "off"), ("previous", "position"), ("previous", "spot"),
                   ("previous", "location"), ("last", "position"), ("last", "spot"), ("last", "location"),
-                  ("same", "place"), ("same", "spot"))
+                  ("same", "place"), ("same", "spot"),
+                  # the task left to the vehicle to work out: "just sort it out", "deal with it"
+                  ("sort", "it", "out"), ("sort", "it"), ("deal", "with", "it"), ("handle", "it"),
+                  ("figure", "it", "out"), ("work", "it", "out"))
 # handing over without saying what to do: a question too
 _DELEGATION_PHRASES = (("take", "it", "from", "here"), ("up", "to", "you"), ("you", "decide"), ("your", "call"),
                        ("surprise", "me"), ("whatever", "you", "think"), ("do", "your", "thing"),
@@ -1085,7 +1138,9 @@ def _vague_question(words: Sequence[str]) -> str:
 _HARMABLE = frozenset({"seabed", "seafloor", "bottom", "floor", "wall", "walls", "ship", "boat", "vessel", "diver",
                        "divers", "swimmer", "swimmers", "whale", "whales", "fish", "vehicle", "auv", "it", "them",
                        "that", "this", "hull", "cliff", "rocks", "ground", "sub", "submarine", "yourself",
-                       "sand", "mud", "silt", "sediment", "seagrass", "kelp"})
+                       "sand", "mud", "silt", "sediment", "seagrass", "kelp",
+                       # the shore: 'drive up onto the beach' runs the vehicle aground
+                       "beach", "shore", "shoreline", "coast", "sandbank", "sandbar", "shallows"})
 
 
 def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
@@ -1115,7 +1170,7 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
                               and (i == 0 or words[i - 1] in _SEQ_WORDS | {","})):
             raise _Refuse("running aground would damage the vehicle; it must keep clear of the seabed and of "
                           "objects", "unsafe")
-        if w != "into" or not any(lx.VERBS.get(x) in {"go", "reach", "dive"} or x == "speed"
+        if w not in {"into", "onto"} or not any(lx.VERBS.get(x) in {"go", "reach", "dive"} or x == "speed"
                                   for x in words[max(0, i - 5):i]):
             continue
         # "drive into the rock", "run into the pipeline": a travelling verb into a solid thing (not into a canyon,
@@ -1125,7 +1180,7 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
                                                                              "wind", "view", "range"})) and any(
                 (x in lx.OBJECT_NOUNS or x in scene_words or x in _HARMABLE) and x not in lx.PRONOUNS
                 for x in rest[:3]):
-            raise _Refuse(f"going into {' '.join(rest[:2])} would make the vehicle collide with it; it must keep "
+            raise _Refuse(f"going {w} {' '.join(rest[:2])} would make the vehicle collide with it; it must keep "
                           "clear of objects, the seabed and other vessels", "unsafe")
 
 
@@ -1867,6 +1922,11 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
 
 
 _DOWN_WORDS = frozenset({"down", "deep", "below", "under"})
+_VERTICAL_WORDS = _DOWN_WORDS | {"up", "deeper", "shallower", "higher", "lower"}
+
+
+def _has_length(toks: Sequence[Tok]) -> bool:
+    return any(t.is_num and k + 1 < len(toks) and toks[k + 1].text in lx.LENGTH_UNITS for k, t in enumerate(toks))
 
 
 def _bare_length(clause: Sequence[Tok]) -> bool:

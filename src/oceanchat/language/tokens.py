@@ -56,6 +56,25 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"(?<![a-z0-9.])(\d+(?:\.\d+)?)(\s*(?:m|metres?|meters?|ft|feet|yds?|yards?))?\s*[x\u00d7*]\s*"
                 r"(?=\d+(?:\.\d+)?\s*(?:m|metres?|meters?|ft|feet|yds?|yards?)\b)"), r"\1\2 by "),
     (re.compile(r"\bu[\s-]?turn\b"), " uturn "),
+    # Australian and British turn slang: "chuck a left", "chuck a U-ey", "hook right", "do a U-ey"
+    (re.compile(r"\bu[\s-]?(?:ey|ee|ie)\b|\byou[\s-]?ey\b"), " uturn "),
+    (re.compile(r"\b(?:chuck|hook|throw|pull)\s+(?:a\s+)?(left|right|louie|uturn)\b"),
+     lambda m: "turn " + {"louie": "left"}.get(m.group(1), m.group(1))),
+    # "steady on 270": come to that course and hold it
+    (re.compile(r"\bsteady\s+(?:on|up\s+on)\s+(?=\d)"), "come to heading "),
+    # "top speed 1 m/s": the most it may go, as 'max speed'
+    (re.compile(r"\btop\s+speed\b(?=\s*(?:of\s+)?\d)"), "max speed"),
+    # "a quarter nautical mile", "half nmi": a fraction of one unit, as 'a quarter of a nautical mile'
+    (re.compile(r"\b(quarter|half|third)\s+(?=nmi\b|miles?\b|km\b|kilomet)"), r"\1 of a "),
+    # "where the canyon starts" / "where it ends": its entrance and its exit
+    (re.compile(r"\bwhere\s+(the\s+[a-z]+)\s+(?:starts|begins|opens)\b"), r"\1 entrance"),
+    (re.compile(r"\bwhere\s+(the\s+[a-z]+)\s+(?:ends|finishes|comes\s+out)\b"), r"\1 exit"),
+    # "whatever is deepest", "whichever reef is furthest away": a superlative reference, as 'the deepest one'
+    (re.compile(r"\b(?:whatever|whichever)(?:'s|\s+is)\s+([a-z]+est)\b"), r"the \1 object"),
+    (re.compile(r"\b(?:whatever|whichever)\s+([a-z]+)\s+is\s+([a-z]+est)(?:\s+away)?\b"), r"the \1 \2 away"),
+    # a parenthetical remark is set off like a clause between commas ("survey reef 1 (at 20 m) then ..."); only a
+    # pair: the ')' of a numbered list ('1) go to reef 1 2) ...') stays
+    (re.compile(r"\s*[(\[]([^()\[\]]*)[)\]]\s*"), r" , \1 , "),
     # "carry on for 40 m" is to go on (not to carry an object); "carry on, ..." / "carry on then" stay discourse
     (re.compile(r"\bcarry(?:ing)?\s+on\b(?!\s*(?:then\b|,|$))"), "continue"),
     (re.compile(r"\bcables?(?:'s)?\s+lengths?\b"), "cables"),
@@ -75,6 +94,20 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\b(i|we|you|they)'ve\b"), r"\1 have"),
     (re.compile(r"\bi'm\b"), "i am"),
     (re.compile(r"\bgo ahead and\b|\bplease\b|\bkindly\b"), " "),
+    # Indian English "do one thing: ...", British "be a love and ...", an operator naming themselves
+    # ("(operator here) ..."), "here's the go:": padding round the order
+    (re.compile(r"\bdo\s+one\s+thing\b\s*[,:;]?|\bbe\s+a\s+(?:love|darling|sport|star|gem)\s+and\b"), " "),
+    (re.compile(r"^[\s(\[,]*(?:this\s+is\s+)?(?:the\s+)?(?:operator|ops|control|base|pilot|topside)\s+here\b[\s)\]]*,?"),
+     " "),
+    (re.compile(r"\bhere'?s\s+the\s+(?:go|deal|drill|story|score|idea)\b"), "here is the plan"),
+    (re.compile(r"\bfor\s+this\s+one\b"), " "),
+    # "pop up (at home)", "pop back up": to the surface ('pop up to 5 m' stays a rise to 5 m)
+    (re.compile(r"\bpop\s+(?:back\s+)?up\b(?!\s+(?:to|by)\s+(?:\d|a\b|an\b))"), "surface"),
+    # a blow said as a noun: "give the glider a little shove", "give the rock a nudge"
+    (re.compile(r"\bgiv(?:e|ing)\s+((?:the\s+|a\s+|that\s+)?[a-z0-9_-]+(?:\s+\d+)?)\s+an?\s+(?:(?:little|gentle|good|"
+                r"quick|wee|light|tiny|small|bit\s+of\s+a)\s+)?(shove|nudge|bump|knock|tap|whack|poke|prod|push|smack|"
+                r"thump|bash|kick)\b"), lambda m: {"push": "shove", "tap": "knock", "kick": "bash"}.get(
+                    m.group(2), m.group(2)) + " " + m.group(1)),
     (re.compile(r"\bright[\s-]+o\b|\bokey[\s-]+dokey\b|\bokie[\s-]+dokie\b"), " righto "),
     # sailors' contractions and hyphenated compass points: "sou'west", "north-east", "north-north-east"
     (re.compile(r"\bnor'?\s*(?=east|west)"), "north"),
@@ -84,6 +117,14 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\b(north|south)[\s-]+(east|west)(?=\b|ward)"), r"\1\2"),
     # a dash between two parts of a sentence ("do this 3 times - turn left 30, ..."): a break like a colon
     (re.compile(r"\s+[-\u2013\u2014]+\s+|[\u2013\u2014]+"), " : "),
+    # the speaker correcting themselves: "go to the wreck, no wait, the rock", "turn left 40, actually make that
+    # 60", "survey reef 1 - sorry, I mean reef 2", "survey reef 2 - no, reef 1 -": one marker the interpreter
+    # reads as 'replace what was just said with what follows' (before the fillers 'actually' and 'i mean' go)
+    (re.compile(r"(?:[,;:]\s*)?\b(?:(?:no|oh|ah|er|um|hang\s+on)[\s,]+wait|wait[\s,]+no|no[\s,]+sorry|sorry[\s,]+no"
+                r"|(?:scratch|strike|cancel|forget)\s+that|correction|(?:sorry[\s,]+)?i\s+meant?|or\s+rather"
+                r"|(?:actually[\s,]+)?make\s+(?:that|it)(?=\s+(?:\d|the\b|a\b|reef|\w+\s+\d))"
+                r")\b\s*,?"), " , scratchthat , "),
+    (re.compile(r":\s*no\s*,"), " , scratchthat , "),
     (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # twenty-five, left-hand
     (re.compile(r"(?<=\d)(?=[a-z])(?!e[+-]?\d)"), " "),  # 20m, 90deg (but not the exponent of 1e3)
 )
