@@ -286,6 +286,16 @@ class _PhotoPass(_Skill):
             return _bearing(ctx.position_ne_m, self.centre)
         return run_in_course(ctx.position_ne_m, self.centre, self.from_bearing, PASS_LOS_LOOKAHEAD_M, PASS_HIT_M)
 
+    def _part(self, ctx: MissionContext, part: _Skill, failure: str) -> tuple[str, AutopilotSetpoint | None]:
+        """Step a part of the pass: ("active", its setpoint), ("failed", None) with the pass ended, or ("done", None)."""
+        sp = part.step(ctx)
+        if part.status == "active":
+            return "active", sp
+        if part.status == "failed":
+            self.end("failed", f"{failure}: {part.reason}")
+            return "failed", None
+        return "done", None
+
     def _again(self, ctx: MissionContext, why: str, **detail: Any) -> bool:
         """A new run-in from the run-in point (False when the tries are spent: the pass has failed)."""
         self.tries += 1
@@ -308,12 +318,9 @@ class _PhotoPass(_Skill):
                 self.phase = "shoot" if close else (
                     "approach" if far or not self._run_in_reaches_depth(ctx) else "run")
         if self.phase == "approach":
-            sp = self.approach.step(ctx)
-            if self.approach.status == "active":
+            state, sp = self._part(ctx, self.approach, "could not reach the run-in point")
+            if state != "done":
                 return sp
-            if self.approach.status == "failed":
-                self.end("failed", f"could not reach the run-in point: {self.approach.reason}")
-                return None
             self.phase = "settle"
         if self.phase == "settle":
             # at the run-in point: to the photo depth here, clear of the object, unless the run-in gets there
@@ -324,12 +331,9 @@ class _PhotoPass(_Skill):
                     ctx.task = f"take_photo({self.lm.id}): to {self.photo_depth_m:.0f} m at the run-in point"
                     self.settle = _Depth(self.owner, self.photo_depth_m, hold_s=0.0,
                                          tolerance_m=PASS_DEPTH_TOLERANCE_M - 0.5, sets_operating_depth=False)
-                sp = self.settle.step(ctx)
-                if self.settle.status == "active":
+                state, sp = self._part(ctx, self.settle, "could not reach the photo depth")
+                if state != "done":
                     return sp
-                if self.settle.status == "failed":
-                    self.end("failed", f"could not reach the photo depth: {self.settle.reason}")
-                    return None
                 self.settle, self.phase = None, "align"
         if self.phase == "align":
             # a pass from a set bearing: the run-in starts heading in along its line (the circling at the
@@ -342,12 +346,9 @@ class _PhotoPass(_Skill):
                     ctx.task = f"take_photo({self.lm.id}): round onto the run-in"
                     self.align = _Realign(self.owner, inbound, depth_m=self.photo_depth_m)
             if self.align is not None:
-                sp = self.align.step(ctx)
-                if self.align.status == "active":
+                state, sp = self._part(ctx, self.align, "could not turn onto the run-in")
+                if state != "done":
                     return sp
-                if self.align.status == "failed":
-                    self.end("failed", f"could not turn onto the run-in: {self.align.reason}")
-                    return None
                 self.align, self.phase = None, "run"
         if self.phase == "run":
             if not self.owner.clearance_ok(ctx):
