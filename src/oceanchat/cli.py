@@ -174,7 +174,9 @@ def pilot(
     pipeline: Annotated[str, typer.Option(help="ltm (ours), lm (LLM-motion) or llm (LLM planning).")] = "ltm",
     backend: Annotated[str, typer.Option(help="Language backend: offline or openai.")] = "offline",
     out: Annotated[Path, typer.Option(help="Folder under which the run folder is created.")] = Path("runs"),
-    max_time: Annotated[float, typer.Option("--max-time", help="Simulated-time limit in seconds.")] = 3600.0,
+    max_time: Annotated[float | None, typer.Option(
+        "--max-time", help="Simulated-time limit in seconds; default: twice the plan's estimate from the scene, "
+                           "at least an hour.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary JSON only.")] = False,
     no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the GIF.")] = False,
     navigation: Annotated[str, typer.Option(
@@ -270,7 +272,7 @@ def _task_table(tasks: list[dict[str, Any]], table_cls: Any) -> Any:
     return t
 
 
-def _pilot_config(command: str, scenario: str, seed: int, pipeline: str, backend: str, max_time: float,
+def _pilot_config(command: str, scenario: str, seed: int, pipeline: str, backend: str, max_time: float | None,
                   no_animation: bool, navigation: str = "auto") -> Any:
     """The mission's configuration, checked; errors name the command-line option."""
     from oceanchat.harness import MissionConfig

@@ -62,3 +62,32 @@ def test_the_task_list_counts_legs_on_across_a_task_level_replan() -> None:
     assert labels[0].startswith("leg 3: check") and labels[1].startswith("leg 3: move forward")
     assert labels[2] == "perception (recovery)" and labels[3].startswith("leg 4: turn left")
     assert m.finish().summary["outcome"] == "aborted"  # finished before it flew: stopped, evaluated
+
+
+def _scene(scenario: str):
+    from oceanchat.language.scene import scene_from_world
+    from oceanchat.sim import Simulator
+
+    sim = Simulator(scenario, 0)
+    return scene_from_world(sim.world, sim.params)
+
+
+def test_the_default_time_limit_fits_the_goal() -> None:
+    """A long round trip gets more than the hour a short one gets; the estimate reads the scene summary only
+    (the canyon's exit and the start), and no limit exceeds the vehicle's endurance."""
+    from oceanchat.executive.describe import MIN_TIME_LIMIT_S, estimate_mission_s, mission_time_limit_s
+    from oceanchat.language import interpret
+
+    scene = _scene("lakshadweep-v0")
+    there = interpret("navigate through the canyon", scene).goal
+    back = interpret("navigate through the canyon, then come back home", scene).goal
+    dive = interpret("dive to 20 m", scene).goal
+    exit_ne = np.asarray(scene.canyons()[0].exit_ned_m, float)[:2]
+    straight_m = float(np.hypot(*(exit_ne - np.asarray(scene.position_ned_m, float)[:2])))
+    speed = scene.envelope.cruise_speed_m_s
+    assert estimate_mission_s(there, scene) >= straight_m / speed
+    assert estimate_mission_s(back, scene) >= 2.0 * straight_m / speed
+    assert mission_time_limit_s(back, scene) > mission_time_limit_s(there, scene) >= MIN_TIME_LIMIT_S
+    assert mission_time_limit_s(back, scene) >= 2.0 * (2.0 * straight_m / speed)
+    assert mission_time_limit_s(dive, scene) == MIN_TIME_LIMIT_S
+    assert mission_time_limit_s(back, scene) <= 3600.0 * scene.envelope.endurance_h

@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 from oceanchat.core.frames import FloatArray
 
 _ACTION_WORDS = {
@@ -157,3 +159,88 @@ def plan_preview(pipeline: str, goal: Any, start_ne_m: FloatArray, heading_rad: 
         *out,
         "... and so on until the goal; a failed check or a new obstacle replans the leg",
     ]
+
+
+#: The time limit of a mission left to the default: this multiple of :func:`estimate_mission_s`, never
+#: less than ``MIN_TIME_LIMIT_S`` nor more than the vehicle's endurance.
+TIME_LIMIT_FACTOR = 2.0
+MIN_TIME_LIMIT_S = 3600.0
+#: Ways are rarely straight: a transit's estimate is this multiple of the straight line.
+DETOUR_FACTOR = 1.5
+#: Metres flown per metre of depth changed (the depth autopilot climbs or dives about 0.15 m per m).
+_PATH_PER_DEPTH_M = 7.0
+#: A photo pass goes out to its run-in point and back over the object (m); an inspection is four.
+_PHOTO_PASS_M = 150.0
+
+
+def estimate_mission_s(goal: Any, scene: Any) -> float:
+    """A rough duration (s) of ``goal``'s tasks from the scene summary alone (no map, no truth): the legs
+    between the tasks' places at ``DETOUR_FACTOR`` times their straight length, plus each task's own
+    flying (photo passes, orbits, survey lanes, depth changes), at the vehicle's cruise speed."""
+    env = scene.envelope
+    speed = float(env.cruise_speed_m_s)
+    here = np.asarray(scene.position_ned_m, float)[:2]
+    home = here.copy()
+    depth = float(scene.position_ned_m[2])
+    path = 0.0
+    extra_s = 0.0
+
+    def go(to: Any) -> None:
+        nonlocal here, path
+        if to is None:
+            return
+        p = np.asarray(to, float)[:2]
+        path += DETOUR_FACTOR * float(np.hypot(*(p - here)))
+        here = p
+
+    for t in getattr(goal, "tasks", ()) or ():
+        a = t.action
+        lm = scene.landmark(t.landmark_id) if getattr(t, "landmark_id", None) else None
+        d = getattr(t, "depth_m", None)
+        if d is not None and a != "change_depth":
+            path += _PATH_PER_DEPTH_M * abs(float(d) - depth)
+            depth = float(d)
+        if a == "transit_canyon":
+            region = scene.region(t.region_id) if getattr(t, "region_id", None) else None
+            region = region or (scene.canyons()[0] if scene.canyons() else None)
+            go(None if region is None else region.exit_ned_m)
+        elif a == "go_to_position":
+            go(t.position_ned_m)
+        elif a == "return_home":
+            go(home)
+        elif a == "go_to_landmark" and lm is not None:
+            go(lm.position_ned_m)
+        elif a == "take_photo" and lm is not None:
+            go(lm.position_ned_m)
+            path += _PHOTO_PASS_M
+        elif a == "inspect_object" and lm is not None:
+            go(lm.position_ned_m)
+            path += 4 * _PHOTO_PASS_M
+        elif a == "circle" and lm is not None:
+            go(lm.position_ned_m)
+            radius = max(1.5 * float(env.min_turning_radius_m), float(lm.radius_m) + 10.0)
+            path += 2.0 * math.pi * radius * int(getattr(t, "turns", 1))
+        elif a == "survey_area":
+            target = scene.landmark(t.target_id) if getattr(t, "target_id", None) else None
+            go(target.position_ned_m if target is not None else getattr(t, "center_ned_m", None))
+            lanes = max(1.0, float(t.width_m) / float(t.track_spacing_m))
+            path += lanes * (float(t.length_m) + math.pi * float(env.min_turning_radius_m))
+        elif a == "change_depth":
+            path += _PATH_PER_DEPTH_M * abs(float(t.depth_m) - depth)
+            depth = float(t.depth_m)
+        elif a == "surface":
+            path += _PATH_PER_DEPTH_M * depth
+            depth = 0.0
+            extra_s += 120.0  # waiting for the fix
+        elif a == "move_forward":
+            path += float(t.distance_m or 0.0)
+        elif a in ("turn_left", "turn_right"):
+            path += math.radians(float(getattr(t, "angle_deg", 90.0) or 90.0)) * float(env.min_turning_radius_m)
+    return path / speed + extra_s
+
+
+def mission_time_limit_s(goal: Any, scene: Any) -> float:
+    """The simulated time limit of a mission when none is given: ``TIME_LIMIT_FACTOR`` times its estimate,
+    at least ``MIN_TIME_LIMIT_S``, at most the vehicle's endurance (and 24 h)."""
+    cap = min(86_400.0, max(MIN_TIME_LIMIT_S, 3600.0 * float(scene.envelope.endurance_h)))
+    return float(min(cap, max(MIN_TIME_LIMIT_S, TIME_LIMIT_FACTOR * estimate_mission_s(goal, scene))))

@@ -26,6 +26,7 @@ import numpy as np
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
 from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord
+from oceanchat.executive.describe import MIN_TIME_LIMIT_S, mission_time_limit_s
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, NavDatasheet
 from oceanchat.executive.pilots import REGISTRY, build_pilot
@@ -58,7 +59,8 @@ def check_navigation_mode(mode: str, field: str = "navigation") -> str:
 class MissionConfig:
     """What to run. ``scenario``: a registered id or a :class:`oceanchat.world.ScenarioSpec`;
     ``pipeline``: one of :data:`PIPELINES`; ``backend``: the language backend; ``max_time_s``: simulated
-    time limit (s); ``run_dir``: a folder to write events/trajectory/summary/map (None: nothing written);
+    time limit (s; None: fitted to the goal, :func:`~oceanchat.executive.describe.mission_time_limit_s`,
+    at least an hour); ``run_dir``: a folder to write events/trajectory/summary/map (None: nothing written);
     ``record_frames``: keep animation frames (one per ``frame_period_s`` of mission time, at most
     ``max_frames``)."""
 
@@ -67,7 +69,7 @@ class MissionConfig:
     pipeline: str = "ltm"
     backend: str = "offline"
     command: str = "navigate through the canyon"
-    max_time_s: float = 3600.0
+    max_time_s: float | None = None
     run_dir: str | Path | None = None
     record_frames: bool = False
     frame_period_s: float = 5.0
@@ -89,7 +91,8 @@ class MissionConfig:
         if self.backend not in BACKENDS:
             raise ConfigError("backend", f"got {self.backend!r}; allowed {', '.join(BACKENDS)}")
         check_range("seed", self.seed, 0, 2**32 - 1)
-        check_range("max_time_s", self.max_time_s, 1.0, 86_400.0, "s")
+        if self.max_time_s is not None:
+            check_range("max_time_s", self.max_time_s, 1.0, 86_400.0, "s")
         check_range("frame_period_s", self.frame_period_s, 0.1, 3600.0, "s")
         check_range("max_frames", self.max_frames, 1, 10_000)
         check_range("success_radius_m", self.success_radius_m, 0.1, 1e4, "m")
@@ -220,6 +223,7 @@ class Mission:
         self.command = cfg.command
         self.planning_s = 0.0
         self.goal: Any = None
+        self.time_limit_s: float = MIN_TIME_LIMIT_S if cfg.max_time_s is None else float(cfg.max_time_s)
         self.goal_json: dict[str, Any] | None = None
         self.interpretation: Any = None
         self.ctx: MissionContext | None = None
@@ -319,6 +323,7 @@ class Mission:
         mode, target, why_not = _target(goal, scene)
         if mode == "none":
             return self._early("infeasible", why_not or "no target", goal_kind="goal")
+        self.time_limit_s = cfg.max_time_s if cfg.max_time_s is not None else mission_time_limit_s(goal, scene)
         model = UnicycleModel.from_vehicle(sim.spec.vehicle.preset)
         steps: list[Any] = []
         if cfg.pipeline == "ltm":
@@ -462,9 +467,10 @@ class Mission:
         if cfg.record_frames and ctx.time_s >= self._next_frame_s and len(self.frames) < cfg.max_frames:
             self.frames.append(_frame(sim, ctx, obs))
             self._next_frame_s += cfg.frame_period_s
-        if ctx.time_s >= cfg.max_time_s:
-            self._end("timeout", f"simulated time limit {cfg.max_time_s:g} s reached")
-            self.log.event(ctx.time_s, "timeout", max_time_s=cfg.max_time_s)
+        if ctx.time_s >= self.time_limit_s:
+            given = "" if cfg.max_time_s is not None else " (fitted to the goal; set another with --max-time)"
+            self._end("timeout", f"simulated time limit {self.time_limit_s:g} s reached{given}")
+            self.log.event(ctx.time_s, "timeout", max_time_s=self.time_limit_s)
             return False
         sp = pilot.step(ctx)
         if ctx.photo_requests:
@@ -733,6 +739,7 @@ class Mission:
             "final_distance_to_exit_m": final_dist,
             "navigation_error_m": nav_err,
             "navigation_error_pct": 100.0 * nav_err / length if length > 0 else 0.0,
+            "max_time_s": self.time_limit_s,
             "navigation_mode": getattr(self, "navigation_mode", None),  # flown; "navigation" is the mode asked
             "navigation": self.cfg.navigation,
             "navigation_fixes": int(ctx.nav.fixes),
