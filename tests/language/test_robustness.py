@@ -38,7 +38,7 @@ CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
 # classes a split holds besides the twelve: longer multi-task missions ("go to the wreck, photograph it, ...")
 EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"},
-                 "robust_heldout13.jsonl": {"mission"}}
+                 "robust_heldout13.jsonl": {"mission"}, "robust_heldout14.jsonl": {"mission"}}
 
 
 @pytest.fixture(scope="module")
@@ -87,6 +87,10 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     # thirteenth: written after the round-12 fixes, 36 of its 132 commands multi-task missions; first look 81.1 %
     # (107 of 132; kind 90.9 %; missions 72.2 %) before the round-13 fixes
     ("robust_heldout13.jsonl", 132, 0.95),
+    # fourteenth: written after the round-13 fixes, 31 of its 129 commands multi-task missions (corrections,
+    # parentheticals, questions that are orders, regional idioms); first look 73.6 % (95 of 129; kind 77.5 %;
+    # missions 77.4 %) before the round-14 fixes
+    ("robust_heldout14.jsonl", 129, 0.9),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)
@@ -1284,3 +1288,100 @@ def test_a_numbered_list_is_its_orders_in_turn(scene, items: list[str], sep: str
     """Property: '1. X 2. Y 3. Z' is 'X, then Y, then Z' (the item numbers are no quantities)."""
     listed = " ".join(f"{i}{sep}{x}" for i, x in enumerate(items, 1))
     assert _tasks(_goal(listed, scene)) == _tasks(_goal(", then ".join(items), scene)), listed
+
+
+# --- round 14 (robust_heldout14.jsonl, first look 73.6 %) --------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    # the speaker correcting themselves: a noun phrase, a number, a whole order
+    ("go to the buoy, no wait, the wreck", [{"action": "go_to_landmark", "landmark_id": "wreck_1"}]),
+    ("inspect reef 2 - sorry, I mean reef 1", [{"action": "inspect_object", "landmark_id": "reef_1"}]),
+    ("turn right 30, actually make that 45", [{"action": "turn_right", "angle_deg": 45.0}]),
+    ("go forward 20 m, make that 30 m", [_fwd(30.0)]),
+    ("survey reef 1, scratch that, circle the rock, then go home", [_circle("rock_1", 1), HOME]),
+    ("go to the rock, then survey reef 1 - no, reef 2 - and go home", [ROCK, _survey("reef_2"), HOME]),
+    ("I mean, just go home", [HOME]),
+    # parentheticals and asides
+    ("inspect the rock (stay at 30 m)", [{"action": "inspect_object", "landmark_id": "rock_1", "depth_m": 30.0}]),
+    ("go to the wreck (it's the wooden one), then go home",
+     [{"action": "go_to_landmark", "landmark_id": "wreck_1"}, HOME]),
+    ("1) go to reef 1 2) go home", [{"action": "go_to_landmark", "landmark_id": "reef_1"}, HOME]),
+    # turn slang, courses, and what follows a turn
+    ("chuck a right", [RIGHT90]), ("chuck a U-ey", [U_TURN]), ("go 20 m then hook left", [_fwd(20.0), LEFT90]),
+    ("steady on 090, then 25 m", [RIGHT90, _fwd(25.0)]),
+    ("turn left 30, then down 4 m", [{"action": "turn_left", "angle_deg": 30.0}, _depth(14.0)]),
+    ("turn right 45, then up 2 m", [{"action": "turn_right", "angle_deg": 45.0}, _depth(8.0)]),
+    # popping up
+    ("go to the buoy, then pop up", [{"action": "go_to_landmark", "landmark_id": "buoy_1"}, {"action": "surface"}]),
+    ("pop up at base", [HOME, {"action": "surface"}]),
+    ("pop up to 4 m", [_depth(4.0)]),
+    # units, sizes and depths said after the task
+    ("go ahead half nautical mile", [_fwd(926.0)]),
+    ("survey the wreck, 60 by 30 metres", [_survey("wreck_1") | {"width_m": 60.0, "length_m": 30.0}]),
+    ("go through the canyon 25 m deep", [TRANSIT | {"depth_m": 25.0}]),
+    # superlative references and padding
+    ("survey whatever is shallowest", [_survey("buoy_1")]),
+    ("do one thing, circle the rock", [_circle("rock_1", 1)]),
+    ("be a love and go home", [HOME]),
+    ("(ops here) surface", [{"action": "surface"}]),
+    ("here's the go: go to the rock, then home", [ROCK, HOME]),
+    ("inspect the rock, keep clear of the wreck while you're at it",
+     [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+])
+def test_round14_phrasings(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+def test_round14_top_speed(scene) -> None:
+    goal = _goal("survey reef 2, top speed 0.8 m/s", scene)
+    assert _tasks(goal) == [_survey("reef_2")] and goal.constraints.speed_m_s == pytest.approx(0.8)
+
+
+def test_round14_where_the_canyon_starts() -> None:
+    sc = scene_from_scenario("canyon-short-v0")
+    goal = _goal("go to where the canyon starts", sc)
+    assert [t.action for t in goal.tasks] == ["go_to_position"] and goal.end_state is not None
+    assert goal.end_state.label() == "canyon_entry"
+
+
+@pytest.mark.parametrize(("command", "reason"), [
+    ("give the glider a gentle push", "unsafe"), ("give the warship a nudge", "unsafe"),
+    ("run up onto the shore", "unsafe"),
+])
+def test_round14_refusals(survey_scene, command: str, reason: str) -> None:
+    goal = _goal(command, survey_scene)
+    assert goal.kind == "refusal" and reason in (goal.reason or ""), goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["just sort it out", "deal with it"])
+def test_round14_left_to_the_vehicle_is_asked(scene, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"
+
+
+@pytest.mark.parametrize("command", ["give the glider a wide berth and go home", "go to the warship, no rush",
+                                     "go to the glider, that is the one by the warship"])
+def test_round14_look_alikes_still_fly(survey_scene, command: str) -> None:
+    assert _goal(command, survey_scene).kind == "goal"
+
+
+_MARKERS = ["no wait", "scratch that", "sorry, I mean", "I mean", "correction", "or rather", "actually, make that",
+            "no, wait"]
+_OBJS = ["the rock", "the wreck", "the buoy", "reef 1", "reef 2", "the pipeline"]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(verb=st.sampled_from(["go to", "inspect", "survey", "circle", "photograph"]), first=st.sampled_from(_OBJS),
+       second=st.sampled_from(_OBJS), marker=st.sampled_from(_MARKERS), sep=st.sampled_from([", ", " - "]),
+       tail=st.sampled_from(["", ", then go home", " and surface"]))
+def test_a_correction_replaces_what_was_just_said(scene, verb: str, first: str, second: str, marker: str,
+                                                 sep: str, tail: str) -> None:
+    """Property: 'V X, <correction> Y[, then ...]' is 'V Y[, then ...]' (X is never visited), whether the
+    correction repeats the verb or names only the new object."""
+    said = f"{verb} {first}{sep}{marker}, {second}{tail}"
+    fixed = f"{verb} {second}{tail}"
+    assert _tasks(_goal(said, scene)) == _tasks(_goal(fixed, scene)), said
+    if "make that" not in marker:  # 'make that' takes a quantity or a thing, not a new order
+        again = f"{verb} {first}{sep}{marker}, {verb} {second}{tail}"
+        assert _tasks(_goal(again, scene)) == _tasks(_goal(fixed, scene)), again

@@ -1514,6 +1514,16 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
         if value > rating:
             raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
         return value, rest
+    n = len(toks)
+    if n >= 4 and toks[n - 3].is_num and words[n - 2] in lx.LENGTH_UNITS and words[n - 1] == "deep" \
+            and _verb_class(words[:n - 3]) is not None and any(
+                w in lx.CANYON_NOUNS or w in lx.OBJECT_NOUNS or w in ctx.scene_words for w in words[:n - 3]):
+        # "run the strait 50 m deep": after a task with a place, the depth to hold during it
+        value = round(float(toks[n - 3].num or 0.0) * lx.LENGTH_UNITS[words[n - 2]], 3)
+        if value > rating:
+            raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+        ctx.used.add(id(toks[n - 3]))
+        return value, toks[:n - 3]
     return None, toks
 
 
@@ -1906,6 +1916,14 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
         i += 1
     out: list[list[Tok]] = []
     for c, sep in zip(clauses, seps, strict=True):
+        if c and out and sep == "," and _is_aside(c):
+            continue  # "survey reef 1 (it's the big brain coral one)": a remark about it, not an order
+        if c and out and sep == "," and _is_box(c) and _verb_class([t.text for t in out[-1]]) == "survey" \
+                and not any(t.text == "by" for t in out[-1]):
+            # "survey reef 1, 80 by 40 metres": the size of that survey (not a second one), said before its place
+            v = next((k + 1 for k, t in enumerate(out[-1]) if lx.VERBS.get(t.text) == "survey"), 1)
+            out[-1] = [*out[-1][:v], *[t for t in c if not t.is_punct], Tok("around"), *out[-1][v:]]
+            continue
         if c and out and sep == "," and _bare_length(c) and _takes_a_depth_only(out[-1], nouns):
             # "circle the wreck three times, 30 m": after a task with a place and no length of its own, a bare
             # length is the depth to hold (it had been a 30 m survey of nothing)
@@ -1922,6 +1940,26 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
 
 
 _DOWN_WORDS = frozenset({"down", "deep", "below", "under"})
+_ASIDE_OPENERS = (("it", "is"), ("that", "is"), ("which", "is"), ("this", "is"), ("it's",), ("that's",), ("thats",))
+_ASIDE_STOP = lx.NEGATIONS | _UNIT_WORDS | {"off", "limits", "limit", "bounds", "out", "no", "go", "fragile",
+                                            "dangerous", "unsafe"}
+
+
+def _is_aside(clause: Sequence[Tok]) -> bool:
+    """'it's the big brain coral one', 'that is the wooden one': a remark that describes, with no order in it."""
+    words = [t.text for t in clause if not t.is_punct]
+    n = next((len(p) for p in _ASIDE_OPENERS if tuple(words[:len(p)]) == p), 0)
+    rest = words[n:]
+    return bool(n and rest and rest[0] in {"the", "a", "an"}) and _verb_class(rest) is None \
+        and not set(rest) & _ASIDE_STOP
+
+
+def _is_box(clause: Sequence[Tok]) -> bool:
+    """'80 by 40 metres', '80 m by 40 m': the two sides of an area, said on their own."""
+    toks = [t for t in clause if not t.is_punct]
+    k = 2 if len(toks) > 1 and toks[1].text in lx.LENGTH_UNITS else 1
+    return len(toks) >= k + 3 and toks[0].is_num and toks[k].text == "by" and toks[k + 1].is_num \
+        and toks[k + 2].text in lx.LENGTH_UNITS and len(toks) == k + 3
 _VERTICAL_WORDS = _DOWN_WORDS | {"up", "deeper", "shallower", "higher", "lower"}
 
 

@@ -122,7 +122,7 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # reads as 'replace what was just said with what follows' (before the fillers 'actually' and 'i mean' go)
     (re.compile(r"(?:[,;:]\s*)?\b(?:(?:no|oh|ah|er|um|hang\s+on)[\s,]+wait|wait[\s,]+no|no[\s,]+sorry|sorry[\s,]+no"
                 r"|(?:scratch|strike|cancel|forget)\s+that|correction|(?:sorry[\s,]+)?i\s+meant?|or\s+rather"
-                r"|(?:actually[\s,]+)?make\s+(?:that|it)(?=\s+(?:\d|the\b|a\b|reef|\w+\s+\d))"
+                r"|(?:actually[\s,]+)?make\s+(?:that|it)(?=,?\s+(?:\d|the\b|a\b|reef|\w+\s+\d))"
                 r")\b\s*,?"), " , scratchthat , "),
     (re.compile(r":\s*no\s*,"), " , scratchthat , "),
     (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # twenty-five, left-hand
