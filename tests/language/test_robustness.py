@@ -1082,6 +1082,9 @@ def _depth(m: float) -> dict[str, Any]:
     ("take us to 15 m", [_depth(15.0)]),
     ("go to 20 metres", [_depth(20.0)]),
     ("go forward to 20 m", [_fwd(20.0)]),
+    ("go 20 m deep", [_depth(20.0)]),  # a depth said by its direction: not a 20 m step forward
+    ("get 30 metres deep", [_depth(30.0)]),
+    ("go 20 m", [_fwd(20.0)]),
     # turns said digit by digit, 'carry on', heading orders, a trailing 'repeat'
     ("do a one-eighty", [U_TURN]),
     ("do a one eighty and carry on for 40 m", [U_TURN, _fwd(40.0)]),
