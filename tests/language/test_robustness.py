@@ -1388,3 +1388,30 @@ def test_a_correction_replaces_what_was_just_said(scene, verb: str, first: str, 
     if "make that" not in marker:  # 'make that' takes a quantity or a thing, not a new order
         again = f"{verb} {first}{sep}{marker}, {verb} {second}{tail}"
         assert _tasks(_goal(again, scene)) == _tasks(_goal(fixed, scene)), again
+
+
+# --- 'on the way home' (session 9: the order's object and the way home had been dropped) -------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("photograph the rock on the way home",
+     [ROCK, {"action": "take_photo", "landmark_id": "rock_1"}, HOME]),
+    ("go to the rock, then take a picture of the buoy on the way back home",
+     [ROCK, {"action": "go_to_landmark", "landmark_id": "buoy_1"}, {"action": "take_photo", "landmark_id": "buoy_1"},
+      HOME]),
+    ("on your way back, circle the rock", [_circle("rock_1", 1), HOME]),
+])
+def test_an_order_on_the_way_home_is_done_then_home(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(order=st.sampled_from(["photograph the rock", "circle the buoy", "survey reef 1", "inspect the wreck",
+                              "take a photo of reef 2"]),
+       phrase=st.sampled_from(["on the way home", "on the way back home", "on your way back", "on our way back home"]))
+def test_on_the_way_home_said_before_or_after_is_the_order_then_home(scene, order: str, phrase: str) -> None:
+    """Property: 'X on the way home' and 'on the way home, X' are both 'X, then go home'."""
+    want = _tasks(_goal(f"{order}, then go home", scene))
+    assert want[-1] == HOME
+    assert _tasks(_goal(f"{order} {phrase}", scene)) == want
+    assert _tasks(_goal(f"{phrase}, {order}", scene)) == want

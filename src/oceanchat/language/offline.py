@@ -1799,8 +1799,39 @@ def _gerund(word: str) -> str:
     return word
 
 
+_WAY_OWNERS = frozenset({"the", "your", "our", "its", "her"})
+
+
+def _on_the_way_home(toks: list[Tok]) -> list[Tok]:
+    """'photograph the buoy on the way (back) home', 'on your way back, photograph the buoy': the order, then
+    home (the phrase had been dropped with the object: a photo of nothing ahead and no way home)."""
+    words = [t.text for t in toks]
+    for i in range(len(words) - 2):
+        if words[i] != "on" or words[i + 1] not in _WAY_OWNERS or words[i + 2] != "way":
+            continue
+        j = i + 3
+        while j < len(words) and words[j] in {"back", "home", "to", "base"}:
+            j += 1
+        said = words[i + 3:j]
+        if not ({"back", "home"} & set(said)) or said[-1:] == ["to"]:
+            continue
+        rest = toks[j:]
+        if i == 0 and rest and rest[0].is_punct:
+            order = rest[1:]
+        elif i > 0 and (not rest or all(t.is_punct for t in rest)):
+            order = toks[:i]
+            while order and order[-1].is_punct:
+                order = order[:-1]
+        else:
+            continue
+        if order:
+            return [*order, Tok("then"), Tok("go"), Tok("home")]
+    return toks
+
+
 def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> list[list[Tok]]:
     """Split on the connectives and order the clauses ('X after Y' -> Y, X; 'after X, Y' -> X, Y)."""
+    toks = _on_the_way_home(toks)
     # "before you come home, survey the wreck": the order after the comma comes first; "survey the wreck, but
     # before that circle the rock": the order after 'before that' comes before the one in front of it
     if toks and toks[0].text == "before":
