@@ -177,6 +177,9 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
     """A rough duration (s) of ``goal``'s tasks from the scene summary alone (no map, no truth): the legs
     between the tasks' places at ``DETOUR_FACTOR`` times their straight length, plus each task's own
     flying (photo passes, orbits, survey lanes, depth changes), at the vehicle's cruise speed."""
+    # the executive's own geometry (imported here: the plain-words functions above stay light to import)
+    from oceanchat.executive.pilots.goal_pilot import orbit_radius_m, survey_centre
+
     env = scene.envelope
     speed = float(env.cruise_speed_m_s)
     here = np.asarray(scene.position_ned_m, float)[:2]
@@ -218,11 +221,9 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
             path += 4 * _PHOTO_PASS_M
         elif a == "circle" and lm is not None:
             go(lm.position_ned_m)
-            radius = max(1.5 * float(env.min_turning_radius_m), float(lm.radius_m) + 10.0)
-            path += 2.0 * math.pi * radius * int(getattr(t, "turns", 1))
+            path += 2.0 * math.pi * orbit_radius_m(float(env.min_turning_radius_m), lm) * int(getattr(t, "turns", 1))
         elif a == "survey_area":
-            target = scene.landmark(t.target_id) if getattr(t, "target_id", None) else None
-            go(target.position_ned_m if target is not None else getattr(t, "center_ned_m", None))
+            go(survey_centre(t, scene))
             lanes = max(1.0, float(t.width_m) / float(t.track_spacing_m))
             path += lanes * (float(t.length_m) + math.pi * float(env.min_turning_radius_m))
         elif a == "change_depth":

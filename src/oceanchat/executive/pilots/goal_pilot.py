@@ -232,9 +232,9 @@ class _PhotoPass(_Skill):
         self.owner, self.index, self.lm, self.vis = owner, index, landmark, visibility_m
         self.from_bearing, self.label = from_bearing_rad, label or landmark.id
         self.centre = np.asarray(landmark.position_ned_m, float)
-        top = float(self.centre[2]) - 0.5 * float(landmark.height_m)
+        self.top_m = float(self.centre[2]) - 0.5 * float(landmark.height_m)
         above = 4.0 if visibility_m is None else min(4.0, 0.5 * visibility_m)
-        self.photo_depth_m = max(1.0, top - above)
+        self.photo_depth_m = max(1.0, self.top_m - above)
         self.run_in_m = float(landmark.radius_m) + 60.0
         self.approach = _Navigate(owner, self._run_in_point, owner.cfg.arrive_m, legs)
         self.settle: _Depth | None = None
@@ -253,8 +253,7 @@ class _PhotoPass(_Skill):
     def _surface_distance(self, ctx: MissionContext) -> float:
         p = ctx.nav.position_ned_m
         h = max(float(np.hypot(*(p[:2] - self.centre[:2]))) - float(self.lm.radius_m), 0.0)
-        top = float(self.centre[2]) - 0.5 * float(self.lm.height_m)
-        dz = max(top - float(p[2]), float(p[2]) - (float(self.centre[2]) + 0.5 * float(self.lm.height_m)), 0.0)
+        dz = max(self.top_m - float(p[2]), float(p[2]) - (float(self.centre[2]) + 0.5 * float(self.lm.height_m)), 0.0)
         return float(math.hypot(h, dz))
 
     def _depth_off_m(self, ctx: MissionContext) -> float:
@@ -264,9 +263,8 @@ class _PhotoPass(_Skill):
         """Whether the way to the photo depth crosses the object's own depth: the vehicle is not clear above
         its top (a mid-water object over the cruise depth). From above, the way down to the photo depth
         (above the top) never does, and holding off near the object is safe."""
-        top = float(self.centre[2]) - 0.5 * float(self.lm.height_m)
         z = float(ctx.nav.position_ned_m[2])
-        return z > top - ctx.safety.min_clearance_m and self.photo_depth_m < z - PASS_DEPTH_TOLERANCE_M
+        return z > self.top_m - ctx.safety.min_clearance_m and self.photo_depth_m < z - PASS_DEPTH_TOLERANCE_M
 
     def _run_in_reaches_depth(self, ctx: MissionContext) -> bool:
         """Whether the run-in from here is safe for depth: from above the object, always; from below its top,
