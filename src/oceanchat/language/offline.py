@@ -600,14 +600,12 @@ class OfflineInterpreter:
         if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here", "yonder"}:
             _resolve_target(toks, ctx, required=True)
         if target.kind == "none" and dist is not None and not (set(words) & (lx.FORWARD_WORDS | set(lx.COMPASS))) \
-                and _side(words) is None and any(w == "to" and k + 2 < len(toks) and toks[k + 1].is_num
-                                                 and words[k + 2] in lx.LENGTH_UNITS for k, w in enumerate(words)):
-            # "take us to 15 m", "go to 20 metres": to a depth (a length after 'to' with no place or way to go)
-            return self._v_dive(toks, words, ctx)
-        if target.kind == "none" and dist is not None and not (set(words) & (lx.FORWARD_WORDS | set(lx.COMPASS))) \
-                and _side(words) is None and any(t.is_num and k + 2 < len(toks) and words[k + 1] in lx.LENGTH_UNITS
-                                                 and words[k + 2] in {"deep", "depth"} for k, t in enumerate(toks)):
-            # "go 20 m deep", "get 30 m depth": a depth said by its direction (not a step of 20 m forward)
+                and _side(words) is None and any(
+                    t.is_num and k + 1 < len(toks) and words[k + 1] in lx.LENGTH_UNITS
+                    and (words[k - 1:k] == ["to"] or words[k + 2:k + 3] in (["deep"], ["depth"]))
+                    for k, t in enumerate(toks)):
+            # to a depth, with no place or way to go: "take us to 15 m", "go to 20 metres" (a length after
+            # 'to'), "go 20 m deep", "get 30 m depth" (said by its direction; not a step of 20 m forward)
             return self._v_dive(toks, words, ctx)
         heading = _compass(toks, words, allow_letters=words[0] in {"head", "go", "steer"} or "due" in words,
                            used=ctx.used)
