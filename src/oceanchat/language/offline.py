@@ -869,6 +869,8 @@ _LIMIT_NOUN_WORDS = frozenset({"max", "maximum", "minimum", "limit", "ceiling", 
                                "least", "most", "deeper", "shallower", "altitude"})
 _LIMIT_WORDS = frozenset({"exceed", "exceeding", "than", "max", "maximum", "limit", "under", "below", "beyond",
                           "past", "above", "over", "within", "upto"})
+_HEDGES = frozenset({"about", "around", "roughly", "approximately", "approx", "circa", "ca", "some", "maybe",
+                     "like", "nearly", "almost"})
 _DEPTH_NOT_AFTER = frozenset({"radius", "spacing", "apart", "intervals", "interval", "altitude", "above", "off",
                               "from", "away", "range", "distance", "standoff", "wide", "long", "square", "by", "x",
                               "lines", "lanes", "tracks", "separation", "high", "tall", "across", "further", "farther", "more", "deeper", "shallower", "ahead", "forward", "behind",
@@ -1481,6 +1483,10 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
         j = start
         if j < len(words) and words[j] in {"a", "an"}:
             j += 1
+        hedged = j < len(words) and words[j] in _HEDGES and j + 1 < len(toks) and toks[j + 1].is_num
+        if hedged:
+            j += 1  # "at about 45 metres", "at roughly 30 m": the depth, said loosely
+            start = j
         limit = j < len(words) and words[j] in {"maximum", "max", "most"}
         floor = j < len(words) and words[j] in {"minimum", "min", "least"}
         if limit or floor:
@@ -1495,10 +1501,14 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
         if j != start and not has_depth_word:
             continue  # "at a 30 m standoff"
         after = words[j + 2] if j + 2 < len(words) else ""
-        trailing = after in {"depth", "deep"}
+        trailing = after in {"depth", "deep"} or (w == "from" and after in {"down", "below", "under"})
         if not has_depth_word and not trailing and after in _DEPTH_NOT_AFTER:
             continue
-        if w != "at" and not (has_depth_word or trailing):
+        # "have a look at the rock from 30 m", "photograph the wreck from 20 metres down": after a place, the
+        # depth to look from (a standoff is said with its word: "from 12 m away", "30 m off")
+        from_place = w == "from" and (after in {"", ",", "."} or after in _SEQ_WORDS) and any(
+            x in lx.OBJECT_NOUNS or x in lx.CANYON_NOUNS or x in ctx.scene_words for x in words[:i])
+        if w != "at" and not (has_depth_word or trailing or from_place):
             continue  # "from 5 m away", "with a 15 m radius": not a depth ("from a depth of 30 m" is)
         value = round(float(toks[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]], 3)
         if value < 0.0:
@@ -1827,9 +1837,45 @@ def _on_the_way_home(toks: list[Tok]) -> list[Tok]:
     return toks
 
 
+_WAY_STOP = frozenset(lx.VERBS) | _SEQ_WORDS | {"before", "after", "once", "when"}
+
+
+def _on_the_way_to(toks: list[Tok]) -> list[Tok]:
+    """'go to the rock on the way to the buoy', 'on your way to the wreck, swing by the glider': the order, then
+    the place on the way to which it is done (the order's place had been dropped for the journey's). The
+    journey is not added when a later order names that place again ('..., then inspect the wreck')."""
+    words = [t.text for t in toks]
+    for i in range(len(words) - 3):
+        if words[i] != "on" or words[i + 1] not in _WAY_OWNERS or words[i + 2] != "way" or words[i + 3] != "to":
+            continue
+        j = i + 4
+        while j < len(toks) and not toks[j].is_punct and words[j] not in _WAY_STOP:
+            j += 1
+        place = toks[i + 4:j]
+        names = {t.text for t in place if t.text not in {"the", "a", "an", "that", "this"}}
+        if not names or names & {"home", "base", "start"}:
+            continue
+        if i == 0:
+            k = j + 1 if j < len(toks) and toks[j].is_punct else j
+            end = k
+            while end < len(toks) and not toks[end].is_punct and words[end] not in _SEQ_WORDS:
+                end += 1
+            order, rest = toks[k:end], toks[end:]
+        else:
+            order, rest = toks[:i], toks[j:]
+            while order and order[-1].is_punct:
+                order = order[:-1]
+        if not order or _verb_class([t.text for t in order]) in {None, "stay", "avoid"}:
+            continue
+        later = {t.text for t in rest}
+        journey = [] if names <= later else [Tok("then"), Tok("go"), Tok("to"), *place]
+        return [*order, *journey, *rest]
+    return toks
+
+
 def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> list[list[Tok]]:
     """Split on the connectives and order the clauses ('X after Y' -> Y, X; 'after X, Y' -> X, Y)."""
-    toks = _on_the_way_home(toks)
+    toks = _on_the_way_to(_on_the_way_home(toks))
     # "before you come home, survey the wreck": the order after the comma comes first; "survey the wreck, but
     # before that circle the rock": the order after 'before that' comes before the one in front of it
     if toks and toks[0].text == "before":

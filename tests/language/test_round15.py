@@ -1,0 +1,97 @@
+"""Round 15 of issue #12: the classes that robust_heldout15.jsonl (written blind, scored before these fixes)
+and the known misses showed. Each class is tested with phrasings that are not in the split."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from oceanchat.language.backends import interpret
+from oceanchat.language.goal import Goal
+from oceanchat.language.scene import SceneSummary, scene_from_scenario
+
+
+@pytest.fixture(scope="module")
+def survey_scene() -> SceneSummary:
+    return scene_from_scenario("reef-survey-v0")
+
+
+def _goal(command: str, sc: SceneSummary) -> Goal:
+    goal = interpret(command, sc).goal
+    assert goal is not None
+    return goal
+
+
+def _tasks(goal: Goal) -> list[dict[str, Any]]:
+    return [t.model_dump(exclude_none=True) for t in goal.tasks]
+
+
+def _go(lm: str, depth: float | None = None) -> dict[str, Any]:
+    t: dict[str, Any] = {"action": "go_to_landmark", "landmark_id": lm}
+    if depth is not None:
+        t["depth_m"] = depth
+    return t
+
+
+def _photo(lm: str | None = None) -> dict[str, Any]:
+    return {"action": "take_photo", "landmark_id": lm} if lm else {"action": "take_photo"}
+
+
+HOME = {"action": "return_home"}
+
+
+# --- (a) 'X on the way to Y' is X, then Y --------------------------------------------------------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("visit the buoy on the way to the wreck", [_go("buoy_1"), _go("wreck_1")]),
+    ("on our way to the pipeline, photograph the rock",
+     [_go("rock_1"), _photo("rock_1"), _go("pipeline_1")]),
+    ("circle the buoy on your way to reef 1, then come home",
+     [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}, _go("reef_1"), HOME]),
+    # the place of the journey is named again by a later order: that order is the journey
+    ("on the way to the wreck pass by the buoy, then survey the wreck",
+     [_go("buoy_1"), {"action": "survey_area", "target_id": "wreck_1", "width_m": 50.0, "length_m": 50.0,
+                      "track_spacing_m": 10.0}]),
+])
+def test_an_order_on_the_way_to_a_place_is_done_then_the_place(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+_ORDERS = ["photograph the rock", "circle the buoy", "inspect reef 2", "go to the rock", "take a photo of reef 1"]
+_PLACES = {"the wreck": "wreck_1", "the pipeline": "pipeline_1", "reef 1": "reef_1"}
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(order=st.sampled_from(_ORDERS), place=st.sampled_from(sorted(_PLACES)),
+       owner=st.sampled_from(["the", "your", "our"]))
+def test_on_the_way_to_said_before_or_after_is_the_order_then_the_place(scene, order: str, place: str,
+                                                                        owner: str) -> None:
+    """Property: 'X on the way to Y' and 'on the way to Y, X' are both 'X, then go to Y'."""
+    want = _tasks(_goal(f"{order}, then go to {place}", scene))
+    assert want[-1] == _go(_PLACES[place])
+    assert _tasks(_goal(f"{order} on {owner} way to {place}", scene)) == want
+    assert _tasks(_goal(f"on {owner} way to {place}, {order}", scene)) == want
+
+
+# --- (b) 'from 30 m' after a place is the depth to look from; 'at about 45 m' is a depth --------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("take a look at the buoy from 5 m", [{"action": "inspect_object", "landmark_id": "buoy_1", "depth_m": 5.0}]),
+    ("photograph reef 2 from 12 metres", [_go("reef_2", 12.0), _photo("reef_2")]),
+    ("photograph the pipeline from 40 m below", [_go("pipeline_1", 40.0), _photo("pipeline_1")]),
+    ("head to the wreck at around 35 m", [_go("wreck_1", 35.0)]),
+    ("circle the rock at roughly 25 metres", [{"action": "circle", "landmark_id": "rock_1", "turns": 1,
+                                                "depth_m": 25.0}]),
+])
+def test_a_depth_said_from_or_loosely_is_the_task_depth(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["photograph the rock from 20 m away", "inspect the wreck from 15 m off"])
+def test_a_standoff_from_a_place_is_still_asked_about(scene, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"
