@@ -386,7 +386,7 @@ def test_cli_eval_reports_per_class() -> None:
     # lakshadweep-v0's route is the Laccadive plateau (its description says so): the plateau is known there
     ("canyon-v0", "transit the plateau from the west end to the east end"),
     ("lakshadweep-v0", "cross the ridge"),
-    ("lakshadweep-v0", "go through the gap"),
+    ("lakshadweep-v0", "go through the tunnel"),  # "the gap" is a canyon word since round 15
     ("lakshadweep-v0", "traverse the saddle"),
 ])
 def test_an_unknown_feature_to_fly_through_is_asked_about(scenario: str, command: str) -> None:

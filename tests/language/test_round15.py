@@ -95,3 +95,72 @@ def test_a_depth_said_from_or_loosely_is_the_task_depth(scene, command: str, tas
 @pytest.mark.parametrize("command", ["photograph the rock from 20 m away", "inspect the wreck from 15 m off"])
 def test_a_standoff_from_a_place_is_still_asked_about(scene, command: str) -> None:
     assert _goal(command, scene).kind == "clarification"
+
+
+# --- (c) an off-topic question is refused as out of domain, not asked back ------------------------------
+
+@pytest.mark.parametrize("command", ["who won the football last night?", "what is the capital of peru?",
+                                     "which team won the league?", "is it going to rain in london?"])
+def test_an_offtopic_question_is_refused_as_out_of_domain(scene, survey_scene, command: str) -> None:
+    for sc in (scene, survey_scene):
+        goal = _goal(command, sc)
+        assert goal.kind == "refusal" and (goal.reason or "").startswith("out of domain"), goal.to_json_dict()
+
+
+@pytest.mark.parametrize("command", ["what did we do last time?", "do the usual", "how deep is the wreck?"])
+def test_a_question_about_the_mission_is_still_asked_back(scene, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"
+
+
+# --- (d) a word spelt as it sounds ('boey', 'fotograph') is corrected -----------------------------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("circle the boey", [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}]),
+    ("fotograph the buoy", [_go("buoy_1"), _photo("buoy_1")]),
+    ("go to the piepline", [_go("pipeline_1")]),
+])
+def test_a_word_spelt_as_it_sounds_is_corrected(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+def test_sound_alike_correction_leaves_other_words_alone(scene) -> None:
+    # 'gate' sounds like no object; a short verb ('get') is not a target of the sound-alike correction
+    goal = _goal("go to the gate", scene)
+    assert goal.kind == "clarification" and "gate" in (goal.question or "")
+
+
+# --- (e) 'gap' names the canyon region ------------------------------------------------------------------
+
+@pytest.mark.parametrize("scenario", ["canyon-short-v0", "juan-de-fuca-v0"])
+@pytest.mark.parametrize("command", ["thread the gap", "through the gap at 40 m", "head for the far side of the gap"])
+def test_gap_is_a_canyon_word(scenario: str, command: str) -> None:
+    goal = _goal(command, scene_from_scenario(scenario))
+    assert goal.kind == "goal" and [t.action for t in goal.tasks] == ["transit_canyon"], goal.to_json_dict()
+
+
+# --- (f) 'bank' after a name or an article is a place, not a turn ---------------------------------------
+
+@pytest.mark.parametrize("command", ["go to Kavaratti bank", "head over to the Androth bank", "visit the bank"])
+def test_a_named_bank_is_a_place_asked_about(command: str) -> None:
+    goal = _goal(command, scene_from_scenario("lakshadweep-v0"))
+    assert goal.kind == "clarification" and "turn" not in (goal.question or ""), goal.to_json_dict()
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("bank left 30 degrees", [{"action": "turn_left", "angle_deg": 30.0}]),
+    ("bank hard right", [{"action": "turn_right", "angle_deg": 90.0}]),
+])
+def test_bank_as_an_order_is_still_a_turn(scene, command: str, tasks: list[Any]) -> None:
+    assert _tasks(_goal(command, scene)) == tasks
+
+
+# --- politeness and closing remarks are padding (the longest filler phrase is taken) -------------------
+
+@pytest.mark.parametrize("command", [
+    "if you would be so kind, inspect the rock", "sorry to interrupt, inspect the rock",
+    "inspect the rock and that is all", "inspect the rock, that's everything", "log: inspect the rock",
+    "sorry to trouble you, inspect the rock for now",
+])
+def test_politeness_and_closing_remarks_are_padding(scene, command: str) -> None:
+    assert _tasks(_goal(command, scene)) == [{"action": "inspect_object", "landmark_id": "rock_1"}]

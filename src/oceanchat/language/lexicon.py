@@ -132,7 +132,7 @@ SHORT_ORDER_WORDS: Final = frozenset({"turn", "dive", "move", "head", "rise", "s
 CANYON_NOUNS: Final = frozenset({
     "canyon", "gorge", "trench", "ravine", "valley", "gully", "gulley", "chasm", "defile", "passage",
     "channel", "gulch", "strait", "straits", "couloir", "crevasse", "fissure", "rift", "corridor", "narrows", "cleft",
-    "trough", "chute", "crevice", "furrow", "waterway", "seaway", "canyons", "channels",
+    "trough", "chute", "crevice", "furrow", "waterway", "seaway", "canyons", "channels", "gap", "gaps",
 })
 ENTRY_WORDS: Final = frozenset({"entry", "entrance", "mouth", "start", "beginning", "opening", "inlet"})
 EXIT_WORDS: Final = frozenset({"exit", "end", "outlet", "far", "other", "finish", "outflow"})
@@ -282,7 +282,11 @@ FILLER_PHRASES: Final = (
     ("let's", "see"), ("lets", "see"), ("let", "me", "see"), ("let", "us", "see"), ("let", "me", "think"),
     ("good", "morning"), ("good", "afternoon"), ("good", "evening"), ("good", "day"), ("morning", "all"),
     ("i", "suppose"), ("i", "reckon"), ("i", "believe"), ("if", "you", "like"),
-    ("excuse", "me"), ("sorry", "to", "bother", "you"), ("my", "bad"),
+    ("excuse", "me"), ("sorry", "to", "bother", "you"), ("sorry", "to", "bother"), ("sorry", "to", "trouble", "you"),
+    ("sorry", "to", "interrupt"), ("my", "bad"),
+    # a closing remark: "..., and that's all", "that is everything for now"
+    ("and", "that's", "all"), ("that's", "all"), ("and", "that", "is", "all"), ("that", "is", "all"),
+    ("that's", "everything"), ("that", "is", "everything"), ("for", "now"),
     # a mission announced before it is said: "the plan is to ...", "your task is to ..."
     ("the", "plan", "is", "to"), ("the", "plan", "is"), ("here", "is", "the", "plan"), ("here", "the", "plan"),
     ("your", "mission", "is", "to"), ("the", "mission", "is", "to"), ("your", "task", "is", "to"),

@@ -181,7 +181,7 @@ class OfflineInterpreter:
         vocab = base_vocabulary()
         # the abbreviations are kept as written (then expanded): 'foto' had become the unit 'foot'
         self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV),
-                                short_targets=lx.SHORT_ORDER_WORDS)
+                                short_targets=lx.SHORT_ORDER_WORDS, sound_targets=lx.OBJECT_NOUNS)
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
         self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
         self._scene_spellers: dict[frozenset[str], Speller] = {}
@@ -201,6 +201,12 @@ class OfflineInterpreter:
             _check_out_of_water(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
                            for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
+            if not quantity and _is_question(words) and _verb_class(words) != "turn" and not any(
+                    w in lx.DOMAIN_HINTS or (w in scene_words and w not in _DESCRIPTION_GLUE) for w in words) and any(
+                    w.isalpha() and w not in self._known for w in words):
+                # "did India win the test match yesterday?", "who won the cricket": a question about something
+                # else, off-topic (a question about earlier missions is asked back)
+                raise _Refuse(_offtopic_reason(command), "out of domain")
             if not quantity and not any(w in lx.DOMAIN_HINTS or w in scene_words for w in words) \
                     and _verb_class(words) != "turn":  # "do a 180"
                 if _is_vague(words):
@@ -262,7 +268,8 @@ class OfflineInterpreter:
         key = frozenset(scene_words)
         speller = self._scene_spellers.get(key)
         if speller is None:
-            speller = Speller(scene_words, short_targets=scene_words & frozenset(lx.OBJECT_NOUNS))
+            nouns = scene_words & frozenset(lx.OBJECT_NOUNS)
+            speller = Speller(scene_words, short_targets=nouns, sound_targets=nouns)
             if len(self._scene_spellers) < 64:
                 self._scene_spellers[key] = speller
         return speller
@@ -1000,7 +1007,9 @@ def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
 # "mission 2: ..."): everything before the colon, when it only names the list
 _LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks", "tasking", "objective", "objectives",
                           "instructions", "instruction", "program", "programme", "itinerary", "route", "schedule",
-                          "sequence", "agenda", "brief", "briefing", "pattern", "drill"})
+                          "sequence", "agenda", "brief", "briefing", "pattern", "drill",
+                          # a field log's heading: "log: descend to 20 m. ...", "note: ..."
+                          "log", "logbook", "entry", "note", "notes", "memo", "dive"})
 _LABEL_WORDS = _LABEL_NOUNS | frozenset({"the", "here", "is", "our", "your", "my", "new", "next", "today", "todays",
                                          "today's", "ok", "okay", "so", "right", "alright", "mission's", "this",
                                          "for", "dive", "run", "of", "a", "as", "follows", "like", "it", "goes",
@@ -1101,7 +1110,7 @@ _HANDOVER_WORDS = frozenset({"control", "charge", "helm", "con", "conn", "wheel"
 def _by_first(phrases: Sequence[tuple[str, ...]]) -> dict[str, tuple[tuple[str, ...], ...]]:
     """Phrases indexed by their first word (built once, so a lookup tries only the phrases that can start there)."""
     out: dict[str, tuple[tuple[str, ...], ...]] = {}
-    for p in phrases:
+    for p in sorted(phrases, key=len, reverse=True):  # the longest first: "if you would be so kind", not "if you would"
         out[p[0]] = (*out.get(p[0], ()), p)
     return out
 
@@ -1618,6 +1627,22 @@ _SERIAL_CLASSES = frozenset({"inspect", "survey", "photo", "look", "check", "tak
 _VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go", "pull"}
 
 
+# verbs that are also place nouns: 'the Kavaratti bank', 'go to the bank' (not a turn)
+_PLACE_VERBS = frozenset({"bank", "wheel"})
+
+
+def _noun_use(ws: Sequence[str], i: int) -> bool:
+    """``ws[i]`` is a verb of _PLACE_VERBS used as a noun: after an article, 'to' or a name, and not followed by
+    a side or an amount ('bank left 20' is a turn)."""
+    if ws[i] not in _PLACE_VERBS or i == 0:
+        return False
+    prev, nxt = ws[i - 1], (ws[i + 1] if i + 1 < len(ws) else "")
+    if nxt in lx.LEFT_WORDS or nxt in lx.RIGHT_WORDS or nxt[:1].isdigit() or nxt in {"hard", "sharply", "gently"}:
+        return False
+    return prev in {"the", "a", "an", "to", "that", "this", "of"} or (
+        prev.isalpha() and prev not in lx.VERBS and prev not in _SEQ_WORDS and prev not in lx.COMMON_WORDS)
+
+
 def _verb_class(words: Sequence[str]) -> str | None:
     """The clause's verb class, looking through light verbs ('take a photo', 'do a survey')."""
     ws = list(words)
@@ -1625,7 +1650,7 @@ def _verb_class(words: Sequence[str]) -> str | None:
            for a, b in itertools.pairwise(ws)):
         return "survey"  # "a photo survey of the wreck", "a photographic survey": the head noun is the survey
     for i, w in enumerate(ws):
-        if w not in lx.VERBS or lx.VERBS[w] == "filler":
+        if w not in lx.VERBS or lx.VERBS[w] == "filler" or _noun_use(ws, i):
             continue
         cls = lx.VERBS[w]
         rest = ws[i + 1:]
@@ -1700,8 +1725,9 @@ def _verb_class(words: Sequence[str]) -> str | None:
             continue
         if w in _VERB_SKIP:
             # a light verb: prefer a content verb later in the clause ("get to", "keep going")
-            later = [lx.VERBS[x] for x in rest if x in lx.VERBS and x not in _VERB_SKIP
-                     and lx.VERBS[x] not in {"filler", "return"} and x not in {"depth", "record", "home"}]
+            later = [lx.VERBS[x] for k, x in enumerate(rest, i + 1) if x in lx.VERBS and x not in _VERB_SKIP
+                     and lx.VERBS[x] not in {"filler", "return"} and x not in {"depth", "record", "home"}
+                     and not _noun_use(ws, k)]
             if w in {"go", "come"} and later and later[0] in {"dive", "rise", "surface", "return", "turn"}:
                 return later[0]
             if w in {"get", "make"} and later and rest[:1] in (["a"], ["an"], ["some"]) and later[0] in {
@@ -2767,6 +2793,17 @@ def _capabilities() -> str:
     return ("I can: move forward [distance], turn left/right [angle], dive or rise to a depth, surface, look "
             "(perception), check for obstacles, take photos, go to or inspect a named object, survey an area, "
             "navigate through the canyon and return home.")
+
+
+# the function words of the scene's descriptions ('gas pipeline on the seabed'): not words about the mission
+_DESCRIPTION_GLUE = frozenset("the and of on with for its from that this has are was only known into near off "
+                              "one".split())
+_QUESTION_OPENERS = frozenset({"who", "what", "when", "where", "why", "how", "did", "does", "is", "are", "was",
+                               "were", "which", "whose", "whom"})
+
+
+def _is_question(words: Sequence[str]) -> bool:
+    return bool(words) and (words[-1] == "?" or words[0] in _QUESTION_OPENERS)
 
 
 def _offtopic_reason(command: str) -> str:

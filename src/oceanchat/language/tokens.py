@@ -181,11 +181,31 @@ def _plausible_typo(word: str, cand: str) -> bool:
     return _near_keys(a, b) or (a in _VOWELS and b in _VOWELS) or frozenset((a, b)) in _SOUND_ALIKE
 
 
+_SOUND_RULES = (("ph", "f"), ("ck", "k"), ("qu", "kw"), ("q", "k"), ("x", "ks"))
+
+
+def _sound_skeleton(word: str) -> str:
+    """The consonants of ``word`` as they sound ('photograph' -> 'ftgrf', 'buoy' and 'boey' -> 'by'): two words
+    with the same skeleton differ only in their vowels or in how a sound is spelt."""
+    w = word
+    for a, b in _SOUND_RULES:
+        w = w.replace(a, b)
+    out: list[str] = []
+    for i, ch in enumerate(w):
+        if ch in "aeiou" or (ch == "y" and 0 < i < len(w) - 1):
+            continue
+        if out and out[-1] == ch:
+            continue
+        out.append(ch)
+    return "".join(out)
+
+
 class Speller:
     """Corrects a misspelt word to the closest vocabulary word (edit distance 1, or 2 for words of 7+
     letters). A symmetric-delete index (as in SymSpell) finds distance-1 candidates quickly."""
 
-    def __init__(self, vocabulary: Iterable[str], keep: Iterable[str] = (), short_targets: Iterable[str] = ()) -> None:
+    def __init__(self, vocabulary: Iterable[str], keep: Iterable[str] = (), short_targets: Iterable[str] = (),
+                 sound_targets: Iterable[str] = ()) -> None:
         # short_targets: four-letter words a three-letter word may be with one letter lost ('rok' -> 'rock'); for
         # a small vocabulary such as a scene's own object nouns, never for the whole English one
         self.short_targets: frozenset[str] = frozenset(w for w in short_targets if len(w) == 4)
@@ -196,6 +216,14 @@ class Speller:
             for d in self._deletes(w):
                 index.setdefault(d, set()).add(w)
         self._index = {k: tuple(sorted(v)) for k, v in index.items()}
+        # spelt as it sounds ('boey' -> 'buoy', 'fotograph' -> 'photograph'): two letters off, but the same
+        # consonants; only into the given nouns or into words of six or more letters ('gate' is not 'get')
+        targets = frozenset(sound_targets)
+        sounds: dict[str, set[str]] = {}
+        for w in self.vocabulary:
+            if w in targets or len(w) >= 6:
+                sounds.setdefault(_sound_skeleton(w), set()).add(w)
+        self._sounds = {k: tuple(sorted(v)) for k, v in sounds.items()}
         self._by_length: dict[int, tuple[str, ...]] = {}
         for w in sorted(self.vocabulary):
             self._by_length.setdefault(len(w), ())
@@ -231,6 +259,13 @@ class Speller:
                     dist = _osa_distance(word, cand, 2)
                     if dist <= 2 and (best is None or (dist, cand) < best):
                         best = (dist, cand)
+        if best is None:
+            sk = _sound_skeleton(word)
+            first = _sound_skeleton(word[:2])[:1] or word[0]
+            cands = [c for c in self._sounds.get(sk, ()) if abs(len(c) - len(word)) <= 1
+                     and (_sound_skeleton(c[:2])[:1] or c[0]) == first]
+            if len(sk) >= 2 and len(cands) == 1:
+                best = (2, cands[0])
         return best[1] if best else word
 
 
