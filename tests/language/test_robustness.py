@@ -38,7 +38,7 @@ CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
 # classes a split holds besides the twelve: longer multi-task missions ("go to the wreck, photograph it, ...")
 EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"},
-                 "robust_heldout13.jsonl": {"mission"}, "robust_heldout14.jsonl": {"mission"}}
+                 "robust_heldout13.jsonl": {"mission"}, "robust_heldout14.jsonl": {"mission"}, "robust_heldout15.jsonl": {"mission"}}
 
 
 @pytest.fixture(scope="module")
@@ -91,6 +91,10 @@ def _tasks(goal: Goal) -> list[dict[str, Any]]:
     # parentheticals, questions that are orders, regional idioms); first look 73.6 % (95 of 129; kind 77.5 %;
     # missions 77.4 %) before the round-14 fixes
     ("robust_heldout14.jsonl", 129, 0.9),
+    # fifteenth: written after the round-14 fixes, 33 of its 149 commands multi-task missions (field-log style,
+    # thinking aloud, dictation errors, conditionals, fronted objects); first look 80.5 % (120 of 149; kind
+    # 86.6 %; missions 69.7 %) before the round-15 fixes (test_round15.py)
+    ("robust_heldout15.jsonl", 149, 0.9),
 ])
 def test_labelled_sets_by_class(name: str, n: int, floor: float) -> None:
     report = run_language_eval(DATA / name)

@@ -164,3 +164,70 @@ def test_bank_as_an_order_is_still_a_turn(scene, command: str, tasks: list[Any])
 ])
 def test_politeness_and_closing_remarks_are_padding(scene, command: str) -> None:
     assert _tasks(_goal(command, scene)) == [{"action": "inspect_object", "landmark_id": "rock_1"}]
+
+
+# --- a clause that only says a speed is the mission's speed, not a step forward ------------------------
+
+@pytest.mark.parametrize(("command", "speed"), [
+    ("circle the rock, 1 knot", 0.514), ("inspect the wreck, max 30 m, speed 0.8 m/s", 0.8),
+    ("go to the buoy, at about 2 knots", 1.029),
+])
+def test_a_speed_alone_after_a_task_adds_no_step(scene, command: str, speed: float) -> None:
+    goal = _goal(command, scene)
+    assert len(goal.tasks) == 1 and goal.tasks[0].action != "move_forward", goal.to_json_dict()
+    assert goal.constraints.speed_m_s == pytest.approx(speed, abs=1e-3)
+
+
+# --- an angle after a comma is the angle of the turn before it ------------------------------------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("hard to starboard, forty-five degrees", [{"action": "turn_right", "angle_deg": 45.0}]),
+    ("port, 120 deg", [{"action": "turn_left", "angle_deg": 120.0}]),
+])
+def test_an_angle_after_a_comma_belongs_to_the_turn(scene, command: str, tasks: list[Any]) -> None:
+    assert _tasks(_goal(command, scene)) == tasks
+
+
+# --- a clause that only names a thing: the topic of an order about 'it', else a visit -----------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("the tall pinnacle, inspect it", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+    ("the yellow buoy, go there", [_go("buoy_1")]),
+    ("the big coral one, circle it twice", [{"action": "circle", "landmark_id": "reef_1", "turns": 2}]),
+    ("first the pipeline, then reef 1, then home", [_go("pipeline_1"), _go("reef_1"), HOME]),
+    ("go to the buoy, take a picture, then the rock, take a picture",
+     [_go("buoy_1"), _photo("buoy_1"), _go("rock_1"), _photo("rock_1")]),
+])
+def test_a_bare_noun_phrase_is_a_topic_or_a_visit(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@pytest.mark.parametrize("phrase", ["the naval vessel", "the military ship", "the warship"])
+def test_a_navy_ship_is_the_warship(survey_scene, phrase: str) -> None:
+    assert _tasks(_goal(f"inspect {phrase}", survey_scene)) == [{"action": "inspect_object",
+                                                                 "landmark_id": "warship"}]
+
+
+# --- conditions: 'if you see X, do Y' is Y on X; 'if the way is clear, ...' is a check first ------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("if you spot the buoy, circle it", [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}]),
+    ("when you find the rock, inspect it", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+    ("if the path ahead is free, move forward 25 m", [{"action": "check"}, {"action": "move_forward",
+                                                                            "distance_m": 25.0}]),
+])
+def test_a_condition_is_read_as_its_order(scene, command: str, tasks: list[Any]) -> None:
+    goal = _goal(command, scene)
+    assert _tasks(goal) == tasks, goal.to_json_dict()
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(np=st.sampled_from(["the rock", "the buoy", "reef 2", "the wreck", "the pipeline"]),
+       order=st.sampled_from(["inspect it", "circle it", "photograph it", "survey it"]),
+       lead=st.sampled_from(["", "if you see ", "when you spot "]))
+def test_a_fronted_object_is_the_order_on_it(scene, np: str, order: str, lead: str) -> None:
+    """Property: '[if you see] X, V it' is 'V X'."""
+    verb = order.split()[0]
+    want = _tasks(_goal(f"{verb} {np}", scene))
+    assert _tasks(_goal(f"{lead}{np}, {order}", scene)) == want

@@ -123,6 +123,8 @@ class _Ctx:
     block_so_far: list[Any] = field(default_factory=list)
     #: a landmark announced as the topic of what follows ("start with the glider: inspect it")
     topic: str | None = None
+    #: the words of the clause after this one in its block ("the navy ship, circle it": 'circle it')
+    next_words: list[str] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -192,7 +194,7 @@ class OfflineInterpreter:
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
-        toks = _apply_corrections(_drop_fillers(_drop_list_numbers(toks)))
+        toks = _conditions(_compounds(_apply_corrections(_drop_fillers(_drop_list_numbers(toks)))))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words)
         words = [t.text for t in toks]
         try:
@@ -227,9 +229,11 @@ class OfflineInterpreter:
             nouns = _scene_nouns(scene)
             for reps, block in _repeat_blocks(toks):
                 block_steps: list[Any] = []
-                for clause in _distribute(_split_sequence(block, nouns), ctx):
+                clauses = _distribute(_split_sequence(block, nouns), ctx)
+                for k_clause, clause in enumerate(clauses):
                     if not clause:
                         continue
+                    ctx.next_words = [t.text for t in clauses[k_clause + 1]] if k_clause + 1 < len(clauses) else []
                     held = _hold_depth(clause, ctx) if any(isinstance(t, _DEPTH_CAPABLE) for t in block_steps) else None
                     if held is not None:
                         # "survey the wreck, maintaining 20 m": the depth to hold during the task before it
@@ -330,6 +334,9 @@ class OfflineInterpreter:
                 return done * (count - 1)
             return list(ctx.prev_steps) * count
         self._speed(toks, ctx)
+        if _only_a_speed(toks):
+            # "..., 1.5 kn", "..., speed 1 m/s", "at 2 knots": the speed of the mission (see _speed), not a step
+            return []
         if all(w in _MANNER_WORDS for w in words) and set(words) & (lx.SLOW_WORDS | {"easy"}):
             # ", nice and slow,", "easy does it": a manner of the task, read as its speed
             if "speed_m_s" not in ctx.constraints:
@@ -364,11 +371,16 @@ class OfflineInterpreter:
                 return handled
         if verb is None and ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
                 w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words) and not any(
-                w in _UNIT_WORDS for w in words) and not _side(words):
+                w in _UNIT_WORDS for w in words) and not _side(words) and not _next_acts_there(ctx):
             verb = ctx.prev_verb  # "survey reef one, then reef two", "..., then the east reef": the same action
             if verb == "photo":  # "photograph the warship, then the glider": a photo of the glider
                 toks = [Tok("photograph"), *toks]
                 words = ["photograph", *words]
+        bare = verb is None and _noun_phrase_only(toks, ctx)
+        if bare:
+            steps_np = self._bare_noun_phrase(toks, ctx)
+            if steps_np is not None:
+                return steps_np
         if verb is None:
             if _side(words) or any(w in lx.COMPASS and w not in lx.AMBIGUOUS_COMPASS for w in words) or any(
                     t.is_num for t in toks):
@@ -429,6 +441,26 @@ class OfflineInterpreter:
         if reps > 1:
             ctx.notes.append(f"'{text}': repeated {reps} times")
         return out
+
+    def _bare_noun_phrase(self, toks: list[Tok], ctx: _Ctx) -> list[Any] | None:
+        """A clause that only names a landmark. Before an order about 'it' ("the navy ship, circle it") it is
+        that order's topic; before an order with no object ("then the glider, take a picture") or as an item of
+        a list with no verb yet ("first the buoy, then the rock, ..."), a visit there."""
+        target = _resolve_target(toks, ctx, required=False)
+        if target.kind != "landmark" or target.landmark is None:
+            return None
+        lm = target.landmark
+        if set(ctx.next_words) & {"it", "there", "them", "that", "this"}:
+            ctx.last_landmark = ctx.topic = lm.id
+            ctx.prev_verb = None
+            ctx.prev_steps = []
+            return []
+        if ctx.prev_verb is None or _next_acts_there(ctx):
+            steps = self._goto_landmark(lm, ctx)
+            ctx.prev_verb = "go"
+            ctx.prev_steps = list(steps)
+            return steps
+        return None
 
     # -- speed and constraints ------------------------------------------------------------------
     def _speed(self, toks: list[Tok], ctx: _Ctx) -> None:
@@ -605,7 +637,9 @@ class OfflineInterpreter:
         if target.kind == "area":
             return [SurveyArea()]
         if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here", "yonder"}:
-            _resolve_target(toks, ctx, required=True)
+            there = _resolve_target(toks, ctx, required=True)
+            if there.kind == "landmark" and there.landmark is not None and there.landmark.id == ctx.topic:
+                return self._goto_landmark(there.landmark, ctx)  # "the soft coral one, go there"
         if target.kind == "none" and dist is not None and not (set(words) & (lx.FORWARD_WORDS | set(lx.COMPASS))) \
                 and _side(words) is None and any(
                     t.is_num and k + 1 < len(toks) and words[k + 1] in lx.LENGTH_UNITS
@@ -2030,6 +2064,10 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
             v = next((k + 1 for k, t in enumerate(out[-1]) if lx.VERBS.get(t.text) == "survey"), 1)
             out[-1] = [*out[-1][:v], *[t for t in c if not t.is_punct], Tok("around"), *out[-1][v:]]
             continue
+        if c and out and sep == "," and _bare_angle(c) and _side([t.text for t in out[-1]]) is not None \
+                and not any(t.is_num for t in out[-1]):
+            out[-1] = [*out[-1], *[t for t in c if not t.is_punct]]  # "hard starboard, ninety degrees": its angle
+            continue
         if c and out and sep == "," and _bare_length(c) and _takes_a_depth_only(out[-1], nouns):
             # "circle the wreck three times, 30 m": after a task with a place and no length of its own, a bare
             # length is the depth to hold (it had been a 30 m survey of nothing)
@@ -2071,6 +2109,12 @@ _VERTICAL_WORDS = _DOWN_WORDS | {"up", "deeper", "shallower", "higher", "lower"}
 
 def _has_length(toks: Sequence[Tok]) -> bool:
     return any(t.is_num and k + 1 < len(toks) and toks[k + 1].text in lx.LENGTH_UNITS for k, t in enumerate(toks))
+
+
+def _bare_angle(clause: Sequence[Tok]) -> bool:
+    """'ninety degrees', '45 deg': an angle and nothing else."""
+    ws = [t for t in clause if not t.is_punct]
+    return len(ws) == 2 and ws[0].is_num and ws[1].text in lx.ANGLE_UNITS
 
 
 def _bare_length(clause: Sequence[Tok]) -> bool:
@@ -2800,6 +2844,110 @@ _DESCRIPTION_GLUE = frozenset("the and of on with for its from that this has are
                               "one".split())
 _QUESTION_OPENERS = frozenset({"who", "what", "when", "where", "why", "how", "did", "does", "is", "are", "was",
                                "were", "which", "whose", "whom"})
+
+
+_NP_GLUE = frozenset({"the", "a", "an", "that", "this", "first", "then", "next", "one", "and", "finally", "lastly",
+                      "old", "big", "small", "little", "large", "soft", "hard", "tall", "yellow", "wooden", "sunken",
+                      "rusty", "rusting", "brain", "marker", "gas"})
+
+
+def _noun_phrase_only(toks: Sequence[Tok], ctx: _Ctx) -> bool:
+    """The clause names a thing and says nothing else: 'the navy ship', 'first the buoy', 'the soft coral one',
+    'reef 2', 'the second reef' (no verb, side, compass point or quantity with a unit)."""
+    words = [t.text for t in toks if not t.is_punct]
+    if not words or not any(w in lx.OBJECT_NOUNS or w in ctx.scene_words for w in words):
+        return False
+    for k, t in enumerate(toks):
+        if t.is_punct:
+            continue
+        if t.is_num:
+            if k + 1 < len(toks) and toks[k + 1].text in _UNIT_WORDS:
+                return False
+            continue
+        w = t.text
+        if not (w in _NP_GLUE or w in lx.OBJECT_NOUNS or w in ctx.scene_words or w in lx.ORDINALS):
+            return False
+    return True
+
+
+_PLACE_ACTIONS = frozenset({"photo", "inspect", "look", "survey", "check"})
+
+
+def _next_acts_there(ctx: _Ctx) -> bool:
+    """The next clause is an order done where the vehicle is, with no object of its own ('take a picture')."""
+    nxt = ctx.next_words
+    if not nxt or _verb_class(nxt) not in _PLACE_ACTIONS:
+        return False
+    return not any(w in lx.OBJECT_NOUNS or w in ctx.scene_words or w in lx.PRONOUNS or w in lx.CANYON_NOUNS
+                   for w in nxt if w not in lx.CAMERA_NOUNS)
+
+
+# "the navy ship", "a naval vessel": one thing, the warship (its kind names it in the scene)
+_COMPOUNDS = {("navy", "ship"): "warship", ("naval", "ship"): "warship", ("navy", "vessel"): "warship",
+              ("naval", "vessel"): "warship", ("military", "ship"): "warship", ("military", "vessel"): "warship",
+              ("war", "ship"): "warship", ("battle", "ship"): "warship", ("navy", "boat"): "warship"}
+
+
+def _compounds(toks: list[Tok]) -> list[Tok]:
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        pair = (toks[i].text, toks[i + 1].text) if i + 1 < len(toks) else None
+        if pair in _COMPOUNDS:
+            out.append(Tok(_COMPOUNDS[pair]))
+            i += 2
+            continue
+        out.append(toks[i])
+        i += 1
+    return out
+
+
+_SEE_VERBS = frozenset({"see", "spot", "find", "sight", "reach", "pass", "notice", "meet", "get"})
+_CLEAR_WORDS = frozenset({"clear", "free", "open", "safe"})
+_WAY_NOUNS = frozenset({"way", "path", "route", "passage", "coast"})
+
+
+def _conditions(toks: list[Tok]) -> list[Tok]:
+    """'if you see the wreck, photograph it': the order about the wreck ('the wreck, photograph it'); 'if the
+    way (ahead) is clear, go forward 40 m': a check of the way, then the order. The vehicle cannot wait on a
+    sighting: the thing is charted, so the order is done there."""
+    words = [t.text for t in toks]
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        at_start = i == 0 or toks[i - 1].is_punct or words[i - 1] in _SEQ_WORDS
+        if at_start and words[i] in {"if", "when", "once"} and i + 2 < len(words) and words[i + 1] in {
+                "you", "we", "u"} and words[i + 2] in _SEE_VERBS:
+            out.append(Tok(","))
+            i += 3
+            continue
+        if at_start and words[i] == "if":
+            j = i + 1
+            while j < len(words) and j - i < 6 and words[j] not in {"is", "clear", "free"}:
+                j += 1
+            if j < len(words) and set(words[i + 1:j]) & _WAY_NOUNS:
+                k = j + 1 if words[j] == "is" else j
+                if k < len(words) and words[k] in _CLEAR_WORDS:
+                    out.extend([Tok("check"), Tok(",")])
+                    i = k + 1
+                    continue
+        out.append(toks[i])
+        i += 1
+    return out
+
+
+_SPEED_PAD = frozenset({"speed", "at", "of", "a", "an", "max", "maximum", "top", "with", "about", "around", "roughly",
+                        "approximately", "constant", "steady", "cruise", "cruising", "make", "do", "keep", "hold"})
+
+
+def _only_a_speed(toks: Sequence[Tok]) -> bool:
+    """The clause says a speed and nothing else ('1.5 kn', 'speed 1 m/s', 'at about 2 knots')."""
+    nums = [i for i, t in enumerate(toks) if t.is_num]
+    if not nums or not all(i + 1 < len(toks) and toks[i + 1].text in lx.SPEED_UNITS for i in nums):
+        return False
+    units = {i + 1 for i in nums}
+    return all(t.is_punct or k in units or k in nums or t.text in _SPEED_PAD or t.text in lx.SLOW_WORDS
+               for k, t in enumerate(toks))
 
 
 def _is_question(words: Sequence[str]) -> bool:
