@@ -1,5 +1,5 @@
-"""Cross-check: the exported HDDL is solved by a real external HTN planner (unified-planning + Aries),
-and our planner finds the same plan."""
+"""Cross-check: the exported HDDL is solved by a real external HTN planner (unified-planning + Aries);
+its plan is valid under our operators, and ours is never longer."""
 
 import pytest
 
@@ -44,12 +44,15 @@ def test_aries_agrees_with_our_planner(problem, tmp_path):
     assert ours.found
     assert validate(problem, theirs).valid  # their plan is valid under our operators
     assert validate(problem, list(ours.plan)).valid
-    # Aries returns our plan in our order every time we have run it alone, but the exact-order check failed
-    # once for survey-2 under `pytest -n 2` (the plans were not printed then, and it did not come back in
-    # repeated runs, alone or beside CPU burners). The order among equally valid plans is Aries's to pick:
-    # the same steps are asked, in any order that our validator accepts (the line above), and both are printed
+    # Aries returns our plan, in our order, when it has the machine to itself. Under `pytest -n 2` it has
+    # twice returned another valid plan for survey-2: the lanes visited in another order, with 5 more
+    # steps (printed by the assertion below). It may stop at a first plan rather than the shortest, so the
+    # cross-check is that its plan is valid under our operators (above), that ours is never longer, and
+    # that a plan of the same length asks for the same steps.
     mine, aries = [(a.name, a.args) for a in ours.plan], [(a.name, a.args) for a in theirs]
-    assert mine == aries or sorted(mine) == sorted(aries), (mine, aries)
+    assert len(mine) <= len(aries), (mine, aries)
+    if len(mine) == len(aries):
+        assert sorted(mine) == sorted(aries), (mine, aries)
 
 
 def test_hddl_text_shape():
