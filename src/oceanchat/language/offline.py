@@ -2290,13 +2290,14 @@ def _survey_numbers(toks: Sequence[Tok]) -> list[tuple[int, float]]:
     own length unit ('200 ft square' is 60.96 m), or the unit of the number after 'by' ('100 by 200 ft')."""
     words = [t.text for t in toks]
     other_units = frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.TIME_UNITS) | {
-        "times", "x", "photos", "pictures", "percent"}
+        "times", "x", "photos", "pictures", "percent", "lanes", "lines", "tracks", "transects", "legs", "passes"}
     out: list[tuple[int, float]] = []
     for i, t in enumerate(toks):
         if not t.is_num or (i + 1 < len(toks) and words[i + 1] in other_units):
             continue
-        if i > 0 and (words[i - 1] in lx.OBJECT_NOUNS or words[i - 1] in {"heading", "bearing", "course", "from",
-                                                                          "than", "at"}):
+        sized = i + 1 < len(words) and (words[i + 1] in lx.LENGTH_UNITS or words[i + 1] == "by")
+        if i > 0 and ((words[i - 1] in lx.OBJECT_NOUNS and not sized)  # 'reef 2' names; 'wreck 80 m by' sizes
+                      or words[i - 1] in {"heading", "bearing", "course", "from", "than", "at"}):
             continue
         if _qualifier_after(words, i) in {"away", "off", "standoff", "above", "below", "deep", "depth", "altitude",
                                           "high", "under", "beneath", "distance", "clear", "back", "from"}:
@@ -2324,6 +2325,11 @@ def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
             near = [v for j, v in nums if abs(j - i) <= 3]
             if near:
                 dims["track_spacing_m"] = near[-1] if w != "spacing" else near[0]
+        elif w in {"lanes", "lines", "tracks", "transects"} and i >= 2 and words[i - 1] in lx.LENGTH_UNITS:
+            # 'with 20 m lanes': the lanes' spacing (a bare count, 'with 4 lanes', has no unit)
+            near = [v for j, v in nums if j == i - 2]
+            if near:
+                dims["track_spacing_m"] = near[0]
         if w == "radius":
             near = [v for j, v in nums if abs(j - i) <= 4]
             if near:

@@ -1,0 +1,61 @@
+"""A survey's size said right after the object's name ('survey the wreck 80 by 60 m') and its lanes'
+spacing said as 'with 20 m lanes'. The number after an object noun had been taken for a name ('reef 2'), so
+'80 by 60 m' became a 60 x 60 m survey (silently) and '80 m by 80 m' was asked about; '20 m lanes' was
+asked about, and 'with 4 lanes' became a 4 x 4 m survey."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from oceanchat.language.backends import interpret
+from oceanchat.language.scene import SceneSummary, scene_from_scenario
+
+
+@pytest.fixture(scope="module")
+def reef() -> SceneSummary:
+    return scene_from_scenario("reef-survey-v0")
+
+
+def _survey(command: str, sc: SceneSummary) -> dict[str, object]:
+    goal = interpret(command, sc).goal
+    assert goal is not None and goal.kind.value == "goal", (command, goal)
+    (task,) = [t.model_dump(exclude_none=True) for t in goal.tasks]
+    assert task["action"] == "survey_area", task
+    return task
+
+
+@pytest.mark.parametrize(("command", "width", "length", "spacing"), [
+    ("survey the wreck 120 by 90 m", 120.0, 90.0, None),
+    ("map the warship 70 m by 40 m", 70.0, 40.0, None),
+    ("survey the glider 60 m by 60 m with 15 m lanes", 60.0, 60.0, 15.0),
+    ("lawnmower the wreck with 25 m tracks", None, None, 25.0),
+])
+def test_a_size_right_after_the_name_is_the_surveys(reef, command, width, length, spacing):
+    task = _survey(command, reef)
+    if width is not None:
+        assert (task["width_m"], task["length_m"]) == (width, length), task
+    if spacing is not None:
+        assert task["track_spacing_m"] == spacing, task
+
+
+def test_a_number_that_names_a_landmark_is_still_its_name(scene):
+    sc = scene  # the default scene (conftest): reef_1, reef_2
+    task = _survey("survey reef 2", sc)
+    assert task["target_id"] == "reef_2"
+    task = _survey("survey reef 1 40 m by 30 m", sc)
+    assert (task["target_id"], task["width_m"], task["length_m"]) == ("reef_1", 40.0, 30.0)
+
+
+def test_a_count_of_lanes_is_never_a_size(reef):
+    task = _survey("survey the wreck with 6 lanes", reef)
+    assert task["width_m"] != 6.0 and task["length_m"] != 6.0, task
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(w=st.integers(20, 300), length=st.integers(20, 300), unit_both=st.booleans())
+def test_width_by_length_after_the_name(reef, w, length, unit_both):
+    first = f"{w} m" if unit_both else str(w)
+    task = _survey(f"survey the wreck {first} by {length} m", reef)
+    assert (task["width_m"], task["length_m"]) == (float(w), float(length)), task
