@@ -1,7 +1,7 @@
 """A survey's size said right after the object's name ('survey the wreck 80 by 60 m') and its lanes'
 spacing said as 'with 20 m lanes'. The number after an object noun had been taken for a name ('reef 2'), so
 '80 by 60 m' became a 60 x 60 m survey (silently) and '80 m by 80 m' was asked about; '20 m lanes' was
-asked about, and 'with 4 lanes' became a 4 x 4 m survey."""
+asked about, and 'with 4 lanes' became a 4 x 4 m survey (now: 4 lanes across the width)."""
 
 from __future__ import annotations
 
@@ -48,9 +48,12 @@ def test_a_number_that_names_a_landmark_is_still_its_name(scene):
     assert (task["target_id"], task["width_m"], task["length_m"]) == ("reef_1", 40.0, 30.0)
 
 
-def test_a_count_of_lanes_is_never_a_size(reef):
-    task = _survey("survey the wreck with 6 lanes", reef)
-    assert task["width_m"] != 6.0 and task["length_m"] != 6.0, task
+def test_a_count_of_lanes_is_never_a_size_but_their_spacing(reef):
+    task = _survey("survey the wreck with 3 lanes", reef)
+    assert (task["width_m"], task["length_m"], task["track_spacing_m"]) == (50.0, 50.0, 25.0), task
+    # N lanes across the width, the first and the last on its edges, as the executive lays them out
+    task = _survey("survey the wreck 90 by 60 m in 4 lanes", reef)
+    assert (task["width_m"], task["length_m"], task["track_spacing_m"]) == (90.0, 60.0, 30.0), task
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -59,3 +62,18 @@ def test_width_by_length_after_the_name(reef, w, length, unit_both):
     first = f"{w} m" if unit_both else str(w)
     task = _survey(f"survey the wreck {first} by {length} m", reef)
     assert (task["width_m"], task["length_m"]) == (float(w), float(length)), task
+
+
+@pytest.mark.parametrize("lanes", [2, 3, 4, 6, 7])
+def test_the_executive_flies_the_lanes_said(reef, lanes):
+    """'in N lanes' over widths that do not divide evenly: the executive lays out N lanes (a swath wider
+    than the spacing, so that the sensors do not ask for more)."""
+    from oceanchat.executive.pilots.goal_pilot import GoalPilot
+    from oceanchat.language.goal import SurveyArea
+    from oceanchat.sensors.swath import SurveySwath
+
+    for width in (50, 100, 70, 130):
+        task = _survey(f"survey the wreck {width} by 40 m in {lanes} lanes", reef)
+        wide = SurveySwath(half_angle_deg=80.0, max_swath_m=400.0)
+        n, _, _ = GoalPilot.survey_layout(SurveyArea(**task), 20.0, wide)
+        assert n == lanes, (width, task, n)

@@ -2276,6 +2276,9 @@ def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str,
     if used is not None:
         values = set(dims.values())
         used.update(id(toks[i]) for i, v in _survey_numbers(toks) if v in values or 2 * v in values)
+        count = _lane_count(toks)
+        if count is not None and "track_spacing_m" in dims:
+            used.add(id(toks[count[0]]))
     return dims
 
 
@@ -2285,12 +2288,23 @@ def _qualifier_after(words: Sequence[str], i: int) -> str:
     return words[j] if j < len(words) else ""
 
 
+_LANE_WORDS = frozenset({"lanes", "lines", "tracks", "transects", "legs", "passes"})
+
+
+def _lane_count(toks: Sequence[Tok]) -> tuple[int, int] | None:
+    """A count of lanes said as a bare number ('with 4 lanes'): (token index, count), or None."""
+    for i, t in enumerate(toks[:-1]):
+        if t.is_num and toks[i + 1].text in _LANE_WORDS and float(t.num or 0.0).is_integer():
+            return i, int(t.num or 0)
+    return None
+
+
 def _survey_numbers(toks: Sequence[Tok]) -> list[tuple[int, float]]:
     """The numbers of a survey clause that can be sizes, in metres: (token index, value). A number takes its
     own length unit ('200 ft square' is 60.96 m), or the unit of the number after 'by' ('100 by 200 ft')."""
     words = [t.text for t in toks]
     other_units = frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.TIME_UNITS) | {
-        "times", "x", "photos", "pictures", "percent", "lanes", "lines", "tracks", "transects", "legs", "passes"}
+        "times", "x", "photos", "pictures", "percent"} | _LANE_WORDS
     out: list[tuple[int, float]] = []
     for i, t in enumerate(toks):
         if not t.is_num or (i + 1 < len(toks) and words[i + 1] in other_units):
@@ -2338,6 +2352,12 @@ def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
         sizes = [v for j, v in nums if "track_spacing_m" not in dims or v != dims["track_spacing_m"]]
         if sizes:
             dims["width_m"] = dims["length_m"] = sizes[0]
+    count = _lane_count(toks)
+    if count is not None and count[1] >= 2 and "track_spacing_m" not in dims:
+        # N lanes across the width, the first and the last on its edges (as the executive lays them out;
+        # it flies more where the sensors' swath needs a narrower spacing)
+        width = dims.get("width_m", float(SurveyArea.model_fields["width_m"].default))
+        dims["track_spacing_m"] = round(width / (count[1] - 1), 3)
     return dims
 
 

@@ -852,7 +852,8 @@ class GoalPilot:
         alt = 20.0 if altitude_m is None or not math.isfinite(altitude_m) else float(altitude_m)
         width = float(swath.width_m(alt))
         spacing = min(float(task.track_spacing_m), float(swath.track_spacing_m(alt)))
-        lanes = max(2, math.ceil(float(task.width_m) / max(spacing, 0.5)) + 1)
+        # a spacing said to the millimetre ('4 lanes' over 100 m: 33.333 m) is not a lane more for 0.001 m
+        lanes = max(2, math.ceil(float(task.width_m) / max(spacing, 0.5) - 1e-3) + 1)
         return lanes, spacing, width
 
     @staticmethod
