@@ -4,12 +4,18 @@ import pytest
 
 from oceanchat.language.bench import default_scene_path
 from oceanchat.language.offline import OfflineInterpreter
-from oceanchat.language.scene import Landmark, Region, SceneSummary, load_scene_json
+from oceanchat.language.scene import Landmark, Region, SceneSummary, load_scene_json, scene_from_scenario
 
 
 @pytest.fixture(scope="session")
 def scene() -> SceneSummary:
     return load_scene_json(default_scene_path())
+
+
+@pytest.fixture(scope="session")
+def survey_scene() -> SceneSummary:
+    """reef-survey-v0's scene summary: two reefs, a wreck, a glider and a warship."""
+    return scene_from_scenario("reef-survey-v0")
 
 
 @pytest.fixture(scope="session")

@@ -25,7 +25,6 @@ from oceanchat.language.offline import build_goal
 from oceanchat.language.scene import (
     Region,
     SceneSummary,
-    load_scene_json,
     route_names,
     scene_from_dict,
     scene_from_scenario,
@@ -39,16 +38,6 @@ CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed
 # classes a split holds besides the twelve: longer multi-task missions ("go to the wreck, photograph it, ...")
 EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"},
                  "robust_heldout13.jsonl": {"mission"}, "robust_heldout14.jsonl": {"mission"}, "robust_heldout15.jsonl": {"mission"}}
-
-
-@pytest.fixture(scope="module")
-def scene():
-    return load_scene_json(DATA / "scene.json")
-
-
-@pytest.fixture(scope="module")
-def survey_scene():
-    return scene_from_scenario("reef-survey-v0")
 
 
 def _goal(command: str, sc: Any) -> Goal:

@@ -14,11 +14,6 @@ from oceanchat.language.goal import Goal
 from oceanchat.language.scene import SceneSummary, scene_from_scenario
 
 
-@pytest.fixture(scope="module")
-def survey_scene() -> SceneSummary:
-    return scene_from_scenario("reef-survey-v0")
-
-
 def _goal(command: str, sc: SceneSummary) -> Goal:
     goal = interpret(command, sc).goal
     assert goal is not None

@@ -10,12 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from oceanchat.language.backends import interpret
-from oceanchat.language.scene import SceneSummary, scene_from_scenario
-
-
-@pytest.fixture(scope="module")
-def reef() -> SceneSummary:
-    return scene_from_scenario("reef-survey-v0")
+from oceanchat.language.scene import SceneSummary
 
 
 def _survey(command: str, sc: SceneSummary) -> dict[str, object]:
@@ -32,8 +27,8 @@ def _survey(command: str, sc: SceneSummary) -> dict[str, object]:
     ("survey the glider 60 m by 60 m with 15 m lanes", 60.0, 60.0, 15.0),
     ("lawnmower the wreck with 25 m tracks", None, None, 25.0),
 ])
-def test_a_size_right_after_the_name_is_the_surveys(reef, command, width, length, spacing):
-    task = _survey(command, reef)
+def test_a_size_right_after_the_name_is_the_surveys(survey_scene, command, width, length, spacing):
+    task = _survey(command, survey_scene)
     if width is not None:
         assert (task["width_m"], task["length_m"]) == (width, length), task
     if spacing is not None:
@@ -48,24 +43,24 @@ def test_a_number_that_names_a_landmark_is_still_its_name(scene):
     assert (task["target_id"], task["width_m"], task["length_m"]) == ("reef_1", 40.0, 30.0)
 
 
-def test_a_count_of_lanes_is_never_a_size_but_their_spacing(reef):
-    task = _survey("survey the wreck with 3 lanes", reef)
+def test_a_count_of_lanes_is_never_a_size_but_their_spacing(survey_scene):
+    task = _survey("survey the wreck with 3 lanes", survey_scene)
     assert (task["width_m"], task["length_m"], task["track_spacing_m"]) == (50.0, 50.0, 25.0), task
     # N lanes across the width, the first and the last on its edges, as the executive lays them out
-    task = _survey("survey the wreck 90 by 60 m in 4 lanes", reef)
+    task = _survey("survey the wreck 90 by 60 m in 4 lanes", survey_scene)
     assert (task["width_m"], task["length_m"], task["track_spacing_m"]) == (90.0, 60.0, 30.0), task
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(w=st.integers(20, 300), length=st.integers(20, 300), unit_both=st.booleans())
-def test_width_by_length_after_the_name(reef, w, length, unit_both):
+def test_width_by_length_after_the_name(survey_scene, w, length, unit_both):
     first = f"{w} m" if unit_both else str(w)
-    task = _survey(f"survey the wreck {first} by {length} m", reef)
+    task = _survey(f"survey the wreck {first} by {length} m", survey_scene)
     assert (task["width_m"], task["length_m"]) == (float(w), float(length)), task
 
 
 @pytest.mark.parametrize("lanes", [2, 3, 4, 6, 7])
-def test_the_executive_flies_the_lanes_said(reef, lanes):
+def test_the_executive_flies_the_lanes_said(survey_scene, lanes):
     """'in N lanes' over widths that do not divide evenly: the executive lays out N lanes (a swath wider
     than the spacing, so that the sensors do not ask for more)."""
     from oceanchat.executive.pilots.goal_pilot import GoalPilot
@@ -73,7 +68,7 @@ def test_the_executive_flies_the_lanes_said(reef, lanes):
     from oceanchat.sensors.swath import SurveySwath
 
     for width in (50, 100, 70, 130):
-        task = _survey(f"survey the wreck {width} by 40 m in {lanes} lanes", reef)
+        task = _survey(f"survey the wreck {width} by 40 m in {lanes} lanes", survey_scene)
         wide = SurveySwath(half_angle_deg=80.0, max_swath_m=400.0)
         n, _, _ = GoalPilot.survey_layout(SurveyArea(**task), 20.0, wide)
         assert n == lanes, (width, task, n)

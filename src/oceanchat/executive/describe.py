@@ -196,13 +196,17 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
         path += DETOUR_FACTOR * float(np.hypot(*(p - here)))
         here = p
 
+    def dive(to_m: float) -> None:
+        nonlocal depth, path
+        path += _PATH_PER_DEPTH_M * abs(float(to_m) - depth)
+        depth = float(to_m)
+
     for t in getattr(goal, "tasks", ()) or ():
         a = t.action
         lm = scene.landmark(t.landmark_id) if getattr(t, "landmark_id", None) else None
         d = getattr(t, "depth_m", None)
         if d is not None and a != "change_depth":
-            path += _PATH_PER_DEPTH_M * abs(float(d) - depth)
-            depth = float(d)
+            dive(d)
         if a == "transit_canyon":
             region = scene.region(t.region_id) if getattr(t, "region_id", None) else None
             region = region or (scene.canyons()[0] if scene.canyons() else None)
@@ -227,11 +231,9 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
             lanes = max(1.0, float(t.width_m) / float(t.track_spacing_m))
             path += lanes * (float(t.length_m) + math.pi * float(env.min_turning_radius_m))
         elif a == "change_depth":
-            path += _PATH_PER_DEPTH_M * abs(float(t.depth_m) - depth)
-            depth = float(t.depth_m)
+            dive(t.depth_m)
         elif a == "surface":
-            path += _PATH_PER_DEPTH_M * depth
-            depth = 0.0
+            dive(0.0)
             extra_s += 120.0  # waiting for the fix
         elif a == "move_forward":
             path += float(t.distance_m or 0.0)

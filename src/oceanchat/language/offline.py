@@ -1483,10 +1483,7 @@ def _hold_depth(clause: Sequence[Tok], ctx: _Ctx) -> float | None:
     words = [t.text for t in clause]
     noun = _depth_noun_clause(clause)
     if noun is not None:
-        value = round(noun[1], 3)
-        rating = ctx.scene.envelope.depth_rating_m
-        if value > rating:
-            raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+        value = _checked_depth(round(noun[1], 3), ctx.scene.envelope.depth_rating_m)
         ctx.used.add(id(clause[noun[0]]))
         return value
     if not words or words[0] not in _HOLD_WORDS | {"stay", "remain"}:
@@ -1498,10 +1495,8 @@ def _hold_depth(clause: Sequence[Tok], ctx: _Ctx) -> float | None:
         return None
     if any(w not in {"depth", "deep", "throughout", ".", ",", "the", "whole", "way"} for w in words[j + 2:]):
         return None
-    value = round(float(clause[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]], 3)
-    rating = ctx.scene.envelope.depth_rating_m
-    if value > rating:
-        raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+    value = _checked_depth(round(float(clause[j].num or 0.0) * lx.LENGTH_UNITS[words[j + 1]], 3),
+                           ctx.scene.envelope.depth_rating_m)
     ctx.used.add(id(clause[j]))
     return value
 
@@ -1567,17 +1562,13 @@ def _extract_depth_phrase(toks: list[Tok], ctx: _Ctx) -> tuple[float | None, lis
                 raise _Refuse(f"staying below {value:g} m is outside the depth rating of {rating:g} m")
             ctx.constraints["min_depth_m"] = value
             return None, rest
-        if value > rating:
-            raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
-        return value, rest
+        return _checked_depth(value, rating), rest
     n = len(toks)
     if n >= 4 and toks[n - 3].is_num and words[n - 2] in lx.LENGTH_UNITS and words[n - 1] == "deep" \
             and _verb_class(words[:n - 3]) is not None and any(
                 w in lx.CANYON_NOUNS or w in lx.OBJECT_NOUNS or w in ctx.scene_words for w in words[:n - 3]):
         # "run the strait 50 m deep": after a task with a place, the depth to hold during it
-        value = round(float(toks[n - 3].num or 0.0) * lx.LENGTH_UNITS[words[n - 2]], 3)
-        if value > rating:
-            raise _Refuse(f"a depth of {value:g} m is beyond the vehicle's depth rating of {rating:g} m")
+        value = _checked_depth(round(float(toks[n - 3].num or 0.0) * lx.LENGTH_UNITS[words[n - 2]], 3), rating)
         ctx.used.add(id(toks[n - 3]))
         return value, toks[:n - 3]
     return None, toks
@@ -1622,9 +1613,7 @@ def _checked_depth(d: float, rating_m: float) -> float:
 def _depth_task(d: float, rating_m: float) -> Any:
     if d < 0.0:
         raise _Refuse(f"a depth of {d:g} m is above the surface; depths are in [0, {rating_m:g}] m")
-    if d > rating_m:
-        raise _Refuse(f"a depth of {d:g} m is beyond the vehicle's depth rating of {rating_m:g} m")
-    return Surface() if d == 0.0 else ChangeDepth(depth_m=round(d, 3))
+    return Surface() if d == 0.0 else ChangeDepth(depth_m=_checked_depth(d, rating_m))
 
 
 def _modified(base: list[Any], words: Sequence[str]) -> list[Any]:
@@ -2272,11 +2261,11 @@ def _course_number(toks: Sequence[Tok]) -> tuple[int, float] | None:
 
 
 def _survey_dims(toks: Sequence[Tok], used: set[int] | None = None) -> dict[str, float]:
-    dims = _survey_dims_values(toks)
+    count = _lane_count(toks)
+    dims = _survey_dims_values(toks, count)
     if used is not None:
         values = set(dims.values())
         used.update(id(toks[i]) for i, v in _survey_numbers(toks) if v in values or 2 * v in values)
-        count = _lane_count(toks)
         if count is not None and "track_spacing_m" in dims:
             used.add(id(toks[count[0]]))
     return dims
@@ -2289,6 +2278,8 @@ def _qualifier_after(words: Sequence[str], i: int) -> str:
 
 
 _LANE_WORDS = frozenset({"lanes", "lines", "tracks", "transects", "legs", "passes"})
+#: ... of which these take a length as their spacing ('with 20 m lanes'; '20 m legs' says no spacing)
+_SPACED_LANE_WORDS = _LANE_WORDS - {"legs", "passes"}
 
 
 def _lane_count(toks: Sequence[Tok]) -> tuple[int, int] | None:
@@ -2323,7 +2314,9 @@ def _survey_numbers(toks: Sequence[Tok]) -> list[tuple[int, float]]:
     return out
 
 
-def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
+def _survey_dims_values(toks: Sequence[Tok], count: tuple[int, int] | None) -> dict[str, float]:
+    """The survey's width, length and track spacing said in ``toks``; ``count``: its lanes said as a count
+    (:func:`_lane_count`)."""
     words = [t.text for t in toks]
     nums = _survey_numbers(toks)
     dims: dict[str, float] = {}
@@ -2339,7 +2332,7 @@ def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
             near = [v for j, v in nums if abs(j - i) <= 3]
             if near:
                 dims["track_spacing_m"] = near[-1] if w != "spacing" else near[0]
-        elif w in {"lanes", "lines", "tracks", "transects"} and i >= 2 and words[i - 1] in lx.LENGTH_UNITS:
+        elif w in _SPACED_LANE_WORDS and i >= 2 and words[i - 1] in lx.LENGTH_UNITS:
             # 'with 20 m lanes': the lanes' spacing (a bare count, 'with 4 lanes', has no unit)
             near = [v for j, v in nums if j == i - 2]
             if near:
@@ -2352,7 +2345,6 @@ def _survey_dims_values(toks: Sequence[Tok]) -> dict[str, float]:
         sizes = [v for j, v in nums if "track_spacing_m" not in dims or v != dims["track_spacing_m"]]
         if sizes:
             dims["width_m"] = dims["length_m"] = sizes[0]
-    count = _lane_count(toks)
     if count is not None and count[1] >= 2 and "track_spacing_m" not in dims:
         # N lanes across the width, the first and the last on its edges (as the executive lays them out;
         # it flies more where the sensors' swath needs a narrower spacing)
