@@ -4,14 +4,34 @@ Static description :class:`VehicleParams` (from :func:`load_preset`), changing s
 :class:`VehicleState`, integrator :class:`VehicleDynamics`; :class:`Autopilot` turns an
 :class:`AutopilotSetpoint` into an :class:`ActuatorCommand`; :class:`LOSGuidance` turns waypoints
 into heading and depth setpoints.
+The names load their modules on first use (the dynamics compile numba kernels).
 """
 
-from oceanchat.vehicle.autopilot import Autopilot, AutopilotGains, AutopilotSetpoint
-from oceanchat.vehicle.dynamics import ActuatorCommand, VehicleDynamics, VehicleState
-from oceanchat.vehicle.guidance import LOSGuidance
-from oceanchat.vehicle.params import VehicleParams
-from oceanchat.vehicle.presets import list_presets, load_preset
+from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+from oceanchat.core.lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from oceanchat.vehicle.autopilot import Autopilot, AutopilotGains, AutopilotSetpoint
+    from oceanchat.vehicle.dynamics import ActuatorCommand, VehicleDynamics, VehicleState
+    from oceanchat.vehicle.guidance import LOSGuidance
+    from oceanchat.vehicle.params import VehicleParams
+    from oceanchat.vehicle.presets import list_presets, load_preset
+
+_HOMES = {
+    "ActuatorCommand": "oceanchat.vehicle.dynamics",
+    "Autopilot": "oceanchat.vehicle.autopilot",
+    "AutopilotGains": "oceanchat.vehicle.autopilot",
+    "AutopilotSetpoint": "oceanchat.vehicle.autopilot",
+    "LOSGuidance": "oceanchat.vehicle.guidance",
+    "VehicleDynamics": "oceanchat.vehicle.dynamics",
+    "VehicleParams": "oceanchat.vehicle.params",
+    "VehicleState": "oceanchat.vehicle.dynamics",
+    "list_presets": "oceanchat.vehicle.presets",
+    "load_preset": "oceanchat.vehicle.presets",
+}
 __all__ = [
     "ActuatorCommand",
     "Autopilot",
@@ -24,3 +44,4 @@ __all__ = [
     "list_presets",
     "load_preset",
 ]
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)

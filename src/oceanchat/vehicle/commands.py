@@ -11,7 +11,6 @@ import math
 
 import typer
 
-from oceanchat.vehicle.maneuver import identify_planning_model, run_maneuver
 from oceanchat.vehicle.presets import list_presets, load_preset
 
 
@@ -54,6 +53,8 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Open-loop manoeuvre from rest with constant rudder, stern plane and rpm."""
+        from oceanchat.vehicle.maneuver import run_maneuver
+
         res = run_maneuver(preset, rpm, rudder, stern_deg=stern, duration_s=duration,
                            current_speed_m_s=current_speed, current_dir_deg=current_dir)
         if as_json:
@@ -76,6 +77,8 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Identify the unicycle planning model (speed, min turn radius, max yaw rate) by simulation."""
+        from oceanchat.vehicle.maneuver import identify_planning_model
+
         pm = identify_planning_model(preset, rpm)
         if as_json:
             typer.echo(json.dumps(pm.to_dict()))

@@ -7,14 +7,16 @@ sea level. Between grid nodes the seabed is the bilinear interpolant of the four
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import trimesh
 from numpy.typing import ArrayLike
 
 from oceanchat.core.errors import DEMError, OutOfMapError
 from oceanchat.core.frames import FloatArray
+
+if TYPE_CHECKING:
+    import trimesh  # imported where a mesh is built: trimesh and its scipy take a second to import
 
 _SPACING_RTOL = 1e-6
 
@@ -170,6 +172,8 @@ class Bathymetry:
     def to_mesh(self) -> trimesh.Trimesh:
         """Triangle mesh of the heightfield: vertices at (north, east, depth), two triangles per cell,
         wound so that every face normal points up, towards the water (negative NED z)."""
+        import trimesh
+
         nx, ny = self.shape
         nn, ee = np.meshgrid(self._north, self._east, indexing="ij")
         vertices = np.column_stack([nn.ravel(), ee.ravel(), self._depth.ravel()])

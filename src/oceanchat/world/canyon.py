@@ -25,7 +25,6 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from oceanchat.core.errors import ConfigError, ParameterRangeError, check_range
 from oceanchat.core.frames import FloatArray
@@ -261,6 +260,8 @@ def generate_canyon(params: CanyonParams, rng: np.random.Generator) -> CanyonWor
         )
     nn, ee = np.meshgrid(north, east, indexing="ij")
     q = np.column_stack([nn.ravel(), ee.ravel()])
+    from scipy.spatial import cKDTree
+
     dist, k = cKDTree(line).query(q)
     s_near = s_line[k]
 

@@ -20,14 +20,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
-from typing import Literal, get_args
+from typing import TYPE_CHECKING, Literal, get_args
 
 import numpy as np
-import trimesh
 from numpy.typing import ArrayLike
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
+
+if TYPE_CHECKING:
+    import trimesh  # imported where a mesh is built: trimesh and its scipy take a second to import
 
 ShapeName = Literal["sphere", "box", "cylinder", "capsule"]
 LandmarkKind = Literal["coral_reef", "shipwreck", "warship", "glider", "pipeline", "rock"]
@@ -153,6 +155,8 @@ class Landmark:
 
     def to_mesh(self) -> trimesh.Trimesh:
         """An outward-facing triangle mesh of the shape in NED."""
+        import trimesh
+
         length, width, _height = (float(v) for v in self.size_m)
         to_x = trimesh.transformations.rotation_matrix(math.pi / 2, [0.0, 1.0, 0.0])  # local z -> x
         if self.shape == "sphere":

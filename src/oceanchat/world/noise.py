@@ -9,7 +9,6 @@ standard deviation (before interpolation smoothing) and the caller scales it to 
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 from oceanchat.core.frames import FloatArray
 
@@ -30,6 +29,8 @@ def fractal_noise(
     out = np.zeros(np.broadcast_shapes(n.shape, e.shape))
     if octaves <= 0:
         return out
+    from scipy import ndimage  # here: scipy.ndimage takes most of a second to import
+
     n0, e0 = float(np.min(n)), float(np.min(e))
     total_var = 0.0
     for k in range(octaves):
