@@ -265,6 +265,9 @@ FILLER_PHRASES: Final = (
     ("when", "you", "get", "a", "chance"), ("at", "your", "convenience"), ("if", "you", "would"),
     ("if", "you", "could"), ("real", "quick"), ("right", "away"), ("copy", "that"), ("roger", "that"),
     ("if", "it's", "not", "too", "much", "trouble"), ("no", "rush"),
+    # a radio order's closing request: "inspect the pipeline and report (back)": the telemetry reports
+    ("and", "report", "back"), ("and", "report"), ("then", "report", "back"), ("then", "report"),
+    ("report", "back"),
     ("when", "convenient"), ("when", "it", "is", "convenient"), ("at", "your", "earliest", "convenience"),
     ("as", "and", "when", "convenient"),
     # Indian English: "kindly do the needful and ..." (the request is what follows)

@@ -90,10 +90,12 @@ class _Refuse(Exception):
 
 @dataclass(frozen=True)
 class _Heading:
-    """Placeholder: turn to an absolute heading (degrees clockwise from north)."""
+    """Placeholder: turn to an absolute heading (degrees clockwise from north); ``side`` when the turn's
+    direction was said ('come left to 270'), else the shorter way."""
 
     heading_deg: float
     label: str
+    side: str | None = None
 
 
 @dataclass(frozen=True)
@@ -545,6 +547,11 @@ class OfflineInterpreter:
         heading = _compass(toks, words, allow_letters=True, used=ctx.used)
         if heading is not None and side is None:
             return [_Heading(heading[0], heading[1])]
+        onto = _heading_onto(toks)
+        if side is not None and onto is not None:
+            # "come left to heading 270", "turn right onto 045": the turn goes that way until the heading
+            ctx.used.add(id(toks[onto]))
+            return [_Heading(float(toks[onto].num or 0.0) % 360.0, f"heading {toks[onto].text}", side)]
         target = _resolve_target(toks, ctx, required=False) if ("to" in words or "towards" in words
                                                                   or "toward" in words or "face" in words) else None
         if side is None and target is not None and target.kind in {"landmark", "canyon"}:
@@ -920,7 +927,7 @@ _DEPTH_NOT_AFTER = frozenset({"radius", "spacing", "apart", "intervals", "interv
 
 def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     """Drop padding ("umm", "thanks a lot", "could you maybe ... for me") wherever it is."""
-    toks = _drop_thanks(toks)
+    toks = _drop_thanks(_drop_radio(toks))
     out: list[Tok] = []
     i = 0
     while i < len(toks):
@@ -1013,6 +1020,94 @@ def _drop_call_sign(toks: list[Tok]) -> list[Tok]:
     if not end or end + 1 >= len(toks) or any(t.text in lx.VERBS for t in toks[k + 2:end]):
         return toks
     return toks[end + 1:]
+
+
+# radio procedure: the station called (the vehicle, by a name it answers to) and the caller ("ops", "surface
+# control"), and the procedure words that only manage the exchange ("roger your last", "how copy", "say again")
+_RADIO_CALLEES = frozenset({"oceanchat", "auv", "vehicle", "rov", "sub", "drone", "robot", "ecomapper"})
+_RADIO_CALLERS = frozenset({"ops", "operations", "control", "surface", "base", "topside", "bridge", "ship",
+                            "mothership", "hq", "command", "station", "tender", "support", "dispatch", "boat", "mission",
+                            "the", "dive", "deck", "pilot"})
+_RADIO_PROWORDS = frozenset({("roger", "your", "last"), ("roger", "that"), ("roger",), ("copy", "that"), ("copy",),
+                             ("wilco",), ("affirmative",), ("say", "again"), ("i", "say", "again"), ("how", "copy"),
+                             ("how", "do", "you", "copy"), ("do", "you", "copy"), ("break", "break"), ("break",),
+                             ("negative",), ("over",), ("out",), ("over", "and", "out"), ("over", "out"),
+                             ("roger", "wilco"), ("copy", "all"), ("standby",), ("stand", "by"),
+                             # what is left when the filler words 'roger' / 'copy' have gone
+                             ("your", "last"), ("how",), ("all",)})
+
+
+def _radio_call_len(words: Sequence[str]) -> int:
+    """How many words at the start of a segment are a radio call: 'oceanchat', 'oceanchat this is ops',
+    'ops to oceanchat', 'oceanchat ops' (a segment of call names only); 0 when none."""
+    if not words:
+        return 0
+    if words[0] in _RADIO_CALLEES:
+        n = 1
+        if words[1:3] == ["this", "is"] or words[1:2] == ["from"]:
+            k = 3 if words[1] == "this" else 2
+            m = k
+            while m < len(words) and m - k < 3 and words[m] in _RADIO_CALLERS:
+                m += 1
+            return m if m > k else 0
+        if all(w in _RADIO_CALLERS for w in words[1:]) and len(words) <= 4:
+            return len(words)
+        return n
+    k = 0
+    while k < len(words) and k < 3 and words[k] in _RADIO_CALLERS and words[k] != "the":
+        k += 1
+    if k and words[k:k + 1] == ["to"] and k + 1 < len(words) and words[k + 1] in _RADIO_CALLEES:
+        return k + 2
+    return 0
+
+
+def _drop_radio(toks: list[Tok]) -> list[Tok]:
+    """Radio procedure around the orders: 'OceanChat, this is ops, proceed to ...', 'Control to OceanChat,
+    descend ...', 'break break, OceanChat, surface', '..., how copy, over', 'roger your last, now ...'. A call
+    (the vehicle's name, with its caller) at the start of a segment, and a segment that is only procedure words
+    (or the caller's name right after a call), go; the orders between them stay."""
+    if not any(t.text in _RADIO_CALLEES or t.text in {"roger", "wilco", "over", "copy", "break", "negative"}
+               for t in toks):
+        return toks
+    segs: list[tuple[list[Tok], list[Tok]]] = []  # (words, the punctuation after them)
+    cur: list[Tok] = []
+    for t in toks:
+        if t.is_punct:
+            if segs and not cur:
+                segs[-1][1].append(t)
+            else:
+                segs.append((cur, [t]))
+                cur = []
+        else:
+            cur.append(t)
+    if cur:
+        segs.append((cur, []))
+    out: list[Tok] = []
+    after_call = False
+    for k, (seg, punct) in enumerate(segs):
+        words = [t.text if t.num is None else "#" for t in seg]
+        n = _radio_call_len(words)
+        rest = seg[n:]
+        rest_words = words[n:]
+        caller_only = 0 < len(words) <= 4 and all(w in _RADIO_CALLERS | {"this", "is"} for w in words) and (
+            words[:2] == ["this", "is"] or len(words) <= 2)
+        if (n and rest_words[:1] == ["this"]) or (not n and after_call and caller_only):
+            rest, rest_words = [], []  # "oceanchat, ops." / "oceanchat, this is surface control,"
+            n = max(n, 1)
+        while True:
+            p = next((len(q) for q in sorted(_RADIO_PROWORDS, key=len, reverse=True)
+                      if tuple(rest_words[:len(q)]) == q and (len(q) == len(rest_words) or rest_words[len(q)] == "now"
+                                                              or q[0] in {"roger", "wilco", "copy"})), 0)
+            if not p or (rest_words[:1] == ["negative"] and k + 1 == len(segs)):
+                break
+            rest, rest_words = rest[p:], rest_words[p:]
+            n = max(n, 1)
+        after_call = bool(n) and not rest
+        if n and not rest:
+            continue
+        out.extend(rest)
+        out.extend(punct)
+    return out if any(not t.is_punct for t in out) else toks
 
 
 def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
@@ -2241,6 +2336,22 @@ _REACH_ONLY = frozenset({"reach", "approach", "visit", "find", "locate", "join",
 _COURSE_VERBS = frozenset({"steer", "head", "come", "helm"})
 
 
+def _heading_onto(toks: Sequence[Tok]) -> int | None:
+    """The index of a heading a turn goes onto: 'to heading 270', 'onto course 045', 'to 090' (three digits
+    after 'to' / 'onto'); None for an amount of turn ('turn left 30 degrees', 'turn left to 30 degrees')."""
+    words = [t.text for t in toks]
+    for k, t in enumerate(toks):
+        if not t.is_num or t.num is None or not 0.0 <= t.num < 360.0 or k == 0:
+            continue
+        prev = words[k - 1]
+        if prev in {"heading", "course", "bearing"} and (k < 2 or words[k - 2] in {"to", "onto", "on", "for"}):
+            return k
+        if prev in {"to", "onto"} and len(t.text) == 3 and t.text.isdigit() and (
+                k + 1 >= len(words) or words[k + 1] not in _UNIT_WORDS):
+            return k
+    return None
+
+
 def _course_number(toks: Sequence[Tok]) -> tuple[int, float] | None:
     """A course given as a bare number: zero-padded ('steer 045', 'head 090'), or three digits right after a
     helm verb ('steer 270', 'come to 270', 'head 180'); never a number with a unit ('head 100 m')."""
@@ -2995,6 +3106,8 @@ def _resolve_relative(steps: list[Any], scene: SceneSummary) -> list[Any]:
                 raise _Clarify(f"After the previous task the heading is not known; turn left or right instead of "
                                f"'{s.label}'.")
             delta = (s.heading_deg - heading + 180.0) % 360.0 - 180.0
+            if s.side is not None:
+                delta = (s.heading_deg - heading) % 360.0 if s.side == "right" else -((heading - s.heading_deg) % 360.0)
             if abs(delta) >= 0.5:
                 if delta == -180.0:
                     delta = 180.0

@@ -505,4 +505,34 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
                 raw.append(Tok(fixed))
                 continue
         raw.append(Tok(speller.correct(piece)))
-    return _merge_numbers(raw)
+    return _merge_numbers(_radio_digits(raw))
+
+
+_RADIO_DIGITS: dict[str, int] = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6,
+                                 "seven": 7, "eight": 8, "nine": 9, "niner": 9, "tree": 3, "fife": 5}
+
+
+_RADIO_UNITS = frozenset((*lx.LENGTH_UNITS, *lx.SPEED_UNITS, *lx.ANGLE_UNITS))
+
+
+def _radio_digits(toks: list[Tok]) -> list[Tok]:
+    """A number said digit by digit, as on the radio: 'two zero metres' is 20 m, 'heading zero niner zero' is
+    090 (its zero padding kept, as a course). Only a run of three or more digit words, or of two that holds a
+    'zero' / 'niner' or comes before a unit ('one five metres'): 'circle reef two three times' keeps its reef 2
+    and its 3 turns."""
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        j = i
+        while j < len(toks) and toks[j].num is None and toks[j].text in _RADIO_DIGITS:
+            j += 1
+        run = [t.text for t in toks[i:j]]
+        unit_next = j < len(toks) and toks[j].text in _RADIO_UNITS
+        if j - i >= 3 or (j - i == 2 and (unit_next or {"zero", "niner"} & set(run))):
+            digits = "".join(str(_RADIO_DIGITS[t.text]) for t in toks[i:j])
+            out.append(Tok(digits, float(digits)))
+            i = j
+            continue
+        out.append(toks[i])
+        i += 1
+    return out
