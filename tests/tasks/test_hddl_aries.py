@@ -1,6 +1,8 @@
 """Cross-check: the exported HDDL is solved by a real external HTN planner (unified-planning + Aries);
 its plan is valid under our operators, and ours is never longer."""
 
+import tempfile
+
 import pytest
 
 from oceanchat.tasks import canyon_transit_problem, inspect_problem, plan, survey_problem, validate
@@ -12,7 +14,9 @@ shortcuts = pytest.importorskip("unified_planning.shortcuts")
 pytest.importorskip("up_aries")
 
 
-def solve_with_aries(problem, tmp_path):
+def solve_with_aries(problem, tmp_path, monkeypatch):
+    # up_aries logs its server to a NamedTemporaryFile it never deletes: keep it in the test's folder
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     d, p = tmp_path / "domain.hddl", tmp_path / "problem.hddl"
     d.write_text(domain_to_hddl(problem.domain))
     p.write_text(problem_to_hddl(problem))
@@ -38,8 +42,8 @@ def solve_with_aries(problem, tmp_path):
     ],
     ids=["canyon-4", "canyon-surfaced", "survey-2", "inspect"],
 )
-def test_aries_agrees_with_our_planner(problem, tmp_path):
-    theirs = solve_with_aries(problem, tmp_path)
+def test_aries_agrees_with_our_planner(problem, tmp_path, monkeypatch):
+    theirs = solve_with_aries(problem, tmp_path, monkeypatch)
     ours = plan(problem)
     assert ours.found
     assert validate(problem, theirs).valid  # their plan is valid under our operators
