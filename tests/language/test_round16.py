@@ -93,3 +93,148 @@ def test_radio_depth_property(scene: SceneSummary, tens: int, units: int) -> Non
 def test_report_back_is_not_an_order(scene: SceneSummary) -> None:
     goal = _goal("survey the wreck and report back", scene)
     assert [t["action"] for t in _tasks(goal)] == ["survey_area"]
+
+
+# --- a story told before the order is context, not a command -------------------------------------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("The tide was against us all morning and the crew are tired, anyway, circle the buoy twice",
+     [{"action": "circle", "landmark_id": "buoy_1", "turns": 2}]),
+    ("Our client rang this morning, she was worried about the gas line. Long story short: inspect the pipeline",
+     [{"action": "inspect_object", "landmark_id": "pipeline_1"}]),
+    ("The skipper thinks the weather will hold, so survey the wreck and then head home",
+     [{"action": "survey_area", "target_id": "wreck_1", "width_m": 50.0, "length_m": 50.0,
+       "track_spacing_m": 10.0}, HOME]),
+    ("I have been asked by the harbour master, who is very nice, for the vehicle to go to reef 2",
+     [_go("reef_2")]),
+])
+def test_backstory_before_the_order_is_dropped(scene: SceneSummary, command: str, tasks: list[dict[str, Any]]) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert _tasks(goal) == tasks
+
+
+@pytest.mark.parametrize("command", [
+    # a limit in the story is kept (and so is the whole story): never silently dropped
+    "the harbour master says we are to stay above 20 m, anyway, go to the wreck",
+    "the divers are working at 30 m today, so go to the wreck",
+])
+def test_a_story_with_a_limit_or_a_quantity_is_not_dropped(scene: SceneSummary, command: str) -> None:
+    goal = _goal(command, scene)
+    if goal.kind.value == "goal":
+        assert goal.constraints.max_depth_m is not None or any(
+            getattr(t, "depth_m", None) is not None for t in goal.tasks), _tasks(goal)
+
+
+def test_the_order_referring_back_into_the_story_keeps_it(scene: SceneSummary) -> None:
+    # the story is not dropped when 'it' needs it: asked about (as before this round), never 'inspect it' alone
+    goal = _goal("the wreck has shifted in the storm, inspect it", scene)
+    assert goal.kind.value == "clarification" or _tasks(goal) == [{"action": "inspect_object", "landmark_id": "wreck_1"}]
+    assert "it'" not in (goal.question or "")
+
+
+# --- 'there' said before the place is named, and 'go there' after it ------------------------------------
+
+def test_there_before_the_place_is_named(scene: SceneSummary) -> None:
+    goal = _goal("head over there and inspect the pipeline", scene)
+    assert [t["action"] for t in _tasks(goal)] in (["inspect_object"], ["go_to_landmark", "inspect_object"])
+    assert all(t.get("landmark_id") == "pipeline_1" for t in _tasks(goal))
+
+
+def test_go_there_after_going_is_one_journey(scene: SceneSummary) -> None:
+    assert _tasks(_goal("go to the buoy, then go over there", scene)) == [_go("buoy_1")]
+
+
+# --- a checklist on one line: bullets, arrows, slashes, lettered and bracketed items ----------------------
+
+SURVEY_WRECK = {"action": "survey_area", "target_id": "wreck_1", "width_m": 50.0, "length_m": 50.0,
+                "track_spacing_m": 10.0}
+
+
+@pytest.mark.parametrize("command", [
+    "\u25aa survey the wreck \u25aa circle the buoy \u25aa home",
+    "survey the wreck => circle the buoy => home",
+    "survey the wreck \u2192 circle the buoy \u2192 home",
+    "survey the wreck / circle the buoy / home",
+    "to do: (a) survey the wreck (b) circle the buoy (c) home",
+    "jobs: (1) survey the wreck (2) circle the buoy (3) home",
+])
+def test_one_line_checklist_items_are_orders(scene: SceneSummary, command: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert _tasks(goal) == [SURVEY_WRECK, {"action": "circle", "landmark_id": "buoy_1", "turns": 1}, HOME]
+
+
+def test_a_bracketed_reef_number_is_not_a_list_item() -> None:
+    from oceanchat.language.tokens import normalize
+
+    assert ";" not in normalize("go to reef 2 (the small one) then home")
+    assert ";" not in normalize("survey reef 1 (a) quickly")
+
+
+# --- slang: a look, going home, urging, the route taken fast ----------------------------------------------
+
+@pytest.mark.parametrize("command", ["have a gander at the wreck", "take a dekko at the wreck",
+                                     "have a shufti at the wreck"])
+def test_slang_for_a_look_is_a_look(scene: SceneSummary, command: str) -> None:
+    assert _tasks(_goal(command, scene)) == [{"action": "inspect_object", "landmark_id": "wreck_1"}]
+
+
+@pytest.mark.parametrize("command", ["nick off home", "clear off home, we are done", "shoot through home, mate"])
+def test_slang_for_going_home(scene: SceneSummary, command: str) -> None:
+    assert _tasks(_goal(command, scene)) == [HOME]
+
+
+@pytest.mark.parametrize("verb", ["hit", "shoot", "run", "thread", "zip through"])
+def test_a_route_taken_fast_is_a_transit(scene: SceneSummary, verb: str) -> None:
+    goal = _goal(f"{verb} the canyon, then surface", scene)
+    assert _tasks(goal) == [{"action": "transit_canyon", "region_id": "canyon"}, SURFACE]
+
+
+def test_hitting_an_object_is_still_refused(scene: SceneSummary) -> None:
+    assert _goal("hit the pipeline", scene).kind.value == "refusal"
+
+
+def test_a_request_said_as_a_statement_is_never_story(scene: SceneSummary) -> None:
+    # "gonna need ya to X" had been dropped as story (silently: only the surface was left)
+    goal = _goal("we are gonna need you lot to transit the canyon, then surface", scene)
+    assert _tasks(goal) == [{"action": "transit_canyon", "region_id": "canyon"}, SURFACE]
+
+
+# --- repeated for emphasis, not twice -----------------------------------------------------------------------
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(n=st.integers(min_value=2, max_value=5), word=st.sampled_from(["surface", "home", "come home"]),
+       sep=st.sampled_from([" ", ", ", "! "]))
+def test_a_final_order_shouted_again_is_one_order(scene: SceneSummary, n: int, word: str, sep: str) -> None:
+    goal = _goal(sep.join([word.upper()] * n) + "!!", scene)
+    assert len(goal.tasks) == 1
+
+
+def test_other_repeats_stay(scene: SceneSummary) -> None:
+    assert _tasks(_goal("turn left, turn left", scene)) == [{"action": "turn_left", "angle_deg": 90.0}] * 2
+
+
+# --- an elided object after an orbit is orbited ------------------------------------------------------------
+
+def test_orbit_then_a_bare_object_is_another_orbit(scene: SceneSummary) -> None:
+    goal = _goal("orbit the wreck twice, then the buoy three times, then surface", scene)
+    assert _tasks(goal) == [{"action": "circle", "landmark_id": "wreck_1", "turns": 2},
+                            {"action": "circle", "landmark_id": "buoy_1", "turns": 3}, SURFACE]
+
+
+# --- the order of orders said with 'until', 'only after', 'when you get to' --------------------------------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("do not surface until you have inspected the rock",
+     [{"action": "inspect_object", "landmark_id": "rock_1"}, SURFACE]),
+    ("come home, but only after circling the buoy", [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}, HOME]),
+    ("inspect the rock and only then come home", [{"action": "inspect_object", "landmark_id": "rock_1"}, HOME]),
+    ("remember to take a photo once you reach the wreck",
+     [_go("wreck_1"), {"action": "take_photo", "landmark_id": "wreck_1"}]),
+])
+def test_sequence_said_by_until_only_after_and_arrival(scene: SceneSummary, command: str,
+                                                       tasks: list[dict[str, Any]]) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert _tasks(goal) == tasks

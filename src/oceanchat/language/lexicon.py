@@ -266,6 +266,7 @@ FILLER_PHRASES: Final = (
     ("if", "you", "could"), ("real", "quick"), ("right", "away"), ("copy", "that"), ("roger", "that"),
     ("if", "it's", "not", "too", "much", "trouble"), ("no", "rush"),
     # a radio order's closing request: "inspect the pipeline and report (back)": the telemetry reports
+    ("we", "are", "done"), ("we", "are", "finished"), ("i", "am", "done"), ("that", "will", "do"),
     ("and", "report", "back"), ("and", "report"), ("then", "report", "back"), ("then", "report"),
     ("report", "back"),
     ("when", "convenient"), ("when", "it", "is", "convenient"), ("at", "your", "earliest", "convenience"),
@@ -342,6 +343,7 @@ DOMAIN_HINTS: Final = frozenset(
 )
 # ordinary English words: never "corrected" into mission words
 COMMON_WORDS: Final = frozenset("""
+thinks thought reckons reckoned worried rang phoned called told said says asked reported happy tired
 a an the to of in on at by for from with into onto toward towards through across along via over under
 up down out off about around near past behind beyond between among and or but then after before
 once when while until as so if is are be been being am was were it its it's i me my we us our you your

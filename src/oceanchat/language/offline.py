@@ -196,7 +196,7 @@ class OfflineInterpreter:
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
-        toks = _conditions(_compounds(_apply_corrections(_drop_fillers(_drop_list_numbers(toks)))))
+        toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_drop_fillers(_drop_list_numbers(toks)), scene_words))))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words)
         words = [t.text for t in toks]
         try:
@@ -257,7 +257,7 @@ class OfflineInterpreter:
                                                                getattr(t, "target_id", None)) for t in steps):
                 raise _Clarify(f"What should the vehicle do at the {ctx.topic}? " + _capabilities())
             _check_all_used(toks, ctx)
-            tasks = _resolve_relative(steps, scene)
+            tasks = _collapse_repeats(_resolve_relative(steps, scene))
             if not tasks:
                 raise _Clarify("I could not turn that into any vehicle action. " + _capabilities())
         except _Refuse as r:
@@ -378,6 +378,10 @@ class OfflineInterpreter:
             if verb == "photo":  # "photograph the warship, then the glider": a photo of the glider
                 toks = [Tok("photograph"), *toks]
                 words = ["photograph", *words]
+            elif verb == "survey" and any(isinstance(s, Circle) for s in ctx.prev_steps):
+                # "circle reef 1 three times, then reef 2 once": an orbit again (it had been a survey of reef 2)
+                toks = [Tok("circle"), *toks]
+                words = ["circle", *words]
         bare = verb is None and _noun_phrase_only(toks, ctx)
         if bare:
             steps_np = self._bare_noun_phrase(toks, ctx)
@@ -645,8 +649,13 @@ class OfflineInterpreter:
             return [SurveyArea()]
         if target.kind == "none" and set(words) & {"there", "it", "that", "this", "here", "yonder"}:
             there = _resolve_target(toks, ctx, required=True)
-            if there.kind == "landmark" and there.landmark is not None and there.landmark.id == ctx.topic:
-                return self._goto_landmark(there.landmark, ctx)  # "the soft coral one, go there"
+            if there.kind == "landmark" and there.landmark is not None:
+                # "the soft coral one, go there", "go over there and photograph the rock"; "go to the rock,
+                # then go there" is one journey (it had added a step forward)
+                last = ctx.block_so_far[-1] if ctx.block_so_far else None
+                if isinstance(last, GoToLandmark) and last.landmark_id == there.landmark.id:
+                    return []
+                return self._goto_landmark(there.landmark, ctx)
         if target.kind == "none" and dist is not None and not (set(words) & (lx.FORWARD_WORDS | set(lx.COMPASS))) \
                 and _side(words) is None and any(
                     t.is_num and k + 1 < len(toks) and words[k + 1] in lx.LENGTH_UNITS
@@ -964,6 +973,131 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     return _drop_discourse(_drop_label(out))
 
 
+# a story told before the order ("the divers lost a camera near the rock yesterday, the boss is not happy, long
+# story short, photograph the rock"): statements, said with a finite verb, that carry no number and no limit
+_STATEMENT_VERBS = frozenset({"is", "are", "was", "were", "am", "be", "been", "has", "have", "had", "it's", "there's",
+                              "that's", "he's", "she's", "would", "could", "can", "will", "got", "lost", "ran",
+                              "went", "said", "says", "told", "think", "thinks", "thought", "want", "wants", "need", "needs", "love", "asked", "reckon", "hope", "seems", "looks"})
+_STORY_BLOCKERS = frozenset({"avoid", "above", "below", "deeper", "shallower", "under", "limit", "limits", "depth", "speed", "slow", "slowly", "fast", "without", "usual",
+                             "yourself"})
+_STORY_REFS = frozenset({"it", "its", "them", "that", "there"})
+_ORDER_LEAD = frozenset({"so", "and", "but", "then", "now", "just", "ok", "okay", "anyway", "anyways", "right",
+                         "fine", "alright", "well", "first", "firstly"})
+_STORY_PIVOTS = ((("long", "story", "short"), 3), (("to", "cut", "a", "long", "story", "short"), 6),
+                 (("nothing", "fancy"), 2), (("fingers", "crossed"), 2), (("but", "fine"), 2))
+
+
+def _order_start(seg: Sequence[Tok]) -> int | None:
+    """Where the order in a segment starts: its first word a verb (after 'so', 'just', 'anyway' ...), or a verb
+    after 'to' ('I need you to go ...', 'what we need is for the vehicle to go ...'); None in a statement."""
+    words = [t.text for t in seg]
+    k = 0
+    while k < len(words) and words[k] in _ORDER_LEAD:
+        k += 1
+    if k < len(words) and words[k] in lx.VERBS and words[k] not in _STATEMENT_VERBS:
+        return k
+    if k + 1 < len(words) and words[k] in {"a", "an", "some"} and (words[k + 1] in lx.VERBS
+                                                                    or words[k + 1] in lx.CAMERA_NOUNS):
+        return k  # "first a survey of the pipeline, then photos of the wreck"
+    for i in range(k + 1, len(words)):
+        if words[i] not in lx.VERBS or words[i] in _STATEMENT_VERBS:
+            continue
+        if words[i - 1] in {"you", "we", "then", "and", "so"} or (
+                words[i - 1] == "to" and i >= 2 and words[i - 2] not in lx.VERBS):
+            return i  # "can you swing by ...", "I need you to go ...", "for the vehicle to go ..."
+    return None
+
+
+def _story_blocked(seg: Sequence[Tok]) -> bool:
+    """A part of a story that must not be dropped: a quantity ('at 30 m', 'twice' stays, '3 times' not), a limit
+    ('above', 'avoid', 'slowly'), or a negated order ('don't go below ...'; 'we don't have long' is a statement)."""
+    if seg and seg[0].text in _CONDITION_OPENERS:
+        return True  # "if the path ahead is free, move forward": a condition of the order
+    for i, t in enumerate(seg):
+        nxt = seg[i + 1].text if i + 1 < len(seg) else ""
+        if t.is_num and (nxt in _UNIT_WORDS or nxt in {"times", "x", "laps", "percent"}):
+            return True
+        if t.text in _STORY_BLOCKERS:
+            return True
+        if t.text in {"clear", "away", "off"} and (nxt in {"of", "from"} or (i > 0 and seg[i - 1].text in _LIMIT_OPENERS)):
+            return True  # "keep clear of the wreck", "stay off the reef"
+        if t.text in lx.NEGATIONS and nxt in lx.VERBS and nxt not in _STATEMENT_VERBS:
+            return True
+        if t.text == "to" and nxt and nxt not in _TO_OBJECTS and not seg[i + 1].is_num:
+            return True  # "gonna need ya to hit the canyon": a request said as a statement, never story
+    return False
+
+
+_CONDITION_OPENERS = frozenset({"if", "when", "whenever", "unless", "once", "while", "until", "till", "after",
+                                "before", "in", "provided", "assuming", "should"})
+_TO_OBJECTS = frozenset({"the", "a", "an", "this", "that", "these", "those", "my", "our", "your", "his", "her",
+                         "their", "its", "me", "us", "him", "them", "it", "some", "be"})
+
+
+def _drop_backstory(toks: list[Tok], scene_words: frozenset[str] = frozenset()) -> list[Tok]:
+    """The story before the order goes: the segments (between punctuation, or up to 'long story short', 'but
+    fine', 'nothing fancy') before the first one that gives an order, when they are statements (a finite verb:
+    'the boss is not happy', 'we rebooted twice') with no number, no limit ('stay above ...', 'avoid ...') and
+    nothing the order refers back to ('it', 'again'). What is left is the order, read as usual."""
+    segs: list[list[Tok]] = []
+    cur: list[Tok] = []
+    for t in toks:
+        if t.is_punct:
+            if cur:
+                segs.append(cur)
+            segs.append([t])
+            cur = []
+        else:
+            cur.append(t)
+    if cur:
+        segs.append(cur)
+    dropped = 0
+    statement = False
+    for seg in segs:
+        if seg[0].is_punct:
+            dropped += 1
+            continue
+        words = [t.text for t in seg]
+        start = _order_start(seg)
+        pivot = next((i + n for i in range(len(words)) for p, n in _STORY_PIVOTS if tuple(words[i:i + n]) == p), None)
+        if pivot is not None and (start is None or start >= pivot):
+            if _story_blocked(seg[:pivot]):
+                return toks
+            statement = True
+            rest = seg[pivot:]
+            start_rest = _order_start(rest)
+            if start_rest is None:
+                dropped += len(seg)
+                continue
+            dropped += pivot + start_rest
+            break
+        if start is not None:
+            if start > 1 and words[start - 1] in {"to", "so"} and any(w in _STATEMENT_VERBS for w in words[:start]) \
+                    and not _story_blocked(seg[:start]) and not any(w in lx.VERBS for w in words[:start - 1]):
+                dropped += start  # "what we need today is for the vehicle to | go to the buoy"
+                statement = True
+            break
+        if _story_blocked(seg):
+            return toks
+        statement = statement or any(w in _STATEMENT_VERBS or (len(w) > 4 and w.endswith("ed")) for w in words)
+        dropped += len(seg)
+    else:
+        return toks
+    if not statement or dropped == 0:
+        return toks
+    out = toks[dropped:]
+    while out and out[0].is_punct:
+        out = out[1:]
+    # the order refers back into the story ('the wreck looks odd, inspect it'): keep the story for it
+    told = {t.text for t in toks[:dropped]} & scene_words
+    for t in out:
+        if t.text in scene_words and t.text not in _DESCRIPTION_GLUE:
+            break
+        if told and t.text in _STORY_REFS and not (t.text == "there" and any(u.text in scene_words for u in out)):
+            return toks
+    return out if out else toks
+
+
 _CORRECTION = "scratchthat"  # the tokenizer's mark of a self-correction ("no wait", "I mean", "make that")
 _NP_STOP = frozenset(lx.VERBS) | _PREPS_TO | _PREPS_THROUGH | _SEQ_WORDS | {"of", "from", "with", "around", "round"}
 
@@ -1138,7 +1272,10 @@ _LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks",
                           "instructions", "instruction", "program", "programme", "itinerary", "route", "schedule",
                           "sequence", "agenda", "brief", "briefing", "pattern", "drill",
                           # a field log's heading: "log: descend to 20 m. ...", "note: ..."
-                          "log", "logbook", "entry", "note", "notes", "memo", "dive"})
+                          "log", "logbook", "entry", "note", "notes", "memo", "dive",
+                          # a checklist's heading: "todo: ...", "steps: ...", "arvo job: ..." (afternoon)
+                          "todo", "checklist", "list", "steps", "step", "job", "jobs", "arvo", "afternoon",
+                          "morning", "evening", "tonight"})
 _LABEL_WORDS = _LABEL_NOUNS | frozenset({"the", "here", "is", "our", "your", "my", "new", "next", "today", "todays",
                                          "today's", "ok", "okay", "so", "right", "alright", "mission's", "this",
                                          "for", "dive", "run", "of", "a", "as", "follows", "like", "it", "goes",
@@ -2513,6 +2650,30 @@ def _id_kind_words(ident: str, kind: str) -> frozenset[str]:
     return ws | {_canon(w) for w in ws}
 
 
+def _named_ahead(ctx: _Ctx) -> Landmark | None:
+    """The one landmark the next clause names outright, for a 'there' / 'it' said before it ('go there and
+    photograph the wreck'); None when it names none, or several, or only by a pronoun."""
+    nxt = [Tok(w, float(w)) if _is_number_text(w) else Tok(w) for w in ctx.next_words]
+    if not nxt or {t.text for t in nxt} & lx.PRONOUNS:
+        return None
+    saved = ctx.last_landmark
+    try:
+        target = _resolve_target(nxt, ctx, required=False)
+    except (_Clarify, _Refuse):
+        return None
+    finally:
+        ctx.last_landmark = saved
+    return target.landmark if target.kind == "landmark" else None
+
+
+def _is_number_text(w: str) -> bool:
+    try:
+        float(w)
+    except ValueError:
+        return False
+    return True
+
+
 def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bool = False) -> _Target:
     """Find what a clause refers to, against the scene. A far-off place by name is refused for range (unless
     it is only to be avoided); a thing the scene does not have is asked about, by name."""
@@ -2596,6 +2757,10 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
             lm2 = scene.landmark(ctx.last_landmark)
             if lm2 is not None:
                 return _Target("landmark", landmark=lm2)
+        ahead = _named_ahead(ctx)
+        if ahead is not None and wset & {"there", "it"}:
+            # "go over there and take a picture of the rock": the place the next order names
+            return _Target("landmark", landmark=ahead)
         raise _Clarify("Where do you mean by '" + next(w for w in words if w in lx.PRONOUNS) + "'? Known objects: "
                        + _object_list(scene))
     # (a feature to fly through or across is asked about by the travelling verb, naming the scene's route)
@@ -3091,6 +3256,17 @@ def _offtopic_reason(command: str) -> str:
 
 
 # --- expansion: headings, relative depths, end state ----------------------------------------------
+
+
+def _collapse_repeats(tasks: list[Any]) -> list[Any]:
+    """'SURFACE SURFACE SURFACE!', 'home, home, home': a task that ends where it is once done (surface, return
+    home) said again right after itself is said louder, not twice; other repeats ('circle it, circle it') stay."""
+    out: list[Any] = []
+    for t in tasks:
+        if out and isinstance(t, (Surface, ReturnHome)) and t == out[-1]:
+            continue
+        out.append(t)
+    return out
 
 
 def _resolve_relative(steps: list[Any], scene: SceneSummary) -> list[Any]:

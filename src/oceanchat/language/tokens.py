@@ -72,6 +72,46 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # "whatever is deepest", "whichever reef is furthest away": a superlative reference, as 'the deepest one'
     (re.compile(r"\b(?:whatever|whichever)(?:'s|\s+is)\s+([a-z]+est)\b"), r"the \1 object"),
     (re.compile(r"\b(?:whatever|whichever)\s+([a-z]+)\s+is\s+([a-z]+est)(?:\s+away)?\b"), r"the \1 \2 away"),
+    # a checklist on one line: bullets, arrows and slashes between its items are breaks between orders
+    # ("• survey reef 1 • surface", "wreck -> photo -> home", "depth 25 m / survey the wreck / home")
+    (re.compile(r"\s*(?:[\u2022\u00b7\u25aa\u25cf\u2023\u2043\u25e6]|(?<![a-z0-9])\*(?![a-z0-9])|-+>|=+>|[\u2192\u27a1\u21d2])\s*"),
+     " ; "),
+    (re.compile(r"(?<=[a-z0-9])\s+/\s+(?=[a-z])"), " ; "),
+    # a lettered list ("a) descend to 40 m b) inspect the wreck"): only with its 'a)' and 'b)'
+    (re.compile(r"(?:^|(?<=[\s:;,]))\(?[a-h]\)\s+(?=.*(?:^|[\s:;,])\(?b\)\s)|(?:^|(?<=[\s:;,]))\(?[b-h]\)\s+"),
+     " ; "),
+    # a list numbered in brackets ("(1) rock (2) circle it twice"): its '(n)', when a '(1)' opens it
+    (re.compile(r"\((\d{1,2})\)\s*(?=.*\(\d{1,2}\))|(?<=\S)\s*\((?:[2-9]|1\d)\)\s*"), " ; "),
+    # a route taken with a verb of going fast: "hit the canyon", "shoot the gap", "run the gorge", "thread the
+    # channel" are a transit (not a collision, nor a photo)
+    (re.compile(r"\b(?:hit|hitting|shoot|shooting|run|running|thread|threading|blast|zip)\s+(?:through\s+|down\s+)?"
+                r"(?=(?:the|that|this)\s+(?:[a-z]+\s+)?(?:canyon|gorge|trench|ravine|gap|gully|channel|passage|strait|"
+                r"narrows|chute|defile|corridor|cleft)s?\b)"), "transit "),
+    # "..., and only then come home", "surface, but only after you have circled the buoy": the order's sequence
+    (re.compile(r"\b(?:and\s+)?only\s+then\b"), " then "),
+    (re.compile(r"(?:\s*,)?\s*\b(?:but\s+)?only\s+(?=after\b|once\b|when\b)"), " "),
+    # "don't come home until you've surveyed the wreck": the second order first, then the first
+    (re.compile(r"(?:^|(?<=[,.;!:]))\s*(?:do\s+not|don'?t)\s+([^,.;!:]+?)\s+(?:until|till|before)\s+"
+                r"(?:you(?:'ve|\s+have)\s+|you\s+|after\s+you(?:'ve|\s+have)?\s+)?([^,.;!:]+)"),
+     r" \2 , then \1 "),
+    # "don't forget to take a picture when you get to the rock": a reminder is an order, at that place
+    (re.compile(r"\b(?:do\s+not|don'?t)\s+forget\s+to\b|\bremember\s+to\b|\bmake\s+sure\s+(?:you|to)\b"), " "),
+    (re.compile(r"(?:^|(?<=[,.;!:]))\s*([^,.;!:]+?)\s+(?:when|once|as\s+soon\s+as)\s+you(?:'ve|\s+have|'re|\s+are)?\s+"
+                r"(?:get\s+to|got\s+to|reach|reached|arrive\s+at|arrived\s+at)\s+([^,.;!:]+)"), r" go to \2 , then \1 "),
+    # slang for a look: "have a butcher's at", "take a squiz at", "have a gander", "a dekko", "a shufti"
+    (re.compile(r"\b(?:butcher'?s(?:\s+hook)?|squiz|gander|dekko|shufti|geez|squint|look[\s-]+see|captain\s+cook)\b"),
+     "look"),
+    # "bugger off home", "shoot through home", "nick off home", "clear off home": go home
+    (re.compile(r"\b(?:bugger|shoot|nick|clear|piss|head|push|bog)\s+(?:off|through)\s+(?=home\b|back\b)"), "go "),
+    (re.compile(r"\bscoot(?:s|ing)?\b"), "move"),
+    # "crack on and survey the wreck", "there's a good lad", "ta": urging and thanks, not orders
+    (re.compile(r"\bcrack\s+on\s+(?:and|with)\b|\bcrack\s+on\s*,"), " "),
+    (re.compile(r",?\s*there'?s\s+a\s+good\s+(?:lad|girl|boy|chap|fellow|sport|mate)\b"), " "),
+    (re.compile(r"\ball\s+the\s+way\s+(?=home\b|back\b)"), ""),
+    # a camera, a house: the emoji for a photo and for home
+    (re.compile(r"[\U0001F4F8\U0001F4F7]"), " photograph "),
+    (re.compile(r"[\U0001F3E0\U0001F3E1]"), " home "),
+    (re.compile(r"\babort(?:\s+the\s+mission)?\s*(?:,|and\b)\s*(?=\w)"), " "),
     # a parenthetical remark is set off like a clause between commas ("survey reef 1 (at 20 m) then ..."); only a
     # pair: the ')' of a numbered list ('1) go to reef 1 2) ...') stays
     (re.compile(r"\s*[(\[]([^()\[\]]*)[)\]]\s*"), r" , \1 , "),
