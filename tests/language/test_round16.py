@@ -238,3 +238,23 @@ def test_sequence_said_by_until_only_after_and_arrival(scene: SceneSummary, comm
     goal = _goal(command, scene)
     assert goal.kind.value == "goal", goal.question or goal.reason
     assert _tasks(goal) == tasks
+
+
+# --- an ordinal beyond what the scene holds is asked about; 'keep it at N knots' is the speed ---------------
+
+@pytest.mark.parametrize("command", ["survey the second pipeline", "circle the third rock", "go to the fourth buoy"])
+def test_an_ordinal_beyond_the_scene_is_asked(scene: SceneSummary, command: str) -> None:
+    assert _goal(command, scene).kind.value == "clarification"
+
+
+def test_an_ordinal_within_the_scene_still_picks(scene: SceneSummary) -> None:
+    assert _tasks(_goal("inspect the first reef", scene)) == [{"action": "inspect_object", "landmark_id": "reef_1"}]
+
+
+@pytest.mark.parametrize(("command", "knots"), [("survey the wreck, keep it at 1.5 knots", 1.5),
+                                                ("transit the canyon and hold her to three knots", 3.0)])
+def test_keep_it_at_a_speed_is_the_speed_not_a_place(scene: SceneSummary, command: str, knots: float) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert len(goal.tasks) == 1
+    assert goal.constraints.speed_m_s == pytest.approx(knots * 0.514444, abs=0.01)

@@ -3040,9 +3040,15 @@ def _canyon_part(words: Sequence[str]) -> str | None:
 
 
 def _disambiguate(cands: list[Landmark], toks: Sequence[Tok], ctx: _Ctx) -> Landmark:
-    if len(cands) == 1:
-        return cands[0]
     words = [t.text for t in toks]
+    if len(cands) == 1:
+        k = next((lx.ORDINALS[w] for w in words if w in lx.ORDINALS), 1)
+        if k > 1 and not any(t.is_num for t in toks):
+            # "inspect the second wreck" where there is one: not that one, silently; asked
+            noun = next((w for w in words if w in lx.OBJECT_NOUNS), "object")
+            raise _Clarify(f"There is only one {noun} in the scene summary: {cands[0].id} "
+                           f"({_describe(cands[0], ctx.scene)}). Do you mean it?")
+        return cands[0]
     # 'reef 2' / 'reef two' -> id ending in 2
     for i, t in enumerate(toks):
         if t.is_num and i > 0 and toks[i - 1].text in lx.OBJECT_NOUNS:
@@ -3086,6 +3092,11 @@ def _disambiguate(cands: list[Landmark], toks: Sequence[Tok], ctx: _Ctx) -> Land
             k = lx.ORDINALS[w]
             if k == -1 or k <= len(ordered):
                 return ordered[k - 1] if k > 0 else ordered[-1]
+            # "inspect the second wreck" with one wreck: not the one there is, silently; asked
+            noun_k = next((x for x in words if x in lx.OBJECT_NOUNS), "object")
+            raise _Clarify(f"There is no {w} {noun_k}: the scene has {len(ordered)} ("
+                           + "; ".join(f"{lm.id} ({_describe(lm, ctx.scene)})" for lm in ordered)
+                           + "). Which one do you mean?")
     if len(pool) == 1:
         return pool[0]
     # listed in id order, the order "the first / second one" counts in

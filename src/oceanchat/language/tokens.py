@@ -98,6 +98,9 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\b(?:do\s+not|don'?t)\s+forget\s+to\b|\bremember\s+to\b|\bmake\s+sure\s+(?:you|to)\b"), " "),
     (re.compile(r"(?:^|(?<=[,.;!:]))\s*([^,.;!:]+?)\s+(?:when|once|as\s+soon\s+as)\s+you(?:'ve|\s+have|'re|\s+are)?\s+"
                 r"(?:get\s+to|got\s+to|reach|reached|arrive\s+at|arrived\s+at)\s+([^,.;!:]+)"), r" go to \2 , then \1 "),
+    # "keep it at 2 knots", "hold her to three knots": the speed ('it' is the vehicle, not a place to go)
+    (re.compile(r"\b(keep|hold|maintain|take)\s+(?:it|her|things|us)\s+(?=(?:(?:at|to|under|below|around|about|"
+                r"to\s+about)\s+)?(?:[\d.]+|[a-z]+)(?:\s+and\s+a\s+half)?\s*(?:knots?|kts?|kn|mps)\b)"), r"\1 speed "),
     # slang for a look: "have a butcher's at", "take a squiz at", "have a gander", "a dekko", "a shufti"
     (re.compile(r"\b(?:butcher'?s(?:\s+hook)?|squiz|gander|dekko|shufti|geez|squint|look[\s-]+see|captain\s+cook)\b"),
      "look"),
