@@ -258,3 +258,36 @@ def test_keep_it_at_a_speed_is_the_speed_not_a_place(scene: SceneSummary, comman
     assert goal.kind.value == "goal", goal.question or goal.reason
     assert len(goal.tasks) == 1
     assert goal.constraints.speed_m_s == pytest.approx(knots * 0.514444, abs=0.01)
+
+
+# --- 'the one nearest X' with no head noun: among the kind the command named, not X itself ---------------
+
+@pytest.mark.parametrize(("command", "lm"), [
+    ("we have two reefs here. inspect the one closest to the rock", "reef_1"),
+    ("there are 2 reefs, photograph the one nearest to the wreck", "reef_2"),
+    ("there are two reefs, survey the one farthest from the rock", "reef_2"),
+    ("there's a couple of reefs out there, circle the one closest to the wreck", "reef_2"),
+])
+def test_the_one_nearest_is_of_the_kind_named(scene: SceneSummary, command: str, lm: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal"
+    assert goal.end_state is not None and goal.end_state.landmark_id == lm
+
+
+@pytest.mark.parametrize(("command", "lm"), [
+    ("circle the one nearest the wreck", "rock_1"),
+    ("go to the one closest to the rock", "wreck_1"),
+    ("inspect the one furthest from the wreck", "pipeline_1"),
+])
+def test_the_one_nearest_with_no_kind_is_never_the_anchor(scene: SceneSummary, command: str, lm: str) -> None:
+    goal = _goal(command, scene)
+    assert goal.kind == "goal"
+    assert goal.end_state is not None and goal.end_state.landmark_id == lm
+
+
+@pytest.mark.parametrize("command", [
+    "there are two reefs and a rock, circle the one nearest the wreck",
+    "there is a wreck and a buoy, inspect the one closest to the rock",
+])
+def test_the_one_nearest_among_two_kinds_is_asked(scene: SceneSummary, command: str) -> None:
+    assert _goal(command, scene).kind == "clarification"

@@ -127,6 +127,9 @@ class _Ctx:
     topic: str | None = None
     #: the words of the clause after this one in its block ("the navy ship, circle it": 'circle it')
     next_words: list[str] = field(default_factory=list)
+    #: the whole command's words, the story before the order included ("there are two reefs, circle the one
+    #: nearest the wreck": the kind 'the one' stands for)
+    command_words: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -196,8 +199,9 @@ class OfflineInterpreter:
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
+        command_words = tuple(t.text for t in toks)
         toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_drop_fillers(_drop_list_numbers(toks)), scene_words))))
-        ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words)
+        ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words, command_words=command_words)
         words = [t.text for t in toks]
         try:
             _check_unsafe(toks, scene)
@@ -2935,7 +2939,8 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
         heads = [x for x in words[:k] if x in lx.OBJECT_NOUNS
                  or any(x in _landmark_words(lm) for lm in scene.landmarks)]
         anchor_toks = [t for t in toks[k + 1:] if t.text not in {"to", "from"}]
-        if not heads or not anchor_toks:
+        one = not heads and _is_pronoun_one(toks, k)  # "the one nearest the wreck": no head noun
+        if (not heads and not one) or not anchor_toks:
             continue
         if all(t.text in lx.PRONOUNS or t.text == "the" for t in anchor_toks) and ctx.last_landmark is not None:
             # "inspect the glider, then the reef closest to it": 'it' is the landmark named before
@@ -2951,14 +2956,55 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
             a_id, a_pos = anchor.landmark.id, anchor.landmark.position_ned_m
         else:
             continue
+        sign = _RELATION_SIGN.get(w, float(lx.DISTANCE_ADJECTIVES.get(w, -1)))
+        if one:
+            return _pick_one_by_relation(w, sign, a_id, a_pos, ctx)
         head = _canon(heads[-1])
         cands = [lm for lm in scene.landmarks if lm.id != a_id and (
             head == "*" or head in _landmark_words(lm) or head in _words_of(lm.description))]
         if not cands:
             continue
-        sign = _RELATION_SIGN.get(w, float(lx.DISTANCE_ADJECTIVES.get(w, -1)))
         return max(cands, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m[:2] - a_pos[:2])))
     return None
+
+
+def _is_pronoun_one(toks: Sequence[Tok], k: int) -> bool:
+    """'the one nearest ...', 'the ones closest to ...': 'one' (a number by now) standing for a noun before
+    the relation word at ``k``."""
+    if k < 2 or toks[k - 2].text not in {"the", "that"}:
+        return False
+    t = toks[k - 1]  # the tokenizer has read 'one' and 'ones' as the number 1
+    return t.is_num and t.num == 1.0
+
+
+def _pick_one_by_relation(rel: str, sign: float, a_id: str, a_pos: np.ndarray, ctx: _Ctx) -> Landmark:
+    """'the one nearest the wreck': among the kind the command has named ('there are two reefs, circle the one
+    nearest the wreck'), or, when it names none, among the objects other than the anchor; asked when that does
+    not single one out."""
+    scene = ctx.scene
+    anchor = scene.landmark(a_id) if a_id else None
+    anchor_words = _landmark_words(anchor) if anchor is not None else frozenset()
+    kinds = list(dict.fromkeys(
+        _canon(x) for x in ctx.command_words if (x in lx.OBJECT_NOUNS or any(
+            x in _landmark_words(lm) for lm in scene.landmarks)) and _canon(x) not in anchor_words
+        and x not in {"thing", "things", "object", "objects", "one", "ones"}))
+    kinds = [h for h in kinds if any(h in _landmark_words(lm) or h in _words_of(lm.description)
+                                     for lm in scene.landmarks if lm.id != a_id)]
+    where = f"{rel} {a_id or 'the vehicle'}"
+    if len(kinds) > 1:
+        raise _Clarify(f"Which one {where} do you mean: the {' or the '.join(kinds)}? "
+                       f"Known objects: {_object_list(scene)}")
+    cands = [lm for lm in scene.landmarks if lm.id != a_id and (
+        not kinds or kinds[0] in _landmark_words(lm) or kinds[0] in _words_of(lm.description))]
+    if not cands:
+        raise _Clarify(f"Which one {where} do you mean? Known objects: {_object_list(scene)}")
+    dist = sorted((sign * float(np.linalg.norm(lm.position_ned_m[:2] - a_pos[:2])), lm.id) for lm in cands)
+    if len(dist) > 1 and abs(dist[-1][0] - dist[-2][0]) < 1.0:
+        raise _Clarify(f"{dist[-1][1]} and {dist[-2][1]} are about as far from {a_id or 'the vehicle'}: "
+                       f"which one do you mean?")
+    best = scene.landmark(dist[-1][1])
+    assert best is not None
+    return best
 
 
 _SELF_WORDS = frozenset({"home", "base", "start", "us", "me", "you", "vehicle", "auv", "here", "launch", "origin"})
