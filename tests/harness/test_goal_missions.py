@@ -154,7 +154,7 @@ def test_a_photo_begun_close_to_a_mid_water_object_is_shot_at_its_photo_depth(tm
     turn home swept within the safety clearance (seed 5 aborted). Now it goes out to the run-in point,
     settles at the photo depth there, and runs in over the glider: every sample of the photo task within
     the hold-off distance is at the photo depth, the mission succeeds, and nothing came within 2 m."""
-    from oceanchat.executive.pilots.goal_pilot import PASS_DEPTH_TOLERANCE_M, PASS_HOLD_OFF_M
+    from oceanchat.executive.pilots.photos import PASS_DEPTH_TOLERANCE_M, PASS_HOLD_OFF_M
 
     result = _mission(tmp_path_factory, "photograph the warship, then the glider, then go home", seed=5)
     s = result.summary

@@ -178,7 +178,8 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
     between the tasks' places at ``DETOUR_FACTOR`` times their straight length, plus each task's own
     flying (photo passes, orbits, survey lanes, depth changes), at the vehicle's cruise speed."""
     # the executive's own geometry (imported here: the plain-words functions above stay light to import)
-    from oceanchat.executive.pilots.goal_pilot import orbit_radius_m, survey_centre
+    from oceanchat.executive.pilots.goal_pilot import survey_centre
+    from oceanchat.executive.pilots.tracks import orbit_radius_m
 
     env = scene.envelope
     speed = float(env.cruise_speed_m_s)

@@ -13,7 +13,8 @@ import numpy as np
 
 from oceanchat.core.frames import FloatArray, wrap_to_pi
 from oceanchat.executive.pilots.geometry import standoff_point
-from oceanchat.executive.pilots.goal_pilot import STANDOFF_M, orbit_radius_m, survey_centre
+from oceanchat.executive.pilots.goal_pilot import survey_centre
+from oceanchat.executive.pilots.tracks import STANDOFF_M, orbit_radius_m
 from oceanchat.executive.pipelines import OpenLoopAction, actions_from_goal_tasks, compose_straight_line
 from oceanchat.tasks.missions import default_lanes
 

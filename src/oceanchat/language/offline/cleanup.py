@@ -1,0 +1,484 @@
+"""What is not the order, taken out before parsing: fillers and hedges, a story told before the order, the
+speaker's self-corrections, radio procedure (call signs, prowords, thanks), list numbers and labels,
+discourse markers; and the rewrites of compounds and conditions ('if you see X, ...') that follow.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from oceanchat.language import lexicon as lx
+from oceanchat.language.offline.core import _LIMIT_OPENERS, _PREPS_THROUGH, _PREPS_TO, _SEQ_WORDS, _UNIT_WORDS
+from oceanchat.language.offline.references import _DESCRIPTION_GLUE
+from oceanchat.language.offline.refusals import _FILLER_BY_FIRST
+from oceanchat.language.offline.verbs import _verb_class
+from oceanchat.language.tokens import Tok
+
+
+def _drop_fillers(toks: list[Tok]) -> list[Tok]:
+    """Drop padding ("umm", "thanks a lot", "could you maybe ... for me") wherever it is."""
+    toks = _drop_thanks(_drop_radio(toks))
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        for phrase in _FILLER_BY_FIRST.get(toks[i].text, ()):
+            n = len(phrase)
+            if tuple(t.text for t in toks[i:i + n]) == phrase and all(t.num is None for t in toks[i:i + n]):
+                i += n
+                break
+        else:
+            t = toks[i]
+            if t.num is None and t.text in lx.FILLER_WORDS:
+                i += 1
+                continue
+            out.append(t)
+            i += 1
+    # radio procedure at the end of a message: "..., over", "..., over and out", "..., out"
+    while len(out) >= 2:
+        tail = next((n for n in (3, 2, 1) if len(out) > n and tuple(t.text for t in out[-n:]) in _PROWORD_TAILS
+                     and out[-n - 1].is_punct), 0)
+        if tail:
+            out = out[:-tail - 1]
+        elif out[-1].is_punct and len(out) > 2 and out[-2].text in {"over", "out"} and out[-3].is_punct:
+            out = out[:-3]
+        else:
+            break
+    out = _drop_call_sign(out)
+    while out and out[0].is_punct:  # "erm, right, ...": the comma the dropped "erm" leaves
+        out = out[1:]
+    # "right then, ...", "right, ...": an interjection, not a turn
+    if len(out) >= 2 and out[0].text == "right" and out[1].text in {"then", "so", ",", "ok", "okay"}:
+        out = out[2:] if len(out) > 2 and out[1].text in {"then", "so"} and out[2].is_punct else out[1:]
+        if out and out[0].text in {"then", "so"}:
+            out = out[1:]
+    return _drop_discourse(_drop_label(out))
+
+
+# a story told before the order ("the divers lost a camera near the rock yesterday, the boss is not happy, long
+# story short, photograph the rock"): statements, said with a finite verb, that carry no number and no limit
+_STATEMENT_VERBS = frozenset({"is", "are", "was", "were", "am", "be", "been", "has", "have", "had", "it's", "there's",
+                              "that's", "he's", "she's", "would", "could", "can", "will", "got", "lost", "ran",
+                              "went", "said", "says", "told", "think", "thinks", "thought", "want", "wants", "need", "needs", "love", "asked", "reckon", "hope", "seems", "looks"})
+_STORY_BLOCKERS = frozenset({"avoid", "above", "below", "deeper", "shallower", "under", "limit", "limits", "depth", "speed", "slow", "slowly", "fast", "without", "usual",
+                             "yourself"})
+_STORY_REFS = frozenset({"it", "its", "them", "that", "there"})
+_ORDER_LEAD = frozenset({"so", "and", "but", "then", "now", "just", "ok", "okay", "anyway", "anyways", "right",
+                         "fine", "alright", "well", "first", "firstly"})
+_STORY_PIVOTS = ((("long", "story", "short"), 3), (("to", "cut", "a", "long", "story", "short"), 6),
+                 (("nothing", "fancy"), 2), (("fingers", "crossed"), 2), (("but", "fine"), 2))
+
+
+def _order_start(seg: Sequence[Tok]) -> int | None:
+    """Where the order in a segment starts: its first word a verb (after 'so', 'just', 'anyway' ...), or a verb
+    after 'to' ('I need you to go ...', 'what we need is for the vehicle to go ...'); None in a statement."""
+    words = [t.text for t in seg]
+    k = 0
+    while k < len(words) and words[k] in _ORDER_LEAD:
+        k += 1
+    if k < len(words) and words[k] in lx.VERBS and words[k] not in _STATEMENT_VERBS:
+        return k
+    if k + 1 < len(words) and words[k] in {"a", "an", "some"} and (words[k + 1] in lx.VERBS
+                                                                    or words[k + 1] in lx.CAMERA_NOUNS):
+        return k  # "first a survey of the pipeline, then photos of the wreck"
+    for i in range(k + 1, len(words)):
+        if words[i] not in lx.VERBS or words[i] in _STATEMENT_VERBS:
+            continue
+        if words[i - 1] in {"you", "we", "then", "and", "so"} or (
+                words[i - 1] == "to" and i >= 2 and words[i - 2] not in lx.VERBS):
+            return i  # "can you swing by ...", "I need you to go ...", "for the vehicle to go ..."
+    return None
+
+
+def _story_blocked(seg: Sequence[Tok]) -> bool:
+    """A part of a story that must not be dropped: a quantity ('at 30 m', 'twice' stays, '3 times' not), a limit
+    ('above', 'avoid', 'slowly'), or a negated order ('don't go below ...'; 'we don't have long' is a statement)."""
+    if seg and seg[0].text in _CONDITION_OPENERS:
+        return True  # "if the path ahead is free, move forward": a condition of the order
+    for i, t in enumerate(seg):
+        nxt = seg[i + 1].text if i + 1 < len(seg) else ""
+        if t.is_num and (nxt in _UNIT_WORDS or nxt in {"times", "x", "laps", "percent"}):
+            return True
+        if t.text in _STORY_BLOCKERS:
+            return True
+        if t.text in {"clear", "away", "off"} and (nxt in {"of", "from"} or (i > 0 and seg[i - 1].text in _LIMIT_OPENERS)):
+            return True  # "keep clear of the wreck", "stay off the reef"
+        if t.text in lx.NEGATIONS and nxt in lx.VERBS and nxt not in _STATEMENT_VERBS:
+            return True
+        if t.text == "to" and nxt and nxt not in _TO_OBJECTS and not seg[i + 1].is_num:
+            return True  # "gonna need ya to hit the canyon": a request said as a statement, never story
+    return False
+
+
+_CONDITION_OPENERS = frozenset({"if", "when", "whenever", "unless", "once", "while", "until", "till", "after",
+                                "before", "in", "provided", "assuming", "should"})
+_TO_OBJECTS = frozenset({"the", "a", "an", "this", "that", "these", "those", "my", "our", "your", "his", "her",
+                         "their", "its", "me", "us", "him", "them", "it", "some", "be"})
+
+
+def _drop_backstory(toks: list[Tok], scene_words: frozenset[str] = frozenset()) -> list[Tok]:
+    """The story before the order goes: the segments (between punctuation, or up to 'long story short', 'but
+    fine', 'nothing fancy') before the first one that gives an order, when they are statements (a finite verb:
+    'the boss is not happy', 'we rebooted twice') with no number, no limit ('stay above ...', 'avoid ...') and
+    nothing the order refers back to ('it', 'again'). What is left is the order, read as usual."""
+    segs: list[list[Tok]] = []
+    cur: list[Tok] = []
+    for t in toks:
+        if t.is_punct:
+            if cur:
+                segs.append(cur)
+            segs.append([t])
+            cur = []
+        else:
+            cur.append(t)
+    if cur:
+        segs.append(cur)
+    dropped = 0
+    statement = False
+    for seg in segs:
+        if seg[0].is_punct:
+            dropped += 1
+            continue
+        words = [t.text for t in seg]
+        start = _order_start(seg)
+        pivot = next((i + n for i in range(len(words)) for p, n in _STORY_PIVOTS if tuple(words[i:i + n]) == p), None)
+        if pivot is not None and (start is None or start >= pivot):
+            if _story_blocked(seg[:pivot]):
+                return toks
+            statement = True
+            rest = seg[pivot:]
+            start_rest = _order_start(rest)
+            if start_rest is None:
+                dropped += len(seg)
+                continue
+            dropped += pivot + start_rest
+            break
+        if start is not None:
+            if start > 1 and words[start - 1] in {"to", "so"} and any(w in _STATEMENT_VERBS for w in words[:start]) \
+                    and not _story_blocked(seg[:start]) and not any(w in lx.VERBS for w in words[:start - 1]):
+                dropped += start  # "what we need today is for the vehicle to | go to the buoy"
+                statement = True
+            break
+        if _story_blocked(seg):
+            return toks
+        statement = statement or any(w in _STATEMENT_VERBS or (len(w) > 4 and w.endswith("ed")) for w in words)
+        dropped += len(seg)
+    else:
+        return toks
+    if not statement or dropped == 0:
+        return toks
+    out = toks[dropped:]
+    while out and out[0].is_punct:
+        out = out[1:]
+    # the order refers back into the story ('the wreck looks odd, inspect it'): keep the story for it
+    told = {t.text for t in toks[:dropped]} & scene_words
+    for t in out:
+        if t.text in scene_words and t.text not in _DESCRIPTION_GLUE:
+            break
+        if told and t.text in _STORY_REFS and not (t.text == "there" and any(u.text in scene_words for u in out)):
+            return toks
+    return out if out else toks
+
+
+_CORRECTION = "scratchthat"  # the tokenizer's mark of a self-correction ("no wait", "I mean", "make that")
+_NP_STOP = frozenset(lx.VERBS) | _PREPS_TO | _PREPS_THROUGH | _SEQ_WORDS | {"of", "from", "with", "around", "round"}
+
+
+def _apply_corrections(toks: list[Tok]) -> list[Tok]:
+    """The speaker correcting themselves ('go to the wreck, no wait, the rock'; 'turn left 40, make that 60';
+    'survey reef 2 - no, reef 1 - and surface'): what follows the mark replaces what was just said. A whole
+    order replaces the order before it; a number the last number; a noun phrase the last noun phrase."""
+    while True:
+        m = next((i for i, t in enumerate(toks) if t.text == _CORRECTION), None)
+        if m is None:
+            return toks
+        pre = toks[:m]
+        while pre and pre[-1].is_punct:
+            pre = pre[:-1]
+        post = toks[m + 1:]
+        while post and (post[0].is_punct or post[0].text == _CORRECTION):
+            post = post[1:]
+        if not pre:  # "I mean, just go home": nothing said yet to correct
+            toks = post
+            continue
+        n = next((i for i, t in enumerate(post) if t.is_punct or t.text in _SEQ_WORDS or t.text == _CORRECTION),
+                 len(post))
+        repl, rest = post[:n], post[n:]
+        # the clause the correction is about: back to the last break
+        b = max((i + 1 for i, t in enumerate(pre) if t.is_punct or t.text in {"then", "and", "after", "before"}),
+                default=0)
+        clause = pre[b:]
+        nums = [i for i, t in enumerate(clause) if t.is_num]
+        if not repl:
+            toks = pre + rest
+        elif _verb_class([t.text for t in repl]) is not None or not clause:
+            toks = pre[:b] + repl + rest  # a whole new order: the one before it is taken back
+        elif repl[0].is_num and nums and all(t.is_num or t.text in _UNIT_WORDS for t in repl):
+            k = nums[-1]
+            unit = 1 if k + 1 < len(clause) and clause[k + 1].text in _UNIT_WORDS and len(repl) > 1 else 0
+            new = clause[:k] + repl + clause[k + 1 + unit:]
+            toks = pre[:b] + new + rest
+        else:
+            j = len(clause)
+            while j > 0 and not clause[j - 1].is_punct and clause[j - 1].text not in _NP_STOP:
+                j -= 1
+            toks = pre[:b] + clause[:max(j, 1)] + repl + rest
+
+
+def _drop_call_sign(toks: list[Tok]) -> list[Tok]:
+    """A radio call that opens the message: 'Vehicle, this is ops.', 'AUV 2, this is control, ...' (who is
+    called and who calls, up to the first stop after 'this is'), not an order."""
+    k = next((i for i in range(1, min(len(toks) - 2, 5)) if toks[i - 1].text == "," and toks[i].text == "this"
+              and toks[i + 1].text == "is"), 0)
+    if not k or any(t.is_punct for t in toks[:k - 1]):
+        return toks
+    end = next((j for j in range(k + 2, min(len(toks), k + 6)) if toks[j].is_punct), 0)
+    if not end or end + 1 >= len(toks) or any(t.text in lx.VERBS for t in toks[k + 2:end]):
+        return toks
+    return toks[end + 1:]
+
+
+# radio procedure: the station called (the vehicle, by a name it answers to) and the caller ("ops", "surface
+# control"), and the procedure words that only manage the exchange ("roger your last", "how copy", "say again")
+_RADIO_CALLEES = frozenset({"oceanchat", "auv", "vehicle", "rov", "sub", "drone", "robot", "ecomapper"})
+_RADIO_CALLERS = frozenset({"ops", "operations", "control", "surface", "base", "topside", "bridge", "ship",
+                            "mothership", "hq", "command", "station", "tender", "support", "dispatch", "boat", "mission",
+                            "the", "dive", "deck", "pilot"})
+_RADIO_PROWORDS = frozenset({("roger", "your", "last"), ("roger", "that"), ("roger",), ("copy", "that"), ("copy",),
+                             ("wilco",), ("affirmative",), ("say", "again"), ("i", "say", "again"), ("how", "copy"),
+                             ("how", "do", "you", "copy"), ("do", "you", "copy"), ("break", "break"), ("break",),
+                             ("negative",), ("over",), ("out",), ("over", "and", "out"), ("over", "out"),
+                             ("roger", "wilco"), ("copy", "all"), ("standby",), ("stand", "by"),
+                             # what is left when the filler words 'roger' / 'copy' have gone
+                             ("your", "last"), ("how",), ("all",)})
+
+
+def _radio_call_len(words: Sequence[str]) -> int:
+    """How many words at the start of a segment are a radio call: 'oceanchat', 'oceanchat this is ops',
+    'ops to oceanchat', 'oceanchat ops' (a segment of call names only); 0 when none."""
+    if not words:
+        return 0
+    if words[0] in _RADIO_CALLEES:
+        n = 1
+        if words[1:3] == ["this", "is"] or words[1:2] == ["from"]:
+            k = 3 if words[1] == "this" else 2
+            m = k
+            while m < len(words) and m - k < 3 and words[m] in _RADIO_CALLERS:
+                m += 1
+            return m if m > k else 0
+        if all(w in _RADIO_CALLERS for w in words[1:]) and len(words) <= 4:
+            return len(words)
+        return n
+    k = 0
+    while k < len(words) and k < 3 and words[k] in _RADIO_CALLERS and words[k] != "the":
+        k += 1
+    if k and words[k:k + 1] == ["to"] and k + 1 < len(words) and words[k + 1] in _RADIO_CALLEES:
+        return k + 2
+    return 0
+
+
+def _drop_radio(toks: list[Tok]) -> list[Tok]:
+    """Radio procedure around the orders: 'OceanChat, this is ops, proceed to ...', 'Control to OceanChat,
+    descend ...', 'break break, OceanChat, surface', '..., how copy, over', 'roger your last, now ...'. A call
+    (the vehicle's name, with its caller) at the start of a segment, and a segment that is only procedure words
+    (or the caller's name right after a call), go; the orders between them stay."""
+    if not any(t.text in _RADIO_CALLEES or t.text in {"roger", "wilco", "over", "copy", "break", "negative"}
+               for t in toks):
+        return toks
+    segs: list[tuple[list[Tok], list[Tok]]] = []  # (words, the punctuation after them)
+    cur: list[Tok] = []
+    for t in toks:
+        if t.is_punct:
+            if segs and not cur:
+                segs[-1][1].append(t)
+            else:
+                segs.append((cur, [t]))
+                cur = []
+        else:
+            cur.append(t)
+    if cur:
+        segs.append((cur, []))
+    out: list[Tok] = []
+    after_call = False
+    for k, (seg, punct) in enumerate(segs):
+        words = [t.text if t.num is None else "#" for t in seg]
+        n = _radio_call_len(words)
+        rest = seg[n:]
+        rest_words = words[n:]
+        caller_only = 0 < len(words) <= 4 and all(w in _RADIO_CALLERS | {"this", "is"} for w in words) and (
+            words[:2] == ["this", "is"] or len(words) <= 2)
+        if (n and rest_words[:1] == ["this"]) or (not n and after_call and caller_only):
+            rest, rest_words = [], []  # "oceanchat, ops." / "oceanchat, this is surface control,"
+            n = max(n, 1)
+        while True:
+            p = next((len(q) for q in sorted(_RADIO_PROWORDS, key=len, reverse=True)
+                      if tuple(rest_words[:len(q)]) == q and (len(q) == len(rest_words) or rest_words[len(q)] == "now"
+                                                              or q[0] in {"roger", "wilco", "copy"})), 0)
+            if not p or (rest_words[:1] == ["negative"] and k + 1 == len(segs)):
+                break
+            rest, rest_words = rest[p:], rest_words[p:]
+            n = max(n, 1)
+        after_call = bool(n) and not rest
+        if n and not rest:
+            continue
+        out.extend(rest)
+        out.extend(punct)
+    return out if any(not t.is_punct for t in out) else toks
+
+
+def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
+    """A numbered list ('1. dive to 25 m 2. transit the canyon 3. surface'): the item numbers 1, 2, 3 ..., each
+    before a '.' or ':' and a word, are breaks between orders (the '1.' had been a 1 m step forward). Only when
+    the command opens with '1.', and only the next number in turn: 'go to reef 1. then ...' keeps its reef."""
+    if len(toks) < 3 or not (toks[0].is_num and toks[0].num == 1.0 and toks[1].text in {".", ":"}):
+        return toks
+    out: list[Tok] = []
+    want, i = 1.0, 0
+    while i < len(toks):
+        t = toks[i]
+        if t.is_num and t.num == want and i + 2 < len(toks) and toks[i + 1].text in {".", ":"} \
+                and not toks[i + 2].is_num and not toks[i + 2].is_punct:
+            if out and not out[-1].is_punct:
+                out.append(Tok(";"))
+            want += 1.0
+            i += 2
+            continue
+        out.append(t)
+        i += 1
+    return out
+
+
+# the heading of a mission written as a list ("plan: survey the north reef, ...", "here's the plan: ...",
+# "mission 2: ..."): everything before the colon, when it only names the list
+_LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks", "tasking", "objective", "objectives",
+                          "instructions", "instruction", "program", "programme", "itinerary", "route", "schedule",
+                          "sequence", "agenda", "brief", "briefing", "pattern", "drill",
+                          # a field log's heading: "log: descend to 20 m. ...", "note: ..."
+                          "log", "logbook", "entry", "note", "notes", "memo", "dive",
+                          # a checklist's heading: "todo: ...", "steps: ...", "arvo job: ..." (afternoon)
+                          "todo", "checklist", "list", "steps", "step", "job", "jobs", "arvo", "afternoon",
+                          "morning", "evening", "tonight"})
+_LABEL_WORDS = _LABEL_NOUNS | frozenset({"the", "here", "is", "our", "your", "my", "new", "next", "today", "todays",
+                                         "today's", "ok", "okay", "so", "right", "alright", "mission's", "this",
+                                         "for", "dive", "run", "of", "a", "as", "follows", "like", "it", "goes",
+                                         # the shape a pattern is named by ("box pattern: ...")
+                                         "box", "square", "search", "zigzag", "triangle", "triangular", "star"})
+
+
+def _drop_label(toks: list[Tok]) -> list[Tok]:
+    colon = next((i for i, t in enumerate(toks) if t.text == ":"), 0)
+    if colon and colon + 1 < len(toks) and any(t.text in _LABEL_NOUNS for t in toks[:colon]) and all(
+            t.text in _LABEL_WORDS or (t.is_num and t.num is not None and t.num < 100) for t in toks[:colon]):
+        return toks[colon + 1:]
+    return toks
+
+
+# words that only get the listener's attention or urge them on, at the start of a clause and before a comma:
+# "listen, I need you to ...", "go on then, head home", "come on, ..."; "look" only before a clause about
+# the speaker ("look, we need ..."), since "look, then turn left" is a look
+_DISCOURSE = (("listen",), ("wait",), ("hold", "on"), ("hang", "on"), ("go", "on", "then"), ("go", "on"), ("come", "on"), ("come", "on", "then"),
+              ("carry", "on", "then"), ("carry", "on"), ("off", "you", "go"), ("here", "we", "go"), ("let's", "go"), ("lets", "go"))
+_LOOK_SPEAKER = frozenset({"i", "we", "you", "just", "can", "could", "would", "the", "so", "ok", "okay", "right"})
+# the phrases by their first word, the longest first
+_DISCOURSE_BY_FIRST: dict[str, tuple[tuple[str, ...], ...]] = {
+    w: tuple(sorted((p for p in _DISCOURSE if p[0] == w), key=len, reverse=True)) for w in {p[0] for p in _DISCOURSE}}
+
+
+def _drop_discourse(toks: list[Tok]) -> list[Tok]:
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        if (not out or out[-1].is_punct) and toks[i].num is None:
+            n = next((len(p) for p in _DISCOURSE_BY_FIRST.get(toks[i].text, ())
+                      if tuple(t.text for t in toks[i:i + len(p)]) == p), 0)
+            if not n and toks[i].text == "look" and i + 2 < len(toks) and toks[i + 1].text == "," \
+                    and toks[i + 2].text in _LOOK_SPEAKER:
+                n = 1
+            # only before a comma and more words: a bare "go on" or "listen" stays an order
+            if n and i + n + 1 < len(toks) and toks[i + n].text in {",", ";", "!", "."} \
+                    and not toks[i + n + 1].is_punct and toks[i + n + 1].text not in _SEQ_WORDS:
+                i += n + 1
+                continue
+        out.append(toks[i])
+        i += 1
+    return out
+
+
+_THANKS_STOP = lx.DOMAIN_HINTS | lx.HOME_WORDS | frozenset(lx.VERBS) | frozenset(lx.OBJECT_NOUNS) | _SEQ_WORDS
+_PROWORD_TAILS = frozenset({("over",), ("out",), ("over", "and", "out"), ("over", "out")})
+
+
+def _drop_thanks(toks: list[Tok]) -> list[Tok]:
+    """'thanks heaps', 'cheers for that', 'thank you so very much': thanks and the words after them up to
+    the next punctuation, as long as none of them is about the vehicle (a number, a mission word)."""
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        t = toks[i]
+        if t.num is None and t.text in lx.GRATITUDE_WORDS:
+            # "many thanks", "a big thank you", "much appreciated": the words in front that strengthen them
+            while out and out[-1].num is None and out[-1].text in lx.GRATITUDE_INTENSIFIERS:
+                out.pop()
+            if out and out[-1].text in {"a", "an"} and (len(out) == 1 or out[-2].is_punct):
+                out.pop()
+            j = i + 1
+            while j < len(toks) and not toks[j].is_punct and toks[j].num is None and toks[j].text not in _THANKS_STOP:
+                j += 1
+            i = j
+            continue
+        out.append(t)
+        i += 1
+    return out
+
+
+# "the navy ship", "a naval vessel": one thing, the warship (its kind names it in the scene)
+_COMPOUNDS = {("navy", "ship"): "warship", ("naval", "ship"): "warship", ("navy", "vessel"): "warship",
+              ("naval", "vessel"): "warship", ("military", "ship"): "warship", ("military", "vessel"): "warship",
+              ("war", "ship"): "warship", ("battle", "ship"): "warship", ("navy", "boat"): "warship"}
+
+
+def _compounds(toks: list[Tok]) -> list[Tok]:
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        pair = (toks[i].text, toks[i + 1].text) if i + 1 < len(toks) else None
+        if pair in _COMPOUNDS:
+            out.append(Tok(_COMPOUNDS[pair]))
+            i += 2
+            continue
+        out.append(toks[i])
+        i += 1
+    return out
+
+
+_SEE_VERBS = frozenset({"see", "spot", "find", "sight", "reach", "pass", "notice", "meet", "get"})
+_CLEAR_WORDS = frozenset({"clear", "free", "open", "safe"})
+_WAY_NOUNS = frozenset({"way", "path", "route", "passage", "coast"})
+
+
+def _conditions(toks: list[Tok]) -> list[Tok]:
+    """'if you see the wreck, photograph it': the order about the wreck ('the wreck, photograph it'); 'if the
+    way (ahead) is clear, go forward 40 m': a check of the way, then the order. The vehicle cannot wait on a
+    sighting: the thing is charted, so the order is done there."""
+    words = [t.text for t in toks]
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        at_start = i == 0 or toks[i - 1].is_punct or words[i - 1] in _SEQ_WORDS
+        if at_start and words[i] in {"if", "when", "once"} and i + 2 < len(words) and words[i + 1] in {
+                "you", "we", "u"} and words[i + 2] in _SEE_VERBS:
+            out.append(Tok(","))
+            i += 3
+            continue
+        if at_start and words[i] == "if":
+            j = i + 1
+            while j < len(words) and j - i < 6 and words[j] not in {"is", "clear", "free"}:
+                j += 1
+            if j < len(words) and set(words[i + 1:j]) & _WAY_NOUNS:
+                k = j + 1 if words[j] == "is" else j
+                if k < len(words) and words[k] in _CLEAR_WORDS:
+                    out.extend([Tok("check"), Tok(",")])
+                    i = k + 1
+                    continue
+        out.append(toks[i])
+        i += 1
+    return out
