@@ -6,8 +6,9 @@ load on first use.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from oceanchat.core.lazy import lazy_exports
 from oceanchat.sim.registration import register_envs
 
 if TYPE_CHECKING:
@@ -16,21 +17,13 @@ if TYPE_CHECKING:
 
 __all__ = ["GroundTruth", "SimEvent", "SimEventKind", "Simulator", "StepResult"]
 
-_LAZY = {
+_HOMES = {
     "SimEvent": "oceanchat.sim.events",
     "SimEventKind": "oceanchat.sim.events",
     "GroundTruth": "oceanchat.sim.simulator",
     "Simulator": "oceanchat.sim.simulator",
     "StepResult": "oceanchat.sim.simulator",
 }
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'oceanchat.sim' has no attribute {name!r}")
-
+__getattr__ = lazy_exports(__name__, _HOMES)[0]  # dir() stays the module's own
 
 register_envs()
