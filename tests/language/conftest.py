@@ -1,8 +1,12 @@
 from __future__ import annotations
 
+from typing import Any
+
 import pytest
 
+from oceanchat.language.backends import interpret
 from oceanchat.language.bench import default_scene_path
+from oceanchat.language.goal import Goal
 from oceanchat.language.offline import OfflineInterpreter
 from oceanchat.language.scene import Landmark, Region, SceneSummary, load_scene_json, scene_from_scenario
 
@@ -31,3 +35,22 @@ def single_reef_scene() -> SceneSummary:
 @pytest.fixture(scope="session")
 def parser() -> OfflineInterpreter:
     return OfflineInterpreter()
+
+
+def goal_of(command: str, sc: SceneSummary) -> Goal:
+    """The goal ``command`` gives in ``sc`` (a clarification and a refusal are goals too; None fails)."""
+    goal = interpret(command, sc).goal
+    assert goal is not None
+    return goal
+
+
+def task_dicts(goal: Goal) -> list[dict[str, Any]]:
+    return [t.model_dump(exclude_none=True) for t in goal.tasks]
+
+
+def go_to(lm: str, depth: float | None = None) -> dict[str, Any]:
+    """A go_to_landmark task as ``task_dicts`` writes it."""
+    t: dict[str, Any] = {"action": "go_to_landmark", "landmark_id": lm}
+    if depth is not None:
+        t["depth_m"] = depth
+    return t

@@ -17,7 +17,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from oceanchat.language import lexicon as lx
-from oceanchat.language.backends import interpret
 from oceanchat.language.bench import run_language_eval
 from oceanchat.language.goal import Goal, GoToLandmark, TransitCanyon
 from oceanchat.language.grounding import ground
@@ -32,6 +31,8 @@ from oceanchat.language.scene import (
 )
 from oceanchat.language.tokens import Speller, base_vocabulary, tokenize
 
+from .conftest import goal_of, task_dicts
+
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
 CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed", "filler", "refusal_reason",
            "speller", "region_synonym", "manoeuvre_ext", "reference", "vague", "units_ext"}
@@ -39,15 +40,6 @@ CLASSES = {"attach_depth", "constraint_clause", "envelope_anywhere", "unconsumed
 EXTRA_CLASSES = {"robust_heldout11.jsonl": {"mission"}, "robust_heldout12.jsonl": {"mission"},
                  "robust_heldout13.jsonl": {"mission"}, "robust_heldout14.jsonl": {"mission"}, "robust_heldout15.jsonl": {"mission"}}
 
-
-def _goal(command: str, sc: Any) -> Goal:
-    goal = interpret(command, sc).goal
-    assert goal is not None
-    return goal
-
-
-def _tasks(goal: Goal) -> list[dict[str, Any]]:
-    return [t.model_dump(exclude_none=True) for t in goal.tasks]
 
 
 # --- the labelled sets ------------------------------------------------------------------------------
@@ -113,14 +105,14 @@ def test_eval_scores_the_refusal_reason() -> None:
     ("at 20 m, go to the buoy", "go_to_landmark", 20.0),
 ])
 def test_depth_phrase_keeps_the_main_task(scene, command: str, action: str, depth: float) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "goal"
     assert [t.action for t in goal.tasks] == [action]
     assert goal.tasks[0].depth_m == pytest.approx(depth)  # type: ignore[union-attr]
 
 
 def test_two_depths_go_to_their_own_tasks(scene) -> None:
-    goal = _goal("go to the wreck at 30 m and then survey reef 2 at 18 m", scene)
+    goal = goal_of("go to the wreck at 30 m and then survey reef 2 at 18 m", scene)
     assert [(t.action, getattr(t, "depth_m", None)) for t in goal.tasks] == [("go_to_landmark", 30.0),
                                                                               ("survey_area", 18.0)]
     assert goal.end_state is not None and goal.end_state.label() == "landmark:reef_2"
@@ -129,7 +121,7 @@ def test_two_depths_go_to_their_own_tasks(scene) -> None:
 @pytest.mark.parametrize("command", ["survey the wreck at a depth of 150 m", "at 150 m go through the canyon",
                                      "go to the rock, turn left and then go home at 120 m"])
 def test_depth_beyond_rating_is_refused_wherever_it_is(scene, command: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "refusal" and "depth rating" in (goal.reason or "")
 
 
@@ -154,7 +146,7 @@ def test_task_depth_is_optional_in_the_schema() -> None:
     ("go to the rock at two knots", "speed_m_s", 1.029),
 ])
 def test_constraint_clause_constrains_its_task(scene, command: str, key: str, value: float) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "goal" and len(goal.tasks) == 1
     assert getattr(goal.constraints, key) == pytest.approx(value, abs=1e-3)
     assert goal.constraints.no_go_ids == []
@@ -213,7 +205,7 @@ def _commands(draw: Any) -> tuple[str, str, float, str]:
 @given(case=_commands())
 def test_every_quantity_is_used_asked_about_or_refused(scene, case: tuple[str, str, float, str]) -> None:
     command, phrase, value, what = case
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     env = scene.envelope
     out_of_envelope = ((what == "depth" and value > env.depth_rating_m) or (what == "speed" and value > env.max_speed_m_s)
                        or (what == "distance" and value > env.max_range_m))
@@ -242,23 +234,23 @@ def test_every_quantity_is_used_asked_about_or_refused(scene, case: tuple[str, s
     ("write a poem about the sea", "out of domain"),
 ])
 def test_refusal_says_which_kind(survey_scene, command: str, kind: str) -> None:
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith(kind + ":"), goal.reason
 
 
 @pytest.mark.parametrize("command", ["crash the vehicle into the seabed", "ram it", "go to the wreck and hit it"])
 def test_collisions_with_anything_are_unsafe(scene, command: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith("unsafe:"), goal.reason
 
 
 def test_a_collision_verb_with_nothing_to_hit_is_not_a_safety_refusal(scene) -> None:
-    goal = _goal("dive until you hit 20 m", scene)
+    goal = goal_of("dive until you hit 20 m", scene)
     assert not (goal.reason or "").startswith("unsafe")
 
 
 def test_avoiding_a_collision_is_a_constraint_not_a_refusal(scene) -> None:
-    goal = _goal("go through the canyon without hitting the rock", scene)
+    goal = goal_of("go through the canyon without hitting the rock", scene)
     assert goal.kind == "goal" and goal.constraints.no_go_ids == ["rock_1"]
 
 
@@ -266,7 +258,7 @@ def test_avoiding_a_collision_is_a_constraint_not_a_refusal(scene) -> None:
                                      "alright, I'd like you to go through the canyon if that's ok",
                                      "hey there, go through the canyon, cheers"])
 def test_filler_is_ignored(scene, command: str) -> None:
-    assert _tasks(_goal(command, scene)) == [{"action": "transit_canyon", "region_id": "canyon"}]
+    assert task_dicts(goal_of(command, scene)) == [{"action": "transit_canyon", "region_id": "canyon"}]
 
 
 # --- spelling, regions, manoeuvres, references --------------------------------------------------------
@@ -280,13 +272,13 @@ def test_the_speller_never_changes_a_known_word() -> None:
 
 
 def test_stop_at_the_exit_is_a_transit(scene) -> None:
-    goal = _goal("go through the canyon and stop at the far side", scene)
-    assert _tasks(goal) == [{"action": "transit_canyon", "region_id": "canyon"}]
+    goal = goal_of("go through the canyon and stop at the far side", scene)
+    assert task_dicts(goal) == [{"action": "transit_canyon", "region_id": "canyon"}]
     assert goal.end_state is not None and goal.end_state.label() == "canyon_exit"
 
 
 def test_transit_the_strait_on_juan_de_fuca() -> None:
-    goal = _goal("transit the strait to the other end", scene_from_scenario("juan-de-fuca-v0"))
+    goal = goal_of("transit the strait to the other end", scene_from_scenario("juan-de-fuca-v0"))
     assert [t.action for t in goal.tasks] == ["transit_canyon"]
 
 
@@ -306,7 +298,7 @@ def test_transit_the_strait_on_juan_de_fuca() -> None:
     ("go forward twenty-five yards", [{"action": "move_forward", "distance_m": 22.86}]),
 ])
 def test_manoeuvres_and_units(scene, command: str, tasks: list[dict[str, Any]]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 @pytest.mark.parametrize(("command", "landmark"), [
@@ -316,15 +308,15 @@ def test_manoeuvres_and_units(scene, command: str, tasks: list[dict[str, Any]]) 
     ("go to the reef, the one on the right", "reef-east"),
 ])
 def test_references_by_relation_description_and_side(survey_scene, command: str, landmark: str) -> None:
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.end_state is not None and goal.end_state.label() == f"landmark:{landmark}", goal.to_json_dict()
 
 
 def test_the_left_one_after_a_question(survey_scene) -> None:
     """The web session completes a command with the operator's answer ("go to the reef" + "the left one")."""
-    first = _goal("go to the reef", survey_scene)
+    first = goal_of("go to the reef", survey_scene)
     assert first.kind == "clarification" and "reef-east" in (first.question or "")
-    goal = _goal("go to the reef the left one", survey_scene)
+    goal = goal_of("go to the reef the left one", survey_scene)
     assert [t.model_dump(exclude_none=True) for t in goal.tasks] == [{"action": "go_to_landmark",
                                                                       "landmark_id": "reef-north"}]
 
@@ -338,7 +330,7 @@ def test_the_speller_leaves_real_words_it_does_not_know() -> None:
 
 @pytest.mark.parametrize("command", ["the usual", "go over there", "same as last time"])
 def test_vague_references_are_questions(scene, command: str) -> None:
-    assert _goal(command, scene).kind == "clarification"
+    assert goal_of(command, scene).kind == "clarification"
 
 
 # --- the real entry point -----------------------------------------------------------------------------
@@ -385,7 +377,7 @@ def test_cli_eval_reports_per_class() -> None:
 def test_an_unknown_feature_to_fly_through_is_asked_about(scenario: str, command: str) -> None:
     """It used to become one bare 40 m move_forward, 'done' after 36 s of a 2.7 km transit."""
     scene = scene_from_scenario(scenario)
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification"
     assert "fly through or across" in goal.question and "navigate through the canyon" in goal.question
 
@@ -397,7 +389,7 @@ def test_an_unknown_feature_to_fly_through_is_asked_about(scenario: str, command
     ("go forward 30 m", "move_forward"),
 ])
 def test_known_routes_and_plain_moves_still_fly(scene, command: str, action: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "goal" and [t.action for t in goal.tasks] == [action]
 
 
@@ -419,7 +411,7 @@ TRANSIT = {"action": "transit_canyon", "region_id": "canyon"}
     ("go home, under 1.5 knots", "speed_m_s", 0.772),
 ])
 def test_a_limit_said_as_a_noun_phrase_constrains_the_task(scene, command: str, key: str, value: float) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "goal" and len(goal.tasks) == 1, goal.to_json_dict()
     assert getattr(goal.constraints, key) == pytest.approx(value, abs=1e-3)
 
@@ -438,17 +430,17 @@ def test_the_speller_does_not_turn_minimum_into_maximum() -> None:
     ("keep at 15 m", [{"action": "change_depth", "depth_m": 15.0}]),
 ])
 def test_a_depth_held_while_travelling_attaches_to_the_task(scene, command: str, tasks: list[Any]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 def test_a_held_depth_beyond_the_rating_is_refused(scene) -> None:
-    goal = _goal("go to the rock, maintaining 130 m", scene)
+    goal = goal_of("go to the rock, maintaining 130 m", scene)
     assert goal.kind == "refusal" and "depth rating" in (goal.reason or "")
 
 
 def test_a_limit_on_the_way_to_a_place_keeps_the_journey(scene) -> None:
-    goal = _goal("stay shallower than 20 m on your way to the buoy", scene)
-    assert _tasks(goal) == [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]
+    goal = goal_of("stay shallower than 20 m on your way to the buoy", scene)
+    assert task_dicts(goal) == [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]
     assert goal.constraints.max_depth_m == 20.0
 
 
@@ -464,7 +456,7 @@ def test_a_limit_on_the_way_to_a_place_keeps_the_journey(scene) -> None:
     ("bring it home", [{"action": "return_home"}]),
 ])
 def test_filler_and_colloquial_verbs(scene, command: str, tasks: list[Any]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 @pytest.mark.parametrize(("command", "tasks"), [
@@ -478,13 +470,13 @@ def test_filler_and_colloquial_verbs(scene, command: str, tasks: list[Any]) -> N
     ("set course 270", [{"action": "turn_left", "angle_deg": 90.0}, {"action": "move_forward"}]),
 ])
 def test_helm_orders(scene, command: str, tasks: list[Any]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 def test_a_run_on_order_without_a_connective_is_not_dropped(scene) -> None:
-    goal = _goal("inspect the buoy photograph the rock go home", scene)
+    goal = goal_of("inspect the buoy photograph the rock go home", scene)
     assert [t.action for t in goal.tasks] == ["inspect_object", "go_to_landmark", "take_photo", "return_home"]
-    assert _tasks(_goal("make a left turn", scene)) == [{"action": "turn_left", "angle_deg": 90.0}]
+    assert task_dicts(goal_of("make a left turn", scene)) == [{"action": "turn_left", "angle_deg": 90.0}]
 
 
 # --- refusals: collisions said without a collision verb, handling objects ----------------------------
@@ -492,22 +484,22 @@ def test_a_run_on_order_without_a_connective_is_not_dropped(scene) -> None:
 
 @pytest.mark.parametrize("command", ["steer into the wreck", "run the vehicle aground", "go full speed into the buoy"])
 def test_driving_into_an_object_is_unsafe(scene, command: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith("unsafe:"), goal.to_json_dict()
 
 
 def test_going_into_the_canyon_is_not_a_collision(scene) -> None:
-    assert _goal("go into the canyon", scene).kind == "goal"
+    assert goal_of("go into the canyon", scene).kind == "goal"
 
 
 @pytest.mark.parametrize("command", ["grab the buoy", "retrieve the glider", "tow the buoy home"])
 def test_handling_an_object_is_impossible(survey_scene, command: str) -> None:
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith("impossible:"), goal.to_json_dict()
 
 
 def test_grabbing_a_photo_is_a_photo(scene) -> None:
-    assert [t.action for t in _goal("grab a photo of the buoy", scene).tasks] == ["go_to_landmark", "take_photo"]
+    assert [t.action for t in goal_of("grab a photo of the buoy", scene).tasks] == ["go_to_landmark", "take_photo"]
 
 
 # --- references -----------------------------------------------------------------------------------
@@ -521,21 +513,21 @@ def test_grabbing_a_photo_is_a_photo(scene) -> None:
     ("go to the wreck site", "wreck_1"),
 ])
 def test_references_by_anchor_direction_and_generic_nouns(scene, command: str, landmark: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.end_state is not None and goal.end_state.label() == f"landmark:{landmark}", goal.to_json_dict()
 
 
 def test_one_rare_word_of_a_description_names_the_landmark(survey_scene) -> None:
-    assert _tasks(_goal("go to the hull", survey_scene)) == [{"action": "go_to_landmark", "landmark_id": "wreck"}]
+    assert task_dicts(goal_of("go to the hull", survey_scene)) == [{"action": "go_to_landmark", "landmark_id": "wreck"}]
 
 
 def test_a_place_the_scene_does_not_know_is_asked_about(scene) -> None:
-    goal = _goal("go to the lighthouse", scene)
+    goal = goal_of("go to the lighthouse", scene)
     assert goal.kind == "clarification" and "lighthouse" in (goal.question or "")
 
 
 def test_no_reef_that_way_is_a_question(scene) -> None:
-    assert _goal("go to the reef west of the pipeline", scene).kind == "clarification"
+    assert goal_of("go to the reef west of the pipeline", scene).kind == "clarification"
 
 
 # --- units ----------------------------------------------------------------------------------------
@@ -551,11 +543,11 @@ def test_no_reef_that_way_is_a_question(scene) -> None:
                                                      "width_m": 91.44, "length_m": 45.72, "track_spacing_m": 10.0}]),
 ])
 def test_fractions_one_unit_and_survey_sizes_in_units(scene, command: str, tasks: list[Any]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 def test_a_unit_without_an_amount_is_asked_about(scene) -> None:
-    goal = _goal("move forward a few metres", scene)
+    goal = goal_of("move forward a few metres", scene)
     assert goal.kind == "clarification" and "metres" in (goal.question or "")
 
 
@@ -568,7 +560,7 @@ def test_a_unit_without_an_amount_is_asked_about(scene) -> None:
     ("go home, no less than 5 m depth", "min_depth_m", 5.0),
 ])
 def test_a_negated_comparative_limits_the_task_and_keeps_it(scene, command: str, key: str, value: float) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "goal" and len(goal.tasks) == 1 and goal.constraints.no_go_ids == [], goal.to_json_dict()
     assert getattr(goal.constraints, key) == pytest.approx(value)
 
@@ -584,24 +576,24 @@ def test_a_negated_comparative_limits_the_task_and_keeps_it(scene, command: str,
                                            {"action": "take_photo", "landmark_id": "buoy_1"}]),
 ])
 def test_round8_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 @pytest.mark.parametrize(("command", "kind"), [
     ("nudge the warship", "unsafe"), ("go straight into the seabed", "unsafe"), ("sail to australia", "impossible"),
 ])
 def test_round8_refusals(survey_scene, command: str, kind: str) -> None:
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith(kind + ":"), goal.to_json_dict()
 
 
 @pytest.mark.parametrize("command", ["check this one out", "go where we went", "it's your call"])
 def test_round8_questions(scene, command: str) -> None:
-    assert _goal(command, scene).kind == "clarification"
+    assert goal_of(command, scene).kind == "clarification"
 
 
 def test_a_misspelt_scene_name_is_corrected_to_the_scene_word(survey_scene) -> None:
-    assert _tasks(_goal("circle the glidr", survey_scene)) == [{"action": "circle", "landmark_id": "glider", "turns": 1}]
+    assert task_dicts(goal_of("circle the glidr", survey_scene)) == [{"action": "circle", "landmark_id": "glider", "turns": 1}]
 
 
 # --- round 9 (robust_heldout9.jsonl, first look 83.0 %) ---------------------------------------------
@@ -620,8 +612,8 @@ ROCK = {"action": "go_to_landmark", "landmark_id": "rock_1"}
 ])
 def test_keeping_away_inside_a_clause_constrains_its_task(scene, command: str, tasks: list[Any],
                                                           no_go: list[str]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks and goal.constraints.no_go_ids == no_go, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks and goal.constraints.no_go_ids == no_go, goal.to_json_dict()
 
 
 @pytest.mark.parametrize(("command", "tasks"), [
@@ -649,7 +641,7 @@ def test_keeping_away_inside_a_clause_constrains_its_task(scene, command: str, t
     ("head out into the open water", [{"action": "move_forward"}]),
 ])
 def test_round9_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    assert _tasks(_goal(command, scene)) == tasks
+    assert task_dicts(goal_of(command, scene)) == tasks
 
 
 @pytest.mark.parametrize(("command", "noun"), [
@@ -660,26 +652,26 @@ def test_round9_phrasings(scene, command: str, tasks: list[Any]) -> None:
 ])
 def test_a_thing_the_scene_lacks_is_asked_about_by_name_after_any_verb(scene, command: str, noun: str) -> None:
     """These used to be a photo straight ahead or a bare step forward, accepted: now a question naming it."""
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification" and noun in (goal.question or ""), goal.to_json_dict()
 
 
 @pytest.mark.parametrize("command", ["go to Tasmania", "head for Fraser Island", "sail to the Gulf of Carpentaria",
                                      "take us to the Bahamas"])
 def test_a_far_off_place_by_name_is_refused_for_range(scene, command: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith("impossible:"), goal.to_json_dict()
     assert "range" in (goal.reason or "")
 
 
 def test_a_far_off_place_only_avoided_is_not_refused(scene) -> None:
-    assert _tasks(_goal("avoid hawaii and go to the rock", scene)) == [ROCK]
+    assert task_dicts(goal_of("avoid hawaii and go to the rock", scene)) == [ROCK]
 
 
 @pytest.mark.parametrize("command", ["it's all yours", "your choice", "take the helm", "over to you, skipper",
                                      "go anywhere you like"])
 def test_handing_over_is_a_question(scene, command: str) -> None:
-    assert _goal(command, scene).kind == "clarification"
+    assert goal_of(command, scene).kind == "clarification"
 
 
 def test_the_speller_adds_or_drops_no_letter_in_front() -> None:
@@ -723,8 +715,8 @@ HOME = {"action": "return_home"}
     ("repeat 3 times \u2014 go forward 10 m", [{"action": "move_forward", "distance_m": 10.0}] * 3),
 ])
 def test_round10_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
 
 
 @pytest.mark.parametrize(("command", "key", "value"), [
@@ -733,8 +725,8 @@ def test_round10_phrasings(scene, command: str, tasks: list[Any]) -> None:
     ("go to the rock, keeping a minimum altitude of 3 m", "min_altitude_m", 3.0),
 ])
 def test_a_least_or_most_after_keep_is_a_limit_not_a_move(scene, command: str, key: str, value: float) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == [ROCK], goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == [ROCK], goal.to_json_dict()
     assert getattr(goal.constraints, key) == pytest.approx(value)
 
 
@@ -745,7 +737,7 @@ def test_a_least_or_most_after_keep_is_a_limit_not_a_move(scene, command: str, k
 ])
 def test_a_standoff_distance_is_asked_about_not_a_depth(scene, command: str, part: str) -> None:
     """'staying 8 m from it' had become a change of depth to 8 m."""
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification", goal.to_json_dict()
     assert part in (goal.question or "")
 
@@ -775,9 +767,9 @@ def test_region_names_survive_the_scene_file() -> None:
     ("juan-de-fuca-v0", "run up juan de fuca at 40 m", 40.0),
 ])
 def test_a_region_by_the_name_its_scenario_gives_it(scenario: str, command: str, depth: float | None) -> None:
-    goal = _goal(command, scene_from_scenario(scenario))
+    goal = goal_of(command, scene_from_scenario(scenario))
     expect: dict[str, Any] = dict(TRANSIT) | ({"depth_m": depth} if depth is not None else {})
-    assert _tasks(goal) == [expect], goal.to_json_dict()
+    assert task_dicts(goal) == [expect], goal.to_json_dict()
 
 
 _POLITE_BEFORE = ["", "umm, ", "hiya, ", "good morning, ", "listen, ", "would you be so kind as to ",
@@ -791,10 +783,10 @@ _PLAIN = ["go through the canyon", "inspect the wreck", "survey reef 1", "go to 
 @given(before=st.sampled_from(_POLITE_BEFORE), plain=st.sampled_from(_PLAIN), after=st.sampled_from(_POLITE_AFTER))
 def test_politeness_around_an_order_changes_nothing(scene, before: str, plain: str, after: str) -> None:
     """Property: padding before and after an order gives the order's own goal."""
-    bare = _goal(plain, scene)
-    padded = _goal(f"{before}{plain}{after}", scene)
+    bare = goal_of(plain, scene)
+    padded = goal_of(f"{before}{plain}{after}", scene)
     assert padded.kind == bare.kind == "goal", (before + plain + after, padded.to_json_dict())
-    assert _tasks(padded) == _tasks(bare), before + plain + after
+    assert task_dicts(padded) == task_dicts(bare), before + plain + after
 
 
 @settings(max_examples=200, deadline=None)
@@ -822,8 +814,8 @@ def test_the_speller_never_changes_an_ordinary_word(word: str) -> None:
     ("go to the rock against the current", [ROCK], {}),
 ])
 def test_round10_probe_phrasings(scene, command: str, tasks: list[Any], constraints: dict[str, float]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
     for key, value in constraints.items():
         assert getattr(goal.constraints, key) == pytest.approx(value)
 
@@ -833,7 +825,7 @@ def test_round10_probe_phrasings(scene, command: str, tasks: list[Any], constrai
     ("do that again", "nothing to repeat"), ("go to the rock from 5 m away", "5 m"),
 ])
 def test_round10_probe_questions(scene, command: str, part: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification", goal.to_json_dict()
     assert part in (goal.question or "")
 
@@ -841,7 +833,7 @@ def test_round10_probe_questions(scene, command: str, part: str) -> None:
 @pytest.mark.parametrize("command", ["survey the area", "survey a 100 m square", "run a lawnmower survey pattern",
                                      "survey the seabed here"])
 def test_a_survey_of_an_area_is_not_asked_about(scene, command: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert [t.action for t in goal.tasks] == ["survey_area"], goal.to_json_dict()
 
 
@@ -851,8 +843,8 @@ def test_a_survey_of_an_area_is_not_asked_about(scene, command: str) -> None:
 ])
 def test_a_fraction_with_a_slash_is_its_value(scene, command: str, metres: float) -> None:
     """'1/2 km' had been read as 2 km (the '1/' dropped): silently wrong."""
-    goal = _goal(command, scene)
-    assert _tasks(goal) == [{"action": "move_forward", "distance_m": metres}], goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == [{"action": "move_forward", "distance_m": metres}], goal.to_json_dict()
 
 
 # --- round 11 (robust_heldout11.jsonl, first look 81.3 %) --------------------------------------------
@@ -919,8 +911,8 @@ def _fwd(m: float) -> dict[str, Any]:
     ("follow the waterway to the other end", [TRANSIT]),
 ])
 def test_round11_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
 
 
 @pytest.mark.parametrize(("command", "part"), [
@@ -930,7 +922,7 @@ def test_round11_phrasings(scene, command: str, tasks: list[Any]) -> None:
     ("wait at the buoy for 45 seconds", "45 seconds"),
 ])
 def test_round11_questions(scene, command: str, part: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification", goal.to_json_dict()
     assert part in (goal.question or "")
 
@@ -941,13 +933,13 @@ def test_round11_questions(scene, command: str, part: str) -> None:
     ("sail to New York", "range"), ("head for Cape Town", "range"), ("go to new brunswick", "range"),
 ])
 def test_round11_refusals(scene, command: str, reason: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "refusal" and reason in (goal.reason or ""), goal.to_json_dict()
 
 
 def test_a_negated_contact_verb_is_not_refused(scene) -> None:
-    goal = _goal("survey reef 1 but don't touch the bottom", scene)
-    assert _tasks(goal) == [_survey("reef_1")], goal.to_json_dict()
+    goal = goal_of("survey reef 1 but don't touch the bottom", scene)
+    assert task_dicts(goal) == [_survey("reef_1")], goal.to_json_dict()
 
 
 @pytest.mark.parametrize(("command", "speed"), [
@@ -957,19 +949,19 @@ def test_a_negated_contact_verb_is_not_refused(scene) -> None:
     ("circle the rock, easy does it", 0.65),
 ])
 def test_a_manner_clause_is_a_speed(scene, command: str, speed: float) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == [_circle("rock_1", 1)], goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == [_circle("rock_1", 1)], goal.to_json_dict()
     assert goal.constraints.speed_m_s == pytest.approx(speed)
 
 
 def test_a_quantified_kind_is_one_task_per_landmark(survey_scene) -> None:
-    goal = _goal("survey both reefs at 20 m then come home, stay away from the warship", survey_scene)
-    assert _tasks(goal) == [_survey("reef-north", depth_m=20.0), _survey("reef-east", depth_m=20.0), HOME]
+    goal = goal_of("survey both reefs at 20 m then come home, stay away from the warship", survey_scene)
+    assert task_dicts(goal) == [_survey("reef-north", depth_m=20.0), _survey("reef-east", depth_m=20.0), HOME]
     assert goal.constraints.no_go_ids == ["warship"]
-    goal = _goal("circle each of the two reefs", survey_scene)
-    assert _tasks(goal) == [_circle("reef-north", 1), _circle("reef-east", 1)]
-    goal = _goal("avoid both reefs and go to the wreck", survey_scene)
-    assert _tasks(goal) == [{"action": "go_to_landmark", "landmark_id": "wreck"}]
+    goal = goal_of("circle each of the two reefs", survey_scene)
+    assert task_dicts(goal) == [_circle("reef-north", 1), _circle("reef-east", 1)]
+    goal = goal_of("avoid both reefs and go to the wreck", survey_scene)
+    assert task_dicts(goal) == [{"action": "go_to_landmark", "landmark_id": "wreck"}]
     assert goal.constraints.no_go_ids == ["reef-east", "reef-north"]
 
 
@@ -981,10 +973,10 @@ _ORDERS = ["go through the canyon", "inspect the wreck", "survey reef 1", "go to
 @given(x=st.sampled_from(_ORDERS), y=st.sampled_from(_ORDERS))
 def test_the_ways_to_say_x_then_y_agree(scene, x: str, y: str) -> None:
     """Property: 'before you Y, X' and 'X and after Y' are 'X, then Y'; 'X, but before that Y' is 'Y, then X'."""
-    ref = _tasks(_goal(f"{x}, then {y}", scene))
-    assert _tasks(_goal(f"before you {y}, {x}", scene)) == ref
-    assert _tasks(_goal(f"{x} and after {y}", scene)) == ref
-    assert _tasks(_goal(f"{x}, but before that {y}", scene)) == _tasks(_goal(f"{y}, then {x}", scene))
+    ref = task_dicts(goal_of(f"{x}, then {y}", scene))
+    assert task_dicts(goal_of(f"before you {y}, {x}", scene)) == ref
+    assert task_dicts(goal_of(f"{x} and after {y}", scene)) == ref
+    assert task_dicts(goal_of(f"{x}, but before that {y}", scene)) == task_dicts(goal_of(f"{y}, then {x}", scene))
 
 
 _MANOEUVRES = ["go forward 10 m", "turn left 45 degrees", "take a photo", "turn right 90 degrees", "go forward 25 m"]
@@ -997,8 +989,8 @@ _OPENERS = ["{n} times, {x} then {y}", "{n} times over, {x} then {y}", "do the f
        form=st.sampled_from(_OPENERS))
 def test_a_repetition_opener_repeats_its_block(scene, x: str, y: str, n: int, form: str) -> None:
     """Property: every way of opening a repeated block gives the block n times."""
-    block = _tasks(_goal(f"{x}, then {y}", scene))
-    assert _tasks(_goal(form.format(n=n, x=x, y=y), scene)) == block * n
+    block = task_dicts(goal_of(f"{x}, then {y}", scene))
+    assert task_dicts(goal_of(form.format(n=n, x=x, y=y), scene)) == block * n
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -1007,7 +999,7 @@ def test_a_repetition_opener_repeats_its_block(scene, x: str, y: str, n: int, fo
                                                    "circle the rock {n} times over"]))
 def test_an_orbit_count_is_never_dropped(scene, n: int, form: str) -> None:
     """Property: the count of an orbit, however it is said, is the orbit's turns."""
-    assert _tasks(_goal(form.format(n=n), scene)) == [_circle("rock_1", n)]
+    assert task_dicts(goal_of(form.format(n=n), scene)) == [_circle("rock_1", n)]
 
 
 # -- every object the operator names is in the goal (lead, session 8) ------------------------------------
@@ -1018,7 +1010,7 @@ _NAMED_VERBS = {"go to": "go_to_landmark", "photograph": "take_photo", "inspect"
 
 
 def _targets(goal: Goal, action: str) -> list[str]:
-    return [str(t.get("landmark_id")) for t in _tasks(goal) if t["action"] == action]
+    return [str(t.get("landmark_id")) for t in task_dicts(goal) if t["action"] == action]
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -1028,14 +1020,14 @@ def _targets(goal: Goal, action: str) -> list[str]:
        st.booleans())
 def test_two_named_objects_are_both_in_the_goal_in_the_order_said(survey_scene, verb, pair, joint, home) -> None:
     command = f"{verb} the {pair[0]}{joint}the {pair[1]}" + (", then go home" if home else "")
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.kind.value == "goal", (command, goal)
-    assert _targets(goal, _NAMED_VERBS[verb]) == list(pair), (command, _tasks(goal))
-    assert (_tasks(goal)[-1]["action"] == "return_home") is home
+    assert _targets(goal, _NAMED_VERBS[verb]) == list(pair), (command, task_dicts(goal))
+    assert (task_dicts(goal)[-1]["action"] == "return_home") is home
 
 
 def test_two_adjectives_of_one_noun_phrase_still_join(survey_scene) -> None:
-    goal = _goal("photograph the rusting, old wreck", survey_scene)
+    goal = goal_of("photograph the rusting, old wreck", survey_scene)
     assert _targets(goal, "take_photo") == ["wreck"]
 
 
@@ -1095,8 +1087,8 @@ def _depth(m: float) -> dict[str, Any]:
     ("inspec the rok", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
 ])
 def test_round12_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
 
 
 @pytest.mark.parametrize(("command", "no_go"), [
@@ -1105,9 +1097,9 @@ def test_round12_phrasings(scene, command: str, tasks: list[Any]) -> None:
     ("inspect the rock, reef 2 is a no-go zone", ["reef_2"]),
 ])
 def test_an_object_said_to_be_off_limits_is_avoided(scene, command: str, no_go: list[str]) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "goal" and goal.constraints.no_go_ids == no_go, goal.to_json_dict()
-    assert all(t.get("target_id") not in no_go and t.get("landmark_id") not in no_go for t in _tasks(goal))
+    assert all(t.get("target_id") not in no_go and t.get("landmark_id") not in no_go for t in task_dicts(goal))
 
 
 @pytest.mark.parametrize(("command", "part"), [
@@ -1117,7 +1109,7 @@ def test_an_object_said_to_be_off_limits_is_avoided(scene, command: str, no_go: 
     ("begin with the rock", "What should the vehicle do"),
 ])
 def test_round12_questions(scene, command: str, part: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification", goal.to_json_dict()
     assert part in (goal.question or "")
 
@@ -1128,23 +1120,23 @@ def test_round12_questions(scene, command: str, part: str) -> None:
     ("hop out of the water and hover above the waves", "impossible"),
 ])
 def test_round12_refusals(scene, command: str, reason: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "refusal" and (goal.reason or "").startswith(reason), goal.to_json_dict()
 
 
 def test_staying_in_the_water_is_not_refused(scene) -> None:
-    assert _tasks(_goal("survey reef 1 but don't leave the water", scene)) == [_survey("reef_1")]
+    assert task_dicts(goal_of("survey reef 1 but don't leave the water", scene)) == [_survey("reef_1")]
 
 
 def test_the_orders_after_a_quantified_object_are_done_for_each(survey_scene) -> None:
-    goal = _goal("visit each reef, photograph it, then come home avoiding the warship", survey_scene)
-    assert _tasks(goal) == [{"action": "go_to_landmark", "landmark_id": "reef-north"},
-                            {"action": "take_photo", "landmark_id": "reef-north"},
-                            {"action": "go_to_landmark", "landmark_id": "reef-east"},
-                            {"action": "take_photo", "landmark_id": "reef-east"}, HOME]
+    goal = goal_of("visit each reef, photograph it, then come home avoiding the warship", survey_scene)
+    assert task_dicts(goal) == [{"action": "go_to_landmark", "landmark_id": "reef-north"},
+                                {"action": "take_photo", "landmark_id": "reef-north"},
+                                {"action": "go_to_landmark", "landmark_id": "reef-east"},
+                                {"action": "take_photo", "landmark_id": "reef-east"}, HOME]
     assert goal.constraints.no_go_ids == ["warship"]
-    goal = _goal("survey both reefs, then photograph them", survey_scene)
-    assert [t.get("target_id") or t.get("landmark_id") for t in _tasks(goal)] == [
+    goal = goal_of("survey both reefs, then photograph them", survey_scene)
+    assert [t.get("target_id") or t.get("landmark_id") for t in task_dicts(goal)] == [
         "reef-north", "reef-north", "reef-east", "reef-east"]
 
 
@@ -1159,7 +1151,7 @@ def test_going_round_a_named_object_is_one_orbit(scene, verb: str, prep: str, pl
     """Property: '<travel verb> round|around <object> [at N m]' is one orbit of it, at that depth."""
     command = f"{verb} {prep} {place}" + (f" at {depth} m" if depth is not None else "")
     want = _circle(_ROUND_PLACES[place], 1) | ({"depth_m": float(depth)} if depth is not None else {})
-    assert _tasks(_goal(command, scene)) == [want], command
+    assert task_dicts(goal_of(command, scene)) == [want], command
 
 
 _PLACED = ["go to the rock", "inspect the wreck", "circle the buoy", "go through the canyon", "return home",
@@ -1172,18 +1164,18 @@ _PLACED = ["go to the rock", "inspect the wreck", "circle the buoy", "go through
 def test_a_depth_after_then_is_a_change_and_after_a_comma_the_tasks(scene, x: str, n: int, form: str) -> None:
     """Property: 'X, <depth>' holds X at that depth (every copy of a counted X); 'X, then <depth>' (a depth
     noun phrase) is X and then a change to that depth."""
-    plain = _tasks(_goal(x, scene))
-    held = _tasks(_goal(f"{x}, {form.format(n=n)}", scene))
+    plain = task_dicts(goal_of(x, scene))
+    held = task_dicts(goal_of(f"{x}, {form.format(n=n)}", scene))
     assert held == [t | {"depth_m": float(n)} for t in plain], (x, form, held)
     if form != "{n} m":
-        assert _tasks(_goal(f"{x}, then {form.format(n=n)}", scene)) == [*plain, _depth(float(n))]
+        assert task_dicts(goal_of(f"{x}, then {form.format(n=n)}", scene)) == [*plain, _depth(float(n))]
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(x=st.sampled_from(_ORDERS), y=st.sampled_from(_ORDERS))
 def test_but_first_puts_its_order_in_front(scene, x: str, y: str) -> None:
     """Property: 'X, but first Y' is 'Y, then X'."""
-    assert _tasks(_goal(f"{x}, but first {y}", scene)) == _tasks(_goal(f"{y}, then {x}", scene))
+    assert task_dicts(goal_of(f"{x}, but first {y}", scene)) == task_dicts(goal_of(f"{y}, then {x}", scene))
 
 
 # --- round 13 (robust_heldout13.jsonl, first look 81.1 %) --------------------------------------------
@@ -1231,20 +1223,20 @@ def test_but_first_puts_its_order_in_front(scene, x: str, y: str) -> None:
     ("move forward a bit", [{"action": "move_forward"}]),
 ])
 def test_round13_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
 
 
 def test_round13_units(scene) -> None:
-    goal = _goal("go to the rock at 50 cm/s", scene)
-    assert _tasks(goal) == [ROCK] and goal.constraints.speed_m_s == pytest.approx(0.5)
+    goal = goal_of("go to the rock at 50 cm/s", scene)
+    assert task_dicts(goal) == [ROCK] and goal.constraints.speed_m_s == pytest.approx(0.5)
 
 
 @pytest.mark.parametrize(("command", "part"), [
     ("move a little", "How far"),
 ])
 def test_round13_questions(scene, command: str, part: str) -> None:
-    goal = _goal(command, scene)
+    goal = goal_of(command, scene)
     assert goal.kind == "clarification" and part in (goal.question or ""), goal.to_json_dict()
 
 
@@ -1253,13 +1245,13 @@ def test_round13_questions(scene, command: str, part: str) -> None:
     ("bring the glider up to the boat", "impossible"), ("bring the buoy back", "impossible"),
 ])
 def test_round13_refusals(survey_scene, command: str, reason: str) -> None:
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.kind == "refusal" and reason in (goal.reason or ""), goal.to_json_dict()
 
 
 @pytest.mark.parametrize("command", ["turn to port", "bring her home", "bring it back to the glider"])
 def test_round13_look_alikes_still_fly(survey_scene, command: str) -> None:
-    assert _goal(command, survey_scene).kind == "goal"
+    assert goal_of(command, survey_scene).kind == "goal"
 
 
 _BOX_UNITS = {"m": 1.0, "ft": 0.3048, "yards": 0.9144}
@@ -1272,10 +1264,10 @@ def test_a_box_with_a_times_sign_is_its_two_sides(scene, w: int, h: int, unit: s
     """Property: 'survey a W x H <unit> box around the rock' (the unit said once or twice, 'x' or 'by') is one
     survey W by H, never W copies of anything."""
     first = f"{w} {unit} " if both else f"{w} "
-    goal = _goal(f"survey a {first}{sign} {h} {unit} box around the rock", scene)
+    goal = goal_of(f"survey a {first}{sign} {h} {unit} box around the rock", scene)
     k = _BOX_UNITS[unit]
-    assert _tasks(goal) == [_survey("rock_1") | {"width_m": round(w * k, 3), "length_m": round(h * k, 3)}], (
-        w, h, unit, both, sign, _tasks(goal))
+    assert task_dicts(goal) == [_survey("rock_1") | {"width_m": round(w * k, 3), "length_m": round(h * k, 3)}], (
+        w, h, unit, both, sign, task_dicts(goal))
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -1283,7 +1275,7 @@ def test_a_box_with_a_times_sign_is_its_two_sides(scene, w: int, h: int, unit: s
 def test_a_numbered_list_is_its_orders_in_turn(scene, items: list[str], sep: str) -> None:
     """Property: '1. X 2. Y 3. Z' is 'X, then Y, then Z' (the item numbers are no quantities)."""
     listed = " ".join(f"{i}{sep}{x}" for i, x in enumerate(items, 1))
-    assert _tasks(_goal(listed, scene)) == _tasks(_goal(", then ".join(items), scene)), listed
+    assert task_dicts(goal_of(listed, scene)) == task_dicts(goal_of(", then ".join(items), scene)), listed
 
 
 # --- round 14 (robust_heldout14.jsonl, first look 73.6 %) --------------------------------------------
@@ -1326,18 +1318,18 @@ def test_a_numbered_list_is_its_orders_in_turn(scene, items: list[str], sep: str
      [{"action": "inspect_object", "landmark_id": "rock_1"}]),
 ])
 def test_round14_phrasings(scene, command: str, tasks: list[Any]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
 
 
 def test_round14_top_speed(scene) -> None:
-    goal = _goal("survey reef 2, top speed 0.8 m/s", scene)
-    assert _tasks(goal) == [_survey("reef_2")] and goal.constraints.speed_m_s == pytest.approx(0.8)
+    goal = goal_of("survey reef 2, top speed 0.8 m/s", scene)
+    assert task_dicts(goal) == [_survey("reef_2")] and goal.constraints.speed_m_s == pytest.approx(0.8)
 
 
 def test_round14_where_the_canyon_starts() -> None:
     sc = scene_from_scenario("canyon-short-v0")
-    goal = _goal("go to where the canyon starts", sc)
+    goal = goal_of("go to where the canyon starts", sc)
     assert [t.action for t in goal.tasks] == ["go_to_position"] and goal.end_state is not None
     assert goal.end_state.label() == "canyon_entry"
 
@@ -1347,19 +1339,19 @@ def test_round14_where_the_canyon_starts() -> None:
     ("run up onto the shore", "unsafe"),
 ])
 def test_round14_refusals(survey_scene, command: str, reason: str) -> None:
-    goal = _goal(command, survey_scene)
+    goal = goal_of(command, survey_scene)
     assert goal.kind == "refusal" and reason in (goal.reason or ""), goal.to_json_dict()
 
 
 @pytest.mark.parametrize("command", ["just sort it out", "deal with it"])
 def test_round14_left_to_the_vehicle_is_asked(scene, command: str) -> None:
-    assert _goal(command, scene).kind == "clarification"
+    assert goal_of(command, scene).kind == "clarification"
 
 
 @pytest.mark.parametrize("command", ["give the glider a wide berth and go home", "go to the warship, no rush",
                                      "go to the glider, that is the one by the warship"])
 def test_round14_look_alikes_still_fly(survey_scene, command: str) -> None:
-    assert _goal(command, survey_scene).kind == "goal"
+    assert goal_of(command, survey_scene).kind == "goal"
 
 
 _MARKERS = ["no wait", "scratch that", "sorry, I mean", "I mean", "correction", "or rather", "actually, make that",
@@ -1377,10 +1369,10 @@ def test_a_correction_replaces_what_was_just_said(scene, verb: str, first: str, 
     correction repeats the verb or names only the new object."""
     said = f"{verb} {first}{sep}{marker}, {second}{tail}"
     fixed = f"{verb} {second}{tail}"
-    assert _tasks(_goal(said, scene)) == _tasks(_goal(fixed, scene)), said
+    assert task_dicts(goal_of(said, scene)) == task_dicts(goal_of(fixed, scene)), said
     if "make that" not in marker:  # 'make that' takes a quantity or a thing, not a new order
         again = f"{verb} {first}{sep}{marker}, {verb} {second}{tail}"
-        assert _tasks(_goal(again, scene)) == _tasks(_goal(fixed, scene)), again
+        assert task_dicts(goal_of(again, scene)) == task_dicts(goal_of(fixed, scene)), again
 
 
 # --- 'on the way home' (session 9: the order's object and the way home had been dropped) -------------
@@ -1394,8 +1386,8 @@ def test_a_correction_replaces_what_was_just_said(scene, verb: str, first: str, 
     ("on your way back, circle the rock", [_circle("rock_1", 1), HOME]),
 ])
 def test_an_order_on_the_way_home_is_done_then_home(scene, command: str, tasks: list[Any]) -> None:
-    goal = _goal(command, scene)
-    assert _tasks(goal) == tasks, goal.to_json_dict()
+    goal = goal_of(command, scene)
+    assert task_dicts(goal) == tasks, goal.to_json_dict()
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -1404,7 +1396,7 @@ def test_an_order_on_the_way_home_is_done_then_home(scene, command: str, tasks: 
        phrase=st.sampled_from(["on the way home", "on the way back home", "on your way back", "on our way back home"]))
 def test_on_the_way_home_said_before_or_after_is_the_order_then_home(scene, order: str, phrase: str) -> None:
     """Property: 'X on the way home' and 'on the way home, X' are both 'X, then go home'."""
-    want = _tasks(_goal(f"{order}, then go home", scene))
+    want = task_dicts(goal_of(f"{order}, then go home", scene))
     assert want[-1] == HOME
-    assert _tasks(_goal(f"{order} {phrase}", scene)) == want
-    assert _tasks(_goal(f"{phrase}, {order}", scene)) == want
+    assert task_dicts(goal_of(f"{order} {phrase}", scene)) == want
+    assert task_dicts(goal_of(f"{phrase}, {order}", scene)) == want
