@@ -25,6 +25,8 @@ from typing import Any
 import numpy as np
 import pytest
 
+from .conftest import sigint_as_from_a_terminal
+
 OC = [sys.executable, "-m", "oceanchat"]
 
 
@@ -240,18 +242,11 @@ def _wait_for(pred: Any, timeout_s: float) -> bool:
     return False
 
 
-def _sigint_as_from_a_terminal() -> None:
-    """In the child, before exec: SIGINT's default action, as a terminal's Ctrl-C finds it. A test runner
-    started in the background ignores SIGINT, every process it starts inherits that, and Python then keeps
-    it ignored (``pilot`` installs its own handler; the benches rely on Python's)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
 def test_ctrl_c_on_pilot_writes_an_aborted_summary_and_exits_130(tmp_path: Path) -> None:
     out = tmp_path / "runs"
     proc = subprocess.Popen([*OC, "pilot", "--scenario", "canyon-short-v0", "--out", str(out), "--json",
                              "--no-animation"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_sigint_as_from_a_terminal)
+                            preexec_fn=sigint_as_from_a_terminal)
     try:
         flying = _wait_for(lambda: any(out.glob("*/trajectory.jsonl")), 120.0)
         assert flying, "the mission never started"
@@ -274,7 +269,7 @@ def test_ctrl_c_before_the_flight_exits_130_and_leaves_nothing_half_done(tmp_pat
     out = tmp_path / "runs"
     proc = subprocess.Popen([*OC, "pilot", "--scenario", "canyon-v0", "--out", str(out), "--json", "--no-animation"],
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_sigint_as_from_a_terminal)
+                            preexec_fn=sigint_as_from_a_terminal)
     try:
         # --out is made once the options and the scenario are checked, before the world is built
         assert _wait_for(out.exists, 120.0), "pilot never got past its checks"
@@ -293,7 +288,7 @@ def test_ctrl_c_on_bench_canyon_writes_a_partial_report(tmp_path: Path) -> None:
     proc = subprocess.Popen([*OC, "bench", "canyon", "--scenario", "canyon-short-v0", "--seeds", "0-9",
                              "--pipelines", "llm", "--workers", "1", "--no-oracle", "--out", str(out)],
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_sigint_as_from_a_terminal)
+                            preexec_fn=sigint_as_from_a_terminal)
     results = out / "results.jsonl"
     try:
         assert _wait_for(lambda: results.exists() and results.read_text().count("\n") >= 1, 180.0)

@@ -31,6 +31,8 @@ from oceanchat.bench.missions_bench import (
 )
 from oceanchat.core.errors import ConfigError, OceanChatError
 
+from ..conftest import sigint_as_from_a_terminal
+
 ISSUE_10_KINDS = {
     "transit_canyon",
     "go_to_landmark",
@@ -374,20 +376,13 @@ def test_keep_runs_and_the_terminal_table(tmp_path: Path) -> None:
     assert len(list((out / "runs").iterdir())) == 2
 
 
-def _sigint_as_from_a_terminal() -> None:
-    """In the child, before exec: SIGINT's default action, as a terminal's Ctrl-C finds it. A test runner
-    started in the background ignores SIGINT, every process it starts inherits that, and Python then keeps
-    it ignored (``pilot`` installs its own handler; the benches rely on Python's)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
 @pytest.mark.slow
 def test_sigint_keeps_finished_runs_and_writes_the_report(tmp_path: Path) -> None:
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "oceanchat", "bench", "missions", "--missions", TINY, "--seeds", "0-40",
            "--pipelines", "ltm", "--workers", "1", "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_sigint_as_from_a_terminal)
+                            preexec_fn=sigint_as_from_a_terminal)
     try:
         deadline = time.monotonic() + 240
         while time.monotonic() < deadline and len(_lines(out / RESULTS_FILE) if (out / RESULTS_FILE).exists()
