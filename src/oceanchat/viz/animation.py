@@ -395,5 +395,5 @@ def write_animation(
     out = Path(path)
     if images:
         durations = frame_durations_ms([fr.time_s for fr in frames], fps)
-        imageio.mimsave(out, images, duration=durations, loop=0)  # type: ignore[arg-type]
+        imageio.mimsave(out, images, duration=durations, loop=0)
     return out
