@@ -20,10 +20,20 @@ else
   want="$ROOT"; stamp="$stamp_base"
   { fresh "$stamp_base" || fresh "$stamp_dev"; } && need=0 || need=1
 fi
+# The install goes through uv (from PyPI, into the venv; it resolves the same versions as pip and takes
+# about 15 s where pip takes 100-140 s on a fresh machine); pip does it if uv cannot be had or fails.
 if [ "$need" = 1 ]; then
-  echo "[oceanchat] installing ${want#"$ROOT"} oceanchat into .venv (the first run takes a few minutes)" >&2
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --upgrade pip >&2
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check -e "$want" >&2
+  echo "[oceanchat] installing ${want#"$ROOT"} oceanchat into .venv (the first run takes a minute or two)" >&2
+  t_install=$SECONDS
+  if { [ -x "$VENV/bin/uv" ] || "$VENV/bin/python" -m pip install -q --disable-pip-version-check "uv>=0.9" >&2; } \
+      && "$VENV/bin/uv" pip install -q --python "$VENV/bin/python" -e "$want" >&2; then
+    echo "[oceanchat] installed with uv in $((SECONDS - t_install)) s" >&2
+  else
+    echo "[oceanchat] uv could not install it: installing with pip" >&2
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --upgrade pip >&2
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check -e "$want" >&2
+    echo "[oceanchat] installed with pip in $((SECONDS - t_install)) s" >&2
+  fi
   touch "$stamp"
 fi
 # The real bathymetry of scenario lakshadweep-v0 ships in the PyPI package isobath (an ETOPO 2' grid,

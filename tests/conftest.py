@@ -10,3 +10,16 @@ def sigint_as_from_a_terminal() -> None:
     it. A test runner started in the background ignores SIGINT, every process it starts inherits that,
     and Python then keeps it ignored (``pilot`` installs its own handler; the benches rely on Python's)."""
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def pytest_collection_modifyitems(items: list) -> None:
+    """Modules with more slow tests run first (each module's tests stay together and in order, so that a
+    module's fixtures are built once per worker). Under pytest-xdist the long end-to-end flights start on
+    every core at once and the many short tests fill the end, instead of one core finishing a browser
+    mission alone while the other waits."""
+    slow: dict[str, int] = {}
+    for item in items:
+        slow.setdefault(item.nodeid.split("::")[0], 0)
+        if item.get_closest_marker("slow") is not None:
+            slow[item.nodeid.split("::")[0]] += 1
+    items.sort(key=lambda item: -slow[item.nodeid.split("::")[0]])
