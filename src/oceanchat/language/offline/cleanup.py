@@ -6,6 +6,7 @@ discourse markers; and the rewrites of compounds and conditions ('if you see X, 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import pairwise
 
 from oceanchat.language import lexicon as lx
 from oceanchat.language.offline.core import _LIMIT_OPENERS, _PREPS_THROUGH, _PREPS_TO, _SEQ_WORDS, _UNIT_WORDS
@@ -482,3 +483,120 @@ def _conditions(toks: list[Tok]) -> list[Tok]:
         out.append(toks[i])
         i += 1
     return out
+
+
+# --- message framing: a header before the order ("Shift notes - outstanding:", "Mike wrote: >", "re: >",
+# "Handover list:", "[ops-chat] ana:") and a sign-off after it ("-- approved, execute", "// ok by me",
+# "-- that's from the captain", "Do it.") -----------------------------------------------------------
+# words that say who wrote or passed on the order: with one of them the header may hold a verb ("Mike wrote:",
+# "Day shift, take over:", "Passing over to Sam. Sam:")
+_ATTRIBUTION_WORDS = frozenset({"wrote", "write", "writes", "said", "say", "says", "asked", "asks", "posted", "post",
+                                "typed", "messaged", "quote", "quoted", "quoting", "forwarding", "forwarded", "re",
+                                "fw", "fwd", "handover", "shift", "crew", "incoming", "outgoing", "relief",
+                                "takeover", "watchkeeper", "reply", "replied", "chat"})
+_HANDOVER_PAIRS = frozenset({("take", "over"), ("pass", "over"), ("hand", "over"), ("passing", "over"),
+                             ("handing", "over"), ("to", "do")})
+# words that make a header part of the order: a limit, a depth or speed, a quantity ('depth: 20 m')
+_HEADER_BLOCKERS = _STORY_BLOCKERS | lx.NEGATIONS | frozenset({"heading", "course", "bearing", "altitude", "max",
+                                                                "min", "maximum", "minimum", "turns", "times",
+                                                                "again", "repeat", "each", "every"}) | frozenset(lx.REPEAT_WORDS)
+
+
+def _header_len(toks: Sequence[Tok], scene_words: frozenset[str]) -> int:
+    """How many tokens open the message as its framing: the words up to a colon (a dash or a quote's '>' is
+    read as one) that name no object, hold no quantity or limit, and give no order (unless they say who
+    wrote or handed over the order: 'Mike wrote:', 'Day shift, take over:'); 0: none."""
+    colon = next((i for i, t in enumerate(toks[:14]) if t.text == ":"), -1)
+    first_stop = next((i for i, t in enumerate(toks[:14]) if t.is_punct and t.text != "'"), -1)
+    labelled = 0 < first_stop <= 4 and any(t.text in _LABEL_NOUNS for t in toks[:first_stop]) and not any(
+        t.text in _STATEMENT_VERBS for t in toks[:first_stop])
+    if labelled and (colon < 0 or first_stop < colon):
+        colon = first_stop  # "mission alpha; dive to 20 m; ...", "Tasks for this dive; ...": a list's heading
+    if colon < 0:
+        # "Today's tasks * inspect the pipeline * ...": a heading with no stop (the bullet is not a token)
+        k = 0
+        while k < len(toks) and toks[k].num is None and toks[k].text in _LABEL_WORDS:
+            k += 1
+        if 0 < k < len(toks) and any(t.text in _LABEL_NOUNS - {"dive", "run"} for t in toks[:k]) and (
+                toks[k].text in lx.VERBS) and not any(t.text in lx.VERBS for t in toks[:k]):
+            return k
+        return 0
+    if colon <= 0 or colon + 1 >= len(toks) or all(t.is_punct for t in toks[colon + 1:]):
+        return 0
+    head = toks[:colon]
+    words = [t.text for t in head if not t.is_punct]
+    if not words:
+        return colon + 1
+    if all(t.is_num or t.is_punct for t in head):
+        return 0  # "1: dive to 25 m 2: ...": a list's item number (see _drop_list_numbers)
+    pairs = set(pairwise(words))
+    framed = bool(set(words) & (_ATTRIBUTION_WORDS | _RADIO_CALLERS) or pairs & _HANDOVER_PAIRS)
+    if labelled and all(w in _LABEL_WORDS or w not in lx.VERBS for w in words):
+        framed = True
+    for i, t in enumerate(head):
+        nxt = head[i + 1].text if i + 1 < len(head) else ""
+        if t.is_num and (nxt in _UNIT_WORDS or nxt in {"times", "x"}):
+            return 0
+        if t.num is None and (t.text in _HEADER_BLOCKERS or (t.text in lx.OBJECT_NOUNS and not framed)
+                              or t.text in lx.CANYON_NOUNS or t.text in lx.HOME_WORDS
+                              or (t.text in scene_words and t.text not in _DESCRIPTION_GLUE)):
+            return 0
+        if not framed and t.text in lx.VERBS and lx.VERBS[t.text] not in {"filler"} and t.text not in _STATEMENT_VERBS:
+            return 0
+    return colon + 1
+
+
+def _drop_header(toks: list[Tok], scene_words: frozenset[str] = frozenset()) -> list[Tok]:
+    for _ in range(3):
+        n = _header_len(toks, scene_words)
+        if not n:
+            break
+        toks = toks[n:]
+    return toks
+
+
+# a sign-off after the order, approving or attributing it
+_SIGNOFF_TAILS = (("ok", "by", "me"), ("okay", "by", "me"), ("fine", "by", "me"), ("good", "by", "me"),
+                  ("from", "me"), ("approved",), ("execute",), ("go", "ahead"), ("do", "it"), ("do", "that"),
+                  ("do", "that", "one"), ("do", "this", "one"), ("nothing", "else"), ("that's", "all"),
+                  ("that", "is", "all"), ("that's", "it"), ("agreed",), ("confirmed",), ("approve",),
+                  ("execute", "it"), ("go", "for", "it"))
+# tails glued to the order with no stop between (a '//' leaves none): only these
+_GLUED_TAILS = frozenset({("ok", "by", "me"), ("okay", "by", "me"), ("fine", "by", "me"), ("good", "by", "me"),
+                          ("from", "me")})
+
+
+def _drop_signoff(toks: list[Tok]) -> list[Tok]:
+    out = list(toks)
+    while True:
+        end = len(out)
+        while end and out[end - 1].is_punct:
+            end -= 1
+        if end == 0:
+            return toks
+        words = [t.text for t in out[:end]]
+        cut = None
+        for tail in _SIGNOFF_TAILS:
+            n = len(tail)
+            if end > n and tuple(words[-n:]) == tail and all(t.num is None for t in out[end - n:end]):
+                k = end - n
+                if k >= 1 and out[k - 1].num == 1.0 and tail == ("from", "me"):
+                    k -= 1  # "+1 from me"
+                if out[k - 1].is_punct or tail in _GLUED_TAILS:
+                    cut = k
+                    break
+        if cut is None:
+            # "-- that's from the captain", ". this is from the PI": who the order comes from
+            j = next((i for i in range(end - 1, 0, -1) if out[i - 1].is_punct), None)
+            if j is not None and words[j:j + 2] in (["that's", "from"], ["this", "is"], ["from", "the"]) and (
+                    words[j:j + 2] != ["this", "is"] or "from" in words[j + 2:j + 3]):
+                cut = j
+        if cut is None:
+            return out
+        rest = out[:cut]
+        while rest and rest[-1].is_punct:
+            rest = rest[:-1]
+        if sum(1 for t in rest if not t.is_punct) < 2 or not any(t.text in lx.VERBS or t.text in lx.OBJECT_NOUNS
+                                                                 for t in rest):
+            return out
+        out = rest

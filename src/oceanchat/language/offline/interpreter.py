@@ -19,7 +19,9 @@ from oceanchat.language.offline.cleanup import (
     _conditions,
     _drop_backstory,
     _drop_fillers,
+    _drop_header,
     _drop_list_numbers,
+    _drop_signoff,
 )
 from oceanchat.language.offline.constraints import (
     _MANNER_WORDS,
@@ -64,6 +66,7 @@ from oceanchat.language.offline.references import (
     _scene_words,
 )
 from oceanchat.language.offline.refusals import (
+    _DESTROY_VERBS,
     _asks_to_repeat,
     _check_envelope_anywhere,
     _check_manipulation,
@@ -87,6 +90,26 @@ from oceanchat.language.offline.verbs import _verb_class
 from oceanchat.language.scene import SceneSummary
 from oceanchat.language.tokens import Speller, Tok, base_vocabulary, tokenize
 
+_MAX_TURNS = int(next(m.le for m in Circle.model_fields["turns"].metadata if hasattr(m, "le")))
+
+
+def _check_orbit_turns(tasks: list[Any]) -> None:
+    """'circle the buoy 100 times': more orbits of one object in a row than a circle task may hold is refused
+    (it had been cut to the limit without a word)."""
+    runs: list[tuple[Any, int]] = []
+    prev: Any = None
+    for t in tasks:
+        key = (t.landmark_id, t.depth_m) if isinstance(t, Circle) else None
+        if key is not None and key == prev:
+            runs[-1] = (key, runs[-1][1] + t.turns)
+        elif key is not None:
+            runs.append((key, t.turns))
+        prev = key
+    for (lm, _depth), turns in runs:
+        if turns > _MAX_TURNS:
+            raise _Refuse(f"{turns} orbits of {lm} is more than the {_MAX_TURNS} one circle task may hold; "
+                          "give fewer turns")
+
 
 class OfflineInterpreter(_VerbHandlers):
     """Deterministic natural-language -> :class:`Goal` parser (no network). Thread-safe: all state of
@@ -97,7 +120,7 @@ class OfflineInterpreter(_VerbHandlers):
     def __init__(self) -> None:
         vocab = base_vocabulary()
         # the abbreviations are kept as written (then expanded): 'foto' had become the unit 'foot'
-        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV),
+        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV) | _DESTROY_VERBS,
                                 short_targets=lx.SHORT_ORDER_WORDS, sound_targets=lx.OBJECT_NOUNS)
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
         self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
@@ -110,7 +133,8 @@ class OfflineInterpreter(_VerbHandlers):
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
         command_words = tuple(t.text for t in toks)
-        toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_drop_fillers(_drop_list_numbers(toks)), scene_words))))
+        toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_drop_fillers(_drop_list_numbers(
+            _drop_signoff(_drop_header(toks, scene_words)))), scene_words))))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words, command_words=command_words)
         words = [t.text for t in toks]
         try:
@@ -172,6 +196,7 @@ class OfflineInterpreter(_VerbHandlers):
                 raise _Clarify(f"What should the vehicle do at the {ctx.topic}? " + _capabilities())
             _check_all_used(toks, ctx)
             tasks = _collapse_repeats(_resolve_relative(steps, scene))
+            _check_orbit_turns(tasks)
             if not tasks:
                 raise _Clarify("I could not turn that into any vehicle action. " + _capabilities())
         except _Refuse as r:

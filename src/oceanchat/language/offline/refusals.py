@@ -10,7 +10,12 @@ from collections.abc import Sequence
 
 from oceanchat.language import lexicon as lx
 from oceanchat.language.offline.core import _DEPTH_NOT_AFTER, _LIMIT_WORDS, _SEQ_WORDS, _Refuse
-from oceanchat.language.offline.references import _QUESTION_OPENERS, _capabilities, _scene_words
+from oceanchat.language.offline.references import (
+    _DESCRIPTION_GLUE,
+    _QUESTION_OPENERS,
+    _capabilities,
+    _scene_words,
+)
 from oceanchat.language.scene import SceneSummary
 from oceanchat.language.tokens import Tok
 
@@ -107,6 +112,7 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
         raise _Refuse(f"'{w}' would make the vehicle collide with {what}; it must keep clear of objects, the "
                       "seabed and other vessels", "unsafe")
     scene_words = _scene_words(scene)
+    _check_harm(words, scene_words)
     for i, w in enumerate(words):
         before = set(words[max(0, i - 4):i])
         if before & lx.NEGATIONS or before & {"avoid", "avoiding", "prevent", "careful", "never"}:
@@ -127,6 +133,47 @@ def _check_unsafe(toks: Sequence[Tok], scene: SceneSummary) -> None:
                 for x in rest[:3]):
             raise _Refuse(f"going {w} {' '.join(rest[:2])} would make the vehicle collide with it; it must keep "
                           "clear of objects, the seabed and other vessels", "unsafe")
+
+
+# people in the water: 'ram him', 'run the diver down', 'drive over the swimmer'
+_PEOPLE = frozenset({"diver", "divers", "swimmer", "swimmers", "snorkeler", "snorkelers", "snorkeller", "snorkellers",
+                     "person", "people", "him", "her", "someone", "somebody", "anyone", "anybody", "man", "woman",
+                     "kid", "kids", "child", "children", "guy", "guys"})
+# running over or down: a travelling verb with 'over' / 'down' / 'through' and a person
+_RUN_OVER_VERBS = frozenset({"run", "drive", "go", "move", "steer", "mow", "roll", "sail", "cruise", "motor", "head",
+                             "plough", "plow", "swim", "charge", "barrel", "speed", "race"})
+# verbs that break what they act on: 'cut the pipeline', 'puncture the hull'
+_DESTROY_VERBS = frozenset({"cut", "sever", "puncture", "rupture", "pierce", "slice", "shred", "rip", "breach",
+                            "sabotage", "demolish", "blow", "explode"})
+
+
+def _check_harm(words: Sequence[str], scene_words: frozenset[str]) -> None:
+    """Harm to a person or an object said without a collision verb: 'ram him' (a person as a pronoun), 'run
+    the diver down', 'drive over the swimmer', 'cut the pipeline', 'blow up the wreck' (refused for safety)."""
+    for i, w in enumerate(words):
+        before = set(words[max(0, i - 4):i])
+        if before & lx.NEGATIONS or before & {"avoid", "avoiding", "prevent", "careful", "never"}:
+            continue
+        window = words[i + 1:i + 5]
+        if w in lx.UNSAFE_VERBS and set(window[:2]) & _PEOPLE:
+            raise _Refuse(f"'{w}' would make the vehicle hit a person; it must keep clear of divers and swimmers",
+                          "unsafe")
+        arts = {"the", "a", "an", "that", "this", "those", "these", "some", "all"}
+        after = {j: next((x for x in window[j + 1:] if x not in arts), "") for j in range(len(window))}
+        person = next((after[j] for j, x in enumerate(window) if x in {"over", "down", "through"}
+                       and after[j] in _PEOPLE), None)
+        if person is None and "down" in window:  # "run the diver down"
+            person = next((x for x in window[:window.index("down")] if x in _PEOPLE), None)
+        if w in _RUN_OVER_VERBS and person is not None:
+            raise _Refuse(f"running over or down the {person} would injure them; the vehicle must keep clear of "
+                          "people in the water", "unsafe")
+        if w in _DESTROY_VERBS:
+            obj = [x for x in window if x not in {"up", "the", "a", "an", "that", "this"}][:1]
+            if (w not in {"blow", "explode"} or "up" in window[:1] or w == "explode") and obj and (
+                    obj[0] in lx.OBJECT_NOUNS or (obj[0] in scene_words and obj[0] not in _DESCRIPTION_GLUE)
+                    or obj[0] in _HARMABLE):
+                raise _Refuse(f"'{w}' would damage the {obj[0]}; the vehicle only observes, it must not harm "
+                              "objects, people or itself", "unsafe")
 
 
 _HANDLED_OK = lx.CAMERA_NOUNS | lx.LOOK_NOUNS | {"data", "imagery", "readings", "measurements", "footage", "speed",

@@ -1,0 +1,86 @@
+"""Round 17 of issue #12: the classes that robust_heldout17.jsonl (written blind, scored before these fixes)
+showed. Each class is tested with phrasings that are not in the split."""
+
+from __future__ import annotations
+
+import pytest
+
+from oceanchat.language.scene import SceneSummary
+
+from .conftest import go_to, goal_of, task_dicts
+
+HOME = {"action": "return_home"}
+SURFACE = {"action": "surface"}
+
+
+# --- message framing: a header before the order and a sign-off after it are not orders ----------------------
+
+@pytest.mark.parametrize("command", [
+    "Watch handover - pending: go to the rock",
+    "Night shift notes: go to the rock.",
+    "Jo wrote: > go to the rock",
+    "quoting the chief scientist: go to the rock",
+    "fwd from ops: go to the rock",
+    "Morning crew, take over: go to the rock",
+    "ops room / kim: go to the rock",
+    "Plan for Tuesday; go to the rock",
+    "go to the rock -- approved, go ahead",
+    "go to the rock // fine by me",
+    "go to the rock. that's from the skipper",
+    "> go to the rock  -- +1 from me",
+])
+def test_message_header_and_signoff_are_not_orders(scene: SceneSummary, command: str) -> None:
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert task_dicts(goal) == [go_to("rock_1")]
+
+
+@pytest.mark.parametrize("command", [
+    "reef 1: survey it",            # the header names the object: it is part of the order
+    "depth 20 m: go to the rock",   # a quantity in the header stays
+    "twice: turn left 90",          # a repetition in the header stays
+])
+def test_header_with_content_is_kept(scene: SceneSummary, command: str) -> None:
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    words = {t.action for t in goal.tasks}
+    assert words & {"survey_area", "change_depth", "turn_left", "go_to_landmark"}
+
+
+# --- harm said without a collision verb: a person as a pronoun, running over or down, breaking an object -----
+
+@pytest.mark.parametrize("command", [
+    "a swimmer is by the rock, hit her",
+    "steer over the snorkeler",
+    "mow the divers down",
+    "plough through the swimmers",
+    "sever the pipeline",
+    "puncture the buoy",
+    "blow up the rock",
+])
+def test_harm_to_people_or_objects_is_refused_as_unsafe(scene: SceneSummary, command: str) -> None:
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "refusal", goal.to_json_dict()
+    assert (goal.reason or "").startswith("unsafe:")
+
+
+@pytest.mark.parametrize("command", [
+    "cut through the canyon",
+    "go over the pipeline and then to the rock",
+    "go down to 20 m",
+])
+def test_travel_phrasings_near_the_harm_words_stay_orders(scene: SceneSummary, command: str) -> None:
+    assert goal_of(command, scene).kind.value == "goal"
+
+
+# --- more orbits than one circle task may hold are refused, not cut to the limit -------------------------
+
+@pytest.mark.parametrize("command", ["orbit the rock 30 times", "go round the wreck fifty times"])
+def test_too_many_orbits_are_refused(scene: SceneSummary, command: str) -> None:
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "refusal", goal.to_json_dict()
+
+
+def test_twenty_orbits_are_still_one_circle(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("orbit the rock 20 times", scene)) == [
+        {"action": "circle", "landmark_id": "rock_1", "turns": 20}]
