@@ -3,6 +3,8 @@ showed. Each class is tested with phrasings that are not in the split."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import pytest
 
 from oceanchat.language.scene import SceneSummary
@@ -84,3 +86,67 @@ def test_too_many_orbits_are_refused(scene: SceneSummary, command: str) -> None:
 def test_twenty_orbits_are_still_one_circle(scene: SceneSummary) -> None:
     assert task_dicts(goal_of("orbit the rock 20 times", scene)) == [
         {"action": "circle", "landmark_id": "rock_1", "turns": 20}]
+
+
+# --- list markers: '1)', '#2', 'step 3:' are breaks between orders; 'x2' and 'two time' are counts --------------
+
+@pytest.mark.parametrize("command", [
+    "orders: 1) go to the rock; 2) circle it; 3) photograph it; 4) come home",
+    "step 1 go to the rock, step 2 circle it, step 3 photograph it, step 4 go home",
+    "Task list -- step 1: go to the rock. step 2: circle it. step 3: photograph it. step 4: return home.",
+])
+def test_list_markers_are_breaks_between_orders(scene: SceneSummary, command: str) -> None:
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert task_dicts(goal) == [go_to("rock_1"), {"action": "circle", "landmark_id": "rock_1", "turns": 1},
+                                {"action": "take_photo", "landmark_id": "rock_1"}, {"action": "return_home"}]
+
+
+@pytest.mark.parametrize("command", ["orbit the wreck x3", "make circle around the wreck three time"])
+def test_list_style_counts(scene: SceneSummary, command: str) -> None:
+    assert task_dicts(goal_of(command, scene)) == [{"action": "circle", "landmark_id": "wreck_1", "turns": 3}]
+
+
+def test_take_the_canyon_is_its_transit(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("survey the rock, then take the canyon", scene))[-1] == {
+        "action": "transit_canyon", "region_id": "canyon"}
+
+
+def test_run_card_heading_is_not_a_step(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("Run sheet: turn left 30 degrees, forward 50 m", scene)) == [
+        {"action": "turn_left", "angle_deg": 30.0}, {"action": "move_forward", "distance_m": 50.0}]
+
+
+# --- 'the small one': after a determiner and an adjective, 'one' is the noun said last, not the number 1 -------
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("inspect the small reef, then the big one", [{"action": "inspect_object", "landmark_id": "reef_2"},
+                                                  {"action": "inspect_object", "landmark_id": "reef_1"}]),
+    ("circle the reef - the little one - twice", [{"action": "circle", "landmark_id": "reef_2", "turns": 2}]),
+])
+def test_one_after_an_adjective_is_the_noun(scene: SceneSummary, command: str, tasks: list[dict[str, Any]]) -> None:
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "goal", goal.question or goal.reason
+    assert task_dicts(goal) == tasks
+
+
+def test_one_before_a_survey_is_its_article(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("one survey of the rock, then surface", scene))[0]["width_m"] == 50.0
+
+
+# --- order words: only the order after 'but first' goes in front; 'once there' adds nothing; ', after' lists ---
+
+def test_but_first_fronts_only_its_own_order(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("go to the wreck but first rise to 5 m, photograph it when you get there", scene)) == [
+        {"action": "change_depth", "depth_m": 5.0}, go_to("wreck_1"), {"action": "take_photo", "landmark_id": "wreck_1"}]
+
+
+def test_before_that_fronts_only_its_own_order(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("inspect the rock, but before that climb to 5 m; circle it on arrival", scene)) == [
+        {"action": "change_depth", "depth_m": 5.0}, {"action": "inspect_object", "landmark_id": "rock_1"},
+        {"action": "circle", "landmark_id": "rock_1", "turns": 1}]
+
+
+def test_learner_after_is_then(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("you go the wreck, after the rock, after surface", scene)) == [
+        go_to("wreck_1"), go_to("rock_1"), {"action": "surface"}]

@@ -326,26 +326,108 @@ def _drop_radio(toks: list[Tok]) -> list[Tok]:
     return out if any(not t.is_punct for t in out) else toks
 
 
+_STEP_WORDS = frozenset({"step", "item", "no", "number", "task"})
+
+
+def _list_marker(toks: Sequence[Tok], i: int, want: float) -> int:
+    """How many tokens at ``i`` make the item marker ``want`` of a numbered list ('1.', '2:', 'step 3:', '#4'
+    and '5)' (the tokenizer keeps only the number of the last two)); 0: none. The number must come after a
+    stop, the start or 'step', and before a word (or '.' / ':' and a word) that is not a unit or a count."""
+    k = i + 1 if toks[i].text in _STEP_WORDS else i
+    if k >= len(toks) or not toks[k].is_num or toks[k].num != want:
+        return 0
+    stepped = k > i
+    before = toks[i - 1] if i > 0 else None
+    stopped = k + 1 < len(toks) and toks[k + 1].text in {".", ":"}
+    if not stepped and not stopped and before is not None and not before.is_punct and not (
+            k + 1 < len(toks) and toks[k + 1].text in lx.VERBS and lx.VERBS[toks[k + 1].text] != "filler"):
+        return 0  # '#2 photograph the pinnacle' after 'at 1 knot': a marker only before an order's verb
+    j = k + 1
+    if j < len(toks) and toks[j].text in {".", ":"}:
+        j += 1
+    if j >= len(toks) or toks[j].is_num or toks[j].is_punct or toks[j].text in _UNIT_WORDS or toks[j].text in {
+            "times", "x", "time", "of", "and", "or", "then"}:
+        return 0
+    return j - i
+
+
 def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
-    """A numbered list ('1. dive to 25 m 2. transit the canyon 3. surface'): the item numbers 1, 2, 3 ..., each
-    before a '.' or ':' and a word, are breaks between orders (the '1.' had been a 1 m step forward). Only when
-    the command opens with '1.', and only the next number in turn: 'go to reef 1. then ...' keeps its reef."""
-    if len(toks) < 3 or not (toks[0].is_num and toks[0].num == 1.0 and toks[1].text in {".", ":"}):
+    """A numbered list ('1. dive to 25 m 2. transit the canyon 3. surface', '1) dive ... 2) ...', 'step 1: ...
+    step 2: ...', '#1 ... #2 ...'): the item markers 1, 2, 3 ..., in turn, are breaks between orders (the '1.'
+    had been a 1 m step forward, '3) photograph it' three photos). Only a run from 1 (or from 2 when a heading
+    took 'step 1:'), of two markers or more unless the first is '1.' / '1:' opening the command: 'go to reef 1.
+    then ...' keeps its reef."""
+    start = next((i for i in range(len(toks)) if _list_marker(toks, i, 1.0)), None)
+    want = 1.0
+    if start is None:
+        start = next((i for i in range(len(toks)) if toks[i].text in _STEP_WORDS and _list_marker(toks, i, 2.0)),
+                     None)
+        want = 2.0
+        if start is None:
+            return toks
+    marks: list[tuple[int, int]] = []
+    i = start
+    while i < len(toks):
+        n = _list_marker(toks, i, want)
+        if n:
+            marks.append((i, n))
+            want += 1.0
+            i += n
+            continue
+        i += 1
+    opened = start == 0 and len(toks) > 1 and toks[1].text in {".", ":"}
+    if len(marks) < 2 and not (opened and marks):
         return toks
     out: list[Tok] = []
-    want, i = 1.0, 0
+    drop = dict(marks)
+    i = 0
     while i < len(toks):
-        t = toks[i]
-        if t.is_num and t.num == want and i + 2 < len(toks) and toks[i + 1].text in {".", ":"} \
-                and not toks[i + 2].is_num and not toks[i + 2].is_punct:
+        if i in drop:
             if out and not out[-1].is_punct:
                 out.append(Tok(";"))
-            want += 1.0
-            i += 2
+            i += drop[i]
             continue
-        out.append(t)
+        out.append(toks[i])
         i += 1
     return out
+
+
+_ONE_DETERMINERS = frozenset({"the", "that", "this"})
+_ONE_NOT_ADJECTIVES = frozenset({"other", "same", "next", "only", "very", "last"}) | _UNIT_WORDS
+
+
+def _one_as_noun(toks: list[Tok]) -> list[Tok]:
+    """'then the small one', 'the reef -- the big one --': after a determiner and an adjective the word 'one' (a
+    number by now) stands for the object noun said last ('the small reef'); it had been the number 1 ('what
+    should small mean here?'). Left as it was: 'the left one', 'the second one' (picks the resolver reads),
+    'the soft coral one' (a noun before it), and any 1 before a unit or a count."""
+    picks = lx.LEFT_WORDS | lx.RIGHT_WORDS | set(lx.ORDINALS) | set(lx.SPATIAL_ADJECTIVES) | set(
+        lx.DISTANCE_ADJECTIVES) | _ONE_NOT_ADJECTIVES
+    out = list(toks)
+    for i, t in enumerate(toks):
+        if not (t.is_num and t.num == 1.0 and t.text in {"1", "one"}) or i < 2:
+            continue
+        nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if nxt in _UNIT_WORDS or nxt in {"times", "x", "time"} or nxt in lx.OBJECT_NOUNS:
+            continue
+        k = i - 1
+        while k >= 0 and i - k <= 2 and toks[k].num is None and toks[k].text.isalpha() and toks[k].text not in \
+                _ONE_DETERMINERS and toks[k].text not in lx.VERBS and toks[k].text not in lx.OBJECT_NOUNS \
+                and toks[k].text not in picks and toks[k].text not in _SEQ_WORDS:
+            k -= 1
+        if k < 0 or k == i - 1 or toks[k].text not in _ONE_DETERMINERS:
+            continue
+        noun = next((x.text for x in reversed(toks[:k]) if x.num is None and x.text in lx.OBJECT_NOUNS), None)
+        if noun is not None:
+            out[i] = Tok(noun)
+    # 'one survey over the pipeline': 'one' before an action's noun is its article (it had been a 1 m survey)
+    return [t for i, t in enumerate(out) if not (
+        t.is_num and t.num == 1.0 and i + 1 < len(out) and out[i + 1].text in _ACTION_NOUNS
+        and (i == 0 or (out[i - 1].num is None and out[i - 1].text not in lx.OBJECT_NOUNS)))]
+
+
+_ACTION_NOUNS = frozenset({"survey", "inspection", "circle", "lap", "orbit", "loop", "pass", "sweep", "transect",
+                           "transit", "look"})
 
 
 # the heading of a mission written as a list ("plan: survey the north reef, ...", "here's the plan: ...",
@@ -357,6 +439,7 @@ _LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks",
                           "log", "logbook", "entry", "note", "notes", "memo", "dive",
                           # a checklist's heading: "todo: ...", "steps: ...", "arvo job: ..." (afternoon)
                           "todo", "checklist", "list", "steps", "step", "job", "jobs", "arvo", "afternoon",
+                          "card", "sheet", "runsheet", "runcard",
                           "morning", "evening", "tonight"})
 _LABEL_WORDS = _LABEL_NOUNS | frozenset({"the", "here", "is", "our", "your", "my", "new", "next", "today", "todays",
                                          "today's", "ok", "okay", "so", "right", "alright", "mission's", "this",
@@ -465,6 +548,10 @@ def _conditions(toks: list[Tok]) -> list[Tok]:
     i = 0
     while i < len(toks):
         at_start = i == 0 or toks[i - 1].is_punct or words[i - 1] in _SEQ_WORDS
+        n = _arrival_len(words, i)
+        if n:
+            i += n  # "take a picture once you're there", "when you arrive, ...": where the order before led
+            continue
         if at_start and words[i] in {"if", "when", "once"} and i + 2 < len(words) and words[i + 1] in {
                 "you", "we", "u"} and words[i + 2] in _SEE_VERBS:
             out.append(Tok(","))
@@ -483,6 +570,30 @@ def _conditions(toks: list[Tok]) -> list[Tok]:
         out.append(toks[i])
         i += 1
     return out
+
+
+_ARRIVAL_OPENERS = frozenset({"once", "when", "on", "upon", "as", "soon"})
+_ARRIVAL_WORDS = frozenset({"you", "we", "u", "it", "are", "is", "get", "got", "arrive", "arrived", "reach", "reached",
+                            "be", "there", "arrival", "soon", "as", "at", "the", "spot", "site", "destination",
+                            "have", "you've"})
+_ARRIVAL_MARKS = frozenset({"there", "arrive", "arrived", "arrival", "destination"})
+
+
+def _arrival_len(words: Sequence[str], i: int) -> int:
+    """How many words at ``i`` say 'once you're there', 'when you arrive', 'on arrival', 'as soon as you get
+    there' (with a stop, a sequence word or the end after them); 0: none. The order they are in is done where
+    the order before it went, so they say nothing more (the photo had gone before the journey)."""
+    if words[i] not in _ARRIVAL_OPENERS:
+        return 0
+    j = i + 1
+    while j < len(words) and j - i < 7 and words[j] in _ARRIVAL_WORDS:
+        j += 1
+    span = set(words[i + 1:j])
+    if not span & _ARRIVAL_MARKS or (words[i] == "as" and words[i + 1:i + 3] != ["soon", "as"]):
+        return 0
+    if j < len(words) and words[j] not in _SEQ_WORDS and words[j] not in {",", ";", ".", ":", "!", "?"}:
+        return 0
+    return j - i
 
 
 # --- message framing: a header before the order ("Shift notes - outstanding:", "Mike wrote: >", "re: >",

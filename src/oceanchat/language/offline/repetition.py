@@ -172,7 +172,14 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
             reps *= lx.REPEAT_WORDS[t.text]
             i += 1
             continue
-        if t.is_num and i + 1 < len(toks) and toks[i + 1].text in {"times", "x"}:
+        if t.num is None and len(t.text) > 1 and t.text[0] == "x" and t.text[1:].isdigit() and 1 < int(t.text[1:]) <= 1000:
+            reps *= int(t.text[1:])  # "circle buoy x2": a count written as on a list (it had been dropped)
+            i += 1
+            continue
+        if t.is_num and i + 1 < len(toks) and (toks[i + 1].text in {"times", "x"} or (
+                toks[i + 1].text == "time" and (t.num or 0) > 1 and (i == 0 or toks[i - 1].text not in {
+                    "for", "at", "by", "in", "within"}))):
+            # "two time" (a learner's singular) counts too; "for 2 time(s)" is a duration, left to be asked about
             reps *= _repeat_count(t)
             i += 2
             # "three times over", "twice more": words that only stress the count

@@ -5,6 +5,7 @@ puts Y first; 'on the way home', asides, run-on orders without a comma and appos
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import pairwise
 
 from oceanchat.language import lexicon as lx
 from oceanchat.language.offline.constraints import _ORBIT_WORDS, _depth_noun_clause
@@ -104,8 +105,14 @@ def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> lis
         tail = toks[cut + 2:]
         while tail and tail[0].is_punct:
             tail = tail[1:]
+        # only the order said after 'but first' goes in front: "go to the pinnacle but first dive to 30 m, take a
+        # picture once there" photographs the pinnacle after the journey (the whole rest had gone in front)
+        stop = next((k for k, t in enumerate(tail) if t.text in {",", ";", "."} and k + 1 < len(tail)
+                     and tail[k + 1].text not in _SEQ_WORDS), len(tail))
+        tail, after = tail[:stop], tail[stop + 1:]
         if head and tail:
-            return [*_split_sequence(tail, nouns), *_split_sequence(head, nouns)]
+            return [*_split_sequence(tail, nouns), *_split_sequence(head, nouns), *(
+                _split_sequence(after, nouns) if after else [])]
     if toks and toks[0].text in {"after", "once", "when"}:
         toks = toks[1:]
         leading_after = True
@@ -113,8 +120,16 @@ def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> lis
         leading_after = False
     # 'after' with lowest precedence: A after B after C -> C, B, A
     parts: list[list[Tok]] = [[]]
+    # "you go small reef, after big reef, after return", "first you dive 20 m, after you go to the wreck": a
+    # learner's list, where each ', after' is 'then' (two of them, or one after an opening 'first')
+    comma_afters = sum(1 for a, b in pairwise(toks) if a.text == "," and b.text == "after")
+    learner_list = comma_afters >= 2 or (comma_afters == 1 and toks[:1] != [] and toks[0].text == "first")
     for i, t in enumerate(toks):
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if learner_list and t.text == "after" and i > 0 and toks[i - 1].text == "," and nxt not in {
+                "that", "this", "which", "it"}:
+            parts[-1].append(Tok("then"))
+            continue
         if t.text == "after" and i > 0 and toks[i - 1].text == "and" and nxt not in {"that", "this", "which", "it"}:
             parts[-1].append(Tok("then"))  # "turn left and after go forward": 'and after' is 'and then'
         elif t.text == "after" and i > 0 and toks[i - 1].text == "," and nxt in lx.VERBS \
@@ -223,7 +238,7 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
             # "go to the buoy, then depth 20 m": after 'then' a depth on its own is the next step (a change of
             # depth there), not the depth of the journey before it ("head to the buoy, depth 20 m")
             out.append([Tok("then"), *c])
-        elif c and out and (_is_appositive(c) or (sep in {",", "and"} and _continues_phrase(out[-1], c, nouns))):
+        elif c and out and (_is_appositive(c) or _renames_last(out[-1], c, sep) or (sep in {",", "and"} and _continues_phrase(out[-1], c, nouns))):
             out[-1] = [*out[-1], *c]  # "go to the reef, the left one"; "thread the narrow, winding canyon"
         elif c:
             out.append(c)
@@ -318,6 +333,17 @@ def _continues_phrase(before: Sequence[Tok], after: Sequence[Tok], nouns: frozen
     words = [t.text for t in after]
     return (not any(t.is_num or t.is_punct for t in after) and _verb_class(words) is None
             and words[0] not in _SEQ_WORDS and bool(set(words) & _NOUN_WORDS - lx.PRONOUNS))
+
+
+def _renames_last(prev: Sequence[Tok], clause: Sequence[Tok], sep: str) -> bool:
+    """'go to the reef -- the big one --' (the 'one' made 'reef'): a clause of a determiner, adjectives and the
+    noun the clause before ends on, after a comma or dash, says which of them that was (it had been a second
+    visit, and the first asked which reef)."""
+    words = [t.text for t in clause if not t.is_punct]
+    last = next((t.text for t in reversed(prev) if not t.is_punct), "")
+    return sep not in {"then", "next", "afterwards", "afterward", "and"} and len(words) >= 3 and words[0] in {
+        "the", "that", "this"} and words[-1] == last and last in lx.OBJECT_NOUNS and all(
+        w.isalpha() and w not in lx.VERBS and w not in _SEQ_WORDS for w in words[1:-1])
 
 
 def _is_appositive(clause: Sequence[Tok]) -> bool:

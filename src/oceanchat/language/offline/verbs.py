@@ -60,6 +60,8 @@ def _verb_class(words: Sequence[str]) -> str | None:
             if rest[:1] in (["me"], ["us"], ["her"], ["him"]) or rest[:2] in (
                     ["the", "vehicle"], ["the", "auv"], ["the", "sub"], ["the", "robot"]):
                 return "go"  # "take us / her / the vehicle through the canyon"
+            if w == "take" and any(x in lx.CANYON_NOUNS for x in rest[:3]):
+                return "go"  # "take the canyon", "take the gorge at 20 m": the route through it
             continue
         if w in {"make", "do", "perform", "have", "execute", "hang", "pull"}:
             if any(x in {"turn", "uturn"} or x in lx.LEFT_WORDS or x in lx.RIGHT_WORDS for x in rest[:4]):
