@@ -150,3 +150,36 @@ def test_before_that_fronts_only_its_own_order(scene: SceneSummary) -> None:
 def test_learner_after_is_then(scene: SceneSummary) -> None:
     assert task_dicts(goal_of("you go the wreck, after the rock, after surface", scene)) == [
         go_to("wreck_1"), go_to("rock_1"), {"action": "surface"}]
+
+
+# --- carry-over: a clause's own action word wins over the verb before it; 'X first' before a bare order visits X ---
+
+def test_photos_after_a_survey_are_photos(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("survey the rock, and then pictures of the buoy", scene))[1:] == [
+        go_to("buoy_1"), {"action": "take_photo", "landmark_id": "buoy_1"}]
+
+
+def test_a_bare_photos_item_after_a_place_is_done_there(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("inspect the rock, then the buoy (pictures), then surface", scene)) == [
+        {"action": "inspect_object", "landmark_id": "rock_1"}, go_to("buoy_1"),
+        {"action": "take_photo", "landmark_id": "buoy_1"}, {"action": "surface"}]
+
+
+def test_place_first_then_a_bare_order_is_a_visit(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("buoy first, take a picture, then home", scene)) == [
+        go_to("buoy_1"), {"action": "take_photo", "landmark_id": "buoy_1"}, HOME]
+
+
+@pytest.mark.parametrize(("command", "depth"), [("five metres shallower, then turn left", 5.0),
+                                                ("15 m deeper, then turn left", 25.0)])
+def test_a_bare_relative_depth_is_a_change_of_depth(scene: SceneSummary, command: str, depth: float) -> None:
+    assert task_dicts(goal_of(command, scene)) == [{"action": "change_depth", "depth_m": depth},
+                                                   {"action": "turn_left", "angle_deg": 90.0}]
+
+
+# --- a question about what the vehicle senses is a look ----------------------------------------------------
+
+@pytest.mark.parametrize("command", ["what can you see right now", "describe your surroundings please",
+                                     "tell me what you can see"])
+def test_perception_questions_are_a_look(scene: SceneSummary, command: str) -> None:
+    assert task_dicts(goal_of(command, scene)) == [{"action": "perception"}]

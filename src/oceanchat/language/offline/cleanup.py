@@ -430,6 +430,37 @@ _ACTION_NOUNS = frozenset({"survey", "inspection", "circle", "lap", "orbit", "lo
                            "transit", "look"})
 
 
+_PERCEPTION_OPENERS = frozenset({"what", "what's", "whats", "tell", "describe", "show"})
+_PERCEPTION_WORDS = frozenset({"see", "around", "surroundings", "nearby", "sense", "detect", "visible", "ahead",
+                               "spot", "notice", "view"})
+_CLAUSE_STOPS = frozenset({",", ";", ".", "?", "!", ":"})
+
+
+def _perception_questions(toks: list[Tok]) -> list[Tok]:
+    """'what do you see right now?', 'tell me what's around you', 'describe your surroundings': a question about
+    what the vehicle senses is a look (the perception action); 'right now' had been a right turn. Only a clause
+    that names no object, place or quantity ('what do you see at the wreck' is left as it is)."""
+    out: list[Tok] = []
+    i = 0
+    while i < len(toks):
+        at_start = i == 0 or toks[i - 1].text in _CLAUSE_STOPS or toks[i - 1].text in _SEQ_WORDS
+        if at_start and toks[i].text in _PERCEPTION_OPENERS:
+            j = i
+            while j < len(toks) and toks[j].text not in _CLAUSE_STOPS and toks[j].text not in _SEQ_WORDS - {"now"}:
+                j += 1
+            span = toks[i:j]
+            words = {t.text for t in span}
+            if words & _PERCEPTION_WORDS and not any(
+                    t.is_num or t.text in lx.OBJECT_NOUNS or t.text in lx.CANYON_NOUNS or t.text in lx.HOME_WORDS
+                    or t.text in lx.CAMERA_NOUNS for t in span) and not (words & {"left", "port", "starboard"}):
+                out.append(Tok("look"))
+                i = j
+                continue
+        out.append(toks[i])
+        i += 1
+    return out
+
+
 # the heading of a mission written as a list ("plan: survey the north reef, ...", "here's the plan: ...",
 # "mission 2: ..."): everything before the colon, when it only names the list
 _LABEL_NOUNS = frozenset({"plan", "mission", "orders", "order", "task", "tasks", "tasking", "objective", "objectives",

@@ -106,6 +106,7 @@ _BARE_OK = (lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.COM
             | frozenset(lx.ANGLE_UNITS) | frozenset(lx.SPEED_UNITS) | frozenset(lx.REPEAT_WORDS) | frozenset({
                 "more", "another", "further", "again", "by", "a", "an", "the", "then", "and", "to", "heading",
                 "bearing", "course", "due", "opposite", "around", "round", "quarter", "half", "deeper", "down", "up",
+                "shallower", "higher", "lower",
                 "times",
                 "x", "of", "about", "roughly", "approximately", "exactly", "some", "extra", "at", "speed", "depth",
                 "steps", "step", "one", "hand", "side", "degrees", "in", "direction", "towards", "toward", "face",

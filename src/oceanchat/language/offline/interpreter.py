@@ -23,6 +23,7 @@ from oceanchat.language.offline.cleanup import (
     _drop_list_numbers,
     _drop_signoff,
     _one_as_noun,
+    _perception_questions,
 )
 from oceanchat.language.offline.constraints import (
     _MANNER_WORDS,
@@ -94,6 +95,18 @@ from oceanchat.language.tokens import Speller, Tok, base_vocabulary, tokenize
 _MAX_TURNS = int(next(m.le for m in Circle.model_fields["turns"].metadata if hasattr(m, "le")))
 
 
+_RELATIVE_DEPTH_WORDS = frozenset({"deeper", "shallower", "higher", "lower"})
+
+
+def _relative_depth_only(toks: list[Tok]) -> bool:
+    """'ten metres deeper', '5 m shallower' on their own (no 'than', no 'max'): a change of depth by that much,
+    not a limit (it had been a silent minimum depth)."""
+    words = [t.text for t in toks if not t.is_punct]
+    return bool(set(words) & _RELATIVE_DEPTH_WORDS) and all(
+        t.is_num or t.text in _UNIT_WORDS or t.text in _RELATIVE_DEPTH_WORDS or t.text in {
+            "a", "further", "more", "another", "some", "go", "about", "roughly"} for t in toks if not t.is_punct)
+
+
 def _check_orbit_turns(tasks: list[Any]) -> None:
     """'circle the buoy 100 times': more orbits of one object in a row than a circle task may hold is refused
     (it had been cut to the limit without a word)."""
@@ -134,8 +147,8 @@ class OfflineInterpreter(_VerbHandlers):
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
         command_words = tuple(t.text for t in toks)
-        toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_one_as_noun(_drop_fillers(
-            _drop_signoff(_drop_header(_drop_list_numbers(toks), scene_words)))), scene_words))))
+        toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_one_as_noun(_perception_questions(_drop_fillers(
+            _drop_signoff(_drop_header(_drop_list_numbers(toks), scene_words))))), scene_words))))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words, command_words=command_words)
         words = [t.text for t in toks]
         try:
@@ -248,8 +261,10 @@ class OfflineInterpreter(_VerbHandlers):
         reps, toks = _extract_repetition(toks)
         words = [t.text for t in toks]
         opener = words[:2] in (["start", "with"], ["begin", "with"], ["first", "with"])
-        if (opener and _verb_class(words[2:]) is None) or (
-                len(words) >= 2 and words[-1] == "first" and _verb_class(words[:-1]) is None):
+        if ((opener and _verb_class(words[2:]) is None) or (
+                len(words) >= 2 and words[-1] == "first" and _verb_class(words[:-1]) is None)) and not (
+                _next_acts_there(ctx) and not (set(ctx.next_words) & {"it", "there", "them", "that", "this"})):
+            # ("pinnacle first, get a photo": the next order has no object of its own, so a visit there first)
             # "start with the glider: inspect it", "wreck first: circle it once": the object the next orders are
             # about, not an order itself
             topic = _resolve_target(toks[2:] if opener else toks[:-1], ctx, required=True)
@@ -295,7 +310,8 @@ class OfflineInterpreter(_VerbHandlers):
             set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear",
                           "least", "most", "altitude", "minimum", "maximum", "max", "min"})
         # a verb-less limit: "max depth 45 m", "minimum altitude 5 m", "depth limit 40 m", "under 2 knots"
-        limit_phrase = verb in {None, "depth"} and bool(set(words) & _LIMIT_NOUN_WORDS) and any(t.is_num for t in toks)
+        limit_phrase = verb in {None, "depth"} and bool(set(words) & _LIMIT_NOUN_WORDS) and any(
+            t.is_num for t in toks) and not _relative_depth_only(toks)
         # "avoid the rock and the wreck": a bare object right after an avoided one is avoided too
         avoid_more = verb is None and ctx.prev_verb == "avoid" and any(
             w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words)
@@ -311,6 +327,8 @@ class OfflineInterpreter(_VerbHandlers):
             if handled is not None:
                 ctx.prev_verb = "avoid" if len(ctx.no_go) > n_go else None
                 return handled
+        if verb is None and any(w in lx.CAMERA_NOUNS for w in words) and not any(w in _UNIT_WORDS for w in words):
+            verb = "photo"  # "a survey of the wreck, then photos of the reef": photos (it had been a second survey)
         if verb is None and ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
                 w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words) and not any(
                 w in _UNIT_WORDS for w in words) and not _side(words) and not _next_acts_there(ctx):

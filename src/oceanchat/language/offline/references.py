@@ -651,7 +651,9 @@ _PLACE_ACTIONS = frozenset({"photo", "inspect", "look", "survey", "check"})
 def _next_acts_there(ctx: _Ctx) -> bool:
     """The next clause is an order done where the vehicle is, with no object of its own ('take a picture')."""
     nxt = ctx.next_words
-    if not nxt or _verb_class(nxt) not in _PLACE_ACTIONS:
-        return False
+    if not nxt or (_verb_class(nxt) not in _PLACE_ACTIONS and not (
+            any(w in lx.CAMERA_NOUNS for w in nxt) and all(
+                w in lx.CAMERA_NOUNS or w in {"a", "an", "some", "few", "more", "the"} for w in nxt))):
+        return False  # ('the wreck (photos)': a bare 'photos' is done there too)
     return not any(w in lx.OBJECT_NOUNS or w in ctx.scene_words or w in lx.PRONOUNS or w in lx.CANYON_NOUNS
                    for w in nxt if w not in lx.CAMERA_NOUNS)
