@@ -432,6 +432,7 @@ trap tray treat tree trial trick trip truck true trust truth try tube tune turn 
 use vain van vast verb view visit voice vote wage wait wake walk wall want war warm warn wash waste watch wave
 way weak wear week weigh well west wet wheel whip white whole wide wife wild will win wind wine wing wipe wire
 wise wish wood wool word work world worm worry wrap yard year yell young zone
+chat alter thereof trawler
 """.split())
 # words that mark a request as off-topic when no vehicle verb is present
 OFFTOPIC_WORDS: Final = frozenset({

@@ -742,3 +742,119 @@ def _drop_signoff(toks: list[Tok]) -> list[Tok]:
                                                                  for t in rest):
             return out
         out = rest
+
+
+# --- what speech-to-text and text-message shorthand make of an order --------------------------------
+
+_SURFACE_HALVES = frozenset({"sir", "sur", "sure", "ser", "serf", "surf"})
+_DETERMINERS = frozenset({"the", "a", "an", "this", "that", "these", "those", "both", "each", "every", "my", "our",
+                          "your", "other"})
+_SOUND_ALIKE_SEES = frozenset({"you", "i", "we", "u", "can", "to"})
+_SHORT_SIDES = {"l": "left", "r": "right"}
+
+
+def _clause_start(toks: Sequence[Tok], i: int) -> bool:
+    return i == 0 or toks[i - 1].is_punct or toks[i - 1].text in _SEQ_WORDS
+
+
+def _sound_alikes(toks: list[Tok]) -> list[Tok]:
+    """A voice transcript's sound-alikes and a text message's shorthand, back to the words meant: 'sir face' is
+    'surface'; 'for times' / 'to times' are 4 and 2 times; 'too' or a bare '2' before a number is 'to' ('dive too
+    twenty meters', 'dive 2 20m': absolute depths); 'reef too' (or 'reef to' ending the sentence) with no article, ending its clause, is reef 2; 'turn write' is 'turn right'; 'you sea' is 'you see'; 'goto' is 'go to'; 'ocean chat' is the call sign; 'l 45' / 'r 90' opening a
+    clause are turns."""
+    out: list[Tok] = []
+    n = len(toks)
+    for i, t in enumerate(toks):
+        w = t.text
+        nxt = toks[i + 1] if i + 1 < n else None
+        prev = out[-1] if out else None
+        if t.num is None:
+            if w == "face" and prev is not None and prev.num is None and prev.text in _SURFACE_HALVES:
+                out[-1] = Tok("surface")
+                continue
+            if nxt is not None and nxt.text in {"times", "laps", "orbits", "circles", "loops"}:
+                if w == "for":
+                    out.append(Tok("4", 4.0))
+                    continue
+                if w in {"to", "too"}:
+                    out.append(Tok("2", 2.0))
+                    continue
+            if w == "too" and nxt is not None and nxt.is_num:
+                out.append(Tok("to"))
+                continue
+            if (w == "too" or (w == "to" and (nxt is None or nxt.is_punct))) and prev is not None and \
+                    prev.text in lx.OBJECT_NOUNS and (nxt is None or nxt.is_punct or nxt.text in _SEQ_WORDS) and (
+                    len(out) < 2 or out[-2].text not in _DETERMINERS):
+                out.append(Tok("2", 2.0))
+                continue
+            if w == "write" and prev is not None and lx.VERBS.get(prev.text) == "turn":
+                out.append(Tok("right"))
+                continue
+            if w == "sea" and prev is not None and prev.text in _SOUND_ALIKE_SEES:
+                out.append(Tok("see"))
+                continue
+            if w == "chat" and prev is not None and prev.text == "ocean":
+                out[-1] = Tok("oceanchat")
+                continue
+            if w == "goto":
+                out.extend([Tok("go"), Tok("to")])
+                continue
+            if w in _SHORT_SIDES and nxt is not None and nxt.is_num and _clause_start(toks, i):
+                out.append(Tok(_SHORT_SIDES[w]))
+                continue
+        elif t.num == 2.0 and t.text == "2" and prev is not None and prev.text in lx.VERBS and \
+                nxt is not None and nxt.is_num:
+            out.append(Tok("to"))
+            continue
+        out.append(t)
+    return out
+
+
+_CLOCK_LEADS = frozenset({"to", "towards", "toward", "onto", "on", "for"})
+_CLOCK_OWNERS = frozenset({"your", "the", "my", "our"})
+_TIME_PREPS = frozenset({"at", "by", "until", "till", "before", "after", "from", "around", "about"})
+_COME_ROUND = frozenset({"round", "around", "about"})
+
+
+def _clock_headings(toks: list[Tok]) -> list[Tok]:
+    """'turn to your 3 o'clock', 'swing to your ten o'clock', 'head to your 12 o'clock for 30 m': a heading said as
+    a clock position (12 dead ahead, 3 to starboard, 9 to port, 30 degrees an hour) is a turn by that much ('right 90
+    degrees', 'left 60 degrees'), 12 is straight on, 6 is turning round; 'at 3 o'clock' stays a clock time. 'come
+    round / about to port' is a turn to port (not a turn and a step, nor a turn per 'about')."""
+    out: list[Tok] = []
+    i = 0
+    n = len(toks)
+    while i < n:
+        t = toks[i]
+        if t.num is not None and 1 <= t.num <= 12 and t.num == int(t.num) and i + 1 < n and toks[i + 1].text == "oclock":
+            j = len(out)
+            owner = j > 0 and out[j - 1].text in _CLOCK_OWNERS
+            if owner:
+                j -= 1
+            lead = j > 0 and out[j - 1].text in _CLOCK_LEADS
+            if lead:
+                j -= 1
+            timed = j > 0 and out[j - 1].text in _TIME_PREPS and not owner
+            if (owner or lead) and not timed:
+                del out[j:]
+                hour = int(t.num)
+                if hour == 12:
+                    out.append(Tok("forward"))
+                elif hour == 6:
+                    out.append(Tok("around"))
+                else:
+                    side, deg = ("right", hour * 30) if hour < 6 else ("left", (12 - hour) * 30)
+                    out.extend([Tok(side), Tok(str(deg), float(deg)), Tok("degrees")])
+                i += 2
+                continue
+        if t.text == "come" and i + 2 < n and toks[i + 1].text in _COME_ROUND:
+            k = i + 2
+            if toks[k].text == "to":
+                k += 1
+            if k < n and (toks[k].text in lx.LEFT_WORDS | lx.RIGHT_WORDS or toks[k].text in _CLOCK_OWNERS):
+                out.append(Tok("turn"))
+                i = k if toks[k].text not in _CLOCK_OWNERS else i + 2
+                continue
+        out.append(t)
+        i += 1
+    return out

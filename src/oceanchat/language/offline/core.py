@@ -120,7 +120,7 @@ _TRAVERSE_KNOWN = lx.COMMON_WORDS | lx.DOMAIN_HINTS | _TRAVERSE | lx.ENTRY_WORDS
 _ABBREV = {"lft": "left", "lt": "left", "rt": "right", "rgt": "right", "stbd": "starboard", "hdg": "heading", "fwd": "forward", "thru": "through", "fwrd": "forward",
            "pic": "picture", "pics": "pictures", "foto": "photo", "fotos": "photos", "pls": "please",
            "piccy": "picture", "piccies": "pictures", "pix": "pictures", "ur": "your", "u": "you", "yr": "your",
-           "nxt": "next", "thn": "then", "rtn": "return",
+           "nxt": "next", "thn": "then", "rtn": "return", "chk": "check", "svy": "survey", "srfc": "surface",
            "insp": "inspect", "srv": "survey", "srvy": "survey", "photog": "photograph",
            "plz": "please", "2x": "twice", "3x": "thrice", "deg": "degrees", "metre": "metres",
            "keeping": "keep", "staying": "stay", "remaining": "remain", "holding": "hold", "maintaining": "maintain"}

@@ -15,6 +15,7 @@ from oceanchat.language.goal import (
 from oceanchat.language.offline.assembly import _resolve_relative, build_goal
 from oceanchat.language.offline.cleanup import (
     _apply_corrections,
+    _clock_headings,
     _compounds,
     _conditions,
     _drop_backstory,
@@ -24,6 +25,7 @@ from oceanchat.language.offline.cleanup import (
     _drop_signoff,
     _one_as_noun,
     _perception_questions,
+    _sound_alikes,
 )
 from oceanchat.language.offline.constraints import (
     _MANNER_WORDS,
@@ -70,6 +72,7 @@ from oceanchat.language.offline.references import (
 from oceanchat.language.offline.refusals import (
     _DESTROY_VERBS,
     _asks_to_repeat,
+    _check_clock_time,
     _check_envelope_anywhere,
     _check_manipulation,
     _check_out_of_water,
@@ -145,7 +148,7 @@ class OfflineInterpreter(_VerbHandlers):
         """Interpret ``command`` in ``scene``. Input checks are the caller's job (see ``interpret``)."""
         scene_words = _scene_words(scene)
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
-        toks = [Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]
+        toks = _clock_headings(_sound_alikes([Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]))
         command_words = tuple(t.text for t in toks)
         toks = _conditions(_compounds(_apply_corrections(_drop_backstory(_one_as_noun(_perception_questions(_drop_fillers(
             _drop_signoff(_drop_header(_drop_list_numbers(toks), scene_words))))), scene_words))))
@@ -155,6 +158,7 @@ class OfflineInterpreter(_VerbHandlers):
             _check_unsafe(toks, scene)
             _check_manipulation(toks)
             _check_out_of_water(toks)
+            _check_clock_time(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
                            for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
             if not quantity and _is_question(words) and _verb_class(words) != "turn" and not any(

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from oceanchat.language import lexicon as lx
-from oceanchat.language.offline.core import _DEPTH_NOT_AFTER, _LIMIT_WORDS, _SEQ_WORDS, _Refuse
+from oceanchat.language.offline.core import _DEPTH_NOT_AFTER, _LIMIT_WORDS, _SEQ_WORDS, _Clarify, _Refuse
 from oceanchat.language.offline.references import (
     _DESCRIPTION_GLUE,
     _QUESTION_OPENERS,
@@ -270,3 +270,32 @@ def _offtopic_reason(command: str) -> str:
     if len(short) > 60:
         short = short[:57] + "..."
     return f"'{short}' is off-topic: I only pilot the underwater vehicle. " + _capabilities()
+
+
+_CLOCK_WORDS = frozenset({"noon", "midday", "midnight", "dawn", "dusk", "sunrise", "sunset", "tonight", "tomorrow",
+                          "oclock", "am", "pm", "hrs"})
+_AT_TIME = frozenset({"at", "by", "until", "till", "before", "after", "from"})
+
+
+def _check_clock_time(toks: Sequence[Tok]) -> None:
+    """'surface at 14:00', 'at 0900 go to the pipeline', 'come home at noon', 'at 3 pm': an order for a time of day.
+    The vehicle has no clock to wait on (it starts each order when it is given), so it is asked about, never
+    dropped (the 14:00 had become a 0 m survey)."""
+    for i, t in enumerate(toks):
+        nxt = toks[i + 1] if i + 1 < len(toks) else None
+        prev = toks[i - 1].text if i > 0 else ""
+        said = None
+        if t.is_num and nxt is not None and nxt.text == ":" and i + 2 < len(toks) and toks[i + 2].is_num \
+                and len(toks[i + 2].text) == 2 and 0 <= (t.num or 0) <= 24:
+            said = f"{t.text}:{toks[i + 2].text}"
+        elif t.is_num and len(t.text) == 4 and t.text.isdigit() and prev in _AT_TIME and int(t.text[:2]) < 24 \
+                and int(t.text[2:]) < 60 and (nxt is None or nxt.is_punct or nxt.text in {"hrs", "hours", "h"}
+                                              or nxt.text in lx.VERBS or nxt.text in {"then", "and"}):
+            said = t.text
+        elif t.is_num and nxt is not None and nxt.text in {"am", "pm", "oclock"} and prev in _AT_TIME:
+            said = f"{t.text} {nxt.text}"
+        elif not t.is_num and t.text in _CLOCK_WORDS - {"oclock", "am", "pm", "hrs"} and prev in _AT_TIME | {"by"}:
+            said = t.text
+        if said is not None:
+            raise _Clarify(f"The vehicle cannot wait for a time of day ('{said}'): it starts each order as soon as it "
+                           "is given. Should it do it now, or what should it do until then?")

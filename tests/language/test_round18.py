@@ -1,0 +1,109 @@
+"""Round 18's failure classes (issue 12), tested with phrasings that are not in split 18."""
+
+from __future__ import annotations
+
+import pytest
+
+from oceanchat.language.scene import SceneSummary
+
+from .conftest import go_to, goal_of, task_dicts
+
+# --- speech-to-text sound-alikes and text-message shorthand ----------------------------------------
+
+
+def test_sir_face_is_surface(scene: SceneSummary) -> None:
+    g = goal_of("inspect the pinnacle then sur face", scene)
+    assert [t["action"] for t in task_dicts(g)] == ["inspect_object", "surface"]
+
+
+def test_for_times_is_four_times(scene: SceneSummary) -> None:
+    g = goal_of("orbit the pinnacle for times", scene)
+    assert task_dicts(g) == [{"action": "circle", "landmark_id": "rock_1", "turns": 4}]
+
+
+def test_to_times_is_two_times(scene: SceneSummary) -> None:
+    g = goal_of("loop the wreck to times", scene)
+    assert task_dicts(g) == [{"action": "circle", "landmark_id": "wreck_1", "turns": 2}]
+
+
+def test_too_before_a_number_is_to(scene: SceneSummary) -> None:
+    g = goal_of("descend too thirty five metres", scene)
+    assert task_dicts(g) == [{"action": "change_depth", "depth_m": 35.0}]
+
+
+def test_bare_two_before_a_depth_is_to(scene: SceneSummary) -> None:
+    g = goal_of("sink 2 40m", scene)
+    assert task_dicts(g) == [{"action": "change_depth", "depth_m": 40.0}]
+
+
+def test_reef_too_is_reef_two(scene: SceneSummary) -> None:
+    g = goal_of("survey reef too then go home", scene)
+    assert task_dicts(g)[0]["target_id"] == "reef_2"
+
+
+def test_turn_write_is_right(scene: SceneSummary) -> None:
+    g = goal_of("turn write 30 degrees", scene)
+    assert task_dicts(g) == [{"action": "turn_right", "angle_deg": 30.0}]
+
+
+def test_you_sea_is_you_see(scene: SceneSummary) -> None:
+    g = goal_of("tell me what you sea", scene)
+    assert task_dicts(g) == [{"action": "perception"}]
+
+
+def test_ocean_chat_is_the_call_sign(scene: SceneSummary) -> None:
+    g = goal_of("ocean chat head to the buoy", scene)
+    assert task_dicts(g) == [go_to("buoy_1")]
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("goto buoy thn rtb", ["go_to_landmark", "return_home"]),
+    ("r 30, fwd 10, chk", ["turn_right", "move_forward", "check"]),
+    ("svy wreck then srfc", ["survey_area", "surface"]),
+])
+def test_text_message_shorthand(scene: SceneSummary, command: str, expected: list[str]) -> None:
+    assert [t["action"] for t in task_dicts(goal_of(command, scene))] == expected
+
+
+def test_alter_course_is_not_loiter(scene: SceneSummary) -> None:
+    g = goal_of("alter course 45 degrees to port", scene)
+    assert task_dicts(g) == [{"action": "turn_left", "angle_deg": 45.0}]
+
+
+# --- headings as clock positions ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("steer to your two o'clock", {"action": "turn_right", "angle_deg": 60.0}),
+    ("turn onto your 11 o'clock", {"action": "turn_left", "angle_deg": 30.0}),
+    ("rotate to your 5 o'clock", {"action": "turn_right", "angle_deg": 150.0}),
+    ("yaw towards your seven o'clock", {"action": "turn_left", "angle_deg": 150.0}),
+])
+def test_clock_position_is_a_turn(scene: SceneSummary, command: str, expected: dict[str, object]) -> None:
+    assert task_dicts(goal_of(command, scene)) == [expected]
+
+
+def test_twelve_o_clock_is_straight_on(scene: SceneSummary) -> None:
+    g = goal_of("steer for your twelve o'clock", scene)
+    assert task_dicts(g) == [{"action": "move_forward"}]
+
+
+def test_come_round_to_port_is_a_turn(scene: SceneSummary) -> None:
+    g = goal_of("come round to starboard 20 degrees", scene)
+    assert task_dicts(g) == [{"action": "turn_right", "angle_deg": 20.0}]
+
+
+# --- clock times are asked about ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "said"), [
+    ("inspect the pinnacle at 16:30", "16:30"),
+    ("at 1100 survey the big reef", "1100"),
+    ("return home by midnight", "midnight"),
+    ("photograph the buoy at 9 am", "9 am"),
+    ("circle the wreck at 4 o'clock", "4 oclock"),
+])
+def test_clock_time_is_asked_about(scene: SceneSummary, command: str, said: str) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification"
+    assert said in (g.question or "")
