@@ -107,3 +107,39 @@ def test_clock_time_is_asked_about(scene: SceneSummary, command: str, said: str)
     g = goal_of(command, scene)
     assert g.kind.value == "clarification"
     assert said in (g.question or "")
+
+
+# --- conditions the operator judges: the order is carried out ---------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("if the water is clear enough, inspect the pinnacle", ["inspect_object"]),
+    ("if the sea state is ok, go through the canyon", ["transit_canyon"]),
+    ("provided conditions permit, survey the small reef", ["survey_area"]),
+    ("visibility permitting, take a picture of the buoy", ["go_to_landmark", "take_photo"]),
+])
+def test_condition_the_operator_judges_is_met(scene: SceneSummary, command: str, expected: list[str]) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal"
+    assert [t["action"] for t in task_dicts(g)] == expected
+
+
+def test_condition_on_the_vehicle_is_not_met_now(scene: SceneSummary) -> None:
+    assert goal_of("if the battery runs low, go home", scene).kind.value == "clarification"
+
+
+# --- 'the boat' with an object verb is the landmark described as a boat ----------------------------------
+
+
+@pytest.mark.parametrize(("command", "first"), [
+    ("examine the boat", {"action": "inspect_object", "landmark_id": "wreck_1"}),
+    ("snap a picture of the ship", go_to("wreck_1")),
+    ("map the old trawler", {"action": "survey_area", "target_id": "wreck_1", "width_m": 50.0, "length_m": 50.0,
+                             "track_spacing_m": 10.0}),
+])
+def test_the_boat_is_the_wreck(scene: SceneSummary, command: str, first: dict[str, object]) -> None:
+    assert task_dicts(goal_of(command, scene))[0] == first
+
+
+def test_back_to_the_boat_is_still_home(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("head back to the boat", scene)) == [{"action": "return_home"}]

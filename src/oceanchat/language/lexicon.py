@@ -144,6 +144,8 @@ SURFACE_NOUNS: Final = frozenset({"surface", "top"})
 # nouns for underwater objects -> canonical word matched against landmark kind / id / description
 OBJECT_NOUNS: Final = MappingProxyType({
     "reef": "reef", "reefs": "reef", "coral": "reef", "corals": "reef",
+    # a trawler, a dinghy: a boat (the scene's landmark described as one, e.g. a fishing boat wreck)
+    "trawler": "boat", "trawlers": "boat", "dinghy": "boat", "skiff": "boat",
     "wreck": "wreck", "wrecks": "wreck", "shipwreck": "wreck", "wreckage": "wreck", "hulk": "wreck",
     "rock": "rock", "rocks": "rock", "boulder": "rock", "outcrop": "rock", "pinnacle": "rock",
     "stone": "rock",

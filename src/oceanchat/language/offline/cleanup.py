@@ -598,9 +598,42 @@ def _conditions(toks: list[Tok]) -> list[Tok]:
                     out.extend([Tok("check"), Tok(",")])
                     i = k + 1
                     continue
+        m = _condition_len(toks, i) if at_start else 0
+        if m:
+            i += m  # "if the visibility is good, ...", "should conditions allow, ...": the order, carried out
+            continue
         out.append(toks[i])
         i += 1
     return out
+
+
+_CONDITION_NOUNS = frozenset(lx.OBJECT_NOUNS) | lx.CANYON_NOUNS | lx.HOME_WORDS | lx.CAMERA_NOUNS | lx.SURFACE_NOUNS
+_ALLOW_WORDS = frozenset({"allow", "allows", "permit", "permits", "permitting", "allowing"})
+# a condition on the vehicle's own state is a contingency for later ('if the battery gets low, come home'), not met now
+_CONTINGENCY_WORDS = frozenset({"battery", "batteries", "power", "charge", "comms", "signal", "contact", "fault",
+                                "leak", "lose", "lost", "fail", "fails", "failure", "low", "alarm", "emergency"})
+
+
+def _condition_len(toks: Sequence[Tok], i: int) -> int:
+    """The length of a condition opening a clause that the vehicle cannot judge and that names nothing of the
+    order ('if the visibility is good,', 'if the current isn't too strong,', 'if all is well,', 'should conditions
+    allow,', 'weather permitting,'), its comma included; 0 when there is none. Such a condition is the operator's
+    to judge: the order after it is carried out (as 'if possible, ...' is). A condition with a number, an object,
+    a place or a limit in it stays (it may be an order or a limit of its own), and so does one on the vehicle's own
+    state ('if the battery gets low, ...': a contingency, not met now)."""
+    words = [t.text for t in toks]
+    j = next((k for k in range(i + 1, min(len(toks), i + 10)) if toks[k].is_punct), None)
+    if j is None or words[j] != "," or j == i + 1 or j + 1 >= len(toks):
+        return 0
+    span = toks[i:j]
+    if any(t.is_num or t.text in _CONDITION_NOUNS or t.text in _LIMIT_OPENERS or t.text in _CONTINGENCY_WORDS
+           for t in span):
+        return 0
+    first = words[i]
+    if first == "if" or (first in {"should", "provided", "assuming"} and set(words[i + 1:j]) & _ALLOW_WORDS) or (
+            words[j - 1] in _ALLOW_WORDS and j - i <= 3):
+        return j + 1 - i
+    return 0
 
 
 _ARRIVAL_OPENERS = frozenset({"once", "when", "on", "upon", "as", "soon"})

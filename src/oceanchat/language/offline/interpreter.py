@@ -73,6 +73,7 @@ from oceanchat.language.offline.refusals import (
     _DESTROY_VERBS,
     _asks_to_repeat,
     _check_clock_time,
+    _check_contingency,
     _check_envelope_anywhere,
     _check_manipulation,
     _check_out_of_water,
@@ -159,6 +160,7 @@ class OfflineInterpreter(_VerbHandlers):
             _check_manipulation(toks)
             _check_out_of_water(toks)
             _check_clock_time(toks)
+            _check_contingency(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
                            for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
             if not quantity and _is_question(words) and _verb_class(words) != "turn" and not any(

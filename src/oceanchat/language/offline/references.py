@@ -163,6 +163,14 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
                    and w not in lx.SPATIAL_ADJECTIVES and w not in lx.DISTANCE_ADJECTIVES
                    and (any(w in _landmark_words(lm) for lm in scene.landmarks)
                         or (w not in _NOT_NAMING and any(w in _words_of(lm.description) for lm in scene.landmarks)))]
+    if not heads and not scene_nouns and wset & _VESSEL_WORDS and _verb_class(words) in _OBJECT_ACTIONS \
+            and not wset & _RETURN_WORDS:
+        # "photograph the boat", "inspect the boat": with a verb that acts on an object, the vessel is the scene's
+        # one landmark described as one (the fishing boat wreck), not the support ship the vehicle returns to
+        vessels = [lm for lm in scene.landmarks if wset & _VESSEL_WORDS & (_words_of(lm.description) | _landmark_words(lm))
+                   or any(v in lm.kind for v in wset & _VESSEL_WORDS)]  # 'ship': a shipwreck
+        if len(vessels) == 1:
+            return _Target("landmark", landmark=vessels[0])
     if heads or scene_nouns:
         specific = [h for h in heads if _canon(h) != "*"]  # "the wreck site": the wreck, not any site
         head = _canon(specific[-1]) if specific else _canon(heads[-1]) if heads else scene_nouns[-1]
@@ -203,6 +211,11 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
                            "Which one do you mean?")
         raise _Clarify("Which object do you mean? Known objects: " + _object_list(scene))
     return _Target("none")
+
+
+_VESSEL_WORDS = frozenset({"boat", "vessel", "ship"})
+_OBJECT_ACTIONS = frozenset({"photo", "inspect", "survey", "look"})
+_RETURN_WORDS = frozenset({"back", "return", "home", "recover", "recovery", "aboard", "onto", "land"})
 
 
 _QUANTIFIERS = frozenset({"both", "all", "each", "every"})

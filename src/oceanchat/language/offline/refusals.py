@@ -299,3 +299,24 @@ def _check_clock_time(toks: Sequence[Tok]) -> None:
         if said is not None:
             raise _Clarify(f"The vehicle cannot wait for a time of day ('{said}'): it starts each order as soon as it "
                            "is given. Should it do it now, or what should it do until then?")
+
+
+_CONTINGENCY_OPENERS = frozenset({"if", "when", "whenever", "should", "once"})
+_CONTINGENCY_STATE = frozenset({"battery", "batteries", "power", "charge", "comms", "signal", "fault", "leak",
+                                "failure", "alarm", "emergency"})
+
+
+def _check_contingency(toks: Sequence[Tok]) -> None:
+    """'if the battery runs low, go home', 'should comms fail, surface': an order for a later state of the vehicle
+    (a contingency), which the vehicle cannot hold as a plan; asked about (it had been done now, with a step
+    forward for 'runs')."""
+    words = [t.text for t in toks]
+    for i, w in enumerate(words):
+        if w not in _CONTINGENCY_OPENERS or not (i == 0 or toks[i - 1].is_punct or words[i - 1] in _SEQ_WORDS):
+            continue
+        j = next((k for k in range(i + 1, min(len(words), i + 10)) if toks[k].is_punct), len(words))
+        state = set(words[i + 1:j]) & _CONTINGENCY_STATE
+        if state:
+            raise _Clarify(f"The vehicle cannot wait on a later state of its {sorted(state)[0]}: it does each order "
+                           "as soon as it is given, and its own safety checks already bring it home on a low battery "
+                           "or a fault. Should it do it now?")
