@@ -127,3 +127,77 @@ def test_bad_navigation_mode_is_refused():
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2
     assert "--navigation" in r.stderr and "dead-reckoning" in r.stderr and "Traceback" not in r.stderr
+
+
+def _legs(compass: dict, headings_deg: list[float], seconds_per_leg: float, *, seed: int = 0, tilt: bool = False,
+          datasheet: NavDatasheet | None = None):
+    """Fly straight legs on the given compass headings, with a (true, noise-free) fix at the end of each:
+    returns the dead reckoning and the simulator."""
+    sensors = {"compass": {"type": "CompassSensor", "sigma_deg": 0.5, **compass}, "dvl": {"type": "DVLSensor"},
+               "depth": {"type": "DepthSensor"}, "imu": {"type": "IMUSensor"}}
+    scen = dict(OPEN_WATER, vehicle={"start": [0.0, 0.0, 10.0], "heading": 0.0})
+    sim = Simulator(parse_scenario(scen, "legs"), seed, sensors=sensors)
+    nav = DeadReckoning(sim.vehicle.eta[:3].copy(), 0.0, calibrate=True, min_baseline_m=100.0, datasheet=datasheet,
+                        tilt=tilt)
+    nav.update(sim.observation)
+    for h in headings_deg:
+        end_s = sim.time_s + seconds_per_leg
+        while sim.time_s < end_s:
+            r = sim.step(AutopilotSetpoint(heading_rad=math.radians(h), depth_m=10.0, speed_m_s=1.5))
+            nav.update(r.observation)
+        nav.reset_to_fix(sim.vehicle.eta[:3].copy())
+    return nav, sim
+
+
+def test_a_heading_dependent_deviation_is_learnt_from_legs_on_several_headings():
+    # bias 1.5 deg, a 2 deg one-cycle and a 1 deg two-cycle deviation: the error swings from about -1 to
+    # +4 deg with the heading, so no single correction fits every heading
+    nav, sim = _legs({"bias_deg": 1.5, "deviation_deg": 2.0, "quadrantal_deviation_deg": 1.0},
+                     [0.0, 90.0, 180.0, 270.0, 45.0, 225.0], 150.0)
+    assert nav.calibrations == 6
+    worst = 0.0
+    for h in range(0, 360, 30):
+        true = sim.sensors.heading_error_rad(math.radians(h))
+        compass = math.radians(h) + true
+        worst = max(worst, abs(math.degrees(nav.compass_error_rad(compass) - true)))
+    assert worst < 0.6, worst
+    swing = [math.degrees(sim.sensors.heading_error_rad(math.radians(h))) for h in range(0, 360, 30)]
+    assert max(swing) - min(swing) > 3.0  # the test means something: a constant would be 1.5+ deg off
+
+
+def test_one_leg_is_not_taken_for_every_heading_when_the_datasheet_names_a_deviation():
+    # the datasheet of an EcoMapper-class compass: a leg due north says little of the error flying south
+    specs = parse_suite_config({"compass": {"type": "CompassSensor", "bias_sigma_deg": 1.0, "deviation_deg": 1.0,
+                                            "quadrantal_deviation_deg": 0.5}})
+    sheet = NavDatasheet.from_specs(specs)
+    assert sheet.modelled and math.degrees(sheet.deviation1_rad) == pytest.approx(1.0)
+    nav, sim = _legs({"bias_deg": 0.0, "deviation_deg": 2.0}, [0.0], 400.0, datasheet=sheet)
+    north = sim.sensors.heading_error_rad(0.0)
+    assert math.degrees(nav.compass_error_rad(north)) == pytest.approx(math.degrees(north), abs=0.5)
+    # flying south the one-cycle term has the opposite sign: the fit does not carry north's error over whole
+    assert abs(nav.compass_error_rad(math.pi) - north) > 0.5 * abs(north)
+
+
+def test_tilt_levels_the_dvl_velocity_on_a_climb():
+    """A vehicle diving 40 m over a leg pitches nose down; the DVL's body-axis speed then overstates the
+    horizontal speed by 1/cos(pitch). Levelled by the IMU's pitch, the dead reckoning keeps the distance."""
+    sensors = {"compass": {"type": "CompassSensor", "sigma_deg": 0.0}, "dvl": {"type": "DVLSensor"},
+               "depth": {"type": "DepthSensor"}, "imu": {"type": "IMUSensor"}}
+    errors = {}
+    for tilt in (False, True):
+        sim = Simulator(parse_scenario(dict(OPEN_WATER), "dive-leg"), 0, sensors=sensors)
+        start = sim.vehicle.eta[:3].copy()
+        nav = DeadReckoning(start, 0.0, tilt=tilt)
+        nav.update(sim.observation)
+        pitches = []
+        while sim.time_s < 120.0:
+            r = sim.step(AutopilotSetpoint(heading_rad=0.0, depth_m=35.0, speed_m_s=1.5))
+            nav.update(r.observation)
+            pitches.append(abs(nav.pitch_rad))
+        end = sim.vehicle.eta[:3]
+        flown = float(np.hypot(*(end - start)[:2]))
+        errors[tilt] = float(np.hypot(*(nav.position_ned_m - end)[:2])) / flown
+        if tilt:
+            assert math.degrees(max(pitches)) > 8.0  # it did pitch
+    assert errors[True] < 0.3 * errors[False], errors
+    assert errors[True] < 0.004, errors

@@ -389,7 +389,7 @@ class Mission:
         aided = cfg.navigation == "aided" or (cfg.navigation == "auto" and has_gps
                                                and datasheet > FLOOR_DRIFT_FRACTION)
         self.navigation_mode = "aided" if aided else "dead-reckoning"
-        nav = DeadReckoning(start_ned, float(scene.heading_rad), datasheet=sheet, calibrate=aided)
+        nav = DeadReckoning(start_ned, float(scene.heading_rad), datasheet=sheet, calibrate=aided, tilt=sheet.modelled)
         current = CurrentEstimate()
         ext = spec.extent_ne_m
         if scene.operating_area_ne_m is not None:
