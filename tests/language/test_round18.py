@@ -142,4 +142,74 @@ def test_the_boat_is_the_wreck(scene: SceneSummary, command: str, first: dict[st
 
 
 def test_back_to_the_boat_is_still_home(scene: SceneSummary) -> None:
-    assert task_dicts(goal_of("head back to the boat", scene)) == [{"action": "return_home"}]
+    g = goal_of("photograph the boat, then head back to the boat", scene)
+    assert task_dicts(g) == [go_to("wreck_1"), {"action": "take_photo", "landmark_id": "wreck_1"},
+                             {"action": "return_home"}]
+
+
+# --- a reason after the order is not an order -----------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("inspect the pinnacle, we need it for the survey report", ["inspect_object"]),
+    ("surface please, since the crew want to recover you", ["surface"]),
+    ("circle the buoy because the surface team wants to see you", ["circle"]),
+    ("go down to 25 m, the chop is bad near the surface", ["change_depth"]),
+    ("inspect the rock since we have to go home early", ["inspect_object"]),
+])
+def test_reason_after_the_order_is_dropped(scene: SceneSummary, command: str, expected: list[str]) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal"
+    assert [t["action"] for t in task_dicts(g)] == expected
+
+
+def test_order_after_a_comma_is_not_a_reason(scene: SceneSummary) -> None:
+    g = goal_of("go to the buoy, we need you to photograph it, since the divers want a record", scene)
+    assert [t["action"] for t in task_dicts(g)] == ["go_to_landmark", "take_photo"]
+
+
+# --- list words ---------------------------------------------------------------------------------------------
+
+
+def test_plus_joins_two_orders(scene: SceneSummary) -> None:
+    g = goal_of("inspect the wreck plus survey the big reef", scene)
+    assert [t["action"] for t in task_dicts(g)] == ["inspect_object", "survey_area"]
+    g = goal_of("inspect the rock, plus the buoy", scene)  # after a comma, the comma joins the list
+    assert [t.get("landmark_id") for t in task_dicts(g)] == ["rock_1", "buoy_1"]
+
+
+def test_as_well_as_joins_two_objects(scene: SceneSummary) -> None:
+    g = goal_of("survey the buoy as well as the pinnacle", scene)
+    assert [t.get("target_id") for t in task_dicts(g)] == ["buoy_1", "rock_1"]
+
+
+def test_along_with_joins_two_objects(scene: SceneSummary) -> None:
+    g = goal_of("inspect the wreck along with the pipeline", scene)
+    assert [t.get("landmark_id") for t in task_dicts(g)] == ["wreck_1", "pipeline_1"]
+
+
+def test_repetition_each(scene: SceneSummary) -> None:
+    g = goal_of("orbit the wreck and the pinnacle, three times each", scene)
+    assert task_dicts(g) == [{"action": "circle", "landmark_id": "wreck_1", "turns": 3},
+                             {"action": "circle", "landmark_id": "rock_1", "turns": 3}]
+
+
+def test_in_that_order_adds_nothing(scene: SceneSummary) -> None:
+    g = goal_of("visit the wreck, the buoy and the small reef, in this order", scene)
+    assert task_dicts(g) == [go_to("wreck_1"), go_to("buoy_1"), go_to("reef_2")]
+
+
+# --- written orders' words --------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("conduct an inspection of the buoy", [{"action": "inspect_object", "landmark_id": "buoy_1"}]),
+    ("undertake an examination of the pipeline", [{"action": "inspect_object", "landmark_id": "pipeline_1"}]),
+    ("proceed to the pinnacle and carry out an inspection thereof",
+     [go_to("rock_1"), {"action": "inspect_object", "landmark_id": "rock_1"}]),
+    ("go to the buoy and inspect same", [go_to("buoy_1"), {"action": "inspect_object", "landmark_id": "buoy_1"}]),
+    ("circle the wreck, then return to the point of departure",
+     [{"action": "circle", "landmark_id": "wreck_1", "turns": 1}, {"action": "return_home"}]),
+])
+def test_written_order_words(scene: SceneSummary, command: str, expected: list[dict[str, object]]) -> None:
+    assert task_dicts(goal_of(command, scene)) == expected

@@ -106,6 +106,8 @@ VERBS: Final = MappingProxyType({
     "picture": "photo", "image": "photo", "film": "photo", "record": "photo",
     "inspect": "inspect", "examine": "inspect", "investigate": "inspect", "study": "inspect",
     "assess": "inspect", "analyse": "inspect", "analyze": "inspect",
+    # the noun as the order ("conduct an inspection of the rock", "then the pipeline for an inspection")
+    "inspection": "inspect", "examination": "inspect",
     "survey": "survey", "map": "survey", "chart": "survey", "cover": "survey", "sweep": "survey",
     "mow": "survey", "circle": "survey", "orbit": "survey", "encircle": "survey", "lawnmower": "survey",
     "loop": "survey", "lap": "survey", "laps": "survey", "loops": "survey",
@@ -113,8 +115,8 @@ VERBS: Final = MappingProxyType({
     "circles": "survey", "orbits": "survey", "circuits": "survey",
     "return": "return", "rtb": "return", "retreat": "return", "recover": "return", "home": "return",
     "avoid": "avoid", "stay": "stay", "remain": "stay", "maintain": "stay", "hold": "stay",
-    "repeat": "repeat", "do": "do", "perform": "do", "pull": "do", "execute": "do", "take": "take", "have": "do",
-    "hang": "turn", "please": "filler", "now": "filler",
+    "repeat": "repeat", "do": "do", "perform": "do", "conduct": "do", "undertake": "do", "pull": "do", "execute": "do", "take": "take", "have": "do",
+    "hang": "turn", "please": "filler", "now": "filler", "alter": "turn",
     "face": "turn", "follow": "go", "stop": "stop", "halt": "stop", "park": "stop",
     # waiting at a place ends a task there: "transit the channel and wait at the far end" (a wait for a
     # duration is asked about: no task takes one)
@@ -138,7 +140,7 @@ ENTRY_WORDS: Final = frozenset({"entry", "entrance", "mouth", "start", "beginnin
 EXIT_WORDS: Final = frozenset({"exit", "end", "outlet", "far", "other", "finish", "outflow"})
 HOME_WORDS: Final = frozenset({
     "home", "start", "base", "origin", "launch", "dock", "ship", "beginning", "deployment", "mothership",
-    "vessel", "boat", "recovery", "initial",
+    "vessel", "boat", "recovery", "initial", "departure",
 })
 SURFACE_NOUNS: Final = frozenset({"surface", "top"})
 # nouns for underwater objects -> canonical word matched against landmark kind / id / description

@@ -793,15 +793,24 @@ def _clause_start(toks: Sequence[Tok], i: int) -> bool:
 def _sound_alikes(toks: list[Tok]) -> list[Tok]:
     """A voice transcript's sound-alikes and a text message's shorthand, back to the words meant: 'sir face' is
     'surface'; 'for times' / 'to times' are 4 and 2 times; 'too' or a bare '2' before a number is 'to' ('dive too
-    twenty meters', 'dive 2 20m': absolute depths); 'reef too' (or 'reef to' ending the sentence) with no article, ending its clause, is reef 2; 'turn write' is 'turn right'; 'you sea' is 'you see'; 'goto' is 'go to'; 'ocean chat' is the call sign; 'l 45' / 'r 90' opening a
+    twenty meters', 'dive 2 20m': absolute depths); 'reef too' (or 'reef to' ending the sentence) with no article, ending its clause, is reef 2; 'turn write' is 'turn right'; 'you sea' is 'you see'; 'goto' is 'go to'; a written order's 'thereof' is 'of it' and 'inspect same' is 'inspect it'; 'ocean chat' is the call sign; 'l 45' / 'r 90' opening a
     clause are turns."""
     out: list[Tok] = []
     n = len(toks)
+    skip = False
     for i, t in enumerate(toks):
+        if skip:
+            skip = False
+            continue
         w = t.text
         nxt = toks[i + 1] if i + 1 < n else None
         prev = out[-1] if out else None
         if t.num is None:
+            if w == "carry" and nxt is not None and nxt.text == "out" and i + 2 < n and toks[i + 2].text in {
+                    "a", "an", "the", "some", "another"}:
+                out.append(Tok("conduct"))  # "carry out an inspection": the order named by its noun, no carrying
+                skip = True
+                continue
             if w == "face" and prev is not None and prev.num is None and prev.text in _SURFACE_HALVES:
                 out[-1] = Tok("surface")
                 continue
@@ -828,6 +837,13 @@ def _sound_alikes(toks: list[Tok]) -> list[Tok]:
                 continue
             if w == "chat" and prev is not None and prev.text == "ocean":
                 out[-1] = Tok("oceanchat")
+                continue
+            if w == "thereof":  # a written order's "conduct an inspection thereof": of it
+                out.extend([Tok("of"), Tok("it")])
+                continue
+            if w == "same" and prev is not None and prev.text in lx.VERBS and (nxt is None or nxt.is_punct
+                                                                                or nxt.text in _SEQ_WORDS):
+                out.append(Tok("it"))  # "inspect same", "photograph same": it
                 continue
             if w == "goto":
                 out.extend([Tok("go"), Tok("to")])
@@ -887,6 +903,119 @@ def _clock_headings(toks: list[Tok]) -> list[Tok]:
             if k < n and (toks[k].text in lx.LEFT_WORDS | lx.RIGHT_WORDS or toks[k].text in _CLOCK_OWNERS):
                 out.append(Tok("turn"))
                 i = k if toks[k].text not in _CLOCK_OWNERS else i + 2
+                continue
+        out.append(t)
+        i += 1
+    return out
+
+
+_REASON_CONJUNCTIONS = frozenset({"because", "since", "cos", "coz", "cuz", "'cause", "cause", "seeing"})
+_REASON_SUBJECTS = frozenset({"we", "they", "i", "he", "she", "the", "our", "their", "it's", "there's", "that's"})
+_REASON_VERBS = frozenset({"is", "are", "was", "were", "need", "needs", "want", "wants", "lost", "think", "thinks",
+                           "reckon", "has", "have", "had", "got", "looks", "seems"})
+_REASON_STOPS = frozenset({";", ".", "!", "?"}) | {"then", "afterwards", "next", "finally", "lastly"}
+
+
+def _drop_reasons(toks: list[Tok]) -> list[Tok]:
+    """A reason said after the order is not an order: '..., since the support boat wants to recover you', '..., we
+    need it for the insurance claim', '..., the swell is bad near the surface' (a 'because' / 'since' clause, or
+    after a comma a statement whose subject is not a thing of the scene) is dropped up to the next sentence or
+    'then', unless it holds a number or a limit (it had been a return home, a surfacing, or a question back). An
+    order that follows it ('we need you to ...', 'we want the wreck surveyed') is not a reason."""
+    words = [t.text for t in toks]
+    out: list[Tok] = []
+    i = 0
+    n = len(toks)
+    while i < n:
+        start = None
+        if words[i] in _REASON_CONJUNCTIONS and i > 0 and (words[i] != "seeing" or words[i + 1:i + 2] == ["as"]):
+            start = i
+        elif words[i] == "," and i + 2 < n and words[i + 1] in _REASON_SUBJECTS:
+            k = i + 2
+            if words[i + 1] in {"the", "our", "their"}:
+                while k < n and not toks[k].is_num and words[k] not in _REASON_VERBS and k - i < 5:
+                    if words[k] in lx.OBJECT_NOUNS or words[k] in lx.CANYON_NOUNS:
+                        k = n  # "the wreck is off limits": about a thing of the scene, not a reason
+                        break
+                    k += 1
+            if k < n and words[k] in _REASON_VERBS and not (k + 1 < n and words[k + 1] in {"to", "you", "u"}):
+                start = i + 1
+        if start is not None and out:
+            j = start
+            while j < n and words[j] not in _REASON_STOPS:
+                j += 1
+            span = toks[start:j]
+            if not any(t.is_num or t.text in _STORY_BLOCKERS or t.text in lx.NEGATIONS for t in span):
+                if words[i] == ",":
+                    out.append(toks[i])
+                i = j
+                continue
+        out.append(toks[i])
+        i += 1
+    return out
+
+
+_ORDER_TAILS = (("in", "that", "order"), ("in", "this", "order"), ("in", "the", "order", "given"),
+                ("in", "the", "order", "listed"), ("in", "order"), ("in", "sequence"))
+_SENTENCE_STOPS = frozenset({";", ".", "!", "?", ":"}) | {"then"}
+
+
+def _repetition_before(toks: Sequence[Tok], i: int) -> int:
+    """How many tokens before ``i`` say a repetition ('twice', 'once', '3 times'); 0 if none."""
+    if i >= 1 and toks[i - 1].text in lx.REPEAT_WORDS:
+        return 1
+    if i >= 2 and toks[i - 1].text in {"times", "x"} and toks[i - 2].is_num:
+        return 2
+    return 0
+
+
+def _list_words(toks: list[Tok]) -> list[Tok]:
+    """The words of a list: 'plus' and a mid-sentence 'as well as' / 'along with' join items as 'and' does ('survey
+    the small reef plus circle the pinnacle' had lost the survey; 'inspect the pipeline as well as the wreck' the
+    pipeline); ', in that order' adds nothing (the order said is kept); 'A and B, twice each' is 'A twice and B
+    twice'."""
+    out: list[Tok] = []
+    i = 0
+    n = len(toks)
+    while i < n:
+        t = toks[i]
+        w = t.text
+        prev_num = bool(out) and out[-1].is_num
+        if w == "plus" and out and not prev_num and not (i + 1 < n and toks[i + 1].is_num):
+            if not out[-1].is_punct:  # ", plus the small one": the comma already joins the list
+                out.append(Tok("and"))
+            i += 1
+            continue
+        if out and not out[-1].is_punct and tuple(x.text for x in toks[i:i + 3]) == ("as", "well", "as"):
+            out.append(Tok("and"))
+            i += 3
+            continue
+        if out and not out[-1].is_punct and tuple(x.text for x in toks[i:i + 2]) == ("along", "with"):
+            out.append(Tok("and"))
+            i += 2
+            continue
+        tail = next((len(p) for p in _ORDER_TAILS if tuple(x.text for x in toks[i:i + len(p)]) == p and (
+            i + len(p) == n or toks[i + len(p)].is_punct)), 0)
+        if tail and out:
+            i += tail
+            continue
+        if w == "each" and out:
+            r = _repetition_before(out, len(out))
+            if r:
+                rep = out[-r:]
+                del out[-r:]
+                if out and out[-1].text == ",":
+                    out.pop()
+                s0 = max((k + 1 for k, x in enumerate(out) if x.text in _SENTENCE_STOPS), default=0)
+                seg = out[s0:]
+                new: list[Tok] = []
+                for k, x in enumerate(seg):
+                    if k > 0 and x.text in {"and", ","}:
+                        new.extend(rep)
+                    new.append(x)
+                new.extend(rep)
+                out[s0:] = new
+                i += 1
                 continue
         out.append(t)
         i += 1

@@ -152,7 +152,7 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
     described = _description_match(words, scene)
     if described is not None:
         return _Target("landmark", landmark=described)
-    if wset & {"home", "base", "origin", "launch", "dock", "mothership"} or (
+    if wset & {"home", "base", "origin", "launch", "dock", "mothership", "departure"} or (
             wset & {"start", "beginning", "started", "deployment", "initial"} and not wset & lx.CANYON_NOUNS):
         return _Target("home")
     if "surface" in wset:

@@ -15,7 +15,8 @@ _PHOTO_MODIFIERS = lx.CAMERA_NOUNS | frozenset({"photographic", "photogrammetric
                                                 "imaging", "visual", "optical", "video"})
 _SURVEY_HEADS = frozenset({"mosaic", "mosaics", "transect", "transects", "sweep", "grid"})
 _SERIAL_CLASSES = frozenset({"inspect", "survey", "photo", "look", "check", "take", "reach"})
-_VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go", "pull"}
+_VERB_SKIP = {"do", "take", "have", "make", "get", "keep", "perform", "execute", "come", "go", "pull", "conduct",
+              "undertake"}
 
 
 # verbs that are also place nouns: 'the Kavaratti bank', 'go to the bank' (not a turn)
