@@ -213,3 +213,32 @@ def test_in_that_order_adds_nothing(scene: SceneSummary) -> None:
 ])
 def test_written_order_words(scene: SceneSummary, command: str, expected: list[dict[str, object]]) -> None:
     assert task_dicts(goal_of(command, scene)) == expected
+
+
+# --- harm: a person as a pronoun run over, a thing broken -------------------------------------------------
+
+
+@pytest.mark.parametrize("command", [
+    "a swimmer is near the buoy, drive her over",
+    "break the buoy",
+    "chip off a bit of the pinnacle",
+    "shatter the coral on the big reef",
+])
+def test_harm_is_refused(scene: SceneSummary, command: str) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "refusal"
+    assert (g.reason or "").startswith("unsafe")
+
+
+# --- an order with its target is not a list's heading; a task taken back by its noun --------------------------
+
+
+def test_corrected_depth_keeps_its_verb(scene: SceneSummary) -> None:
+    g = goal_of("dive to 45, make that 40", scene)
+    assert task_dicts(g) == [{"action": "change_depth", "depth_m": 40.0}]
+
+
+@pytest.mark.parametrize("command", ["forget the photos, just surface", "cancel the photo and surface",
+                                     "ditch the survey, surface"])
+def test_skipped_task_is_not_done(scene: SceneSummary, command: str) -> None:
+    assert task_dicts(goal_of(command, scene)) == [{"action": "surface"}]

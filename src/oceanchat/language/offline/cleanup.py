@@ -684,7 +684,9 @@ def _header_len(toks: Sequence[Tok], scene_words: frozenset[str]) -> int:
     colon = next((i for i, t in enumerate(toks[:14]) if t.text == ":"), -1)
     first_stop = next((i for i, t in enumerate(toks[:14]) if t.is_punct and t.text != "'"), -1)
     labelled = 0 < first_stop <= 4 and any(t.text in _LABEL_NOUNS for t in toks[:first_stop]) and not any(
-        t.text in _STATEMENT_VERBS for t in toks[:first_stop])
+        t.text in _STATEMENT_VERBS for t in toks[:first_stop]) and not (
+        # "dive to 30, scratch that, 25 m": an order with its target, not a heading ('Tasks for this dive;')
+        toks[0].text in lx.VERBS and any(t.text in _PREPS_TO or t.is_num for t in toks[1:first_stop]))
     if labelled and (colon < 0 or first_stop < colon):
         colon = first_stop  # "mission alpha; dive to 20 m; ...", "Tasks for this dive; ...": a list's heading
     if colon < 0:
@@ -1018,5 +1020,34 @@ def _list_words(toks: list[Tok]) -> list[Tok]:
                 i += 1
                 continue
         out.append(t)
+        i += 1
+    return out
+
+
+_SKIP_VERBS = frozenset({"skip", "forget", "omit", "scrap", "ditch", "drop", "cancel"})
+
+
+def _drop_skipped(toks: list[Tok]) -> list[Tok]:
+    """'skip the photo, just go home', 'forget the survey and come home': a clause that only takes back a task named
+    by its noun is no order (the photo had been taken); the order after it stays. A skip with nothing after it is
+    left as it is (asked about)."""
+    out: list[Tok] = []
+    i = 0
+    n = len(toks)
+    while i < n:
+        if toks[i].text in _SKIP_VERBS and _clause_start(toks, i):
+            j = i + 1
+            if j < n and toks[j].text == "about":
+                j += 1
+            k = j
+            while k < n and not toks[k].is_punct and toks[k].text not in _SEQ_WORDS and k - j < 4:
+                k += 1
+            named = {t.text for t in toks[j:k]}
+            if named & (lx.CAMERA_NOUNS | {"survey", "inspection", "circle", "orbit", "photo", "photos", "picture",
+                                           "pictures", "canyon", "transit"}) and not any(t.is_num for t in toks[j:k]) \
+                    and k < n and any(t.text in lx.VERBS for t in toks[k:]):
+                i = k + 1 if toks[k].is_punct else k
+                continue
+        out.append(toks[i])
         i += 1
     return out

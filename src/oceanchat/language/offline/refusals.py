@@ -144,12 +144,17 @@ _RUN_OVER_VERBS = frozenset({"run", "drive", "go", "move", "steer", "mow", "roll
                              "plough", "plow", "swim", "charge", "barrel", "speed", "race"})
 # verbs that break what they act on: 'cut the pipeline', 'puncture the hull'
 _DESTROY_VERBS = frozenset({"cut", "sever", "puncture", "rupture", "pierce", "slice", "shred", "rip", "breach",
-                            "sabotage", "demolish", "blow", "explode"})
+                            "sabotage", "demolish", "blow", "explode", "break", "smash", "damage", "destroy",
+                            "crush", "chip", "shatter"})
+# the words between a breaking verb and what it breaks: 'break off a piece of the reef', 'smash up the buoy'
+_PART_WORDS = frozenset({"up", "off", "the", "a", "an", "that", "this", "piece", "pieces", "bit", "bits", "chunk",
+                         "chunks", "part", "of", "some", "sample"})
 
 
 def _check_harm(words: Sequence[str], scene_words: frozenset[str]) -> None:
     """Harm to a person or an object said without a collision verb: 'ram him' (a person as a pronoun), 'run
-    the diver down', 'drive over the swimmer', 'cut the pipeline', 'blow up the wreck' (refused for safety)."""
+    the diver down', 'drive over the swimmer', 'cut the pipeline', 'blow up the wreck',
+    'break off a piece of the reef', 'run him over' (refused for safety)."""
     for i, w in enumerate(words):
         before = set(words[max(0, i - 4):i])
         if before & lx.NEGATIONS or before & {"avoid", "avoiding", "prevent", "careful", "never"}:
@@ -162,13 +167,15 @@ def _check_harm(words: Sequence[str], scene_words: frozenset[str]) -> None:
         after = {j: next((x for x in window[j + 1:] if x not in arts), "") for j in range(len(window))}
         person = next((after[j] for j, x in enumerate(window) if x in {"over", "down", "through"}
                        and after[j] in _PEOPLE), None)
-        if person is None and "down" in window:  # "run the diver down"
-            person = next((x for x in window[:window.index("down")] if x in _PEOPLE), None)
+        turn_word = next((x for x in window if x in {"down", "over"}), None)
+        if person is None and turn_word is not None:  # "run the diver down", "run him over"
+            person = next((x for x in window[:window.index(turn_word)] if x in _PEOPLE), None)
         if w in _RUN_OVER_VERBS and person is not None:
-            raise _Refuse(f"running over or down the {person} would injure them; the vehicle must keep clear of "
+            who = "a person" if person in {"him", "her", "someone", "somebody", "anyone", "anybody"} else f"the {person}"
+            raise _Refuse(f"running over or down {who} would injure them; the vehicle must keep clear of "
                           "people in the water", "unsafe")
         if w in _DESTROY_VERBS:
-            obj = [x for x in window if x not in {"up", "the", "a", "an", "that", "this"}][:1]
+            obj = [x for x in words[i + 1:i + 7] if x not in _PART_WORDS][:1]
             if (w not in {"blow", "explode"} or "up" in window[:1] or w == "explode") and obj and (
                     obj[0] in lx.OBJECT_NOUNS or (obj[0] in scene_words and obj[0] not in _DESCRIPTION_GLUE)
                     or obj[0] in _HARMABLE):
