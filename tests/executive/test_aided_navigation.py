@@ -201,3 +201,13 @@ def test_tilt_levels_the_dvl_velocity_on_a_climb():
             assert math.degrees(max(pitches)) > 8.0  # it did pitch
     assert errors[True] < 0.3 * errors[False], errors
     assert errors[True] < 0.004, errors
+
+
+def test_the_bound_follows_the_measured_drift_on_legs_that_go_back_and_forth():
+    """A survey's lanes go back and forth: the legs between its fixes span little net distance. The bound's
+    rate still follows what those legs measured (it had stayed at the datasheet's 2.7 % for a whole
+    reef-nav-v0 survey, a fix every 330 m of lane, until the mission ran out of time)."""
+    sheet = NavDatasheet.from_specs(parse_suite_config(get_scenario("reef-nav-v0").sensors))
+    nav, _ = _legs({"bias_deg": 0.5}, [0.0, 180.0, 0.0, 180.0], 60.0, datasheet=sheet)
+    assert nav.calibrations == 0  # no leg spans the 100 m baseline
+    assert nav.absolute_drift_fraction < 0.5 * sheet.drift_fraction

@@ -91,3 +91,26 @@ def test_the_default_time_limit_fits_the_goal() -> None:
     assert mission_time_limit_s(back, scene) >= 2.0 * (2.0 * straight_m / speed)
     assert mission_time_limit_s(dive, scene) == MIN_TIME_LIMIT_S
     assert mission_time_limit_s(back, scene) <= 3600.0 * scene.envelope.endurance_h
+
+
+def test_aided_navigation_adds_its_fixes_to_the_estimate() -> None:
+    """Aided, a mission surfaces for GPS fixes (one before each photo pass, four for an inspection, and one
+    each time the bound grows by the limit): the estimate counts them, so the fitted limit does not cut
+    off a mission that spends its time on fixes; a go-to with no chart task adds only the drift's."""
+    from oceanchat.executive.describe import estimate_mission_s, mission_time_limit_s
+    from oceanchat.language import interpret
+
+    scene = _scene("reef-nav-v0")
+    inspect = interpret("inspect the warship", scene).goal
+    photo = interpret("photograph the warship", scene).goal
+    plain = estimate_mission_s(inspect, scene)
+    aided = estimate_mission_s(inspect, scene, fix_drift_fraction=0.0265)
+    assert estimate_mission_s(inspect, scene, fix_drift_fraction=None) == plain
+    # four fixes at least, each a climb from the operating depth and back plus the wait at the surface
+    assert aided - plain >= 4 * 120.0
+    assert (aided - plain) > (estimate_mission_s(photo, scene, fix_drift_fraction=0.0265)
+                              - estimate_mission_s(photo, scene))
+    assert mission_time_limit_s(inspect, scene, fix_drift_fraction=0.0265) >= 2.0 * aided
+    # an ideal suite's drift never reaches the limit on a short trip: nearly nothing is added
+    goto = interpret("go to the warship", scene).goal
+    assert estimate_mission_s(goto, scene, fix_drift_fraction=0.0) == estimate_mission_s(goto, scene)

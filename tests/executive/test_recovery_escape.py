@@ -121,3 +121,22 @@ def test_ltm_keeps_room_to_turn_in_a_corner(seed: int) -> None:
     for i, k in enumerate(kinds):
         if k == "no_escape_after_leg":
             assert "perception_manoeuvre" in kinds[i : i + 6]
+
+
+def test_a_photo_pass_run_in_starts_from_a_fix_when_the_bound_has_grown() -> None:
+    """Aided navigation: a photo pass's run-in is judged on the chart, so at its run-in point the pilot
+    surfaces for a fix first when the bound has passed half the fix limit (reef-nav-v0 seed 0 had shot the
+    first pass of an inspection 12.7 m off, its bound at 11 m); within half the limit, or unaided, it does not."""
+    from oceanchat.executive.pilots.goal_pilot import GoalPilot
+
+    spec = GridSpec((-100.0, -100.0), 2.0, (100, 100))  # open water, all of it seen free
+    pilot = GoalPilot("ltm", MODEL, None, None, None, [])
+    ctx = _context(np.zeros(spec.shape, bool), spec)
+    ctx.nav.distance_m = 100.0  # 0.5 m + 0.5 % x 100 m: within half the 10 m limit
+    assert not pilot.fix_if_loose(ctx, before="photo pass")
+    ctx.nav.distance_m = 2000.0  # 10.5 m
+    assert not pilot.fix_if_loose(ctx, before="photo pass")  # unaided: never
+    ctx.aided_navigation = True
+    assert pilot.fix_if_loose(ctx, before="photo pass")
+    assert pilot._fix is not None
+    assert not pilot.fix_if_loose(ctx, before="photo pass")  # one at a time

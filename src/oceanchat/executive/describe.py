@@ -173,10 +173,19 @@ _PATH_PER_DEPTH_M = 7.0
 _PHOTO_PASS_M = 150.0
 
 
-def estimate_mission_s(goal: Any, scene: Any) -> float:
+#: Waiting at the surface for a GPS fix, and circling round to the heading flown after it (s).
+_FIX_WAIT_S = 120.0
+
+
+def estimate_mission_s(goal: Any, scene: Any, *, fix_drift_fraction: float | None = None,
+                       fix_sigma_m: float = 10.0) -> float:
     """A rough duration (s) of ``goal``'s tasks from the scene summary alone (no map, no truth): the legs
     between the tasks' places at ``DETOUR_FACTOR`` times their straight length, plus each task's own
-    flying (photo passes, orbits, survey lanes, depth changes), at the vehicle's cruise speed."""
+    flying (photo passes, orbits, survey lanes, depth changes), at the vehicle's cruise speed.
+
+    ``fix_drift_fraction`` (aided navigation: the datasheet's drift rate): add the GPS fixes, one each time
+    the bound grows by ``fix_sigma_m`` and one before each photo pass, orbit or survey, each a climb from
+    the cruise depth and back plus the wait at the surface."""
     # the executive's own geometry (imported here: the plain-words functions above stay light to import)
     from oceanchat.executive.pilots.goal_pilot import survey_centre
     from oceanchat.executive.pilots.tracks import orbit_radius_m
@@ -188,6 +197,7 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
     depth = float(scene.position_ned_m[2])
     path = 0.0
     extra_s = 0.0
+    fixes = 0.0
 
     def go(to: Any) -> None:
         nonlocal here, path
@@ -240,11 +250,19 @@ def estimate_mission_s(goal: Any, scene: Any) -> float:
             path += float(t.distance_m or 0.0)
         elif a in ("turn_left", "turn_right"):
             path += math.radians(float(getattr(t, "angle_deg", 90.0) or 90.0)) * float(env.min_turning_radius_m)
+        if fix_drift_fraction is not None and a in ("take_photo", "inspect_object", "circle", "survey_area"):
+            fixes += 4 if a == "inspect_object" else 1
+    if fix_drift_fraction is not None and fix_drift_fraction > 0.0:
+        fixes += path * fix_drift_fraction / fix_sigma_m
+        cruise_m = float(getattr(scene, "operating_depth_m", None) or scene.position_ned_m[2])
+        extra_s += fixes * (2.0 * _PATH_PER_DEPTH_M * cruise_m / speed + _FIX_WAIT_S)
     return path / speed + extra_s
 
 
-def mission_time_limit_s(goal: Any, scene: Any) -> float:
-    """The simulated time limit of a mission when none is given: ``TIME_LIMIT_FACTOR`` times its estimate,
-    at least ``MIN_TIME_LIMIT_S``, at most the vehicle's endurance (and 24 h)."""
+def mission_time_limit_s(goal: Any, scene: Any, *, fix_drift_fraction: float | None = None) -> float:
+    """The simulated time limit of a mission when none is given: ``TIME_LIMIT_FACTOR`` times its estimate
+    (with aided navigation's fixes when ``fix_drift_fraction`` is given), at least ``MIN_TIME_LIMIT_S``, at
+    most the vehicle's endurance (and 24 h)."""
     cap = min(86_400.0, max(MIN_TIME_LIMIT_S, 3600.0 * float(scene.envelope.endurance_h)))
-    return float(min(cap, max(MIN_TIME_LIMIT_S, TIME_LIMIT_FACTOR * estimate_mission_s(goal, scene))))
+    est = estimate_mission_s(goal, scene, fix_drift_fraction=fix_drift_fraction)
+    return float(min(cap, max(MIN_TIME_LIMIT_S, TIME_LIMIT_FACTOR * est)))

@@ -32,8 +32,9 @@ angle per leg) cannot do this: the loiter circles a vehicle flies to surface and
 and over a circle the one-cycle deviation does not cancel (about ``pi r A`` of displacement per turn:
 1.6 m for a 30 m circle and a 1 degree deviation); over a leg of a few hundred metres that tilted the
 fitted angle by degrees. The bound's drift rate starts at the datasheet figure
-(:attr:`NavDatasheet.drift_fraction`) and, after calibrated legs, follows the larger of the drift rates the
-last two fixes measured (never below the floor, never above the datasheet figure).
+(:attr:`NavDatasheet.drift_fraction`) and, for legs flown with the fit's corrections (however short their
+net span: a survey's lanes go back and forth), follows the larger of the drift rates the last two fixes
+measured (never below the floor, never above the datasheet figure).
 
 Tilt (``tilt=True``, on for suites with error models): the DVL measures in the body frame, and a vehicle
 climbing or diving at 10-20 degrees of pitch covers ``cos(pitch)`` of its body-axis speed horizontally. The
@@ -236,9 +237,10 @@ class DeadReckoning:
         err = float(np.hypot(*(self.position_ned_m[:2] - fix[:2])))
         flown = self.distance_m - self._fix_at_m
         if self.calibrate:
-            if self.calibrations and flown > 0.0:
-                # the drift rate the calibrated legs showed: the larger of the last two (one leg can be
-                # lucky), inside [floor, datasheet]
+            if self._calibrated and flown > 0.0:
+                # the drift rate the legs flown with the fit's corrections showed, however short their span
+                # (a survey's lanes go back and forth): the larger of the last two (one leg can be lucky),
+                # inside [floor, datasheet]
                 self._rates = [*self._rates[-1:], err / flown]
                 self.absolute_drift_fraction = min(self.datasheet_fraction, max(FLOOR_DRIFT_FRACTION, *self._rates))
             raw = self._raw_since_ref_ne_m

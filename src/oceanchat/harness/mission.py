@@ -389,6 +389,8 @@ class Mission:
         aided = cfg.navigation == "aided" or (cfg.navigation == "auto" and has_gps
                                                and datasheet > FLOOR_DRIFT_FRACTION)
         self.navigation_mode = "aided" if aided else "dead-reckoning"
+        if aided and cfg.max_time_s is None:  # the fitted limit counts the fixes aided navigation will take
+            self.time_limit_s = mission_time_limit_s(goal, scene, fix_drift_fraction=datasheet)
         nav = DeadReckoning(start_ned, float(scene.heading_rad), datasheet=sheet, calibrate=aided, tilt=sheet.modelled)
         current = CurrentEstimate()
         ext = spec.extent_ne_m

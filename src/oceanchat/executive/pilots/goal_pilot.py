@@ -268,10 +268,17 @@ class GoalPilot:
     def _fix_before(self, ctx: MissionContext, action: str) -> None:
         """Aided navigation: a task judged against charted positions (a survey's area, an inspection's or a
         photo's object) starts from a fix when the bound has passed half ``fix_sigma_m``, room allowing."""
-        if (not ctx.aided_navigation or self._fix_failed or self._fix is not None or action not in CHART_TASKS
+        if action in CHART_TASKS:
+            self.fix_if_loose(ctx, before=action)
+
+    def fix_if_loose(self, ctx: MissionContext, **why: Any) -> bool:
+        """Aided navigation: begin a fix when the bound has passed half ``fix_sigma_m`` (room allowing), as
+        before a task or a photo pass's run-in judged against charted positions. Whether one began: it
+        runs from the next step on, before the skill."""
+        if (not ctx.aided_navigation or self._fix_failed or self._fix is not None
                 or ctx.nav.sigma_m <= 0.5 * self.cfg.fix_sigma_m):
-            return
-        self._start_fix(ctx, 0.5 * self.cfg.fix_sigma_m, before=action)
+            return False
+        return self._start_fix(ctx, 0.5 * self.cfg.fix_sigma_m, **why)
 
     def _room_to_loiter(self, ctx: MissionContext) -> float | None:
         """The side (+1 starboard, -1 port) where a loiter circle of the minimum turn radius beside the

@@ -174,6 +174,11 @@ class PhotoPass(Skill):
             if state != "done":
                 return sp
             self.phase = "settle"
+            # the run-in is judged on the chart: it starts from a fix when the bound has grown past half the
+            # limit since the task's own (a long way round to this pass's bearing, or a dive on the way)
+            if self.owner.fix_if_loose(ctx, before=f"photo pass of {self.label}"):
+                return AutopilotSetpoint(heading_rad=float(ctx.nav.yaw_rad), depth_m=float(ctx.nav.position_ned_m[2]),
+                                         speed_m_s=ctx.speed_m_s)
         if self.phase == "settle":
             # at the run-in point: to the photo depth here, clear of the object, unless the run-in gets there
             if self.settle is None and self._run_in_reaches_depth(ctx):
