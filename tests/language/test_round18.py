@@ -242,3 +242,17 @@ def test_corrected_depth_keeps_its_verb(scene: SceneSummary) -> None:
                                      "ditch the survey, surface"])
 def test_skipped_task_is_not_done(scene: SceneSummary, command: str) -> None:
     assert task_dicts(goal_of(command, scene)) == [{"action": "surface"}]
+
+
+# --- a perception question asked as a request; a count of the things named is no size ----------------------
+
+
+@pytest.mark.parametrize("command", ["could you tell me what's below you?", "can you describe what is in front of you"])
+def test_requested_perception_question_is_a_look(scene: SceneSummary, command: str) -> None:
+    assert task_dicts(goal_of(command, scene)) == [{"action": "perception"}]
+
+
+def test_count_of_the_things_named_is_no_size(scene: SceneSummary) -> None:
+    g = goal_of("map the shallower of the 2 reefs", scene)
+    assert task_dicts(g) == [{"action": "survey_area", "target_id": "reef_2", "width_m": 50.0, "length_m": 50.0,
+                              "track_spacing_m": 10.0}]

@@ -432,18 +432,28 @@ _ACTION_NOUNS = frozenset({"survey", "inspection", "circle", "lap", "orbit", "lo
 
 _PERCEPTION_OPENERS = frozenset({"what", "what's", "whats", "tell", "describe", "show"})
 _PERCEPTION_WORDS = frozenset({"see", "around", "surroundings", "nearby", "sense", "detect", "visible", "ahead",
-                               "spot", "notice", "view"})
+                               "spot", "notice", "view", "front", "below", "beneath", "underneath"})
+# a request's opening before the question: "can you tell me what's in front of you?", "could you please describe ..."
+_REQUEST_PREFIX = frozenset({"can", "could", "would", "will", "you", "u", "please", "pls", "plz", "just"})
 _CLAUSE_STOPS = frozenset({",", ";", ".", "?", "!", ":"})
 
 
 def _perception_questions(toks: list[Tok]) -> list[Tok]:
     """'what do you see right now?', 'tell me what's around you', 'describe your surroundings': a question about
-    what the vehicle senses is a look (the perception action); 'right now' had been a right turn. Only a clause
+    what the vehicle senses is a look (the perception action); 'right now' had been a right turn; 'can you tell me
+    what's in front of you?' too (it had been refused as off-topic). Only a clause
     that names no object, place or quantity ('what do you see at the wreck' is left as it is)."""
     out: list[Tok] = []
     i = 0
     while i < len(toks):
         at_start = i == 0 or toks[i - 1].text in _CLAUSE_STOPS or toks[i - 1].text in _SEQ_WORDS
+        prefix = len(out)
+        if not at_start and toks[i].text in _PERCEPTION_OPENERS:
+            k = len(out)
+            while k > 0 and out[k - 1].text in _REQUEST_PREFIX:
+                k -= 1
+            if k < len(out) and (k == 0 or out[k - 1].text in _CLAUSE_STOPS or out[k - 1].text in _SEQ_WORDS):
+                prefix, at_start = k, True  # "can you tell me what's ahead?": the request's opening goes with it
         if at_start and toks[i].text in _PERCEPTION_OPENERS:
             j = i
             while j < len(toks) and toks[j].text not in _CLAUSE_STOPS and toks[j].text not in _SEQ_WORDS - {"now"}:
@@ -453,6 +463,7 @@ def _perception_questions(toks: list[Tok]) -> list[Tok]:
             if words & _PERCEPTION_WORDS and not any(
                     t.is_num or t.text in lx.OBJECT_NOUNS or t.text in lx.CANYON_NOUNS or t.text in lx.HOME_WORDS
                     or t.text in lx.CAMERA_NOUNS for t in span) and not (words & {"left", "port", "starboard"}):
+                del out[prefix:]
                 out.append(Tok("look"))
                 i = j
                 continue
@@ -975,7 +986,7 @@ def _list_words(toks: list[Tok]) -> list[Tok]:
     """The words of a list: 'plus' and a mid-sentence 'as well as' / 'along with' join items as 'and' does ('survey
     the small reef plus circle the pinnacle' had lost the survey; 'inspect the pipeline as well as the wreck' the
     pipeline); ', in that order' adds nothing (the order said is kept); 'A and B, twice each' is 'A twice and B
-    twice'."""
+    twice'; 'of the two reefs' counts the things named (no size)."""
     out: list[Tok] = []
     i = 0
     n = len(toks)
@@ -983,6 +994,11 @@ def _list_words(toks: list[Tok]) -> list[Tok]:
         t = toks[i]
         w = t.text
         prev_num = bool(out) and out[-1].is_num
+        if t.is_num and len(out) >= 2 and out[-1].text == "the" and out[-2].text == "of" and i + 1 < n and (
+                toks[i + 1].text in lx.OBJECT_NOUNS and toks[i + 1].text.endswith("s")) and (t.num or 0) >= 2 and (
+                len(out) < 3 or out[-3].text not in {"each", "all", "every", "both", "any", "none", "one"}):
+            i += 1  # "the deeper of the two reefs": a count of the things named, not a size (it had been a 2 m box)
+            continue
         if w == "plus" and out and not prev_num and not (i + 1 < n and toks[i + 1].is_num):
             if not out[-1].is_punct:  # ", plus the small one": the comma already joins the list
                 out.append(Tok("and"))
