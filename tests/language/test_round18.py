@@ -256,3 +256,11 @@ def test_count_of_the_things_named_is_no_size(scene: SceneSummary) -> None:
     g = goal_of("map the shallower of the 2 reefs", scene)
     assert task_dicts(g) == [{"action": "survey_area", "target_id": "reef_2", "width_m": 50.0, "length_m": 50.0,
                               "track_spacing_m": 10.0}]
+
+
+# --- a correction that puts an order first ------------------------------------------------------------------
+
+
+def test_correction_with_first_goes_before(scene: SceneSummary) -> None:
+    g = goal_of("surface, no wait, circle the buoy first", scene)
+    assert task_dicts(g) == [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}, {"action": "surface"}]

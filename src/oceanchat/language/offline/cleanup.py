@@ -187,7 +187,8 @@ _NP_STOP = frozenset(lx.VERBS) | _PREPS_TO | _PREPS_THROUGH | _SEQ_WORDS | {"of"
 def _apply_corrections(toks: list[Tok]) -> list[Tok]:
     """The speaker correcting themselves ('go to the wreck, no wait, the rock'; 'turn left 40, make that 60';
     'survey reef 2 - no, reef 1 - and surface'): what follows the mark replaces what was just said. A whole
-    order replaces the order before it; a number the last number; a noun phrase the last noun phrase."""
+    order replaces the order before it; a number the last number; a noun phrase the last noun phrase; a whole
+    order ending 'first' goes before the order said ('surface -- no wait, photograph the buoy first')."""
     while True:
         m = next((i for i, t in enumerate(toks) if t.text == _CORRECTION), None)
         if m is None:
@@ -211,6 +212,9 @@ def _apply_corrections(toks: list[Tok]) -> list[Tok]:
         nums = [i for i, t in enumerate(clause) if t.is_num]
         if not repl:
             toks = pre + rest
+        elif len(repl) > 1 and repl[-1].text == "first" and clause and _verb_class([t.text for t in repl]) is not None:
+            # "head home... no wait, photograph the wreck first": an order put before the one said, not instead of it
+            toks = pre[:b] + repl[:-1] + [Tok(","), Tok("then")] + clause + rest
         elif _verb_class([t.text for t in repl]) is not None or not clause:
             toks = pre[:b] + repl + rest  # a whole new order: the one before it is taken back
         elif repl[0].is_num and nums and all(t.is_num or t.text in _UNIT_WORDS for t in repl):
