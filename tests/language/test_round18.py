@@ -176,6 +176,8 @@ def test_plus_joins_two_orders(scene: SceneSummary) -> None:
     assert [t["action"] for t in task_dicts(g)] == ["inspect_object", "survey_area"]
     g = goal_of("inspect the rock, plus the buoy", scene)  # after a comma, the comma joins the list
     assert [t.get("landmark_id") for t in task_dicts(g)] == ["rock_1", "buoy_1"]
+    g = goal_of("inspect the small reef, plus the big one", scene)  # 'plus' after a comma is left as it was
+    assert [t.get("landmark_id") for t in task_dicts(g)] == ["reef_2", "reef_1"]
 
 
 def test_as_well_as_joins_two_objects(scene: SceneSummary) -> None:

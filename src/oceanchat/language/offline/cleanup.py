@@ -1004,8 +1004,9 @@ def _list_words(toks: list[Tok]) -> list[Tok]:
             i += 1  # "the deeper of the two reefs": a count of the things named, not a size (it had been a 2 m box)
             continue
         if w == "plus" and out and not prev_num and not (i + 1 < n and toks[i + 1].is_num):
-            if not out[-1].is_punct:  # ", plus the small one": the comma already joins the list
-                out.append(Tok("and"))
+            # after a comma it is left as it is (', plus the small one' is read as a list item already; ', and the
+            # small one' would say which one)
+            out.append(Tok("and") if not out[-1].is_punct else t)
             i += 1
             continue
         if out and not out[-1].is_punct and tuple(x.text for x in toks[i:i + 3]) == ("as", "well", "as"):
