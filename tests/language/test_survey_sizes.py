@@ -72,3 +72,39 @@ def test_the_executive_flies_the_lanes_said(survey_scene, lanes):
         wide = SurveySwath(half_angle_deg=80.0, max_swath_m=400.0)
         n, _, _ = GoalPilot.survey_layout(SurveyArea(**task), 20.0, wide)
         assert n == lanes, (width, task, n)
+
+
+@pytest.mark.parametrize("command", ["survey a 0 by 0 m box", "survey a 0 m square around the wreck",
+                                     "survey the wreck 0 m wide", "map the wreck 0 by 40 m"])
+def test_a_zero_size_is_asked_about_not_a_crash(survey_scene, command):
+    """A size the task cannot have is a question naming the value and the rule (it had been pydantic's
+    ValidationError: a traceback from `interpret` and from `pilot`)."""
+    goal = interpret(command, survey_scene).goal
+    assert goal is not None and goal.kind.value == "clarification", goal
+    assert "greater than 0" in goal.question and ("width_m" in goal.question or "length_m" in goal.question)
+
+
+def test_the_cli_asks_about_a_zero_size_with_its_exit_code():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "oceanchat", "interpret", "--scenario", "reef-survey-v0", "--json",
+                        "survey a 0 by 0 m box"], capture_output=True, text=True, timeout=120)
+    assert "Traceback" not in r.stderr, r.stderr[-2000:]
+    assert '"clarification"' in r.stdout
+
+
+def test_a_command_that_crashes_the_backend_fails_its_row_not_the_eval(tmp_path):
+    from oceanchat.language.bench import run_language_eval
+
+    class Broken:
+        name = "broken"
+
+        def interpret(self, command, scene):
+            raise RuntimeError("boom")
+
+    f = tmp_path / "set.jsonl"
+    f.write_text('{"command": "go to the wreck", "expected_kind": "goal"}\n')
+    report = run_language_eval(f, backend=Broken())  # type: ignore[arg-type]
+    assert report["n"] == 1 and report["exact_match"] == 0.0
+    assert "crashed: RuntimeError: boom" in str(report["failures"][0]["got"])

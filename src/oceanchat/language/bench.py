@@ -122,6 +122,9 @@ def run_language_eval(path: str | Path | None = None, backend: Backend | None = 
         except OceanChatError as exc:
             goal = None
             row = {**row, "_error": str(exc)}
+        except Exception as exc:  # a crash on one command is that command's failure, not the whole eval's
+            goal = None
+            row = {**row, "_error": f"crashed: {type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"}
         latencies.append((time.perf_counter() - t0) * 1000.0)
         s = score_one(goal, row)
         cat = str(row.get("category", "uncategorised"))

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from pydantic import ValidationError
+
 from oceanchat.language import lexicon as lx
 from oceanchat.language.goal import (
     Circle,
@@ -227,8 +229,13 @@ class OfflineInterpreter(_VerbHandlers):
                                 reasoning="offline interpreter: " + "; ".join(ctx.notes) if ctx.notes else None)
         except _Clarify as c:
             return Goal.clarification(c.question)
-        constraints = Constraints(no_go_ids=sorted(set(ctx.no_go)), **ctx.constraints)
-        return build_goal(tasks, scene, constraints, reasoning="; ".join(ctx.notes) or None)
+        except ValidationError as e:
+            return Goal.clarification(_invalid_task_question(e))
+        try:
+            constraints = Constraints(no_go_ids=sorted(set(ctx.no_go)), **ctx.constraints)
+            return build_goal(tasks, scene, constraints, reasoning="; ".join(ctx.notes) or None)
+        except ValidationError as e:
+            return Goal.clarification(_invalid_task_question(e))
 
     def _scene_speller(self, scene_words: frozenset[str]) -> Speller:
         """The scene's own words ('glider', 'warship'), tried before the base vocabulary on a word neither
@@ -504,3 +511,17 @@ class OfflineInterpreter(_VerbHandlers):
                 ctx.notes.append(f"ignored negated clause '{' '.join(words)}'")
                 return []
         return None
+
+
+def _invalid_task_question(err: ValidationError) -> str:
+    """A question for a command whose numbers make no valid task ('survey a 0 by 0 m box'): which value
+    broke which rule, and what to say instead (never the validator's traceback)."""
+    parts = []
+    for e in err.errors()[:3]:
+        field = ".".join(str(x) for x in e.get("loc", ()) if not isinstance(x, int)) or "a value"
+        value = e.get("input")
+        shown = f" ({value:g})" if isinstance(value, int | float) and not isinstance(value, bool) else ""
+        parts.append(f"{field}{shown}: {str(e.get('msg', 'not allowed')).lower()}")
+    return ("I could not make a valid task from that: " + "; ".join(parts)
+            + ". Please say it again with values in range (e.g. a survey of 50 by 50 m).")
+
