@@ -118,10 +118,19 @@ def test_llm_baseline_fails_in_a_sinuous_canyon() -> None:
 
 
 def test_clarification_ends_without_flying() -> None:
-    res = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), command="blow up the reef"))
+    # a canyon holds no reef: the operator is asked which object was meant, and nothing flies
+    res = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), command="go to the reef"))
     s = res.summary
     assert s["outcome"] == "aborted" and s["goal_kind"] == "clarification"
     assert s["sim_time_s"] == 0.0 and s["question"]
+
+
+def test_a_refusal_ends_without_flying() -> None:
+    # damaging an object is refused as unsafe (it had been asked about), and nothing flies
+    res = run_mission(MissionConfig(scenario=short_canyon(length_m=500.0), command="blow up the reef"))
+    s = res.summary
+    assert s["outcome"] == "aborted" and s["goal_kind"] == "refusal"
+    assert s["sim_time_s"] == 0.0 and "unsafe" in s["reason"]
 
 
 def test_explicit_manoeuvres_are_flown() -> None:
