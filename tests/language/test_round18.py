@@ -266,3 +266,11 @@ def test_count_of_the_things_named_is_no_size(scene: SceneSummary) -> None:
 def test_correction_with_first_goes_before(scene: SceneSummary) -> None:
     g = goal_of("surface, no wait, circle the buoy first", scene)
     assert task_dicts(g) == [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}, {"action": "surface"}]
+
+
+@pytest.mark.parametrize("command", ["over there", "somewhere over there?", "there, please", "over yonder"])
+def test_bare_pointing_is_a_question_about_the_place_not_an_off_topic_refusal(scene, command):
+    """Issue 12: a bare 'over there' is a clarification, not a refusal (it had been refused as off-topic)."""
+    goal = goal_of(command, scene)
+    assert goal.kind.value == "clarification", goal
+    assert "Where do you mean" in goal.question

@@ -182,8 +182,9 @@ class OfflineInterpreter(_VerbHandlers):
                     raise _Clarify("There is nothing to repeat yet: this is the first order. What should the "
                                    "vehicle do? " + _capabilities())
                 deixis = set(words) & {"there", "yonder", "thither"}
-                if deixis and _verb_class(words) == "go":
-                    # "take me there", "take us there": a journey to a place not named, a question
+                if deixis and _verb_class(words) in ("go", None):
+                    # "take me there", "take us there": a journey to a place not named, a question; and a
+                    # bare pointing ("over there", "somewhere over there?") is a place not named either
                     raise _Clarify(f"Where do you mean by '{sorted(deixis)[0]}'? Known objects: "
                                    f"{_object_list(scene)}")
                 raise _Refuse(_offtopic_reason(command), "out of domain")
