@@ -17,9 +17,10 @@ def pytest_collection_modifyitems(items: list) -> None:
     module's fixtures are built once per worker). Under pytest-xdist the long end-to-end flights start on
     every core at once and the many short tests fill the end, instead of one core finishing a browser
     mission alone while the other waits."""
+    def module(item) -> str:
+        return item.nodeid.split("::")[0]
+
     slow: dict[str, int] = {}
     for item in items:
-        slow.setdefault(item.nodeid.split("::")[0], 0)
-        if item.get_closest_marker("slow") is not None:
-            slow[item.nodeid.split("::")[0]] += 1
-    items.sort(key=lambda item: -slow[item.nodeid.split("::")[0]])
+        slow[module(item)] = slow.get(module(item), 0) + (item.get_closest_marker("slow") is not None)
+    items.sort(key=lambda item: -slow[module(item)])

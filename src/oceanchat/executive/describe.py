@@ -187,7 +187,7 @@ def estimate_mission_s(goal: Any, scene: Any, *, fix_drift_fraction: float | Non
     the bound grows by ``fix_sigma_m`` and one before each photo pass, orbit or survey, each a climb from
     the cruise depth and back plus the wait at the surface."""
     # the executive's own geometry (imported here: the plain-words functions above stay light to import)
-    from oceanchat.executive.pilots.goal_pilot import survey_centre
+    from oceanchat.executive.pilots.goal_pilot import CHART_TASKS, survey_centre
     from oceanchat.executive.pilots.tracks import orbit_radius_m
 
     env = scene.envelope
@@ -250,7 +250,7 @@ def estimate_mission_s(goal: Any, scene: Any, *, fix_drift_fraction: float | Non
             path += float(t.distance_m or 0.0)
         elif a in ("turn_left", "turn_right"):
             path += math.radians(float(getattr(t, "angle_deg", 90.0) or 90.0)) * float(env.min_turning_radius_m)
-        if fix_drift_fraction is not None and a in ("take_photo", "inspect_object", "circle", "survey_area"):
+        if fix_drift_fraction is not None and a in CHART_TASKS:  # each starts from a fix (GoalPilot._fix_before)
             fixes += 4 if a == "inspect_object" else 1
     if fix_drift_fraction is not None and fix_drift_fraction > 0.0:
         fixes += path * fix_drift_fraction / fix_sigma_m

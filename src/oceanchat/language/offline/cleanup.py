@@ -748,14 +748,14 @@ def _drop_header(toks: list[Tok], scene_words: frozenset[str] = frozenset()) -> 
 
 
 # a sign-off after the order, approving or attributing it
-_SIGNOFF_TAILS = (("ok", "by", "me"), ("okay", "by", "me"), ("fine", "by", "me"), ("good", "by", "me"),
-                  ("from", "me"), ("approved",), ("execute",), ("go", "ahead"), ("do", "it"), ("do", "that"),
+# tails glued to the order with no stop between (a '//' leaves none): only these
+_GLUED_TAIL_LIST = (("ok", "by", "me"), ("okay", "by", "me"), ("fine", "by", "me"), ("good", "by", "me"),
+                    ("from", "me"))
+_GLUED_TAILS = frozenset(_GLUED_TAIL_LIST)
+_SIGNOFF_TAILS = (*_GLUED_TAIL_LIST, ("approved",), ("execute",), ("go", "ahead"), ("do", "it"), ("do", "that"),
                   ("do", "that", "one"), ("do", "this", "one"), ("nothing", "else"), ("that's", "all"),
                   ("that", "is", "all"), ("that's", "it"), ("agreed",), ("confirmed",), ("approve",),
                   ("execute", "it"), ("go", "for", "it"))
-# tails glued to the order with no stop between (a '//' leaves none): only these
-_GLUED_TAILS = frozenset({("ok", "by", "me"), ("okay", "by", "me"), ("fine", "by", "me"), ("good", "by", "me"),
-                          ("from", "me")})
 
 
 def _drop_signoff(toks: list[Tok]) -> list[Tok]:
