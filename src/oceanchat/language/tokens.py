@@ -545,8 +545,12 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
         if first is not None and piece not in speller.keep:
             fixed = first.correct(piece)
             if fixed != piece:
-                raw.append(Tok(fixed))
-                continue
+                # the scene's word wins unless the base vocabulary has a closer one: 'cirle' is one letter
+                # from 'circle' but only sounds like the scene's 'coral' (two letters off)
+                other = speller.correct(piece)
+                if other == piece or _osa_distance(piece, other, 3) >= _osa_distance(piece, fixed, 3):
+                    raw.append(Tok(fixed))
+                    continue
         raw.append(Tok(speller.correct(piece)))
     return _merge_numbers(_radio_digits(raw))
 
