@@ -8,7 +8,6 @@ from pathlib import Path
 
 import pytest
 
-from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
 from .conftest import goal_of, task_dicts
@@ -31,3 +30,26 @@ def test_one_letter_typo_of_a_verb_is_not_a_sound_alike_scene_noun(scene: SceneS
 def test_scene_noun_typo_still_goes_to_the_scene_word(scene: SceneSummary) -> None:
     g = goal_of("head to the pinacle", scene)
     assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "rock_1"}]
+
+
+# --- constraint_clause: a limit said as 'no <descent> beyond N m', joined by 'with' or by nothing ------------
+
+
+@pytest.mark.parametrize(("command", "action", "limit"), [
+    ("go to the wreck with no descent below 30 m", "go_to_landmark", 30.0),
+    ("survey the pinnacle, no dives below 38 m", "survey_area", 38.0),
+    ("inspect the pipeline no going past 55 m", "inspect_object", 55.0),
+])
+def test_no_descent_beyond_is_a_depth_limit_on_the_task(scene: SceneSummary, command: str, action: str,
+                                                        limit: float) -> None:
+    """The whole clause had been read as a negated constraint, and the task dropped ('What should the vehicle do?')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert [t["action"] for t in task_dicts(g)] == [action]
+    assert g.constraints.max_depth_m == limit
+
+
+def test_with_no_speed_over_is_a_speed_limit(scene: SceneSummary) -> None:
+    g = goal_of("head to the buoy with no speed over 1 knot", scene)
+    assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]
+    assert g.constraints.speed_m_s == pytest.approx(0.514, abs=1e-3)

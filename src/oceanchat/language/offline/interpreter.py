@@ -480,7 +480,7 @@ class OfflineInterpreter(_VerbHandlers):
             _length(toks, ctx.used)
             ctx.constraints["min_altitude_m"] = qty
             return []
-        deeper_than = ("deeper" in words or "below" in words or "beyond" in words
+        deeper_than = ("deeper" in words or "below" in words or "beyond" in words or "past" in words
                        or bool({"exceed", "exceeding", "exceeds", "limit", "ceiling", "more", "greater"} & set(words))
                        or "max" in words or "maximum" in words or "most" in words)
         shallower_than = "shallower" in words or "above" in words or (negated and bool({"less", "fewer"} & set(words)))

@@ -194,7 +194,12 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
             continue
         limit_by_number = w in _LIMIT_OPENERS and i + 1 < len(toks) and toks[i + 1].is_num and any(
             x.text in _LIMIT_FOLLOWERS - {"at"} for x in toks[i + 2:i + 5])  # "keeping 3 m off the bottom"
-        negated_limit = w in {"no", "not", "never"} and nxt in _COMPARATIVES  # "no faster than 1 m/s"
+        negated_limit = w in {"no", "not", "never"} and (nxt in _COMPARATIVES or _limit_noun_ahead(toks, i + 1))
+        # "no faster than 1 m/s"; "(with) no descent beyond 35 m", "no dives below 30 m": a limit on the task
+        if w == "with" and nxt in {"no", "never"} and _limit_noun_ahead(toks, i + 2) and clauses[-1] and _verb_class(
+                [x.text for x in clauses[-1]]) not in {None, "depth"}:
+            i += 1  # "transit the canyon with no descent beyond 35 m": 'with' only joins the limit to its task
+            continue
         avoid_after_task = w == "avoid" and _verb_class([x.text for x in clauses[-1]]) not in {None, "avoid", "stay"}
         if clauses[-1] and (w == "without" or avoid_after_task or (w in _LIMIT_OPENERS and nxt in _LIMIT_FOLLOWERS)
                             or limit_by_number
@@ -301,6 +306,18 @@ def _takes_a_depth_only(clause: Sequence[Tok], nouns: frozenset[str]) -> bool:
 
 _COMPARATIVES = frozenset({"faster", "quicker", "slower", "deeper", "shallower", "more", "less", "higher", "lower",
                            "below", "above", "beyond", "over", "under", "further", "farther", "closer", "nearer"})
+# nouns of going down, up or fast that a limit names ("no descent beyond 35 m", "no dives below 30 m")
+_LIMIT_NOUNS = frozenset({"descent", "descents", "descend", "dive", "dives", "diving", "going", "dip", "dipping",
+                          "sinking", "climb", "climbing", "ascent", "rising", "speed", "speeding", "depth", "depths"})
+
+
+def _limit_noun_ahead(toks: Sequence[Tok], j: int) -> bool:
+    """At ``j``, a noun of going down, up or fast, then a comparative and a number ('descent beyond 35 m',
+    'dives below 30 m', 'going past 40 m')."""
+    return j + 2 < len(toks) and toks[j].text in _LIMIT_NOUNS and toks[j + 1].text in _COMPARATIVES | {"past"} \
+        and any(t.is_num for t in toks[j + 2:j + 4])
+
+
 _SHORTHAND = lx.FORWARD_WORDS | lx.LEFT_WORDS | lx.RIGHT_WORDS
 # verbs that open an order of their own when they follow a complete clause with no connective
 _RUNON_VERBS = frozenset({"take", "photograph", "inspect", "survey", "circle", "orbit", "turn", "return", "surface",
