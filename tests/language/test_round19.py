@@ -53,3 +53,21 @@ def test_with_no_speed_over_is_a_speed_limit(scene: SceneSummary) -> None:
     g = goal_of("head to the buoy with no speed over 1 knot", scene)
     assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]
     assert g.constraints.speed_m_s == pytest.approx(0.514, abs=1e-3)
+
+
+# --- filler_politeness: a verdict on the request ('that would be great') is padding -------------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("survey the pinnacle, that'd be brilliant",
+     [{"action": "survey_area", "target_id": "rock_1", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}]),
+    ("it'd be great if you could inspect the wreck", [{"action": "inspect_object", "landmark_id": "wreck_1"}]),
+    ("descend to 12 m which would be super helpful", [{"action": "change_depth", "depth_m": 12.0}]),
+    ("go to the buoy, that would be nice, then surface",
+     [{"action": "go_to_landmark", "landmark_id": "buoy_1"}, {"action": "surface"}]),
+])
+def test_that_would_be_great_is_padding(scene: SceneSummary, command: str, expected: list[dict[str, object]]) -> None:
+    """'that would be great' after a depth had been read as a reference ('Where do you mean by that?')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected

@@ -304,6 +304,13 @@ FILLER_PHRASES: Final = (
     ("what", "we", "want", "is"), ("what", "we", "need", "is"), ("what", "i", "need", "is"),
     # asides: "(keep clear of the rock while you're at it)", "(stay at 20 m for this one)"
     ("while", "you", "are", "at", "it"), ("for", "this", "one"), ("first", "of", "all"),
+    # a verdict on the request, before or after it: "that would be great", "it'd be lovely if you could ..."
+    *((*subject, "be", *very, praise) for subject in (("that", "would"), ("that",), ("thatd",), ("it", "would"),
+                                                       ("itd",), ("which", "would"), ("would",))
+      for very in ((), ("really",), ("very",), ("super",), ("so",), ("most",), ("just",))
+      for praise in ("great", "lovely", "perfect", "brilliant", "grand", "ideal", "amazing", "awesome", "helpful",
+                     "wonderful", "fantastic", "excellent", "appreciated", "super", "good", "nice", "fab",
+                     "fabulous", "handy", "marvellous", "splendid", "ace", "champion", "cool")),
 )
 # leading words of a clause that only pad it ("so", "well", "okay")
 LEADING_FILLERS: Final = frozenset({"so", "well", "okay", "ok", "alright", "right", "hey", "hi", "hello", "now",
