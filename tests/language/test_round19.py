@@ -71,3 +71,34 @@ def test_that_would_be_great_is_padding(scene: SceneSummary, command: str, expec
     g = goal_of(command, scene)
     assert g.kind.value == "goal", g
     assert task_dicts(g) == expected
+
+
+# --- come up / bring her up: to the surface; a bare 'go up' is asked about, never a move forward -------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("inspect the pinnacle and come back up", ["inspect_object", "surface"]),
+    ("bring her up", ["surface"]),
+    ("come up, then head home", ["surface", "return_home"]),
+])
+def test_come_up_is_to_the_surface(scene: SceneSummary, command: str, expected: list[str]) -> None:
+    """As 'pop up' is: it had been asked about ('To what depth?') or, alone, refused as off-topic."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert [t["action"] for t in task_dicts(g)] == expected
+
+
+@pytest.mark.parametrize(("command", "depth"), [("come up 3 m", 7.0), ("come up to 6 m", 6.0)])
+def test_come_up_by_or_to_a_depth_stays_a_rise(scene: SceneSummary, command: str, depth: float) -> None:
+    assert task_dicts(goal_of(command, scene)) == [{"action": "change_depth", "depth_m": depth}]
+
+
+@pytest.mark.parametrize("command", ["go up", "swim back up a bit", "move straight up"])
+def test_bare_go_up_is_asked_about_not_a_move_forward(scene: SceneSummary, command: str) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert "depth" in (g.question or "")
+
+
+def test_go_up_to_a_place_is_still_a_journey(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("go up to the wreck", scene)) == [{"action": "go_to_landmark", "landmark_id": "wreck_1"}]

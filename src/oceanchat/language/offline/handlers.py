@@ -73,6 +73,9 @@ from oceanchat.language.offline.verbs import _verb_class
 from oceanchat.language.scene import Landmark
 from oceanchat.language.tokens import Tok
 
+# the words of a bare upward order ("go up", "move back up a bit", "head straight up")
+_BARE_UP_WORDS = frozenset({"up", "back", "straight", "a", "bit", "little", "now", "again", "slightly", "then", "and"})
+
 
 class _VerbHandlers:
     """The ``_v_<verb>`` methods: each takes a clause's tokens and words and the parse context and returns
@@ -144,6 +147,8 @@ class _VerbHandlers:
         if "up" in words and not any(w in lx.CANYON_NOUNS for w in words) and ("surface" in words
                                                                              or _length(toks) is not None):
             return self._v_rise(toks, words, ctx)
+        if "up" in words and all(w in _BARE_UP_WORDS or lx.VERBS.get(w) == "go" for w in words):
+            return self._v_rise(toks, words, ctx)  # "go up", "move back up a bit": a rise by how much? (not a move)
         if ("down" in words or "deeper" in words) and not any(w in lx.CANYON_NOUNS for w in words) and _length(
                 toks) is not None:
             return self._v_dive(toks, words, ctx)
