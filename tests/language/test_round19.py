@@ -102,3 +102,22 @@ def test_bare_go_up_is_asked_about_not_a_move_forward(scene: SceneSummary, comma
 
 def test_go_up_to_a_place_is_still_a_journey(scene: SceneSummary) -> None:
     assert task_dicts(goal_of("go up to the wreck", scene)) == [{"action": "go_to_landmark", "landmark_id": "wreck_1"}]
+
+
+# --- 'go there' where the vehicle already is adds nothing, after any task at that place --------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("inspect the rock, then go there", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+    ("orbit the buoy, snap a photo, then head over there",
+     [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}, {"action": "take_photo", "landmark_id": "buoy_1"}]),
+])
+def test_there_where_the_vehicle_already_is_adds_nothing(scene: SceneSummary, command: str,
+                                                         expected: list[dict[str, object]]) -> None:
+    """As after a journey there ('go to the buoy, then go over there'); it had added a second journey."""
+    assert task_dicts(goal_of(command, scene)) == expected
+
+
+def test_there_after_moving_away_goes_back(scene: SceneSummary) -> None:
+    g = goal_of("go to the wreck, move forward 20 m, then go there", scene)
+    assert [t["action"] for t in task_dicts(g)] == ["go_to_landmark", "move_forward", "go_to_landmark"]

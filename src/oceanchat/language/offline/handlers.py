@@ -199,8 +199,13 @@ class _VerbHandlers:
             if there.kind == "landmark" and there.landmark is not None:
                 # "the soft coral one, go there", "go over there and photograph the rock"; "go to the rock,
                 # then go there" is one journey (it had added a step forward)
-                last = ctx.block_so_far[-1] if ctx.block_so_far else None
-                if isinstance(last, GoToLandmark) and last.landmark_id == there.landmark.id:
+                # the same holds after any task at that place ("circle it, photograph it, then head over there")
+                at = None
+                for step in reversed(ctx.block_so_far):  # a photo or a look in place leaves the vehicle where it was
+                    at = getattr(step, "landmark_id", None) or getattr(step, "target_id", None)
+                    if at is not None or not isinstance(step, TakePhoto | Perception | Check):
+                        break
+                if at == there.landmark.id:
                     return []
                 return self._goto_landmark(there.landmark, ctx)
         if target.kind == "none" and dist is not None and not (set(words) & (lx.FORWARD_WORDS | set(lx.COMPASS))) \
