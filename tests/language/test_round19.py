@@ -121,3 +121,23 @@ def test_there_where_the_vehicle_already_is_adds_nothing(scene: SceneSummary, co
 def test_there_after_moving_away_goes_back(scene: SceneSummary) -> None:
     g = goal_of("go to the wreck, move forward 20 m, then go there", scene)
     assert [t["action"] for t in task_dicts(g)] == ["go_to_landmark", "move_forward", "go_to_landmark"]
+
+
+# --- bare_reference: 'the spot', 'the place' with nothing saying which is asked about ------------------------
+
+
+@pytest.mark.parametrize("command", ["survey the spot", "go to the spot", "move to the point please"])
+def test_the_spot_with_nothing_saying_which_is_asked_about(scene: SceneSummary, command: str) -> None:
+    """They had been a survey round the vehicle and a default step forward."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert "Which" in (g.question or "")
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("survey the area", [{"action": "survey_area", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}]),
+    ("head to the spot by the pipeline", [{"action": "go_to_landmark", "landmark_id": "pipeline_1"}]),
+])
+def test_an_area_or_a_spot_said_where_stays_a_task(scene: SceneSummary, command: str,
+                                                   expected: list[dict[str, object]]) -> None:
+    assert task_dicts(goal_of(command, scene)) == expected

@@ -73,6 +73,20 @@ from oceanchat.language.offline.verbs import _verb_class
 from oceanchat.language.scene import Landmark
 from oceanchat.language.tokens import Tok
 
+# nouns of a place that only the speaker knows: 'survey the spot', 'go to the place' (no place of the scene)
+_PLACE_NOUNS = frozenset({"place", "spot", "location", "point", "position", "site"})
+
+
+def _unnamed_place(words: list[str]) -> str | None:
+    """'the spot', 'that place' ending the clause (nothing says which): the noun, or None. 'the site' is only
+    asked about after 'that' ('survey the site' is the area here, as 'survey the area' is)."""
+    core = [w for w in words if w not in {",", ".", "!", "?", "please", "now"}]
+    if len(core) >= 2 and core[-1] in _PLACE_NOUNS and core[-2] in {"the", "that", "those", "yonder"} and not (
+            core[-1] == "site" and core[-2] == "the"):
+        return core[-1]
+    return None
+
+
 # the words of a bare upward order ("go up", "move back up a bit", "head straight up")
 _BARE_UP_WORDS = frozenset({"up", "back", "straight", "a", "bit", "little", "now", "again", "slightly", "then", "and"})
 
@@ -253,6 +267,9 @@ class _VerbHandlers:
             # "move a little": neither how far nor which way is said, a question; "move forward a bit" is one
             # default step forward (the shipped set's reading)
             raise _Clarify("How far should the vehicle go? Give a distance, e.g. 'go forward 20 m'.")
+        place = _unnamed_place(words) if dist is None and heading is None and target.kind == "none" else None
+        if place is not None:  # "go to the spot": which one? (it had been a default step forward)
+            raise _Clarify(f"Which {place} do you mean? Known objects: {_object_list(ctx.scene)}.")
         move = MoveForward(distance_m=dist)
         if heading is not None and dist is None and any(
                 w in {"to", "onto"} and words[k + 1:k + 2] in (["heading"], ["course"], ["bearing"])
@@ -422,6 +439,10 @@ class _VerbHandlers:
             return [SurveyArea.model_validate({"target_id": target.region.id, **dims})]
         if target.kind in {"impossible", "deep"}:
             raise _Refuse(f"the vehicle cannot survey the {target.word}")
+        place = _unnamed_place(words) if target.kind == "none" else None
+        if place is not None:
+            raise _Clarify(f"Which {place} do you mean? Known objects: {_object_list(ctx.scene)}. "
+                           "Say 'survey the area' for an area round the vehicle.")
         named = _named_object(words) if target.kind == "none" else None
         if named is not None and named not in _SURVEYABLE and named not in lx.COMMON_WORDS and named not in lx.VERBS:
             # "survey the submarine": a thing the scene does not have, not an area around wherever the vehicle is
