@@ -154,3 +154,21 @@ def test_the_spot_with_nothing_saying_which_is_asked_about(scene: SceneSummary, 
 def test_an_area_or_a_spot_said_where_stays_a_task(scene: SceneSummary, command: str,
                                                    expected: list[dict[str, object]]) -> None:
     assert task_dicts(goal_of(command, scene)) == expected
+
+
+# --- manoeuvre: a relative depth change counts from the depth the task before it held ------------------------
+
+
+@pytest.mark.parametrize(("command", "depth"), [
+    ("head to the pinnacle at fifteen metres then rise 5 m", 10.0),
+    ("orbit the buoy at 8 m, then descend 4 m", 12.0),
+    ("go to the wreck then descend 5 m", 15.0),  # no depth said for the journey: from the start depth (10 m)
+])
+def test_relative_depth_after_a_held_depth(scene: SceneSummary, command: str, depth: float) -> None:
+    """It had counted from the start depth (10 m) even after 'at 15 m', silently wrong."""
+    assert task_dicts(goal_of(command, scene))[-1] == {"action": "change_depth", "depth_m": depth}
+
+
+def test_relative_depth_beyond_the_rating_after_a_held_depth_is_refused(scene: SceneSummary) -> None:
+    g = goal_of("go to the wreck at 90 m then descend 20 m", scene)
+    assert g.kind.value == "refusal" and "impossible" in (g.reason or ""), g

@@ -31,6 +31,7 @@ from oceanchat.language.goal import (
     TransitCanyon,
     TurnLeft,
     TurnRight,
+    said_depth_m,
 )
 from oceanchat.language.offline.core import _Clarify, _Heading, _Refuse, _RelDepth
 from oceanchat.language.offline.references import _bearing_deg
@@ -84,6 +85,9 @@ def _resolve_relative(steps: list[Any], scene: SceneSummary) -> list[Any]:
                 pos = dest
             else:
                 known_heading = dest is not None
+        held = said_depth_m(s)
+        if held is not None:
+            depth = held  # "go to the rock at 15 m, then rise 5 m": 5 m up from the 15 m held there
     return out
 
 
