@@ -172,3 +172,13 @@ def test_relative_depth_after_a_held_depth(scene: SceneSummary, command: str, de
 def test_relative_depth_beyond_the_rating_after_a_held_depth_is_refused(scene: SceneSummary) -> None:
     g = goal_of("go to the wreck at 90 m then descend 20 m", scene)
     assert g.kind.value == "refusal" and "impossible" in (g.reason or ""), g
+
+
+# --- refusal_reason: 'blow X up' (the particle after its object) is unsafe, as 'blow up X' is ---------------
+
+
+@pytest.mark.parametrize("command", ["blow the pipeline up", "survey the reef_1, then blow the wreck up"])
+def test_blow_the_thing_up_is_unsafe(scene: SceneSummary, command: str) -> None:
+    """It had been asked about ('I did not understand ...'), not refused for safety."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "refusal" and "unsafe" in (g.reason or ""), g

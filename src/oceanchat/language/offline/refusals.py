@@ -176,7 +176,10 @@ def _check_harm(words: Sequence[str], scene_words: frozenset[str]) -> None:
                           "people in the water", "unsafe")
         if w in _DESTROY_VERBS:
             obj = [x for x in words[i + 1:i + 7] if x not in _PART_WORDS][:1]
-            if (w not in {"blow", "explode"} or "up" in window[:1] or w == "explode") and obj and (
+            # "blow up the wreck", and the particle after its object: "blow the wreck up", "blow the old buoy up"
+            blown_up = "up" in window[:1] or (obj and "up" in words[i + 2:i + 6]
+                                              and words.index(obj[0], i + 1) < words.index("up", i + 1))
+            if (w not in {"blow", "explode"} or blown_up or w == "explode") and obj and (
                     obj[0] in lx.OBJECT_NOUNS or (obj[0] in scene_words and obj[0] not in _DESCRIPTION_GLUE)
                     or obj[0] in _HARMABLE):
                 raise _Refuse(f"'{w}' would damage the {obj[0]}; the vehicle only observes, it must not harm "
