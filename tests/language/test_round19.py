@@ -182,3 +182,21 @@ def test_blow_the_thing_up_is_unsafe(scene: SceneSummary, command: str) -> None:
     """It had been asked about ('I did not understand ...'), not refused for safety."""
     g = goal_of(command, scene)
     assert g.kind.value == "refusal" and "unsafe" in (g.reason or ""), g
+
+
+# --- filler_politeness: 'with no delay', 'without fuss' are padding; 'come up top' is to the surface ---------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("inspect the rock with no delay", [{"action": "inspect_object", "landmark_id": "rock_1"}]),
+    ("head to the buoy without fuss, at 6 m", [{"action": "go_to_landmark", "landmark_id": "buoy_1", "depth_m": 6.0}]),
+    ("circle the wreck then come back up top",
+     [{"action": "circle", "landmark_id": "wreck_1", "turns": 1}, {"action": "surface"}]),
+])
+def test_padding_of_haste_and_come_up_top(scene: SceneSummary, command: str,
+                                          expected: list[dict[str, object]]) -> None:
+    """'with no fuss' had been a negated clause (the wreck avoided, or the task dropped); 'come up top' off-topic."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected
+    assert not g.constraints.no_go_ids

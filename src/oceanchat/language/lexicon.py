@@ -304,6 +304,9 @@ FILLER_PHRASES: Final = (
     ("what", "we", "want", "is"), ("what", "we", "need", "is"), ("what", "i", "need", "is"),
     # asides: "(keep clear of the rock while you're at it)", "(stay at 20 m for this one)"
     ("while", "you", "are", "at", "it"), ("for", "this", "one"), ("first", "of", "all"),
+    # how soon, said as padding: "go to the wreck with no delay", "survey it without fuss"
+    ("with", "no", "delay"), ("with", "no", "fuss"), ("without", "delay"), ("without", "fuss"),
+    ("without", "further", "delay"), ("no", "fuss"),
     # a verdict on the request, before or after it: "that would be great", "it'd be lovely if you could ..."
     *((*subject, "be", *very, praise) for subject in (("that", "would"), ("that",), ("thatd",), ("it", "would"),
                                                        ("itd",), ("which", "would"), ("would",))

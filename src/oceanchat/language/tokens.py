@@ -148,7 +148,8 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\bpop\s+(?:back\s+)?up\b(?!\s+(?:to|by)\s+(?:\d|a\b|an\b))"), "surface"),
     # said from topside, "come (back) up" and "bring her up" with nothing after them are to the surface too ('come
     # up 4 m', 'come up to 10 m' stay rises; a bare 'rise' is still asked about)
-    (re.compile(r"\b(?:come|bring\s+(?:her|it|him|us|the\s+(?:vehicle|auv|sub|robot)))\s+(?:back\s+)?up\b"
+    (re.compile(r"\b(?:come|bring\s+(?:her|it|him|us|the\s+(?:vehicle|auv|sub|robot)))\s+(?:back\s+)?up"
+                r"(?:\s+(?:top|topside|on\s+top))?\b"
                 r"(?=\s*(?:$|[,.;!?]|and\b|then\b|now\b|please\b|again\b|at\s+(?:the|home)\b))"), "surface"),
     # a blow said as a noun: "give the glider a little shove", "give the rock a nudge"
     (re.compile(r"\bgiv(?:e|ing)\s+((?:the\s+|a\s+|that\s+)?[a-z0-9_-]+(?:\s+\d+)?)\s+an?\s+(?:(?:little|gentle|good|"
