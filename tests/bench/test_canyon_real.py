@@ -97,13 +97,14 @@ def test_cli_bad_input_is_a_typed_error(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_local_processes_and_ray_give_the_same_records(tmp_path: Path) -> None:
     pytest.importorskip("ray")
-    specs = sweep_specs(SCENARIO, [0, 1], PIPES, max_time_s=float(MAX_T))
+    # one seed, two pipelines: two runs, one on each worker (the two-seed sweep is the CLI test's)
+    specs = sweep_specs(SCENARIO, [0], PIPES, max_time_s=float(MAX_T))
     local = run_sweep(specs, tmp_path / "local", executive_mission, LocalExecutor(2), progress=False)
     ray_ex = RayExecutor(num_cpus=2)
     try:
         on_ray = run_sweep(specs, tmp_path / "ray", executive_mission, ray_ex, progress=False)
     finally:
         ray_ex.close()
-    assert local.ran == on_ray.ran == 4
+    assert local.ran == on_ray.ran == 2
     assert all(r["status"] == "done" for r in on_ray.records), on_ray.errors
     assert _det(on_ray.records) == _det(local.records)
