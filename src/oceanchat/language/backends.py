@@ -113,7 +113,7 @@ class OfflineBackend:
     name = "offline"
 
     def __init__(self, parser: OfflineInterpreter | None = None) -> None:
-        self.parser = parser or OfflineInterpreter()
+        self.parser = parser or OfflineInterpreter.shared()
 
     def interpret(self, command: str, scene: SceneSummary) -> InterpretResult:
         t0 = time.perf_counter()

@@ -89,7 +89,7 @@ def few_shot_messages(scene: SceneSummary, commands: tuple[str, ...] = FEW_SHOT_
     from oceanchat.language.grounding import ground
     from oceanchat.language.offline import OfflineInterpreter
 
-    parser = OfflineInterpreter()
+    parser = OfflineInterpreter.shared()
     msgs: list[dict[str, str]] = []
     for c in commands:
         if "canyon" in c and not scene.canyons():

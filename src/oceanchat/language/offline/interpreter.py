@@ -4,6 +4,7 @@ clause splitting, one clause at a time through its verb's handler) and builds th
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 from pydantic import ValidationError
@@ -148,6 +149,13 @@ class OfflineInterpreter(_VerbHandlers):
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
         self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
         self._scene_spellers: dict[frozenset[str], Speller] = {}
+
+    @staticmethod
+    @functools.cache
+    def shared() -> OfflineInterpreter:
+        """One interpreter per process, built on first use: building one indexes the whole vocabulary for
+        the speller (about 20 ms), ten times what a parse takes, and a parse changes nothing in it."""
+        return OfflineInterpreter()
 
     # -- public -------------------------------------------------------------------------------------
     def parse(self, command: str, scene: SceneSummary) -> Goal:
