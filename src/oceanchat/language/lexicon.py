@@ -261,7 +261,7 @@ FILLER_PHRASES: Final = (
     ("thank", "you"), ("thanks", "a", "lot"), ("thanks", "so", "much"), ("for", "me"), ("for", "us"),
     ("if", "you", "don't", "mind"), ("if", "you", "dont", "mind"), ("if", "that's", "ok"), ("if", "that's", "okay"),
     ("if", "that's", "alright"), ("if", "that's", "fine"), ("if", "you", "can"), ("if", "possible"),
-    ("i", "guess"), ("i", "think"), ("you", "know"), ("hey", "there"), ("hi", "there"), ("when", "you're", "ready"),
+    ("i", "guess"), ("i", "think"), ("you", "know"), ("when", "you're", "ready"),
     ("would", "you", "mind"), ("do", "me", "a", "favour"), ("do", "me", "a", "favor"), ("a", "lot"),
     ("for", "me", "please"), ("i", "mean"), ("kind", "of"), ("sort", "of"),
     # the tokenizer has expanded the contractions by now ("you're" -> "you are")
@@ -273,6 +273,9 @@ FILLER_PHRASES: Final = (
     ("we", "are", "done"), ("we", "are", "finished"), ("i", "am", "done"), ("that", "will", "do"),
     ("and", "report", "back"), ("and", "report"), ("then", "report", "back"), ("then", "report"),
     ("report", "back"),
+    # a greeting with its 'there' or 'again' ("hello there!", "hiya again, ..."): 'there' is not a place here
+    *((greeting, word) for greeting in ("hey", "hi", "hello", "hiya", "howdy", "heya", "hullo", "hallo", "yo", "morning",
+                                        "afternoon", "evening") for word in ("there", "again")),
     ("when", "convenient"), ("when", "it", "is", "convenient"), ("at", "your", "earliest", "convenience"),
     ("as", "and", "when", "convenient"),
     # Indian English: "kindly do the needful and ..." (the request is what follows)
