@@ -30,3 +30,40 @@ def test_there_as_a_place_is_still_asked_about(scene: SceneSummary) -> None:
     g = goal_of("go to the rock and take a photo there", scene)
     assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "rock_1"},
                              {"action": "take_photo", "landmark_id": "rock_1"}]
+
+
+# --- unit_consumed: a survey's size said after it, each side named by its word -------------------------------
+
+
+def _survey(target: str, width: float, length: float, spacing: float = 10.0) -> dict[str, object]:
+    return {"action": "survey_area", "target_id": target, "width_m": width, "length_m": length,
+            "track_spacing_m": spacing}
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("survey the pinnacle, 30 m long and 70 m wide", [_survey("rock_1", 70.0, 30.0)]),
+    ("survey a patch 60 m across and 120 m long over the pipeline", [_survey("pipeline_1", 60.0, 120.0)]),
+    ("survey reef 2 25 m wide and 45 m long, then come home", [_survey("reef_2", 25.0, 45.0),
+                                                               {"action": "return_home"}]),
+    ("survey the buoy, 80 m square", [_survey("buoy_1", 80.0, 80.0)]),
+    ("survey the rock, tracks 4 m apart", [_survey("rock_1", 50.0, 50.0, 4.0)]),
+    ("survey the wreck 150 by 60 m and lines 8 m apart", [_survey("wreck_1", 150.0, 60.0, 8.0)]),
+])
+def test_survey_size_said_after_the_survey_is_its_size(scene: SceneSummary, command: str,
+                                                       expected: list[dict[str, object]]) -> None:
+    """'survey the wreck, 40 m wide and 90 m long': each part had been a clause of its own and asked about
+    ('what should 'wide' mean here?')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected
+
+
+def test_survey_size_with_its_depth_keeps_the_depth(scene: SceneSummary) -> None:
+    g = goal_of("survey the pipeline, 30 m wide and 200 m long at 55 m", scene)
+    assert task_dicts(g) == [{**_survey("pipeline_1", 30.0, 200.0), "depth_m": 55.0}]
+    assert goal_of("survey the pipeline, 30 m wide and 200 m long at 155 m", scene).kind.value == "refusal"
+
+
+def test_a_width_after_a_journey_is_still_asked_about(scene: SceneSummary) -> None:
+    """Only a survey has a size: 'go to the wreck, 40 m wide' names a part no task uses."""
+    assert goal_of("head to the wreck, 40 m wide", scene).kind.value == "clarification"

@@ -176,6 +176,9 @@ def _survey_numbers(toks: Sequence[Tok]) -> list[tuple[int, float]]:
     return out
 
 
+_WIDE_WORDS = frozenset({"wide", "across", "broad"})
+
+
 def _survey_dims_values(toks: Sequence[Tok], count: tuple[int, int] | None) -> dict[str, float]:
     """The survey's width, length and track spacing said in ``toks``; ``count``: its lanes said as a count
     (:func:`_lane_count`)."""
@@ -189,6 +192,12 @@ def _survey_dims_values(toks: Sequence[Tok], count: tuple[int, int] | None) -> d
             dims["width_m"] = v
             dims["length_m"] = nums[k + 1][1]
             break
+    if "width_m" not in dims:
+        # 'survey the wreck, 40 m wide and 90 m long': each side named by its word (one alone is a square)
+        sides = {side: v for i, v in nums for side, names in (("width_m", _WIDE_WORDS), ("length_m", {"long"}))
+                 if _qualifier_after(words, i) in names}
+        if len(sides) == 2:
+            dims.update(sides)
     for i, w in enumerate(words):
         if w in {"spacing", "apart", "spaced"}:
             near = [v for j, v in nums if abs(j - i) <= 3]

@@ -231,6 +231,12 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
             v = next((k + 1 for k, t in enumerate(out[-1]) if lx.VERBS.get(t.text) == "survey"), 1)
             out[-1] = [*out[-1][:v], *[t for t in c if not t.is_punct], Tok("around"), *out[-1][v:]]
             continue
+        if c and out and sep in {",", "and", "with"} and _is_survey_size(c) \
+                and _verb_class([t.text for t in out[-1]]) == "survey":
+            # "survey the wreck, 40 m wide and 90 m long", "..., lanes 5 m apart": the size of that survey, said
+            # after it (each part had been a clause of its own, not understood)
+            out[-1] = [*out[-1], *[t for t in c if not t.is_punct]]
+            continue
         if c and out and sep == "," and _bare_angle(c) and _side([t.text for t in out[-1]]) is not None \
                 and not any(t.is_num for t in out[-1]):
             out[-1] = [*out[-1], *[t for t in c if not t.is_punct]]  # "hard starboard, ninety degrees": its angle
@@ -271,6 +277,27 @@ def _is_box(clause: Sequence[Tok]) -> bool:
     k = 2 if len(toks) > 1 and toks[1].text in lx.LENGTH_UNITS else 1
     return len(toks) >= k + 3 and toks[0].is_num and toks[k].text == "by" and toks[k + 1].is_num \
         and toks[k + 2].text in lx.LENGTH_UNITS and len(toks) == k + 3
+# the words of a survey's size said on its own ('40 m wide', 'a 100 m square', 'lanes 5 m apart', '5 m spacing')
+_SIZE_WORDS = frozenset({"wide", "across", "broad", "long", "square", "by", "x", "apart", "spacing", "spaced",
+                         "lanes", "lines", "tracks", "transects"})
+_SIZE_PLACE_PREPS = frozenset({"around", "round", "over", "at", "near", "centred", "centered", "about"})
+_SIZE_PADDING = frozenset({"a", "an", "with", "and", "of", "box", "area", "grid", "patch", "between", "the"})
+
+
+def _is_survey_size(clause: Sequence[Tok]) -> bool:
+    """'40 m wide', 'and 90 m long', 'a 100 m square', 'lanes 5 m apart': a survey's size and nothing else, or
+    then where it lies ('90 m long around the wreck')."""
+    toks = [t for t in clause if not t.is_punct]
+    cut = next((k for k, t in enumerate(toks) if t.text in _SIZE_PLACE_PREPS), len(toks))
+    place = [t.text for t in toks[cut:]]
+    if (any(t.is_num for t in toks[cut:]) and place[:1] != ["at"]) or (place and _verb_class(place) is not None):
+        return False
+    toks = toks[:cut]
+    words = [t.text for t in toks]
+    return _has_length(toks) and bool(set(words) & _SIZE_WORDS) and all(
+        t.is_num or t.text in lx.LENGTH_UNITS or t.text in _SIZE_WORDS or t.text in _SIZE_PADDING for t in toks)
+
+
 _VERTICAL_WORDS = _DOWN_WORDS | {"up", "deeper", "shallower", "higher", "lower"}
 
 
