@@ -67,3 +67,31 @@ def test_survey_size_with_its_depth_keeps_the_depth(scene: SceneSummary) -> None
 def test_a_width_after_a_journey_is_still_asked_about(scene: SceneSummary) -> None:
     """Only a survey has a size: 'go to the wreck, 40 m wide' names a part no task uses."""
     assert goal_of("head to the wreck, 40 m wide", scene).kind.value == "clarification"
+
+
+# --- long_mission: a next step said by its joining verb ('follow up with', 'finish off with') ----------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("head to the rock, follow that with a photo of it", [{"action": "go_to_landmark", "landmark_id": "rock_1"},
+                                                          {"action": "take_photo", "landmark_id": "rock_1"}]),
+    ("go to the buoy and finish off with a lap of it", [{"action": "go_to_landmark", "landmark_id": "buoy_1"},
+                                                        {"action": "circle", "landmark_id": "buoy_1", "turns": 1}]),
+    ("inspect reef 2, follow up by surveying the pinnacle",
+     [{"action": "inspect_object", "landmark_id": "reef_2"},
+      {"action": "survey_area", "target_id": "rock_1", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}]),
+    ("go to the wreck at 35 m, wrap up with a picture, then surface",
+     [{"action": "go_to_landmark", "landmark_id": "wreck_1", "depth_m": 35.0},
+      {"action": "take_photo", "landmark_id": "wreck_1"}, {"action": "surface"}]),
+])
+def test_follow_up_with_opens_the_next_step(scene: SceneSummary, command: str,
+                                            expected: list[dict[str, object]]) -> None:
+    """'follow up with a survey of it' had been read as 'follow' (go to) the wreck again, the survey dropped."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected
+
+
+def test_follow_a_thing_is_still_a_journey(scene: SceneSummary) -> None:
+    assert task_dicts(goal_of("follow the pipeline", scene)) == [{"action": "go_to_landmark",
+                                                                   "landmark_id": "pipeline_1"}]

@@ -273,6 +273,13 @@ FILLER_PHRASES: Final = (
     ("we", "are", "done"), ("we", "are", "finished"), ("i", "am", "done"), ("that", "will", "do"),
     ("and", "report", "back"), ("and", "report"), ("then", "report", "back"), ("then", "report"),
     ("report", "back"),
+    # a next step said by its joining verb ("go to the wreck, follow up with a survey of it", "finish off with a
+    # photo"): the step is the noun after it, as after 'then'
+    *((verb, *obj, *part, join) for verb, parts in (("follow", (("up",), ("on",), ())), ("finish", (("off",), ("up",), ())),
+                                                   ("round", (("off",),)), ("wrap", (("up",),)),
+                                                   ("end", ((),)), ("top", (("off",),)))
+      for obj in ((), ("that",), ("it",), ("this",)) for part in parts for join in ("with", "by")
+      if (verb, join) != ("end", "by") and (obj or part or verb in {"follow", "finish", "end"})),
     # a greeting with its 'there' or 'again' ("hello there!", "hiya again, ..."): 'there' is not a place here
     *((greeting, word) for greeting in ("hey", "hi", "hello", "hiya", "howdy", "heya", "hullo", "hallo", "yo", "morning",
                                         "afternoon", "evening") for word in ("there", "again")),
