@@ -95,3 +95,27 @@ def test_follow_up_with_opens_the_next_step(scene: SceneSummary, command: str,
 def test_follow_a_thing_is_still_a_journey(scene: SceneSummary) -> None:
     assert task_dicts(goal_of("follow the pipeline", scene)) == [{"action": "go_to_landmark",
                                                                    "landmark_id": "pipeline_1"}]
+
+
+# --- manoeuvre: the order that ends the mission closes a repeated block -------------------------------------
+
+
+@pytest.mark.parametrize(("command", "last"), [
+    ("repeat 3 times: fwd 10 m, turn left, then come home", {"action": "return_home"}),
+    ("do this twice: circle the buoy and then go to the rock, then head back home please", {"action": "return_home"}),
+    ("repeat twice: go fwd 25 m then turn left 90 deg, finally surface", {"action": "surface"}),
+])
+def test_ending_order_after_a_repeated_block_is_done_once(scene: SceneSummary, command: str,
+                                                          last: dict[str, object]) -> None:
+    """'repeat twice: forward 15 m then turn right 90 deg, then surface' had surfaced inside each round."""
+    tasks = task_dicts(goal_of(command, scene))
+    assert tasks[-1] == last
+    assert tasks.count(last) == 1, tasks
+    assert len(tasks) % 2 == 1
+
+
+def test_a_single_step_block_with_a_surface_still_repeats_it(scene: SceneSummary) -> None:
+    """'repeat twice: dive to 20 m, then surface' is a yo-yo: both steps, twice."""
+    assert task_dicts(goal_of("repeat twice: dive to 30 m, then surface", scene)) == [
+        {"action": "change_depth", "depth_m": 30.0}, {"action": "surface"},
+        {"action": "change_depth", "depth_m": 30.0}, {"action": "surface"}]

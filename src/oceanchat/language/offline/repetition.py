@@ -92,8 +92,34 @@ def _repeat_blocks(toks: list[Tok]) -> list[tuple[int, list[Tok]]]:
     stop = next((i for i in range(len(body) - 1) if body[i].text in {".", ";"} and body[i + 1].text in _BLOCK_ENDERS), 0)
     if stop:
         return [*out, (reps, body[:stop]), (1, body[stop + 1:])]
+    end = _mission_end(body)
+    if end:
+        # "repeat twice: forward 15 m then turn right, then surface": the order that ends the mission, after a
+        # comma and 'then', closes the block of several steps; it is done once, after the rounds (it had been
+        # repeated with them, surfacing mid-pattern)
+        return [*out, (reps, body[:end]), (1, body[end:])]
     out.append((reps, body))
     return out
+
+
+_END_ORDERS = frozenset({"surface", "home"})
+_FILLER_AFTER_END = frozenset({"please", "now", "thanks", "again", "up", "the", "to", "back", "go", "come", "return",
+                               "head", "and", "then", "finally", "straight", "at", "on", "it"})
+
+
+def _mission_end(body: Sequence[Tok]) -> int:
+    """Where the last order of a repeated block starts if it ends the mission (surface, go home), opened by a comma
+    and 'then' (or 'finally', 'afterwards'), after a block of several steps of its own; 0 if not."""
+    for i in range(len(body) - 2, 0, -1):
+        if body[i].text == "," and body[i + 1].text in {"then", "finally", "afterwards", "afterward", "lastly"}:
+            tail = [t.text for t in body[i + 2:] if not t.is_punct]
+            head = [t.text for t in body[:i]]
+            several = "then" in head or "and" in head or "," in head
+            if several and tail and set(tail) & _END_ORDERS and all(
+                    w in _END_ORDERS or w in _FILLER_AFTER_END or w in lx.HOME_WORDS for w in tail):
+                return i + 1
+            return 0
+    return 0
 
 
 def _leading_count(toks: list[Tok]) -> tuple[int, int] | None:
