@@ -11,6 +11,7 @@ from pydantic import ValidationError
 
 from oceanchat.language import lexicon as lx
 from oceanchat.language.goal import (
+    ChangeDepth,
     Circle,
     Constraints,
     Goal,
@@ -135,6 +136,27 @@ def _check_orbit_turns(tasks: list[Any]) -> None:
                           "give fewer turns")
 
 
+_HOLD_VERBS = frozenset({"hold", "stay", "remain", "maintain", "keep"})
+_HOLD_TAILS = frozenset({("",), ("there",), ("it",), ("it", "there"), ("depth",), ("that", "depth"), ("this", "depth"),
+                         ("the", "depth"), ("at", "that", "depth"), ("at", "this", "depth"), ("at", "the", "depth"),
+                         ("that", "depth", "there"), ("it", "at", "that", "depth"), ("steady",), ("it", "steady"),
+                         ("there", "steady"), ("at", "that", "level"), ("that", "level")})
+
+
+def _bare_depth_hold(toks: list[Tok]) -> bool:
+    """'and hold', 'and hold there', 'then hold that depth', 'stay at that depth': a hold with no duration,
+    place or number of its own (only a hold of the depth just gone to)."""
+    words = [t.text for t in toks if not t.is_punct]
+    while words and (words[0] in {"and", "then", "just"} or words[0] in lx.SEQUENCE_FILLERS):
+        words = words[1:]
+    while words and words[-1] == "please":
+        words = words[:-1]
+    if not words or words[0] not in _HOLD_VERBS or any(t.is_num for t in toks):
+        return False
+    tail = tuple(words[1:]) or ("",)
+    return tail in _HOLD_TAILS
+
+
 class OfflineInterpreter(_VerbHandlers):
     """Deterministic natural-language -> :class:`Goal` parser (no network). Thread-safe: all state of
     one call lives in a per-call context; the speller built here is read-only."""
@@ -208,6 +230,11 @@ class OfflineInterpreter(_VerbHandlers):
                     if not clause:
                         continue
                     ctx.next_words = [t.text for t in clauses[k_clause + 1]] if k_clause + 1 < len(clauses) else []
+                    done_so_far = block_steps or steps
+                    if done_so_far and isinstance(done_so_far[-1], ChangeDepth) and _bare_depth_hold(clause):
+                        # "dive to 20 m and hold (there / that depth)": the vehicle holds a depth it has gone
+                        # to anyway, so padding ("hold there for 10 minutes" has a duration, and is asked about)
+                        continue
                     held = _hold_depth(clause, ctx) if any(isinstance(t, _DEPTH_CAPABLE) for t in block_steps) else None
                     if held is not None:
                         # "survey the wreck, maintaining 20 m": the depth to hold during the task before it

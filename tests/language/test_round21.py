@@ -1,0 +1,44 @@
+"""Round 21 of issue #12: the classes that robust_heldout21.jsonl (written blind in the issue's own classes,
+scored before these fixes) found, and two failures left by round 20, tested with phrasings that are not in
+split 21."""
+
+from __future__ import annotations
+
+import pytest
+
+from oceanchat.language.scene import SceneSummary
+
+from .conftest import goal_of, task_dicts
+
+# --- manoeuvre: a bare hold after a depth change is padding -------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "depth"), [
+    ("descend to 25 m and hold", 25.0),
+    ("go down to 35 m, then hold there", 35.0),
+    ("rise to 6 m and hold that depth", 6.0),
+    ("dive to 15 m and stay at that depth please", 15.0),
+    ("come up to 12 m and hold it there", 12.0),
+])
+def test_bare_hold_after_a_depth_change_is_padding(scene: SceneSummary, command: str, depth: float) -> None:
+    """'dive to 20 m and hold' had been asked about ('I did not understand 'hold''); the vehicle holds the depth
+    it has gone to anyway."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [{"action": "change_depth", "depth_m": depth}]
+
+
+def test_bare_hold_then_a_next_step(scene: SceneSummary) -> None:
+    g = goal_of("descend to 18 m and hold that depth, then head to the pinnacle", scene)
+    assert task_dicts(g) == [{"action": "change_depth", "depth_m": 18.0},
+                             {"action": "go_to_landmark", "landmark_id": "rock_1"}]
+
+
+@pytest.mark.parametrize("command", [
+    "descend to 25 m and hold there for 5 minutes",
+    "dive to 30 m and hold for an hour",
+    "go to the wreck and hold there",
+])
+def test_a_hold_with_a_duration_or_without_a_depth_change_is_still_asked_about(scene: SceneSummary,
+                                                                                command: str) -> None:
+    assert goal_of(command, scene).kind.value == "clarification"
