@@ -42,3 +42,33 @@ def test_bare_hold_then_a_next_step(scene: SceneSummary) -> None:
 def test_a_hold_with_a_duration_or_without_a_depth_change_is_still_asked_about(scene: SceneSummary,
                                                                                 command: str) -> None:
     assert goal_of(command, scene).kind.value == "clarification"
+
+
+# --- manoeuvre: a bare orbit noun after a journey circles the place just reached ----------------------------
+
+
+@pytest.mark.parametrize(("command", "landmark"), [
+    ("head to the pinnacle, then a loop", "rock_1"),
+    ("go to the buoy and then do a circle", "buoy_1"),
+    ("inspect the pipeline, then one full lap", "pipeline_1"),
+    ("survey the soft coral reef, then a quick circle", "reef_2"),
+])
+def test_bare_orbit_noun_after_a_journey_circles_that_place(scene: SceneSummary, command: str,
+                                                           landmark: str) -> None:
+    """'go to the wreck, then a circle' had been a 50 m survey round the start position."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g)[-1] == {"action": "circle", "landmark_id": landmark, "turns": 1}
+    assert g.end_state is not None and g.end_state.label() == f"landmark:{landmark}"
+
+
+def test_bare_orbit_noun_names_its_own_object_or_counts(scene: SceneSummary) -> None:
+    g = goal_of("go to the buoy, then a circle of the pinnacle", scene)
+    assert task_dicts(g)[-1] == {"action": "circle", "landmark_id": "rock_1", "turns": 1}
+    g = goal_of("go to the rock, then do a loop three times", scene)
+    assert task_dicts(g)[-1] == {"action": "circle", "landmark_id": "rock_1", "turns": 3}
+
+
+def test_bare_orbit_noun_after_no_place_is_not_an_orbit(scene: SceneSummary) -> None:
+    g = goal_of("move forward 30 m, then a circle", scene)
+    assert not any(t["action"] == "circle" for t in task_dicts(g))

@@ -91,6 +91,21 @@ def _unnamed_place(words: list[str]) -> str | None:
 _BARE_UP_WORDS = frozenset({"up", "back", "straight", "a", "bit", "little", "now", "again", "slightly", "then", "and"})
 
 
+# what a bare orbit noun may come with: "then a circle", "then do a quick loop", "one full lap"
+_BARE_ORBIT_WORDS = frozenset({"a", "an", "one", "1", "single", "full", "complete", "quick", "do", "make", "perform",
+                               "fly", "swim", "run", "then", "and", "also", "just", "another"})
+
+
+def _place_just_reached(ctx: _Ctx) -> str | None:
+    """The landmark the step before this clause went to, looked at or circled ('go to the wreck, then ...');
+    None when the last step went nowhere named (a transit, a turn, a move forward)."""
+    if not ctx.prev_steps:
+        return None
+    last = ctx.prev_steps[-1]
+    lm = getattr(last, "landmark_id", None) or getattr(last, "target_id", None)
+    return lm if isinstance(lm, str) and ctx.scene.landmark(lm) is not None else None
+
+
 class _VerbHandlers:
     """The ``_v_<verb>`` methods: each takes a clause's tokens and words and the parse context and returns
     the clause's tasks."""
@@ -428,6 +443,12 @@ class _VerbHandlers:
         if orbit is not None and target.kind == "landmark" and target.landmark is not None:
             ctx.last_landmark = target.landmark.id
             return [Circle(landmark_id=target.landmark.id)]
+        just_reached = _place_just_reached(ctx)
+        if orbit is not None and target.kind == "none" and just_reached is not None and all(
+                w in _BARE_ORBIT_WORDS or w == orbit for w in words) and orbit in _LAP_SINGULARS | _LAP_NOUNS:
+            # "go to the wreck, then a circle", "..., then do a loop": one orbit of the place just reached (it had
+            # been a survey of an area round the start)
+            return [Circle(landmark_id=just_reached)]
         if orbit is not None and target.kind not in {"canyon"} and words[0] in {"circle", "orbit", "encircle"}:
             named = _named_object(words)
             raise _Clarify((f"There is no {named} in this scene. " if named else "")
