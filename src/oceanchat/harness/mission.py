@@ -404,6 +404,14 @@ class Mission:
                             float(goal.constraints.max_depth_m or 1e9) + 5.0),
             geofence_ne_m=ext,
         )
+        # A vehicle deployed at or below the envelope's depth limit (the operator said "keeping above 40 m" at
+        # 45 m) rises into it first: until it is a metre inside, it may be as deep as it started (and a metre for
+        # the depth control), never deeper; from then on the limit holds
+        self._start_depth_allowance_m: float | None = None
+        if start_ned[2] + 1.0 > safety.max_depth_m:
+            self._start_depth_allowance_m = float(start_ned[2]) + 1.0
+            self.log.decision(0.0, "rise_into_depth_limit", start_depth_m=round(float(start_ned[2]), 2),
+                              max_depth_m=round(safety.max_depth_m, 2), operating_depth_m=round(depth_m, 2))
         speed = float(goal.constraints.speed_m_s or sim.params.cruise_speed_m_s)
         speed = min(speed, float(sim.params.max_speed_m_s))
         ctx = MissionContext(nav=nav, mapper=mapper, current=current, log=self.log, goal_ne_m=target,
@@ -485,11 +493,13 @@ class Mission:
             return False
         if self.guarded:
             p = nav.position_ned_m
+            if self._start_depth_allowance_m is not None and p[2] <= safety.max_depth_m - 1.0:
+                self._start_depth_allowance_m = None  # a metre inside the limit: it holds from now on
             n0, n1, e0, e1 = safety.geofence_ne_m
             bad = None
             if not (n0 <= p[0] <= n1 and e0 <= p[1] <= e1):
                 bad = "geofence"
-            elif p[2] > safety.max_depth_m:
+            elif p[2] > safety.max_depth_m and not self._rising_into_depth_limit(p[2]):
                 bad = "max_depth"
             elif math.isfinite(nav.altitude_m) and nav.altitude_m < safety.min_altitude_m:
                 bad = "min_altitude"
@@ -549,6 +559,12 @@ class Mission:
             self.log.event(ctx.time_s, "photo", file=rec.file, target=req.target_id, task_index=req.task_index,
                            pan_deg=round(math.degrees(req.pan_rad), 1), tilt_deg=round(math.degrees(req.tilt_rad), 1))
         ctx.photo_requests.clear()
+
+    def _rising_into_depth_limit(self, depth_m: float) -> bool:
+        """True while a vehicle that started below the envelope's depth limit is no deeper than it started
+        (see ``begin``); it is called only when ``depth_m`` is past the limit."""
+        allowance = self._start_depth_allowance_m
+        return allowance is not None and depth_m <= allowance
 
     def _end(self, outcome: str | None, reason: str | None) -> None:
         self._running = False
