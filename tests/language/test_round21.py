@@ -72,3 +72,29 @@ def test_bare_orbit_noun_names_its_own_object_or_counts(scene: SceneSummary) -> 
 def test_bare_orbit_noun_after_no_place_is_not_an_orbit(scene: SceneSummary) -> None:
     g = goal_of("move forward 30 m, then a circle", scene)
     assert not any(t["action"] == "circle" for t in task_dicts(g))
+
+
+# --- depth_speed_constraint: a motion said only with its speed after a task is that task's speed ------------
+
+
+@pytest.mark.parametrize(("command", "expected", "speed"), [
+    ("survey the pinnacle, moving at 2 knots",
+     [{"action": "survey_area", "target_id": "rock_1", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}],
+     1.029),
+    ("go to the buoy at 6 m, travelling at 1.2 m/s", [{"action": "go_to_landmark", "landmark_id": "buoy_1",
+                                                       "depth_m": 6.0}], 1.2),
+    ("circle the wreck twice, going at 1 knot, then surface",
+     [{"action": "circle", "landmark_id": "wreck_1", "turns": 2}, {"action": "surface"}], 0.514),
+])
+def test_moving_at_a_speed_after_a_task_is_its_speed(scene: SceneSummary, command: str,
+                                                     expected: list[dict[str, object]], speed: float) -> None:
+    """'inspect the wreck, moving at 1 knot' had added a default step forward (move_forward) after the inspection."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected
+    assert g.constraints.speed_m_s == pytest.approx(speed, abs=1e-3)
+
+
+def test_a_move_with_a_distance_and_speed_is_still_a_step(scene: SceneSummary) -> None:
+    g = goal_of("go to the rock, then move 20 m at 1 knot", scene)
+    assert task_dicts(g)[-1] == {"action": "move_forward", "distance_m": 20.0}

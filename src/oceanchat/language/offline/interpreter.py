@@ -136,6 +136,9 @@ def _check_orbit_turns(tasks: list[Any]) -> None:
                           "give fewer turns")
 
 
+# a motion said only with its speed after a task ("..., moving at 1 knot"): lemmas, as the tokenizer gives them
+_MOTION_VERBS = frozenset({"move", "travel", "go", "run", "proceed", "swim", "cruise", "transit", "going", "moving",
+                           "travelling", "traveling", "running", "proceeding", "swimming"})
 _HOLD_VERBS = frozenset({"hold", "stay", "remain", "maintain", "keep"})
 _HOLD_TAILS = frozenset({("",), ("there",), ("it",), ("it", "there"), ("depth",), ("that", "depth"), ("this", "depth"),
                          ("the", "depth"), ("at", "that", "depth"), ("at", "this", "depth"), ("at", "the", "depth"),
@@ -345,6 +348,11 @@ class OfflineInterpreter(_VerbHandlers):
         self._speed(toks, ctx)
         if _only_a_speed(toks):
             # "..., 1.5 kn", "..., speed 1 m/s", "at 2 knots": the speed of the mission (see _speed), not a step
+            return []
+        if len(words) > 1 and words[0] in _MOTION_VERBS and _only_a_speed(toks[1:]) and (
+                ctx.prev_steps or ctx.block_so_far):
+            # "inspect the wreck, moving at 1 knot", "..., travelling at 2 knots": the speed of the task before,
+            # not a step forward of its own
             return []
         if all(w in _MANNER_WORDS for w in words) and set(words) & (lx.SLOW_WORDS | {"easy"}):
             # ", nice and slow,", "easy does it": a manner of the task, read as its speed
