@@ -98,3 +98,32 @@ def test_moving_at_a_speed_after_a_task_is_its_speed(scene: SceneSummary, comman
 def test_a_move_with_a_distance_and_speed_is_still_a_step(scene: SceneSummary) -> None:
     g = goal_of("go to the rock, then move 20 m at 1 knot", scene)
     assert task_dicts(g)[-1] == {"action": "move_forward", "distance_m": 20.0}
+
+
+# --- constraint_clause: a band of depths ('between 10 and 40 m') is two limits ------------------------------
+
+
+@pytest.mark.parametrize(("command", "expected", "lo", "hi"), [
+    ("go to the pinnacle keeping between 15 and 35 m deep", [{"action": "go_to_landmark", "landmark_id": "rock_1"}],
+     15.0, 35.0),
+    ("transit the canyon, stay between 30 m and 12 m", [{"action": "transit_canyon", "region_id": "canyon"}],
+     12.0, 30.0),
+    ("survey the buoy at depths between 3 and 8 metres",
+     [{"action": "survey_area", "target_id": "buoy_1", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}],
+     3.0, 8.0),
+    ("inspect the wreck while remaining between 50 ft and 120 ft, then surface",
+     [{"action": "inspect_object", "landmark_id": "wreck_1"}, {"action": "surface"}], 15.24, 36.576),
+])
+def test_a_depth_band_is_a_min_and_a_max_depth(scene: SceneSummary, command: str, expected: list[dict[str, object]],
+                                              lo: float, hi: float) -> None:
+    """'staying between 10 and 40 m deep' had been split at its 'and': a go-to at 40 m and a dive to 10 m."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected
+    assert g.constraints.min_depth_m == pytest.approx(lo)
+    assert g.constraints.max_depth_m == pytest.approx(hi)
+
+
+def test_between_without_a_limit_word_is_not_a_depth_band(scene: SceneSummary) -> None:
+    g = goal_of("go to the rock, then forward between 10 and 20 m", scene)
+    assert g.constraints.min_depth_m is None and g.constraints.max_depth_m is None

@@ -1072,3 +1072,56 @@ def _drop_skipped(toks: list[Tok]) -> list[Tok]:
         out.append(toks[i])
         i += 1
     return out
+
+
+_BAND_OPENERS = frozenset({"stay", "keep", "remain", "hold", "maintain", "staying", "keeping", "remaining"})
+_BAND_TAILS = frozenset({"deep", "depth", "depths", "down"})
+
+
+def _depth_bands(toks: list[Tok]) -> list[Tok]:
+    """'staying between 10 and 40 m deep', 'keep between 10 m and 40 m depth': a band of depths, said as its two
+    limits ('keep below 10 m and above 40 m', the shallower first) so that the 'and' inside it does not split it
+    into a limit and a dive to 40 m."""
+    out = list(toks)
+    i = 0
+    while i < len(out):
+        if out[i].text != "between" or i + 4 >= len(out) or not out[i + 1].is_num:
+            i += 1
+            continue
+        j = i + 2
+        unit_a = out[j].text if out[j].text in lx.LENGTH_UNITS else None
+        if unit_a is not None:
+            j += 1
+        if not (j + 2 < len(out) and out[j].text in {"and", "to"} and out[j + 1].is_num
+                and out[j + 2].text in lx.LENGTH_UNITS):
+            i += 1
+            continue
+        unit_b = out[j + 2].text
+        end = j + 3
+        if end < len(out) and out[end].text in {"of"} and end + 1 < len(out) and out[end + 1].text in _BAND_TAILS:
+            end += 2
+        elif end < len(out) and out[end].text in _BAND_TAILS:
+            end += 1
+        a = float(out[i + 1].num or 0.0) * lx.LENGTH_UNITS[unit_a or unit_b]
+        b = float(out[j + 1].num or 0.0) * lx.LENGTH_UNITS[unit_b]
+        start = i
+        if start > 0 and out[start - 1].text in _BAND_OPENERS:
+            start -= 1
+            if start > 0 and out[start - 1].text in {"while", "and", "but"}:
+                start -= 1
+        elif not (start > 0 and out[start - 1].text in {"depth", "depths"}) and not _band_is_depth(out, end):
+            i += 1
+            continue  # "survey between the rock and the wreck", "a 10 to 40 m box": not a band of depths
+        lo, hi = (a, b) if a <= b else (b, a)
+        band = [Tok("keep"), Tok("below"), Tok(f"{lo:g}", lo), Tok("m"), Tok("and"), Tok("above"), Tok(f"{hi:g}", hi),
+                Tok("m")]
+        if start > 0 and not out[start - 1].is_punct:
+            band = [Tok(","), *band]
+        out[start:end] = band
+        i = start + len(band)
+    return out
+
+
+def _band_is_depth(toks: list[Tok], end: int) -> bool:
+    """The band said ended in 'deep' / 'depth' ('between 10 and 40 m deep')."""
+    return end > 0 and toks[end - 1].text in _BAND_TAILS

@@ -22,6 +22,7 @@ from oceanchat.language.offline.cleanup import (
     _clock_headings,
     _compounds,
     _conditions,
+    _depth_bands,
     _drop_backstory,
     _drop_fillers,
     _drop_header,
@@ -189,8 +190,8 @@ class OfflineInterpreter(_VerbHandlers):
         toks = tokenize(command, self._speller, protected=scene_words, first=self._scene_speller(scene_words))
         toks = _clock_headings(_sound_alikes([Tok(_ABBREV.get(t.text, t.text), t.num) if t.num is None else t for t in toks]))
         command_words = tuple(t.text for t in toks)
-        toks = _drop_skipped(_list_words(_drop_reasons(_conditions(_compounds(_apply_corrections(_drop_backstory(_one_as_noun(_perception_questions(_drop_fillers(
-            _drop_signoff(_drop_header(_drop_list_numbers(toks), scene_words))))), scene_words)))))))
+        toks = _drop_skipped(_list_words(_drop_reasons(_conditions(_depth_bands(_compounds(_apply_corrections(_drop_backstory(_one_as_noun(_perception_questions(_drop_fillers(
+            _drop_signoff(_drop_header(_drop_list_numbers(toks), scene_words))))), scene_words))))))))
         ctx = _Ctx(scene=scene, keep=self._known, scene_words=scene_words, command_words=command_words)
         words = [t.text for t in toks]
         try:
