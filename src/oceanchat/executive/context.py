@@ -41,6 +41,30 @@ class SafetyEnvelope:
     geofence_ne_m: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
 
 
+#: The planners keep this far outside a no-go object's charted radius or a no-go area (m); the evaluator
+#: verifies half of it.
+NO_GO_PLAN_MARGIN_M = 10.0
+
+
+def no_go_discs_ne_m(constraints: Any, scene: Any) -> list[tuple[float, float, float]]:
+    """The operator's no-go zones as horizontal discs (north, east, radius; metres) for the belief map: each
+    object named in ``constraints.no_go_ids`` (from the scene summary: its charted position and radius) and
+    each of ``constraints.no_go_areas``, widened by :data:`NO_GO_PLAN_MARGIN_M`."""
+    if constraints is None:
+        return []
+    out: list[tuple[float, float, float]] = []
+    by_id = {lm.id: lm for lm in getattr(scene, "landmarks", ())}
+    for lid in constraints.no_go_ids:
+        lm = by_id.get(lid)
+        if lm is not None:
+            n, e = (float(x) for x in lm.position_ned_m[:2])
+            out.append((n, e, float(lm.radius_m) + NO_GO_PLAN_MARGIN_M))
+    for area in constraints.no_go_areas:
+        n, e = (float(x) for x in area.center_ned_m[:2])
+        out.append((n, e, float(area.radius_m) + NO_GO_PLAN_MARGIN_M))
+    return out
+
+
 @dataclass
 class TaskRecord:
     """What the executive claims about one goal task, judged from its own belief: ``status`` is

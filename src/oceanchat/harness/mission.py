@@ -25,7 +25,7 @@ import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
-from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord
+from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord, no_go_discs_ne_m
 from oceanchat.executive.describe import MIN_TIME_LIMIT_S, mission_time_limit_s
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, NavDatasheet
@@ -361,6 +361,8 @@ class Mission:
                         else said if said is not None else goal.constraints.max_depth_m)
         if goal.constraints.max_depth_m is not None:
             depth_m = min(depth_m, float(goal.constraints.max_depth_m))
+        if goal.constraints.min_depth_m is not None:
+            depth_m = max(depth_m, float(goal.constraints.min_depth_m))
         corners = [start_ned[:2]] + ([target] if target is not None else []) + [
             np.asarray(lm.position_ned_m, float)[:2] for lm in scene.landmarks]
         for reg in scene.canyons():
@@ -399,6 +401,10 @@ class Mission:
             mapper.set_fence(scene.operating_area_ne_m, inset_m=fence_inset_m)
             a = scene.operating_area_ne_m
             ext = (max(ext[0], a[0]), min(ext[1], a[1]), max(ext[2], a[2]), min(ext[3], a[3]))
+        keep_out = no_go_discs_ne_m(goal.constraints, scene)
+        if keep_out:
+            mapper.set_keep_out(keep_out)
+            self.log.decision(0.0, "keep_out", discs_ne_m=[[round(x, 1) for x in d] for d in keep_out])
         safety = SafetyEnvelope(
             max_depth_m=min(float(scene.envelope.depth_rating_m) - 5.0,
                             float(goal.constraints.max_depth_m or 1e9) + 5.0),
@@ -720,13 +726,22 @@ class Mission:
             ctx.skip_open_tasks(reason or ctx.reason or str(ctx.outcome))
         tasks = self._verify(ctx, tt, times)
         failed = next((k for k, t in enumerate(tasks) if not (t["status"] == "done" and t["verified"])), None)
+        from oceanchat.harness.verify import verify_constraints
+
+        constraints = verify_constraints(world, self.goal, tt)
+        broken = next((c for c in constraints if not c["verified"]), None)
         if self.collisions:
             outcome = "collision"
             reason = reason or "the vehicle hit the seabed or a wall"
         elif outcome is None:
             o = ctx.outcome
-            if o in ("arrived", "completed") and failed is None:
+            if o in ("arrived", "completed") and failed is None and broken is None:
                 outcome, reason = "success", None
+            elif o in ("arrived", "completed") and failed is None:
+                assert broken is not None
+                outcome = "constraint_violated"
+                reason = f"every task verified, but the operator's limit {broken['constraint']} " \
+                         f"({broken['limit']}) was not kept: {broken['verification']}"
             elif o in ("arrived", "completed"):
                 assert failed is not None
                 t = tasks[failed]
@@ -771,6 +786,7 @@ class Mission:
                 "dense_bytes": 4 * int(np.prod(ctx.mapper.grid.spec.shape)),
             },
             "tasks": tasks,
+            "constraints": constraints,
             "failed_task": failed,
             "photos": [p.file for p in self.photo_records],
             "final_distance_to_start_m": float(np.hypot(*(true_final[:2] - np.asarray(world.start_position_ned_m)[:2]))),

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from oceanchat.core.errors import ConfigError
 from oceanchat.harness.evaluator import (
     SurveyArea,
     distinct_bearings,
@@ -184,3 +185,84 @@ def _true_yaws(seg: np.ndarray) -> np.ndarray:
         return np.zeros(0)
     d = np.diff(arr, axis=0)
     return np.arctan2(d[:, 1], d[:, 0])
+
+
+#: A depth, altitude or keep-out limit of the goal's constraints is verified within this of the limit (m):
+#: the depth controller's overshoot.
+CONSTRAINT_TOLERANCE_M = 1.5
+#: A landmark the operator said to keep away from: the true track must stay this far outside its charted
+#: horizontal footprint (m).
+NO_GO_MARGIN_M = 5.0
+
+
+def _from_first_inside(ok: np.ndarray) -> np.ndarray:
+    """The samples from the first one inside a limit on (a vehicle deployed outside it must first get in)."""
+    if not ok.any():
+        return np.ones_like(ok)
+    first = int(np.argmax(ok))
+    sel = np.zeros_like(ok)
+    sel[first:] = True
+    return sel
+
+
+def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[dict[str, Any]]:
+    """The goal's constraints (``goal.constraints``) checked on the true trajectory, one entry per limit the
+    operator set: ``constraint``, ``limit``, ``verified``, ``verification`` (why) and the true value.
+
+    * ``max_depth_m`` / ``min_depth_m``: the true depth stays within ``CONSTRAINT_TOLERANCE_M`` of the limit
+      from the first moment it is inside (a vehicle deployed outside the limit gets in first);
+    * ``min_altitude_m``: the true height above the true seabed, likewise;
+    * ``no_go_ids``: the true track stays ``NO_GO_MARGIN_M`` outside the landmark's horizontal footprint
+      (its bounding radius in the horizontal plane); ``no_go_areas``: outside each disc.
+
+    A speed said by the operator is not judged here (the speed over ground includes the current)."""
+    c = getattr(goal, "constraints", None)
+    if c is None or len(true_ned_m) == 0:
+        return []
+    tol = CONSTRAINT_TOLERANCE_M
+    z = true_ned_m[:, 2]
+    out: list[dict[str, Any]] = []
+
+    def add(name: str, limit: Any, ok: bool, why: str, **ev: Any) -> None:
+        out.append({"constraint": name, "limit": limit, "verified": bool(ok), "verification": why, **ev})
+
+    if c.max_depth_m is not None:
+        lim = float(c.max_depth_m)
+        worst = float(z[_from_first_inside(z <= lim + tol)].max())
+        ok = worst <= lim + tol
+        add("max_depth_m", lim, ok, f"deepest true depth {worst:.1f} m against the limit {lim:g} m"
+            + ("" if ok else f" (more than {tol:g} m past it)"), true_max_depth_m=round(worst, 2))
+    if c.min_depth_m is not None:
+        lim = float(c.min_depth_m)
+        worst = float(z[_from_first_inside(z >= lim - tol)].min())
+        ok = worst >= lim - tol
+        add("min_depth_m", lim, ok, f"shallowest true depth {worst:.1f} m against the limit {lim:g} m"
+            + ("" if ok else f" (more than {tol:g} m above it)"), true_min_depth_m=round(worst, 2))
+    if c.min_altitude_m is not None:
+        lim = float(c.min_altitude_m)
+        seabed = np.asarray(world.bathymetry.seabed_depth_at(true_ned_m[:, 0], true_ned_m[:, 1], outside="nan"),
+                            dtype=float)
+        alt = np.where(np.isfinite(seabed), seabed - z, np.inf)  # off the map: no seabed below
+        worst = float(alt[_from_first_inside(alt >= lim - tol)].min())
+        ok = worst >= lim - tol
+        add("min_altitude_m", lim, ok, f"lowest true altitude {worst:.1f} m against the limit {lim:g} m"
+            + ("" if ok else f" (more than {tol:g} m below it)"), true_min_altitude_m=round(worst, 2))
+    ne = true_ned_m[:, :2]
+    for lid in c.no_go_ids:
+        try:
+            lm = world.landmark(lid)
+        except ConfigError:  # an id the world does not have: nothing there to keep away from
+            add("no_go", lid, True, f"no object {lid!r} in the world")
+            continue
+        foot = 0.5 * float(np.hypot(lm.size_m[0], lm.size_m[1]))
+        gap = float(np.min(np.hypot(*(ne - np.asarray(lm.position_ned_m, float)[:2]).T))) - foot
+        ok = gap >= NO_GO_MARGIN_M
+        add("no_go", lid, ok, f"closest true pass {gap:.1f} m outside its footprint"
+            + ("" if ok else f" (keep-out {NO_GO_MARGIN_M:g} m)"), true_min_gap_m=round(gap, 2))
+    for area in c.no_go_areas:
+        centre = np.asarray(area.center_ned_m, float)[:2]
+        gap = float(np.min(np.hypot(*(ne - centre).T))) - float(area.radius_m)
+        ok = gap >= 0.0
+        add("no_go_area", [round(float(x), 1) for x in centre] + [float(area.radius_m)], ok,
+            f"closest true pass {gap:.1f} m outside the area", true_min_gap_m=round(gap, 2))
+    return out

@@ -30,7 +30,7 @@ planner (unknown = obstacle) can start.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -377,6 +377,15 @@ class BeliefMapper:
         if len(rows) == 0 or len(cols) == 0:
             return self.grid.set_fence((0, 0, 0, 0))
         return self.grid.set_fence((int(rows[0]), int(rows[-1]) + 1, int(cols[0]), int(cols[-1]) + 1))
+
+    def set_keep_out(self, discs_ne_m: Sequence[tuple[float, float, float]]) -> int:
+        """Believe every cell within the horizontal discs (north, east, radius, metres) occupied, for good:
+        the operator's no-go zones are walls to every planner and check, as the fence is. Replaces the
+        discs set before; returns about how many cells they cover."""
+        spec = self.grid.spec
+        res = spec.resolution_m
+        return self.grid.set_keep_out([((float(n) - spec.origin_ne_m[0]) / res, (float(e) - spec.origin_ne_m[1]) / res,
+                                        float(r) / res) for n, e, r in discs_ne_m])
 
     def shift(self, offset_ne_m: FloatArray) -> tuple[int, int]:
         """Move everything believed by ``offset_ne_m`` (whole cells; the cells uncovered become unknown):

@@ -17,6 +17,7 @@ local window (:class:`oceanchat.executive.context.LocalBelief`) and A*'s known-o
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import IntEnum
 
@@ -308,6 +309,7 @@ class OccupancyGrid:
         self.model = model or InverseSensorModel()
         self._store = _TileStore(spec.shape)
         self._fence: tuple[int, int, int, int] | None = None  # the inside: rows [i0, i1), columns [j0, j1)
+        self._keep_out: tuple[tuple[float, float, float], ...] = ()  # discs (row, column, radius), in cells
         self.version = 0
         self._clearance_cache: dict[bool, tuple[int, np.ndarray]] = {}
 
@@ -339,6 +341,7 @@ class OccupancyGrid:
         i0, i1, j0, j1 = self.clip_box(i0, i1, j0, j1)
         block = self._store.read(i0, i1, j0, j1)
         self._apply_fence(block, i0, j0)
+        self._apply_keep_out(block, i0, j0)
         return block
 
     def write_window(self, i0: int, j0: int, block: np.ndarray) -> None:
@@ -357,7 +360,30 @@ class OccupancyGrid:
         if self._fence is not None:
             f0, f1, g0, g1 = self._fence
             out[(ii < f0) | (ii >= f1) | (jj < g0) | (jj >= g1)] = self.model.clamp
+        for ci, cj, r in self._keep_out:
+            out[(ii + 0.5 - ci) ** 2 + (jj + 0.5 - cj) ** 2 <= r * r] = self.model.clamp
         return out
+
+    def set_keep_out(self, discs_cells: Sequence[tuple[float, float, float]]) -> int:
+        """Believe every cell whose centre lies inside one of the discs (row, column, radius, in cells; the
+        operator's no-go zones) occupied, for good, as the fence is: the lasers seeing water there change
+        nothing. Replaces the discs set before; returns the number of cells covered (overlaps counted
+        twice)."""
+        self._keep_out = tuple((float(i), float(j), float(r)) for i, j, r in discs_cells if r > 0.0)
+        self.version += 1
+        return int(sum(math.pi * r * r for _, _, r in self._keep_out))
+
+    def _apply_keep_out(self, block: np.ndarray, i0: int, j0: int) -> None:
+        """Set the cells of ``block`` (the box from row ``i0``, column ``j0``) inside a keep-out disc to the
+        clamp (occupied)."""
+        h, w = block.shape
+        for ci, cj, r in self._keep_out:
+            a, b = max(int(ci - r) - i0, 0), min(int(ci + r) + 2 - i0, h)
+            c, d = max(int(cj - r) - j0, 0), min(int(cj + r) + 2 - j0, w)
+            if a >= b or c >= d:
+                continue
+            rr = (np.arange(a, b) + i0 + 0.5 - ci)[:, None] ** 2 + (np.arange(c, d) + j0 + 0.5 - cj)[None, :] ** 2
+            block[a:b, c:d][rr <= r * r] = np.float32(self.model.clamp)
 
     def set_fence(self, inside: tuple[int, int, int, int] | None) -> int:
         """Believe every cell outside rows [i0, i1) x columns [j0, j1) occupied, for good (None: no
@@ -444,6 +470,7 @@ class OccupancyGrid:
         g = OccupancyGrid(self.spec, self.model)
         g._store = self._store.copy()
         g._fence = self._fence
+        g._keep_out = self._keep_out
         g.version = self.version
         return g
 

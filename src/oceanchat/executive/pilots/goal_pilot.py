@@ -333,10 +333,12 @@ class GoalPilot:
         if want is None:
             return
         lim = ctx.safety.max_depth_m - 1.0
-        max_depth = getattr(getattr(self.goal, "constraints", None), "max_depth_m", None)
+        limits = getattr(self.goal, "constraints", None)
+        max_depth = getattr(limits, "max_depth_m", None)
         if max_depth is not None:
             lim = min(lim, float(max_depth))
-        depth = min(max(want, 1.0), lim)
+        low = max(1.0, float(getattr(limits, "min_depth_m", None) or 0.0))
+        depth = min(max(want, low), lim)
         ctx.operating_depth_m = depth
         ctx.mapper.operating_depth_m = depth
         self.cruise_depth_m = depth

@@ -1,0 +1,123 @@
+"""The operator's limits (goal.constraints) are flown and verified: the evaluator checks each one on the true
+trajectory (``summary["constraints"]``) and a run that broke one is not a success; the belief map makes the
+no-go zones walls, so the planning pipelines go round them while the open-loop baseline flies through."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from oceanchat.harness.mission import MissionConfig, run_mission
+from oceanchat.harness.verify import NO_GO_MARGIN_M, verify_constraints
+from oceanchat.language.backends import interpret
+from oceanchat.language.goal import Constraints
+from oceanchat.language.scene import scene_from_scenario
+from oceanchat.perception.occupancy import GridSpec, OccupancyGrid
+from oceanchat.world import build_world, get_scenario
+
+
+class _Goal:
+    def __init__(self, **limits: object) -> None:
+        self.constraints = Constraints(**limits)
+
+
+@pytest.fixture(scope="module")
+def reef_world():
+    return build_world(get_scenario("reef-survey-v0"), 3)
+
+
+def _track(*points: tuple[float, float, float], n: int = 51) -> np.ndarray:
+    p = np.asarray(points, dtype=float)
+    return np.concatenate([np.linspace(a, b, n) for a, b in itertools.pairwise(p)])
+
+
+def test_a_depth_limit_is_judged_from_the_first_moment_inside_it(reef_world) -> None:
+    goal = _Goal(max_depth_m=40.0)
+    started_deeper = _track((0, 0, 45), (50, 0, 40), (200, 0, 40.5))
+    (c,) = verify_constraints(reef_world, goal, started_deeper)
+    assert c["constraint"] == "max_depth_m" and c["verified"], c
+    dipped = _track((0, 0, 30), (100, 0, 38), (150, 0, 43), (200, 0, 38))
+    (c,) = verify_constraints(reef_world, goal, dipped)
+    assert not c["verified"] and c["true_max_depth_m"] == pytest.approx(43.0, abs=0.1), c
+    (c,) = verify_constraints(reef_world, _Goal(min_depth_m=20.0), _track((0, 0, 5), (50, 0, 20), (90, 0, 21)))
+    assert c["verified"], c
+    (c,) = verify_constraints(reef_world, _Goal(min_depth_m=20.0), _track((0, 0, 25), (50, 0, 15), (90, 0, 25)))
+    assert not c["verified"], c
+
+
+def test_a_no_go_object_is_kept_clear_of_by_the_margin(reef_world) -> None:
+    glider = reef_world.landmark("glider")
+    n, e = (float(x) for x in glider.position_ned_m[:2])
+    over_it = _track((n - 100, e, 12), (n + 100, e, 12))
+    (c,) = verify_constraints(reef_world, _Goal(no_go_ids=["glider"]), over_it)
+    assert c["constraint"] == "no_go" and not c["verified"] and c["true_min_gap_m"] < 0, c
+    wide = _track((n - 100, e + 30, 12), (n + 100, e + 30, 12))
+    (c,) = verify_constraints(reef_world, _Goal(no_go_ids=["glider"]), wide)
+    assert c["verified"] and c["true_min_gap_m"] > NO_GO_MARGIN_M, c
+    area = {"center_ned_m": [0.0, 0.0, 0.0], "radius_m": 20.0}
+    (c,) = verify_constraints(reef_world, _Goal(no_go_areas=[area]), _track((-50, 10, 5), (50, 10, 5)))
+    assert c["constraint"] == "no_go_area" and not c["verified"], c
+    assert verify_constraints(reef_world, _Goal(), over_it) == []
+
+
+def test_min_altitude_is_read_from_the_true_seabed(reef_world) -> None:
+    n, e = 0.0, 0.0
+    seabed = float(reef_world.bathymetry.seabed_depth_at(n, e))
+    low = _track((n, e, seabed - 12), (n + 50, e, seabed - 4), (n + 100, e, seabed - 12))
+    (c,) = verify_constraints(reef_world, _Goal(min_altitude_m=10.0), low)
+    assert c["constraint"] == "min_altitude_m" and not c["verified"], c
+    (c,) = verify_constraints(reef_world, _Goal(min_altitude_m=3.0), low)
+    assert c["verified"], c
+
+
+def test_keep_out_discs_read_occupied_for_good() -> None:
+    g = OccupancyGrid(GridSpec.covering(0.0, 100.0, 0.0, 100.0, 2.0))
+    g.set_keep_out([(25.0, 25.0, 5.0)])  # centre (50 m, 50 m), radius 10 m
+    lo = g.log_odds
+    clamp = g.model.clamp
+    assert lo[25, 25] == clamp and lo[25, 29] == clamp and lo[25, 31] == 0.0 and lo[10, 10] == 0.0
+    # the lasers seeing water there change nothing
+    g.write_window(20, 20, np.full((10, 10), -clamp, dtype=np.float32))
+    assert g.window(20, 30, 20, 30)[5, 5] == clamp
+    assert g.log_odds_at(np.array([25, 25]), np.array([25, 40])).tolist() == [clamp, 0.0]
+    assert g.copy().log_odds[25, 25] == clamp
+
+
+def _replay_with_area(tmp_path: Path) -> tuple[Path, str]:
+    """'go to the glider' on reef-survey-v0 with a no-go disc on the straight line from the start."""
+    command = "go to the glider, keeping out of the marked area"
+    goal = interpret("go to the glider", scene_from_scenario("reef-survey-v0")).goal.to_json_dict()
+    goal["constraints"]["no_go_areas"] = [{"center_ned_m": [-140.0, -20.0, 0.0], "radius_m": 30.0}]
+    path = tmp_path / "replay.jsonl"
+    path.write_text(json.dumps({"command": command, "goal": goal}) + "\n")
+    return path, command
+
+
+@pytest.mark.slow
+def test_a_no_go_area_is_flown_round_and_the_open_loop_baseline_is_caught(tmp_path: Path) -> None:
+    replay, command = _replay_with_area(tmp_path)
+
+    def fly(pipeline: str) -> dict:
+        return run_mission(MissionConfig(scenario="reef-survey-v0", seed=3, pipeline=pipeline, backend="replay",
+                                         replay_path=replay, command=command)).summary
+
+    s = fly("ltm")
+    assert s["success"], s["reason"]
+    (c,) = s["constraints"]
+    assert c["constraint"] == "no_go_area" and c["verified"] and c["true_min_gap_m"] >= 0.0, c
+    s = fly("llm")  # the straight line crosses the disc
+    assert s["outcome"] == "constraint_violated" and not s["success"], s["outcome"]
+    assert all(t["verified"] for t in s["tasks"]) and not s["constraints"][0]["verified"]
+    assert "no_go_area" in s["reason"]
+
+
+def test_a_minimum_depth_is_flown(tmp_path: Path) -> None:
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=3, pipeline="ltm",
+                                  command="go to the glider without going shallower than 20 m")).summary
+    assert s["success"], s["reason"]
+    (c,) = s["constraints"]
+    assert c["constraint"] == "min_depth_m" and c["verified"] and c["true_min_depth_m"] >= 18.5, c
