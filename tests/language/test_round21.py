@@ -127,3 +127,26 @@ def test_a_depth_band_is_a_min_and_a_max_depth(scene: SceneSummary, command: str
 def test_between_without_a_limit_word_is_not_a_depth_band(scene: SceneSummary) -> None:
     g = goal_of("go to the rock, then forward between 10 and 20 m", scene)
     assert g.constraints.min_depth_m is None and g.constraints.max_depth_m is None
+
+
+# --- units: 'N times' after a task said with its depth repeats the task with that depth ---------------------
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("orbit the pinnacle at twelve metres, three times", [{"action": "circle", "landmark_id": "rock_1", "turns": 3,
+                                                           "depth_m": 12.0}]),
+    ("circle the wreck at a depth of 30 m, 2 times, then surface",
+     [{"action": "circle", "landmark_id": "wreck_1", "turns": 2, "depth_m": 30.0}, {"action": "surface"}]),
+])
+def test_times_after_a_task_with_a_depth_keeps_the_depth(scene: SceneSummary, command: str,
+                                                         expected: list[dict[str, object]]) -> None:
+    """'circle the buoy at 8 m, four times' had been one orbit at 8 m and three at the operating depth."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == expected
+
+
+def test_stop_at_the_exit_after_a_transit_at_a_depth_adds_nothing(scene: SceneSummary) -> None:
+    g = goal_of("go through the gorge at 15 m, stop at the far end, then surface", scene)
+    assert task_dicts(g) == [{"action": "transit_canyon", "region_id": "canyon", "depth_m": 15.0},
+                             {"action": "surface"}]

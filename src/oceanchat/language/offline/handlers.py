@@ -106,6 +106,12 @@ def _place_just_reached(ctx: _Ctx) -> str | None:
     return lm if isinstance(lm, str) and ctx.scene.landmark(lm) is not None else None
 
 
+def _same_place_task(a: Any, b: Any) -> bool:
+    """The same task to the same place, the depth held on the way aside."""
+    return bool(a.model_copy(update={"depth_m": None}) == b.model_copy(update={"depth_m": None})) if (
+        hasattr(a, "depth_m") and hasattr(b, "depth_m")) else bool(a == b)
+
+
 class _VerbHandlers:
     """The ``_v_<verb>`` methods: each takes a clause's tokens and words and the parse context and returns
     the clause's tasks."""
@@ -498,8 +504,8 @@ class _VerbHandlers:
         target = _resolve_target(toks, ctx, required=False)
         if target.kind in {"canyon", "landmark", "home", "surface"}:
             steps = self._v_go(toks, words, ctx)
-            if ctx.prev_steps and steps and ctx.prev_steps[-1] == steps[-1]:
-                return []
+            if ctx.prev_steps and steps and _same_place_task(ctx.prev_steps[-1], steps[-1]):
+                return []  # "transit the canyon at 20 m, stop at the exit": there already (whatever its depth)
             return steps
         if ctx.prev_steps:
             return []

@@ -298,11 +298,16 @@ class OfflineInterpreter(_VerbHandlers):
             ctx.pending_depth_m = depth
             return []
         steps = self._clause_body(toks, ctx)
+        bare = list(steps)
         if ctx.pending_depth_m is not None and steps:
             steps = _attach_depth(steps, ctx.pending_depth_m)
             ctx.pending_depth_m = None
         if depth is not None:
             steps = _attach_depth(steps, depth)
+        n_prev = len(ctx.prev_steps)
+        if steps != bare and n_prev and len(steps) == len(bare) and bare[:n_prev] == ctx.prev_steps:
+            # "circle the buoy at 8 m, four times": what a later 'N times' repeats is the task with its depth
+            ctx.prev_steps = list(steps[:n_prev])
         return steps
 
     def _clause_body(self, toks: list[Tok], ctx: _Ctx) -> list[Any]:
