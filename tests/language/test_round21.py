@@ -4,11 +4,30 @@ split 21."""
 
 from __future__ import annotations
 
+from importlib import resources
+from pathlib import Path
+
 import pytest
 
+from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
 from .conftest import goal_of, task_dicts
+
+DATA = Path(str(resources.files("oceanchat.language") / "data"))
+SPLIT21_CLASSES = {"depth_speed_constraint", "unit_consumed", "envelope_refusal", "filler_politeness", "refusal_reason",
+                   "known_word_spelling", "region_synonym", "constraint_clause", "manoeuvre", "reference",
+                   "bare_reference", "units", "long_mission"}
+
+
+def test_split_21_stays_above_its_floor() -> None:
+    """Split 21 (178 commands in issue 12's own classes, written blind): first look 94.9 % with its blind labels,
+    96.1 % (171 of 178) with two labels corrected; 97.8 % (174 of 178) after these fixes; the floor sits just
+    under that, so that a regression shows."""
+    report = run_language_eval(DATA / "robust_heldout21.jsonl")
+    assert report["n"] == 178
+    assert set(report["per_category"]) == SPLIT21_CLASSES
+    assert report["exact_match"] >= 0.97, report["failures"]
 
 # --- manoeuvre: a bare hold after a depth change is padding -------------------------------------------------
 
