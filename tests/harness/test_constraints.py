@@ -121,3 +121,16 @@ def test_a_minimum_depth_is_flown(tmp_path: Path) -> None:
     assert s["success"], s["reason"]
     (c,) = s["constraints"]
     assert c["constraint"] == "min_depth_m" and c["verified"] and c["true_min_depth_m"] >= 18.5, c
+
+
+def test_a_minimum_altitude_is_flown_and_a_dive_past_it_fails_with_the_reason() -> None:
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=4, pipeline="ltm",
+                                  command="go to the wreck keeping at least 25 m off the bottom")).summary
+    assert s["success"], s["reason"]  # the dive to the cruise depth stops at the floor (it had circled until timeout)
+    (c,) = s["constraints"]
+    assert c["constraint"] == "min_altitude_m" and c["verified"] and c["true_min_altitude_m"] >= 23.5, c
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=4, pipeline="ltm",
+                                  command="dive to 33 m, staying at least 10 m above the seabed")).summary
+    assert s["outcome"] == "task_failed" and s["tasks"][0]["status"] == "failed", s
+    assert "out of reach 10 m off the bottom" in s["tasks"][0]["reason"]
+    assert s["constraints"][0]["verified"]

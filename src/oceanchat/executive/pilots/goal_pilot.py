@@ -164,7 +164,8 @@ class GoalPilot:
                 step = self.steps[self.k]
                 self._task_depth(ctx, step)
                 if self._needs_dive(ctx, step):
-                    self.skill = SkillSequence([DepthChange(self, self.cruise_depth_m), self._make(ctx, step)])
+                    self.skill = SkillSequence([DepthChange(self, self.cruise_depth_m, floor_ends_it=True),
+                                                self._make(ctx, step)])
                 else:
                     self.skill = self._make(ctx, step)
                 ctx.begin_task(step.index)
@@ -258,7 +259,7 @@ class GoalPilot:
         ctx.log.decision(ctx.time_s, "navigation_fix", sigma_m=round(ctx.nav.sigma_m, 2),
                          side="starboard" if side > 0 else "port", bound_m=bound_m,
                          depth_m=round(float(ctx.nav.position_ned_m[2]), 2), **why)
-        up, down = Surface(self), DepthChange(self, self.cruise_depth_m)
+        up, down = Surface(self), DepthChange(self, self.cruise_depth_m, floor_ends_it=True)
         back = Realign(self, float(ctx.nav.yaw_rad))
         up.side = down.side = back.side = side
         self._fix = SkillSequence([up, down, back])
@@ -305,12 +306,22 @@ class GoalPilot:
                 return side
         return None
 
+    def said_altitude_floor_m(self) -> float | None:
+        """The operator's "at least 10 m off the bottom" (the goal's ``min_altitude_m``) with a metre to spare;
+        None when the operator said none."""
+        said = getattr(getattr(self.goal, "constraints", None), "min_altitude_m", None)
+        return None if said is None else float(said) + 1.0
+
     def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
         """Terrain following's floor: where the DVL sees the seabed closer than ``ALTITUDE_FLOOR_M`` above
-        the safety envelope's minimum, the depth setpoint is raised by the shortfall (a rising floor
+        the safety envelope's minimum (or than the goal's ``min_altitude_m`` and a metre), the depth setpoint
+        is raised by the shortfall (a rising floor
         under the vehicle is invisible to the horizontal lasers until it reaches their plane)."""
         alt = ctx.nav.altitude_m
         want = ctx.safety.min_altitude_m + ALTITUDE_FLOOR_M
+        said = self.said_altitude_floor_m()
+        if said is not None:
+            want = max(want, said)
         if not math.isfinite(alt) or alt >= want:
             return sp
         z = float(ctx.nav.position_ned_m[2])

@@ -70,9 +70,13 @@ class DepthChange(Loiter):
     Done when within ``tolerance_m`` for ``hold_s``; a depth task makes it the operating depth."""
 
     def __init__(self, owner: GoalPilot, depth_m: float, hold_s: float = DEPTH_HOLD_S,
-                 tolerance_m: float = DEPTH_TOLERANCE_M, sets_operating_depth: bool = True) -> None:
+                 tolerance_m: float = DEPTH_TOLERANCE_M, sets_operating_depth: bool = True,
+                 floor_ends_it: bool = False) -> None:
         super().__init__(owner)
         self.depth_m = float(depth_m)
+        # floor_ends_it: a dive of the pilot's own (back to the cruise depth) that the operator's minimum
+        # altitude stops ends there, the cruise going on at that depth; an operator's depth task fails instead
+        self.floor_ends_it = floor_ends_it
         self.hold_s, self.tolerance_m, self.sets_operating_depth = float(hold_s), float(tolerance_m), sets_operating_depth
         self.heading: float | None = None
         self.held_since: float | None = None
@@ -86,6 +90,17 @@ class DepthChange(Loiter):
         z = float(ctx.nav.position_ned_m[2])
         alt = ctx.nav.altitude_m
         deeper = self.depth_m > z + DEPTH_TOLERANCE_M
+        floor = self.owner.said_altitude_floor_m()
+        if deeper and floor is not None and math.isfinite(alt) and alt < floor + 0.5:
+            said = floor - 1.0
+            if self.floor_ends_it:
+                if self.sets_operating_depth:
+                    ctx.operating_depth_m = z
+                self.end("done", None, depth_m=round(z, 2), held_off_the_bottom_m=said)
+            else:
+                self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of "
+                         f"reach {said:g} m off the bottom, as the operator asked", depth_m=round(z, 2))
+            return None
         if deeper and math.isfinite(alt) and alt < ctx.safety.min_altitude_m + 3.0:
             self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of reach",
                      depth_m=round(z, 2))
