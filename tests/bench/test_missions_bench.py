@@ -399,3 +399,18 @@ def test_sigint_keeps_finished_runs_and_writes_the_report(tmp_path: Path) -> Non
     kept = _lines(out / RESULTS_FILE)
     assert report["interrupted"] is True and 2 <= len(kept) < 41
     assert report["missions"][0]["runs"] == len(kept) == report["timing"]["runs_done"]
+
+
+def test_a_success_with_an_operators_limit_unverified_is_counted(tmp_path: Path) -> None:
+    """success_unverified also counts a run whose summary claims success while one of the operator's limits
+    (summary["constraints"]) is not verified."""
+
+    def broken_limit(spec: MissionRunSpec) -> dict[str, Any]:
+        rec = standin(spec)
+        rec["constraints"] = [{"constraint": "no_go", "limit": "warship", "verified": spec.seed != 0}]
+        return rec
+
+    rep = run_missions_bench(MISSIONS[:1], range(3), ["ltm"], tmp_path, mission_fn=broken_limit, progress=False)
+    e = rep["missions"][0]
+    # seed 0's tasks are all verified but its no-go is not; seeds 1 and 2 are counted for their photo anyway
+    assert e["success_unverified"] == 3

@@ -25,7 +25,8 @@ successful runs, planning time mean / median / p95 over all runs), and:
   evaluator's ``verification``) with numbers as ``#``. Runs whose summary has no ``tasks`` contribute
   none (``runs_with_tasks`` says how many had them);
 * ``run_failures``: counts of ``"outcome: reason"`` over the runs that did not succeed;
-* ``success_unverified``: runs that claim success although a task is not done and verified (must be 0).
+* ``success_unverified``: runs that claim success although a task is not done and verified, or one of the
+  operator's limits (``summary["constraints"]``) is not verified (must be 0).
 """
 
 from __future__ import annotations
@@ -369,7 +370,9 @@ def aggregate_missions(
                     "success_unverified": sum(
                         1
                         for r in recs
-                        if r.get("success") is True and not all(_task_ok(t) for t in _tasks(r) or [])
+                        if r.get("success") is True and not (
+                            all(_task_ok(t) for t in _tasks(r) or [])
+                            and all(c.get("verified") is True for c in r.get("constraints") or []))
                     ),
                 }
             )
