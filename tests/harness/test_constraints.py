@@ -87,11 +87,12 @@ def test_keep_out_discs_read_occupied_for_good() -> None:
     assert g.copy().log_odds[25, 25] == clamp
 
 
-def _replay_with_area(tmp_path: Path) -> tuple[Path, str]:
-    """'go to the glider' on reef-survey-v0 with a no-go disc on the straight line from the start."""
+def _replay_with_area(tmp_path: Path, centre_ne_m: tuple[float, float] = (-140.0, -20.0),
+                      radius_m: float = 30.0) -> tuple[Path, str]:
+    """'go to the glider' on reef-survey-v0 with a no-go disc (by default on the straight line from the start)."""
     command = "go to the glider, keeping out of the marked area"
     goal = interpret("go to the glider", scene_from_scenario("reef-survey-v0")).goal.to_json_dict()
-    goal["constraints"]["no_go_areas"] = [{"center_ned_m": [-140.0, -20.0, 0.0], "radius_m": 30.0}]
+    goal["constraints"]["no_go_areas"] = [{"center_ned_m": [*centre_ne_m, 0.0], "radius_m": radius_m}]
     path = tmp_path / "replay.jsonl"
     path.write_text(json.dumps({"command": command, "goal": goal}) + "\n")
     return path, command
@@ -134,3 +135,19 @@ def test_a_minimum_altitude_is_flown_and_a_dive_past_it_fails_with_the_reason() 
     assert s["outcome"] == "task_failed" and s["tasks"][0]["status"] == "failed", s
     assert "out of reach 10 m off the bottom" in s["tasks"][0]["reason"]
     assert s["constraints"][0]["verified"]
+
+
+def test_a_place_inside_a_no_go_zone_is_refused_before_motion(tmp_path: Path) -> None:
+    replay, command = _replay_with_area(tmp_path, (20.0, -40.0), 20.0)  # the glider is in the middle of it
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=3, pipeline="ltm", backend="replay",
+                                  replay_path=replay, command=command)).summary
+    assert s["outcome"] == "infeasible" and s["mission_time_s"] == 0.0, s  # it had circled until the time limit
+    assert "inside a no-go zone" in s["reason"] and "glider" in s["reason"]
+
+
+def test_a_vehicle_deployed_inside_a_no_go_zone_leaves_it_and_is_judged_from_then(tmp_path: Path) -> None:
+    replay, command = _replay_with_area(tmp_path, (-300.0, 0.0), 20.0)  # the start
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=3, pipeline="ltm", backend="replay",
+                                  replay_path=replay, command=command)).summary
+    assert s["success"], s["reason"]
+    assert s["constraints"][0]["verified"] and s["constraints"][0]["true_min_gap_m"] >= 0.0

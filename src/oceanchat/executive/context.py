@@ -65,6 +65,30 @@ def no_go_discs_ne_m(constraints: Any, scene: Any) -> list[tuple[float, float, f
     return out
 
 
+def target_in_no_go(goal: Any, scene: Any) -> str | None:
+    """Why the goal cannot be flown when a task's place (its landmark or position) lies inside one of the
+    operator's no-go zones (their radius plus half :data:`NO_GO_PLAN_MARGIN_M`); None when none does."""
+    discs = no_go_discs_ne_m(getattr(goal, "constraints", None), scene)
+    if not discs:
+        return None
+    by_id = {lm.id: lm for lm in getattr(scene, "landmarks", ())}
+    for i, task in enumerate(getattr(goal, "tasks", ())):
+        lid = getattr(task, "landmark_id", None) or getattr(task, "target_id", None)
+        pos = getattr(task, "position_ned_m", None)
+        if lid in by_id:
+            where, name = by_id[lid].position_ned_m, f"the {lid}"
+        elif pos is not None:
+            where, name = pos, "the position"
+        else:
+            continue
+        n, e = float(where[0]), float(where[1])
+        for cn, ce, r in discs:
+            if math.hypot(n - cn, e - ce) < r - 0.5 * NO_GO_PLAN_MARGIN_M:
+                return (f"task {i + 1} ({task.action}) goes to {name}, which lies inside a no-go zone the operator "
+                        f"set (centre {cn:.0f} m N, {ce:.0f} m E): lift the limit or pick another place")
+    return None
+
+
 @dataclass
 class TaskRecord:
     """What the executive claims about one goal task, judged from its own belief: ``status`` is

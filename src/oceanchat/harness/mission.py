@@ -25,7 +25,13 @@ import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
 from oceanchat.core.frames import FloatArray
-from oceanchat.executive.context import MissionContext, SafetyEnvelope, TaskRecord, no_go_discs_ne_m
+from oceanchat.executive.context import (
+    MissionContext,
+    SafetyEnvelope,
+    TaskRecord,
+    no_go_discs_ne_m,
+    target_in_no_go,
+)
 from oceanchat.executive.describe import MIN_TIME_LIMIT_S, mission_time_limit_s
 from oceanchat.executive.log import EventLog
 from oceanchat.executive.navigation import FLOOR_DRIFT_FRACTION, DeadReckoning, NavDatasheet
@@ -323,6 +329,9 @@ class Mission:
         mode, target, why_not = _target(goal, scene)
         if mode == "none":
             return self._early("infeasible", why_not or "no target", goal_kind="goal")
+        fenced = target_in_no_go(goal, scene)
+        if fenced is not None:
+            return self._early("infeasible", fenced, goal_kind="goal")
         self.time_limit_s = cfg.max_time_s if cfg.max_time_s is not None else mission_time_limit_s(goal, scene)
         model = UnicycleModel.from_vehicle(sim.spec.vehicle.preset)
         steps: list[Any] = []

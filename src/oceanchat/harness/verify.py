@@ -213,7 +213,8 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
       from the first moment it is inside (a vehicle deployed outside the limit gets in first);
     * ``min_altitude_m``: the true height above the true seabed, likewise;
     * ``no_go_ids``: the true track stays ``NO_GO_MARGIN_M`` outside the landmark's horizontal footprint
-      (its bounding radius in the horizontal plane); ``no_go_areas``: outside each disc.
+      (its bounding radius in the horizontal plane); ``no_go_areas``: outside each disc; both from the first
+      moment outside (a vehicle deployed inside a zone must first leave it).
 
     A speed said by the operator is not judged here (the speed over ground includes the current)."""
     c = getattr(goal, "constraints", None)
@@ -255,13 +256,15 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
             add("no_go", lid, True, f"no object {lid!r} in the world")
             continue
         foot = 0.5 * float(np.hypot(lm.size_m[0], lm.size_m[1]))
-        gap = float(np.min(np.hypot(*(ne - np.asarray(lm.position_ned_m, float)[:2]).T))) - foot
+        gaps = np.hypot(*(ne - np.asarray(lm.position_ned_m, float)[:2]).T) - foot
+        gap = float(gaps[_from_first_inside(gaps >= NO_GO_MARGIN_M)].min())
         ok = gap >= NO_GO_MARGIN_M
         add("no_go", lid, ok, f"closest true pass {gap:.1f} m outside its footprint"
             + ("" if ok else f" (keep-out {NO_GO_MARGIN_M:g} m)"), true_min_gap_m=round(gap, 2))
     for area in c.no_go_areas:
         centre = np.asarray(area.center_ned_m, float)[:2]
-        gap = float(np.min(np.hypot(*(ne - centre).T))) - float(area.radius_m)
+        gaps = np.hypot(*(ne - centre).T) - float(area.radius_m)
+        gap = float(gaps[_from_first_inside(gaps >= 0.0)].min())
         ok = gap >= 0.0
         add("no_go_area", [round(float(x), 1) for x in centre] + [float(area.radius_m)], ok,
             f"closest true pass {gap:.1f} m outside the area", true_min_gap_m=round(gap, 2))
