@@ -275,6 +275,28 @@ def _is_question(words: Sequence[str]) -> bool:
     return bool(words) and (words[-1] == "?" or words[0] in _QUESTION_OPENERS)
 
 
+# what an off-topic question is about: the weather, the news, a game's score, a joke
+_OFFTOPIC_SUBJECTS = frozenset({"weather", "forecast", "forecasts", "rain", "sunny", "news", "headline", "headlines",
+                                "score", "scores", "scoreline", "joke", "jokes", "riddle",
+                                "riddles", "football", "soccer", "cricket", "rugby", "basketball", "baseball", "hockey",
+                                "tennis", "golf", "league", "sport", "sports", "election", "horoscope", "stocks"})
+# the only vehicle words such a question may hold: those of looking and telling ('what's the weather looking like',
+# 'how does the forecast look', 'tell me the news', 'what's the weather like up top')
+_OFFTOPIC_TALK = frozenset({"look", "see", "like", "seem", "sound", "show", "tell", "give", "check", "read", "watch",
+                            "up", "top", "out", "there", "surface", "today", "tomorrow", "tonight", "now", "later"})
+
+
+def _is_offtopic_subject(words: Sequence[str], scene_words: frozenset[str]) -> bool:
+    """'what's the weather looking like tomorrow?', 'how does the forecast look?', 'tell me the football scores':
+    a question or request about the weather, the news, sport or a joke, with no object of the scene and no vehicle
+    word beyond looking and telling, is off-topic (the 'look' in it had made it a perception goal)."""
+    if not set(words) & _OFFTOPIC_SUBJECTS:
+        return False
+    if any(w in scene_words and w not in _DESCRIPTION_GLUE and w not in _OFFTOPIC_SUBJECTS for w in words):
+        return False
+    return all(w not in lx.DOMAIN_HINTS or w in _OFFTOPIC_TALK for w in words)
+
+
 def _offtopic_reason(command: str) -> str:
     short = command.strip()
     if len(short) > 60:
