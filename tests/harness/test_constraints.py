@@ -151,3 +151,18 @@ def test_a_vehicle_deployed_inside_a_no_go_zone_leaves_it_and_is_judged_from_the
                                   replay_path=replay, command=command)).summary
     assert s["success"], s["reason"]
     assert s["constraints"][0]["verified"] and s["constraints"][0]["true_min_gap_m"] >= 0.0
+
+
+@pytest.mark.parametrize(("command", "mode"), [
+    ("survey the wreck, staying between 10 and 30 m deep", "dead-reckoning"),  # no surfacing for GPS fixes
+    ("survey the wreck", "aided"),
+])
+def test_a_minimum_depth_rules_out_surfacing_for_fixes(command: str, mode: str) -> None:
+    from oceanchat.harness.mission import Mission
+
+    mission = Mission(MissionConfig(scenario="reef-nav-v0", seed=6, pipeline="ltm", command=command))
+    mission.interpret()
+    assert mission.begin() is None
+    assert mission.navigation_mode == mode
+    nav = next(r for r in mission.log.records if r.get("kind") == "navigation")
+    assert ("no_surfacing" in nav) == (mode == "dead-reckoning"), nav

@@ -397,7 +397,10 @@ class Mission:
         sheet = NavDatasheet.from_specs(specs)
         datasheet = sheet.drift_fraction
         has_gps = any(getattr(x, "type", "") == "GPSSensor" for x in specs.values())
-        aided = cfg.navigation == "aided" or (cfg.navigation == "auto" and has_gps
+        # a minimum depth the operator said ("staying between 10 and 30 m deep") rules out surfacing for GPS
+        # fixes unless aided navigation was asked for by name (then the evaluator reports the broken limit)
+        no_surfacing = goal.constraints.min_depth_m is not None and goal.constraints.min_depth_m > 0.5
+        aided = cfg.navigation == "aided" or (cfg.navigation == "auto" and has_gps and not no_surfacing
                                                and datasheet > FLOOR_DRIFT_FRACTION)
         self.navigation_mode = "aided" if aided else "dead-reckoning"
         if aided and cfg.max_time_s is None:  # the fitted limit counts the fixes aided navigation will take
@@ -432,7 +435,8 @@ class Mission:
         ctx = MissionContext(nav=nav, mapper=mapper, current=current, log=self.log, goal_ne_m=target,
                              operating_depth_m=depth_m, speed_m_s=speed, safety=safety, aided_navigation=aided)
         self.log.decision(0.0, "navigation", mode=self.navigation_mode, asked=cfg.navigation,
-                          datasheet_drift_fraction=round(datasheet, 5), gps=has_gps)
+                          datasheet_drift_fraction=round(datasheet, 5), gps=has_gps,
+                          **({"no_surfacing": f"min_depth_m {goal.constraints.min_depth_m:g}"} if no_surfacing else {}))
         ctx.planning_time_s = self.planning_s
         obs = sim.observation
         ctx.observation = obs
