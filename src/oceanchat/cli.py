@@ -247,6 +247,8 @@ def pilot(
             console.print(f"reason: {s['reason']}")
         if s.get("tasks"):
             console.print(_task_table(s["tasks"], Table))
+        if s.get("constraints"):
+            console.print(_limits_table(s["constraints"], Table))
         console.print(f"run folder: {run_dir}")
     if interrupted:
         raise typer.Exit(EXIT_INTERRUPTED)
@@ -269,6 +271,17 @@ def _task_table(tasks: list[dict[str, Any]], table_cls: Any) -> Any:
         why = task.get("verification") if status == "done" else task.get("reason")
         label = task.get("action", "?") + (f" {task['target']}" if task.get("target") else "")
         t.add_row(str(k), label, status, "[green]yes[/]" if ok else "[red]no[/]", str(why or ""))
+    return t
+
+
+def _limits_table(limits: list[dict[str, Any]], table_cls: Any) -> Any:
+    """The operator's limits (``summary["constraints"]``) as the evaluator verified them on the true track."""
+    t = table_cls(title="operator's limits", show_lines=False)
+    for col in ("limit", "verified", "evidence"):
+        t.add_column(col)
+    for c in limits:
+        t.add_row(f"{c.get('constraint', '?')} {c.get('limit', '')}", "[green]yes[/]" if c.get("verified") else "[red]no[/]",
+                  str(c.get("verification") or ""))
     return t
 
 

@@ -43,6 +43,11 @@ def test_a_depth_limit_is_judged_from_the_first_moment_inside_it(reef_world) -> 
     dipped = _track((0, 0, 30), (100, 0, 38), (150, 0, 43), (200, 0, 38))
     (c,) = verify_constraints(reef_world, goal, dipped)
     assert not c["verified"] and c["true_max_depth_m"] == pytest.approx(43.0, abs=0.1), c
+    # a short task flown on the way in: never inside, never further out than the start
+    (c,) = verify_constraints(reef_world, goal, _track((0, 0, 45), (30, 0, 42)))
+    assert c["verified"], c
+    (c,) = verify_constraints(reef_world, goal, _track((0, 0, 45), (30, 0, 48)))
+    assert not c["verified"], c
     (c,) = verify_constraints(reef_world, _Goal(min_depth_m=20.0), _track((0, 0, 5), (50, 0, 20), (90, 0, 21)))
     assert c["verified"], c
     (c,) = verify_constraints(reef_world, _Goal(min_depth_m=20.0), _track((0, 0, 25), (50, 0, 15), (90, 0, 25)))

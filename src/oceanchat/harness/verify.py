@@ -195,14 +195,19 @@ CONSTRAINT_TOLERANCE_M = 1.5
 NO_GO_MARGIN_M = 5.0
 
 
-def _from_first_inside(ok: np.ndarray) -> np.ndarray:
-    """The samples from the first one inside a limit on (a vehicle deployed outside it must first get in)."""
-    if not ok.any():
-        return np.ones_like(ok)
-    first = int(np.argmax(ok))
-    sel = np.zeros_like(ok)
-    sel[first:] = True
-    return sel
+def _worst_after_entry(values: np.ndarray, limit: float, upper: bool) -> tuple[float, float]:
+    """The worst value (the largest if ``limit`` is an ``upper`` bound, else the smallest) from the first sample
+    inside the limit on, and the limit it is held to. A vehicle deployed outside a limit must first get in;
+    one that never got in (a short task flown on its way in) is held to where it started instead: it may not
+    have gone further out."""
+    inside = values <= limit if upper else values >= limit
+    if inside.any():
+        tail = values[int(np.argmax(inside)):]
+        held_to = limit
+    else:
+        tail = values
+        held_to = float(values[0])
+    return float(tail.max() if upper else tail.min()), held_to
 
 
 def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[dict[str, Any]]:
@@ -210,7 +215,8 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
     operator set: ``constraint``, ``limit``, ``verified``, ``verification`` (why) and the true value.
 
     * ``max_depth_m`` / ``min_depth_m``: the true depth stays within ``CONSTRAINT_TOLERANCE_M`` of the limit
-      from the first moment it is inside (a vehicle deployed outside the limit gets in first);
+      from the first moment it is inside (a vehicle deployed outside the limit gets in first; one that never
+      got in may not have gone further out than it started: :func:`_worst_after_entry`);
     * ``min_altitude_m``: the true height above the true seabed, likewise;
     * ``no_go_ids``: the true track stays ``NO_GO_MARGIN_M`` outside the landmark's horizontal footprint
       (its bounding radius in the horizontal plane); ``no_go_areas``: outside each disc; both from the first
@@ -229,14 +235,14 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
 
     if c.max_depth_m is not None:
         lim = float(c.max_depth_m)
-        worst = float(z[_from_first_inside(z <= lim + tol)].max())
-        ok = worst <= lim + tol
+        worst, held = _worst_after_entry(z, lim, upper=True)
+        ok = worst <= held + tol
         add("max_depth_m", lim, ok, f"deepest true depth {worst:.1f} m against the limit {lim:g} m"
             + ("" if ok else f" (more than {tol:g} m past it)"), true_max_depth_m=round(worst, 2))
     if c.min_depth_m is not None:
         lim = float(c.min_depth_m)
-        worst = float(z[_from_first_inside(z >= lim - tol)].min())
-        ok = worst >= lim - tol
+        worst, held = _worst_after_entry(z, lim, upper=False)
+        ok = worst >= held - tol
         add("min_depth_m", lim, ok, f"shallowest true depth {worst:.1f} m against the limit {lim:g} m"
             + ("" if ok else f" (more than {tol:g} m above it)"), true_min_depth_m=round(worst, 2))
     if c.min_altitude_m is not None:
@@ -244,8 +250,8 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
         seabed = np.asarray(world.bathymetry.seabed_depth_at(true_ned_m[:, 0], true_ned_m[:, 1], outside="nan"),
                             dtype=float)
         alt = np.where(np.isfinite(seabed), seabed - z, np.inf)  # off the map: no seabed below
-        worst = float(alt[_from_first_inside(alt >= lim - tol)].min())
-        ok = worst >= lim - tol
+        worst, held = _worst_after_entry(alt, lim, upper=False)
+        ok = worst >= held - tol
         add("min_altitude_m", lim, ok, f"lowest true altitude {worst:.1f} m against the limit {lim:g} m"
             + ("" if ok else f" (more than {tol:g} m below it)"), true_min_altitude_m=round(worst, 2))
     ne = true_ned_m[:, :2]
@@ -257,15 +263,15 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
             continue
         foot = 0.5 * float(np.hypot(lm.size_m[0], lm.size_m[1]))
         gaps = np.hypot(*(ne - np.asarray(lm.position_ned_m, float)[:2]).T) - foot
-        gap = float(gaps[_from_first_inside(gaps >= NO_GO_MARGIN_M)].min())
-        ok = gap >= NO_GO_MARGIN_M
+        gap, held = _worst_after_entry(gaps, NO_GO_MARGIN_M, upper=False)
+        ok = gap >= held
         add("no_go", lid, ok, f"closest true pass {gap:.1f} m outside its footprint"
             + ("" if ok else f" (keep-out {NO_GO_MARGIN_M:g} m)"), true_min_gap_m=round(gap, 2))
     for area in c.no_go_areas:
         centre = np.asarray(area.center_ned_m, float)[:2]
         gaps = np.hypot(*(ne - centre).T) - float(area.radius_m)
-        gap = float(gaps[_from_first_inside(gaps >= 0.0)].min())
-        ok = gap >= 0.0
+        gap, held = _worst_after_entry(gaps, 0.0, upper=False)
+        ok = gap >= held
         add("no_go_area", [round(float(x), 1) for x in centre] + [float(area.radius_m)], ok,
             f"closest true pass {gap:.1f} m outside the area", true_min_gap_m=round(gap, 2))
     return out
