@@ -375,14 +375,23 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
             continue
         heads = [x for x in words[:k] if x in lx.OBJECT_NOUNS
                  or any(x in _landmark_words(lm) for lm in scene.landmarks)]
-        anchor_toks = [t for t in toks[k + 1:] if t.text not in {"to", "from"}]
+        rest = toks[k + 1:]
+        if not heads and len(words) > k + 2 and words[k + 2] in {"to", "from"} and (
+                words[k + 1] in lx.OBJECT_NOUNS or any(words[k + 1] in _landmark_words(lm) for lm in scene.landmarks)):
+            # "the nearest reef to the glider", "the farthest reef from it": the relation before its head noun
+            heads, rest = [words[k + 1]], toks[k + 2:]
+        anchor_toks = [t for t in rest if t.text not in {"to", "from"}]
         one = not heads and _is_pronoun_one(toks, k)  # "the one nearest the wreck": no head noun
         if (not heads and not one) or not anchor_toks:
             continue
-        if all(t.text in lx.PRONOUNS or t.text == "the" for t in anchor_toks) and ctx.last_landmark is not None:
+        if all((t.text in lx.PRONOUNS and t.text not in _SELF_WORDS) or t.text == "the" for t in anchor_toks):
             # "inspect the glider, then the reef closest to it": 'it' is the landmark named before
-            last = scene.landmark(ctx.last_landmark)
-            anchor = _Target("landmark", landmark=last) if last is not None else _Target("none")
+            last = scene.landmark(ctx.last_landmark) if ctx.last_landmark is not None else None
+            if last is None:
+                pronoun = next(t.text for t in anchor_toks if t.text in lx.PRONOUNS)
+                raise _Clarify(f"Which place does '{pronoun}' stand for in '{w} {pronoun}'? No place has been named "
+                               f"before it. Known objects: {_object_list(scene)}")
+            anchor = _Target("landmark", landmark=last)
         elif {t.text for t in anchor_toks} & _SELF_WORDS:
             anchor = _Target("home")  # "the reef farther from home", "the reef closest to us": from the vehicle
         else:
