@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from oceanchat.language.scene import SceneSummary
+from oceanchat.language.scene import Landmark, SceneSummary
 
 from .conftest import goal_of, task_dicts
 
@@ -86,3 +86,57 @@ def test_relation_to_it_with_nothing_named_is_asked(command: str, survey_scene: 
 def test_relation_from_here_is_from_the_vehicle(scene: SceneSummary) -> None:
     g = goal_of("go to the landmark furthest from here", scene)
     assert g.kind.value == "goal", g
+
+
+# --- 'the other reef' / 'the other one': the one left of two once one is named -----------------------------------
+
+
+@pytest.mark.parametrize(("command", "first", "then"), [
+    ("go to the soft coral reef, then the other reef", "reef_2", "reef_1"),
+    ("go to the soft coral reef, then the other one", "reef_2", "reef_1"),
+    ("circle the big reef and then the other one, then come home", "reef_1", "reef_2"),
+    ("visit the brain coral reef first and after that the other reef", "reef_1", "reef_2"),
+])
+def test_the_other_is_the_one_left(command: str, first: str, then: str, scene: SceneSummary) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    ids = [t.get("landmark_id") or t.get("target_id") for t in task_dicts(g)]
+    ids = [i for i in ids if i is not None]
+    assert ids[0] == first and then in ids[1:] and first not in ids[1:], ids
+
+
+def test_the_other_reef_keeps_the_verb(scene: SceneSummary) -> None:
+    g = goal_of("photograph the large reef and then the other one too", scene)
+    assert [t for t in task_dicts(g) if t["action"] == "take_photo"] == [
+        {"action": "take_photo", "landmark_id": "reef_1"}, {"action": "take_photo", "landmark_id": "reef_2"}]
+
+
+def test_the_other_reef_in_another_scene(survey_scene: SceneSummary) -> None:
+    g = goal_of("go to reef-north, then the other reef", survey_scene)
+    assert task_dicts(g)[-1] == {"action": "go_to_landmark", "landmark_id": "reef-east"}
+
+
+THREE_REEFS = SceneSummary(
+    position_ned_m=[0.0, 0.0, 5.0],
+    heading_rad=0.0,
+    landmarks=(Landmark("reef_a", "coral_reef", [100.0, 0.0, 20.0], "staghorn coral reef"),
+               Landmark("reef_b", "coral_reef", [-100.0, 50.0, 20.0], "brain coral reef"),
+               Landmark("reef_c", "coral_reef", [0.0, 150.0, 20.0], "table coral reef"),
+               Landmark("wreck_a", "shipwreck", [50.0, 50.0, 30.0], "steel wreck")),
+)
+
+
+@pytest.mark.parametrize(("command", "sc"), [
+    ("go to the staghorn reef, then the other reef", "three"),  # two remain
+    ("go to the staghorn reef, then the other one", "three"),
+    ("go to the other reef", "default"),  # none named
+    ("go to the other one", "default"),
+    ("go to the wreck, then the other one", "default"),  # no other wreck
+])
+def test_the_other_without_one_left_is_asked(command: str, sc: str, scene: SceneSummary) -> None:
+    assert goal_of(command, THREE_REEFS if sc == "three" else scene).kind.value == "clarification"
+
+
+def test_the_other_side_stays_the_canyon_exit(scene: SceneSummary) -> None:
+    g = goal_of("go through the canyon and come out the other side", scene)
+    assert [t["action"] for t in task_dicts(g)] == ["transit_canyon"]

@@ -77,6 +77,14 @@ class _Ctx:
     #: the whole command's words, the story before the order included ("there are two reefs, circle the one
     #: nearest the wreck": the kind 'the one' stands for)
     command_words: tuple[str, ...] = ()
+    #: every landmark the orders so far have named, in order ('the other reef': the one of two not yet named)
+    named: list[str] = field(default_factory=list)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        # each landmark the orders name is recorded as it becomes the one named last
+        if name == "last_landmark" and value is not None and "named" in self.__dict__ and value not in self.named:
+            self.named.append(value)
+        object.__setattr__(self, name, value)
 
 
 @dataclass(frozen=True)

@@ -53,6 +53,7 @@ from oceanchat.language.offline.core import (
     _LIMIT_NOUN_WORDS,
     _LIMIT_OPENERS,
     _PAD_WORDS,
+    _SEQ_WORDS,
     _UNIT_WORDS,
     MAX_TASKS,
     _Clarify,
@@ -72,6 +73,7 @@ from oceanchat.language.offline.references import (
     _next_acts_there,
     _noun_phrase_only,
     _object_list,
+    _other_target,
     _quantified,
     _resolve_target,
     _scene_nouns,
@@ -160,6 +162,21 @@ def _bare_depth_hold(toks: list[Tok]) -> bool:
         return False
     tail = tuple(words[1:]) or ("",)
     return tail in _HOLD_TAILS
+
+
+def _name_the_other(toks: list[Tok], ctx: _Ctx) -> list[Tok]:
+    """'then the other reef', 'then the other one': the landmark left of its kind once the others have been
+    named, written as its id (so that the clause reads as one naming it: 'then reef_1'); a question when that is
+    not exactly one."""
+    k = next((i for i, t in enumerate(toks) if t.text == "other" and i > 0 and toks[i - 1].text in {"the", "that"}),
+             None)
+    if k is None:
+        return toks
+    lm = _other_target(toks, ctx)
+    if lm is None:
+        return toks
+    end = k + 2 if k + 1 < len(toks) and not toks[k + 1].is_punct and toks[k + 1].text not in _SEQ_WORDS else k + 1
+    return [*toks[:k - 1], Tok(lm.id), *toks[end:]]
 
 
 class OfflineInterpreter(_VerbHandlers):
@@ -323,6 +340,7 @@ class OfflineInterpreter(_VerbHandlers):
                             for w in words):
             return []
         reps, toks = _extract_repetition(toks)
+        toks = _name_the_other(toks, ctx)
         words = [t.text for t in toks]
         opener = words[:2] in (["start", "with"], ["begin", "with"], ["first", "with"])
         if ((opener and _verb_class(words[2:]) is None) or (

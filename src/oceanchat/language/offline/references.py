@@ -120,6 +120,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
     for w in words:
         if w in lx.IMPOSSIBLE_PLACES and not (w == "land" and "on" not in wset and "to" not in wset):
             return _Target("impossible", word=w)
+    other = _other_target(toks, ctx)
+    if other is not None:
+        return _Target("landmark", landmark=other)
     related = _relation_target(toks, ctx)
     if related is not None:
         return _Target("landmark", landmark=related)
@@ -411,6 +414,44 @@ def _relation_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
         if not cands:
             continue
         return max(cands, key=lambda lm: sign * float(np.linalg.norm(lm.position_ned_m[:2] - a_pos[:2])))
+    return None
+
+
+def _other_target(toks: Sequence[Tok], ctx: _Ctx) -> Landmark | None:
+    """'go to the soft coral reef, then the other reef' / 'the other one': of the landmarks of the kind said (or,
+    for 'one', of the kind named last), the one left when the others have been named; asked when that is not
+    exactly one. None when the clause says no 'other' of an object ('the other side' is the canyon's exit)."""
+    scene = ctx.scene
+    words = [t.text for t in toks]
+    for k, w in enumerate(words):
+        if w != "other" or k == 0 or words[k - 1] not in {"the", "that"}:
+            continue
+        nxt = toks[k + 1] if k + 1 < len(toks) else None
+        if nxt is not None and nxt.is_num and nxt.num == 1.0:
+            nxt = None  # "the other one": the kind named last
+        if nxt is not None and not nxt.is_punct and nxt.text not in _SEQ_WORDS:
+            head = _canon(nxt.text)
+            if nxt.text not in lx.OBJECT_NOUNS and not any(nxt.text in _landmark_words(lm) for lm in scene.landmarks):
+                return None  # "the other side", "the other way"
+        else:
+            last = scene.landmark(ctx.last_landmark) if ctx.last_landmark is not None else None
+            if last is None:
+                raise _Clarify("Which one do you mean by 'the other one'? Nothing has been named before it. "
+                               f"Known objects: {_object_list(scene)}")
+            head = last.kind
+        cands = [lm for lm in scene.landmarks if head == "*" or head == lm.kind or head in _landmark_words(lm)
+                 or head in _words_of(lm.description)]
+        named = [lm for lm in cands if lm.id in ctx.named]
+        left = [lm for lm in cands if lm.id not in ctx.named]
+        if named and len(left) == 1:
+            return left[0]
+        noun = nxt.text if nxt is not None else "one" if head == "*" else head.replace("_", " ")
+        if not named:
+            raise _Clarify(f"Which {noun} do you mean by 'the other {noun}'? None has been named before it: "
+                           f"{_object_list(scene)}")
+        raise _Clarify(f"Which {noun} do you mean by 'the other {noun}'? "
+                       + ("All of them have been named already: " if not left else
+                          f"{len(left)} remain: ") + "; ".join(f"{lm.id} ({_describe(lm, scene)})" for lm in left or cands))
     return None
 
 
