@@ -140,3 +140,28 @@ def test_the_other_without_one_left_is_asked(command: str, sc: str, scene: Scene
 def test_the_other_side_stays_the_canyon_exit(scene: SceneSummary) -> None:
     g = goal_of("go through the canyon and come out the other side", scene)
     assert [t["action"] for t in task_dicts(g)] == ["transit_canyon"]
+
+
+# --- ', and then' closes a repeated block as ', then' does --------------------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "once"), [
+    ("repeat twice: forward 30 m then turn left 90 deg, and then go to the buoy and surface",
+     [{"action": "go_to_landmark", "landmark_id": "buoy_1"}, {"action": "surface"}]),
+    ("repeat twice: forward 30 m then turn left 90 deg, then go to the buoy and surface",
+     [{"action": "go_to_landmark", "landmark_id": "buoy_1"}, {"action": "surface"}]),
+    ("repeat twice: forward 30 m and turn left 90 deg, and then surface", [{"action": "surface"}]),
+    ("twice over: forward 30 m then turn left 90 degrees, and then head back home", [{"action": "return_home"}]),
+])
+def test_and_then_closes_the_repeated_block(command: str, once: list[dict[str, object]], scene: SceneSummary) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    leg = [{"action": "move_forward", "distance_m": 30.0}, {"action": "turn_left", "angle_deg": 90.0}]
+    assert task_dicts(g) == leg * 2 + once
+
+
+def test_and_then_closes_a_block_of_visits(scene: SceneSummary) -> None:
+    g = goal_of("do this twice: photograph the wreck then circle the buoy, and then come home", scene)
+    actions = [t["action"] for t in task_dicts(g)]
+    assert actions.count("take_photo") == 2 and actions.count("circle") == 2
+    assert actions[-1] == "return_home" and actions.count("return_home") == 1

@@ -111,15 +111,27 @@ def _mission_end(body: Sequence[Tok]) -> int:
     """Where the last order of a repeated block starts if it ends the mission (surface, go home), opened by a comma
     and 'then' (or 'finally', 'afterwards'), after a block of several steps of its own; 0 if not."""
     for i in range(len(body) - 2, 0, -1):
-        if body[i].text == "," and body[i + 1].text in {"then", "finally", "afterwards", "afterward", "lastly"}:
-            tail = [t.text for t in body[i + 2:] if not t.is_punct]
+        opener = 2 if body[i + 1].text == "and" and i + 2 < len(body) and body[i + 2].text in _CLOSERS else 1
+        if body[i].text == "," and body[i + opener].text in _CLOSERS:
+            # (", and then surface": the same closing as ", then surface")
+            tail = [t.text for t in body[i + opener + 1:] if not t.is_punct]
             head = [t.text for t in body[:i]]
             several = "then" in head or "and" in head or "," in head
             if several and tail and set(tail) & _END_ORDERS and all(
                     w in _END_ORDERS or w in _FILLER_AFTER_END or w in lx.HOME_WORDS for w in tail):
                 return i + 1
+            last = next((w for w in reversed(tail) if w not in _TRAILING_POLITE), "")
+            if several and last in _ENDING_WORDS:
+                # ", then go to the buoy and surface", ", and then head to the wreck and come home": orders that
+                # end the mission, done once after the rounds (the surfacing had been repeated mid-pattern)
+                return i + 1
             return 0
     return 0
+
+
+_CLOSERS = frozenset({"then", "finally", "afterwards", "afterward", "lastly"})
+_TRAILING_POLITE = frozenset({"please", "now", "thanks", "again", "straight", "away", "afterwards", "after"})
+_ENDING_WORDS = frozenset({"surface", "home", "base", "dock", "mothership", "origin", "launch"})
 
 
 def _leading_count(toks: list[Tok]) -> tuple[int, int] | None:
