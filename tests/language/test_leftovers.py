@@ -165,3 +165,23 @@ def test_and_then_closes_a_block_of_visits(scene: SceneSummary) -> None:
     actions = [t["action"] for t in task_dicts(g)]
     assert actions.count("take_photo") == 2 and actions.count("circle") == 2
     assert actions[-1] == "return_home" and actions.count("return_home") == 1
+
+
+# --- 'a trip home', 'the trip back', 'a run home': the way home ---------------------------------------------------
+
+
+@pytest.mark.parametrize("command", [
+    "go to the warship, follow up with a photo of it, then finish off with a trip home",
+    "go to the warship, then a trip back",
+    "go to the warship and then the trip back",
+    "go to the warship then a run home",
+    "go to the warship, then the ride home",
+    "go to the warship then make the trip back to base",
+    "go to the warship, then the return trip",
+])
+def test_a_trip_home_is_the_return(command: str, survey_scene: SceneSummary) -> None:
+    g = goal_of(command, survey_scene)
+    assert g.kind.value == "goal", g
+    tasks = task_dicts(g)
+    assert tasks[0] == {"action": "go_to_landmark", "landmark_id": "warship"}
+    assert tasks[-1] == {"action": "return_home"}

@@ -807,6 +807,9 @@ def _clause_start(toks: Sequence[Tok], i: int) -> bool:
     return i == 0 or toks[i - 1].is_punct or toks[i - 1].text in _SEQ_WORDS
 
 
+_TRIP_NOUNS = frozenset({"trip", "ride", "voyage", "passage", "leg"})
+
+
 def _sound_alikes(toks: list[Tok]) -> list[Tok]:
     """A voice transcript's sound-alikes and a text message's shorthand, back to the words meant: 'sir face' is
     'surface'; 'for times' / 'to times' are 4 and 2 times; 'too' or a bare '2' before a number is 'to' ('dive too
@@ -828,6 +831,13 @@ def _sound_alikes(toks: list[Tok]) -> list[Tok]:
                 out.append(Tok("conduct"))  # "carry out an inspection": the order named by its noun, no carrying
                 skip = True
                 continue
+            if w in _TRIP_NOUNS and nxt is not None and nxt.text in {"home", "back"}:
+                # "finish off with a trip home", "then the trip back": the journey home (it had been asked about)
+                out.append(Tok("journey"))
+                continue
+            if w in _TRIP_NOUNS and prev is not None and prev.text == "return" and (nxt is None or nxt.is_punct or (
+                    nxt.text in _SEQ_WORDS | {"to", "please", "now"})):
+                continue  # "then the return trip": the return
             if w == "face" and prev is not None and prev.num is None and prev.text in _SURFACE_HALVES:
                 out[-1] = Tok("surface")
                 continue
