@@ -185,3 +185,40 @@ def test_a_trip_home_is_the_return(command: str, survey_scene: SceneSummary) -> 
     tasks = task_dicts(g)
     assert tasks[0] == {"action": "go_to_landmark", "landmark_id": "warship"}
     assert tasks[-1] == {"action": "return_home"}
+
+
+# --- a verbless place before an order on 'it'/'that' is the journey there ------------------------------------------
+
+
+def _survey(target: str) -> dict[str, object]:
+    return {"action": "survey_area", "target_id": target, "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}
+
+
+@pytest.mark.parametrize(("command", "tail"), [
+    ("go to the wreck, survey it, then the pinnacle, survey that too, and come home", [{"action": "return_home"}]),
+    ("go to the wreck, survey it, then the pinnacle, survey it as well", []),
+])
+def test_place_then_order_on_it_goes_there(command: str, tail: list[dict[str, object]], scene: SceneSummary) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "wreck_1"}, _survey("wreck_1"),
+                             {"action": "go_to_landmark", "landmark_id": "rock_1"}, _survey("rock_1"), *tail]
+
+
+def test_place_then_orbit_of_it(scene: SceneSummary) -> None:
+    g = goal_of("photograph the wreck, then the buoy, circle it twice", scene)
+    assert task_dicts(g)[-2:] == [{"action": "go_to_landmark", "landmark_id": "buoy_1"},
+                                  {"action": "circle", "landmark_id": "buoy_1", "turns": 2}]
+
+
+def test_place_then_photo_of_it(survey_scene: SceneSummary) -> None:
+    g = goal_of("circle the glider, then the warship, take a photo of it", survey_scene)
+    tasks = task_dicts(g)
+    assert [t["action"] for t in tasks].count("take_photo") == 1
+    assert tasks[-2:] == [{"action": "go_to_landmark", "landmark_id": "warship"},
+                          {"action": "take_photo", "landmark_id": "warship"}]
+
+
+def test_place_still_inherits_the_verb_with_nothing_after(scene: SceneSummary) -> None:
+    g = goal_of("survey the wreck, then the pinnacle", scene)
+    assert task_dicts(g) == [_survey("wreck_1"), _survey("rock_1")]

@@ -70,6 +70,7 @@ from oceanchat.language.offline.references import (
     _DESCRIPTION_GLUE,
     _capabilities,
     _distribute,
+    _next_acts_on_it,
     _next_acts_there,
     _noun_phrase_only,
     _object_list,
@@ -418,7 +419,9 @@ class OfflineInterpreter(_VerbHandlers):
             verb = "photo"  # "a survey of the wreck, then photos of the reef": photos (it had been a second survey)
         if verb is None and ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
                 w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words) and not any(
-                w in _UNIT_WORDS for w in words) and not _side(words) and not _next_acts_there(ctx):
+                w in _UNIT_WORDS for w in words) and not _side(words) and not _next_acts_there(ctx) and not (
+                _next_acts_on_it(ctx) and _noun_phrase_only(toks, ctx)):
+            # ("then the pinnacle, survey that too": the next order acts on it, so this is the journey there)
             verb = ctx.prev_verb  # "survey reef one, then reef two", "..., then the east reef": the same action
             if verb == "photo":  # "photograph the warship, then the glider": a photo of the glider
                 toks = [Tok("photograph"), *toks]
@@ -501,6 +504,13 @@ class OfflineInterpreter(_VerbHandlers):
         if target.kind != "landmark" or target.landmark is None:
             return None
         lm = target.landmark
+        if ctx.prev_verb is not None and _next_acts_on_it(ctx):
+            # "survey the wreck, then the pinnacle, survey that too": a place in the sequence of orders that the
+            # next order acts on is the journey there (it had been surveyed twice, then not gone to)
+            steps = self._goto_landmark(lm, ctx)
+            ctx.prev_verb = "go"
+            ctx.prev_steps = list(steps)
+            return steps
         if set(ctx.next_words) & {"it", "there", "them", "that", "this"}:
             ctx.last_landmark = ctx.topic = lm.id
             ctx.prev_verb = None

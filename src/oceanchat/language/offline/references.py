@@ -720,3 +720,13 @@ def _next_acts_there(ctx: _Ctx) -> bool:
         return False  # ('the wreck (photos)': a bare 'photos' is done there too)
     return not any(w in lx.OBJECT_NOUNS or w in ctx.scene_words or w in lx.PRONOUNS or w in lx.CANYON_NOUNS
                    for w in nxt if w not in lx.CAMERA_NOUNS)
+
+
+def _next_acts_on_it(ctx: _Ctx) -> bool:
+    """The next clause is an order on the place just named by a pronoun, with no object of its own ('then the
+    pinnacle, survey that too': 'that' is the pinnacle, so the bare place before it is the journey there)."""
+    nxt = ctx.next_words
+    if not nxt or _verb_class(nxt) is None or not set(nxt) & {"it", "that", "there", "this"}:
+        return False
+    return not any(w in lx.OBJECT_NOUNS or w in ctx.scene_words or w in lx.CANYON_NOUNS or w in lx.HOME_WORDS
+                   for w in nxt if w not in lx.CAMERA_NOUNS)
