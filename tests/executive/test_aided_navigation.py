@@ -84,7 +84,6 @@ def test_datasheet_drift_fraction():
     # compass 1.0 / 1.0 / 0.5 deg root-sum-square = 1.5 deg; DVL 0.3 % + 0.002 m/s at 1.5 m/s
     assert math.degrees(sheet.heading_sigma_rad) == pytest.approx(1.5)
     assert sheet.drift_fraction == pytest.approx(math.hypot(math.sin(math.radians(1.5)), 0.003 + 0.002 / 1.5))
-    assert sheet.residual_fraction == pytest.approx(math.sin(math.radians(math.hypot(1.0, 0.5))))
 
 
 def _short_canyon_with_nav_errors():

@@ -122,12 +122,6 @@ class NavDatasheet:
         for a suite without error models."""
         return max(FLOOR_DRIFT_FRACTION, math.hypot(math.sin(self.heading_sigma_rad), self.scale_sigma))
 
-    @property
-    def residual_fraction(self) -> float:
-        """The drift rate a heading calibration leaves: the deviation changes with the heading, so a
-        correction learnt on one heading does not hold on another."""
-        return max(FLOOR_DRIFT_FRACTION, math.sin(self.deviation_rad))
-
 
 class DeadReckoning:
     """Dead-reckoning navigation (changing state). Start it from the position the operator gave.
