@@ -414,3 +414,12 @@ def test_a_success_with_an_operators_limit_unverified_is_counted(tmp_path: Path)
     e = rep["missions"][0]
     # seed 0's tasks are all verified but its no-go is not; seeds 1 and 2 are counted for their photo anyway
     assert e["success_unverified"] == 3
+
+
+def test_run_failures_count_one_cause_over_seeds_once() -> None:
+    from oceanchat.bench.missions_bench import run_failures
+
+    why = "every task verified, but the operator's limit min_altitude_m (25.0) was not kept: lowest true altitude {} m"
+    recs = [{"success": False, "outcome": "constraint_violated", "reason": why.format(a)} for a in (17.9, 18.5, 19.8)]
+    recs.append({"success": True, "outcome": "success", "reason": None})
+    assert run_failures(recs) == {"constraint_violated: " + why.replace("25.0", "#").format("#"): 3}

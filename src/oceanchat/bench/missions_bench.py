@@ -24,7 +24,7 @@ successful runs, planning time mean / median / p95 over all runs), and:
   ``not verified`` for a task done but refused by the evaluator, the reason its ``reason`` (or the
   evaluator's ``verification``) with numbers as ``#``. Runs whose summary has no ``tasks`` contribute
   none (``runs_with_tasks`` says how many had them);
-* ``run_failures``: counts of ``"outcome: reason"`` over the runs that did not succeed;
+* ``run_failures``: counts of ``"outcome: reason"`` over the runs that did not succeed (numbers as ``#``);
 * ``success_unverified``: runs that claim success although a task is not done and verified, or one of the
   operator's limits (``summary["constraints"]``) is not verified (must be 0).
 """
@@ -333,9 +333,10 @@ def task_failures(records: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def run_failures(records: Iterable[Mapping[str, Any]]) -> dict[str, int]:
-    """Counts of ``"outcome: reason"`` over the runs that did not succeed, most frequent first."""
+    """Counts of ``"outcome: reason"`` over the runs that did not succeed (numbers as ``#``, so that one cause
+    over many seeds counts once), most frequent first."""
     c = Counter(
-        f"{r.get('outcome')}: {r.get('reason')}" if r.get("reason") else str(r.get("outcome"))
+        f"{r.get('outcome')}: {_reason_pattern(str(r.get('reason')))}" if r.get("reason") else str(r.get("outcome"))
         for r in records
         if r.get("success") is not True
     )
