@@ -11,12 +11,9 @@ import pytest
 from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
-from .conftest import goal_of, task_dicts
+from .conftest import ISSUE12_CLASSES, goal_of, task_dicts
 
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
-SPLIT20_CLASSES = {"depth_speed_constraint", "unit_consumed", "envelope_refusal", "filler_politeness", "refusal_reason",
-                   "known_word_spelling", "region_synonym", "constraint_clause", "manoeuvre", "reference",
-                   "bare_reference", "units", "long_mission"}
 
 
 def test_split_20_stays_above_its_floor() -> None:
@@ -24,7 +21,7 @@ def test_split_20_stays_above_its_floor() -> None:
     98.9 % (175 of 177) after these fixes; the floor sits just under that, so that a regression shows."""
     report = run_language_eval(DATA / "robust_heldout20.jsonl")
     assert report["n"] == 177
-    assert set(report["per_category"]) == SPLIT20_CLASSES
+    assert set(report["per_category"]) == ISSUE12_CLASSES
     assert report["exact_match"] >= 0.98, report["failures"]
 
 # --- filler_politeness: a greeting with its 'there' or 'again' is padding -----------------------------------

@@ -12,12 +12,9 @@ import pytest
 from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
-from .conftest import goal_of, task_dicts
+from .conftest import ISSUE12_CLASSES, goal_of, task_dicts
 
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
-SPLIT21_CLASSES = {"depth_speed_constraint", "unit_consumed", "envelope_refusal", "filler_politeness", "refusal_reason",
-                   "known_word_spelling", "region_synonym", "constraint_clause", "manoeuvre", "reference",
-                   "bare_reference", "units", "long_mission"}
 
 
 def test_split_21_stays_above_its_floor() -> None:
@@ -26,7 +23,7 @@ def test_split_21_stays_above_its_floor() -> None:
     under that, so that a regression shows."""
     report = run_language_eval(DATA / "robust_heldout21.jsonl")
     assert report["n"] == 178
-    assert set(report["per_category"]) == SPLIT21_CLASSES
+    assert set(report["per_category"]) == ISSUE12_CLASSES
     assert report["exact_match"] >= 0.97, report["failures"]
 
 # --- manoeuvre: a bare hold after a depth change is padding -------------------------------------------------
