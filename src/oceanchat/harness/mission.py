@@ -512,13 +512,11 @@ class Mission:
             return False
         if self.guarded:
             p = nav.position_ned_m
-            if self._start_depth_allowance_m is not None and p[2] <= safety.max_depth_m - 1.0:
-                self._start_depth_allowance_m = None  # a metre inside the limit: it holds from now on
             n0, n1, e0, e1 = safety.geofence_ne_m
             bad = None
             if not (n0 <= p[0] <= n1 and e0 <= p[1] <= e1):
                 bad = "geofence"
-            elif p[2] > safety.max_depth_m and not self._rising_into_depth_limit(p[2]):
+            elif self._past_depth_limit(float(p[2]), safety.max_depth_m):
                 bad = "max_depth"
             elif math.isfinite(nav.altitude_m) and nav.altitude_m < safety.min_altitude_m:
                 bad = "min_altitude"
@@ -579,11 +577,14 @@ class Mission:
                            pan_deg=round(math.degrees(req.pan_rad), 1), tilt_deg=round(math.degrees(req.tilt_rad), 1))
         ctx.photo_requests.clear()
 
-    def _rising_into_depth_limit(self, depth_m: float) -> bool:
-        """True while a vehicle that started below the envelope's depth limit is no deeper than it started
-        (see ``begin``); it is called only when ``depth_m`` is past the limit."""
+    def _past_depth_limit(self, depth_m: float, max_depth_m: float) -> bool:
+        """The envelope's depth check, once per step: past ``max_depth_m``, except for a vehicle that started
+        below it (see ``begin``) and is no deeper than it started; that allowance ends for good once the
+        vehicle is a metre inside the limit."""
         allowance = self._start_depth_allowance_m
-        return allowance is not None and depth_m <= allowance
+        if allowance is not None and depth_m <= max_depth_m - 1.0:
+            self._start_depth_allowance_m = allowance = None
+        return depth_m > max_depth_m and not (allowance is not None and depth_m <= allowance)
 
     def _end(self, outcome: str | None, reason: str | None) -> None:
         self._running = False

@@ -28,7 +28,14 @@ import numpy as np
 from oceanchat.core.frames import FloatArray
 from oceanchat.executive.context import MissionContext, TaskRecord
 from oceanchat.executive.pilots.geometry import standoff_point
-from oceanchat.executive.pilots.manoeuvres import DepthChange, Forward, Realign, Surface, Turn
+from oceanchat.executive.pilots.manoeuvres import (
+    SAID_ALTITUDE_SPARE_M,
+    DepthChange,
+    Forward,
+    Realign,
+    Surface,
+    Turn,
+)
 from oceanchat.executive.pilots.navigate import Navigate
 from oceanchat.executive.pilots.photos import Photo, PhotoPass, PhotoPasses
 from oceanchat.executive.pilots.skills import Instant, Skill, SkillSequence
@@ -306,11 +313,11 @@ class GoalPilot:
                 return side
         return None
 
-    def said_altitude_floor_m(self) -> float | None:
-        """The operator's "at least 10 m off the bottom" (the goal's ``min_altitude_m``) with a metre to spare;
-        None when the operator said none."""
+    def said_min_altitude_m(self) -> float | None:
+        """The operator's "at least 10 m off the bottom" (the goal's ``min_altitude_m``); None when none was said.
+        The terrain floor keeps :data:`SAID_ALTITUDE_SPARE_M` more."""
         said = getattr(getattr(self.goal, "constraints", None), "min_altitude_m", None)
-        return None if said is None else float(said) + 1.0
+        return None if said is None else float(said)
 
     def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
         """Terrain following's floor: where the DVL sees the seabed closer than ``ALTITUDE_FLOOR_M`` above
@@ -319,9 +326,9 @@ class GoalPilot:
         under the vehicle is invisible to the horizontal lasers until it reaches their plane)."""
         alt = ctx.nav.altitude_m
         want = ctx.safety.min_altitude_m + ALTITUDE_FLOOR_M
-        said = self.said_altitude_floor_m()
+        said = self.said_min_altitude_m()
         if said is not None:
-            want = max(want, said)
+            want = max(want, said + SAID_ALTITUDE_SPARE_M)
         if not math.isfinite(alt) or alt >= want:
             return sp
         z = float(ctx.nav.position_ned_m[2])

@@ -20,6 +20,8 @@ if TYPE_CHECKING:
 #: that the vehicle's own claim has room for its pressure sensor's error.
 DEPTH_TOLERANCE_M = 0.5
 DEPTH_HOLD_S = 10.0
+#: Metres the terrain floor keeps above a minimum altitude the operator said (``GoalPilot._keep_altitude``).
+SAID_ALTITUDE_SPARE_M = 1.0
 #: The surface: depth at most this (m).
 SURFACE_DEPTH_M = 0.5
 
@@ -90,9 +92,8 @@ class DepthChange(Loiter):
         z = float(ctx.nav.position_ned_m[2])
         alt = ctx.nav.altitude_m
         deeper = self.depth_m > z + DEPTH_TOLERANCE_M
-        floor = self.owner.said_altitude_floor_m()
-        if deeper and floor is not None and math.isfinite(alt) and alt < floor + 0.5:
-            said = floor - 1.0
+        said = self.owner.said_min_altitude_m()
+        if deeper and said is not None and math.isfinite(alt) and alt < said + SAID_ALTITUDE_SPARE_M + 0.5:
             if self.floor_ends_it:
                 if self.sets_operating_depth:
                     ctx.operating_depth_m = z
