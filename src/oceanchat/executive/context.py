@@ -46,10 +46,10 @@ class SafetyEnvelope:
 NO_GO_PLAN_MARGIN_M = 10.0
 
 
-def no_go_discs_ne_m(constraints: Any, scene: Any) -> list[tuple[float, float, float]]:
-    """The operator's no-go zones as horizontal discs (north, east, radius; metres) for the belief map: each
-    object named in ``constraints.no_go_ids`` (from the scene summary: its charted position and radius) and
-    each of ``constraints.no_go_areas``, widened by :data:`NO_GO_PLAN_MARGIN_M`."""
+def _no_go_zones(constraints: Any, scene: Any) -> list[tuple[float, float, float]]:
+    """The operator's no-go zones as said, as horizontal discs (north, east, radius; metres): each object named
+    in ``constraints.no_go_ids`` (its charted position and radius in the scene summary) and each of
+    ``constraints.no_go_areas``."""
     if constraints is None:
         return []
     out: list[tuple[float, float, float]] = []
@@ -57,19 +57,23 @@ def no_go_discs_ne_m(constraints: Any, scene: Any) -> list[tuple[float, float, f
     for lid in constraints.no_go_ids:
         lm = by_id.get(lid)
         if lm is not None:
-            n, e = (float(x) for x in lm.position_ned_m[:2])
-            out.append((n, e, float(lm.radius_m) + NO_GO_PLAN_MARGIN_M))
+            out.append((float(lm.position_ned_m[0]), float(lm.position_ned_m[1]), float(lm.radius_m)))
     for area in constraints.no_go_areas:
-        n, e = (float(x) for x in area.center_ned_m[:2])
-        out.append((n, e, float(area.radius_m) + NO_GO_PLAN_MARGIN_M))
+        out.append((float(area.center_ned_m[0]), float(area.center_ned_m[1]), float(area.radius_m)))
     return out
+
+
+def no_go_discs_ne_m(constraints: Any, scene: Any) -> list[tuple[float, float, float]]:
+    """The operator's no-go zones for the belief map: discs (north, east, radius; metres) widened by
+    :data:`NO_GO_PLAN_MARGIN_M`."""
+    return [(n, e, r + NO_GO_PLAN_MARGIN_M) for n, e, r in _no_go_zones(constraints, scene)]
 
 
 def target_in_no_go(goal: Any, scene: Any) -> str | None:
     """Why the goal cannot be flown when a task's place (its landmark or position) lies inside one of the
     operator's no-go zones (their radius plus half :data:`NO_GO_PLAN_MARGIN_M`); None when none does."""
-    discs = no_go_discs_ne_m(getattr(goal, "constraints", None), scene)
-    if not discs:
+    zones = _no_go_zones(getattr(goal, "constraints", None), scene)
+    if not zones:
         return None
     by_id = {lm.id: lm for lm in getattr(scene, "landmarks", ())}
     for i, task in enumerate(getattr(goal, "tasks", ())):
@@ -82,8 +86,8 @@ def target_in_no_go(goal: Any, scene: Any) -> str | None:
         else:
             continue
         n, e = float(where[0]), float(where[1])
-        for cn, ce, r in discs:
-            if math.hypot(n - cn, e - ce) < r - 0.5 * NO_GO_PLAN_MARGIN_M:
+        for cn, ce, r in zones:
+            if math.hypot(n - cn, e - ce) < r + 0.5 * NO_GO_PLAN_MARGIN_M:
                 return (f"task {i + 1} ({task.action}) goes to {name}, which lies inside a no-go zone the operator "
                         f"set (centre {cn:.0f} m N, {ce:.0f} m E): lift the limit or pick another place")
     return None
