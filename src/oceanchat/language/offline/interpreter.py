@@ -89,6 +89,7 @@ from oceanchat.language.offline.refusals import (
     _check_manipulation,
     _check_out_of_water,
     _check_unsafe,
+    _is_offtopic_request,
     _is_offtopic_subject,
     _is_question,
     _is_vague,
@@ -221,7 +222,7 @@ class OfflineInterpreter(_VerbHandlers):
             _check_contingency(toks)
             quantity = any(t.is_num and i + 1 < len(toks) and toks[i + 1].text in _UNIT_WORDS - set(lx.TIME_UNITS)
                            for i, t in enumerate(toks)) or _course_number(toks) is not None  # "keep at 20 m"
-            if not quantity and _is_offtopic_subject(words, scene_words):
+            if not quantity and (_is_offtopic_subject(words, scene_words) or _is_offtopic_request(words)):
                 raise _Refuse(_offtopic_reason(command), "out of domain")
             if not quantity and _is_question(words) and _verb_class(words) != "turn" and not any(
                     w in lx.DOMAIN_HINTS or (w in scene_words and w not in _DESCRIPTION_GLUE) for w in words) and any(

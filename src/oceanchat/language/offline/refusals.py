@@ -16,6 +16,7 @@ from oceanchat.language.offline.references import (
     _capabilities,
     _scene_words,
 )
+from oceanchat.language.offline.verbs import _verb_class
 from oceanchat.language.scene import SceneSummary
 from oceanchat.language.tokens import Tok
 
@@ -295,6 +296,24 @@ def _is_offtopic_subject(words: Sequence[str], scene_words: frozenset[str]) -> b
     if any(w in scene_words and w not in _DESCRIPTION_GLUE and w not in _OFFTOPIC_SUBJECTS for w in words):
         return False
     return all(w not in lx.DOMAIN_HINTS or w in _OFFTOPIC_TALK for w in words)
+
+
+# making words or verse for the operator: nothing the vehicle does ('write me a haiku about octopuses', 'compose a
+# limerick about the sea', 'sing me a shanty')
+_OFFTOPIC_MAKING = frozenset({"write", "compose", "draft", "pen", "recite", "sing", "hum", "rap", "translate",
+                              "narrate", "summarise", "summarize", "rhyme"})
+_OFFTOPIC_PIECES = frozenset({"haiku", "haikus", "limerick", "limericks", "sonnet", "sonnets", "verse", "verses",
+                              "lyrics", "ballad", "ballads", "shanty", "shanties", "ode", "odes", "poem", "poems",
+                              "rhyme", "rhymes", "story", "stories", "essay", "essays", "song", "songs", "novel"})
+
+
+def _is_offtopic_request(words: Sequence[str]) -> bool:
+    """'write me a haiku about octopuses', 'compose a verse about the ocean', 'sing me a sea shanty': a request to
+    write, sing or translate something, or for a piece of verse or prose, with no vehicle verb in it, is off-topic
+    even when its subject is the sea (the sea creature or 'ocean' in it had made it a question about the vehicle)."""
+    if _verb_class(words) is not None:
+        return False
+    return bool(set(words) & _OFFTOPIC_MAKING or set(words) & _OFFTOPIC_PIECES)
 
 
 def _offtopic_reason(command: str) -> str:
