@@ -7,7 +7,7 @@ import pytest
 
 from oceanchat.language.scene import SceneSummary
 
-from .conftest import goal_of
+from .conftest import go_to, goal_of, task_dicts
 
 # --- refusal_reason: a request for verse, prose or a song is off-topic, even about the sea -----------------
 
@@ -31,3 +31,28 @@ def test_a_request_for_verse_or_a_song_is_out_of_domain(scene: SceneSummary, com
 def test_a_vehicle_order_with_such_a_word_is_not_refused(scene: SceneSummary, command: str) -> None:
     """A vehicle verb in the command: the unknown part is asked about, as before."""
     assert goal_of(command, scene).kind.value == "clarification"
+
+
+# --- filler_politeness: thanks said with an idiom ('in advance', 'a million', 'much obliged') -------------
+
+
+@pytest.mark.parametrize(("command", "task"), [
+    ("inspect the pipeline, many thanks in advance", {"action": "inspect_object", "landmark_id": "pipeline_1"}),
+    ("circle the rock. thank you in advance!", {"action": "circle", "landmark_id": "rock_1", "turns": 1}),
+    ("head to the buoy, thanks a million", {"action": "go_to_landmark", "landmark_id": "buoy_1"}),
+    ("go to the wreck, cheers a thousand times", {"action": "go_to_landmark", "landmark_id": "wreck_1"}),
+    ("survey the small reef, much obliged",
+     {"action": "survey_area", "target_id": "reef_2", "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}),
+    ("go to the pinnacle, grateful as always", {"action": "go_to_landmark", "landmark_id": "rock_1"}),
+])
+def test_thanks_idioms_are_padding(scene: SceneSummary, command: str, task: dict[str, object]) -> None:
+    """'thanks in advance' had added a step forward ('advance'), 'thanks a million' had been refused as a 1,000 km
+    journey, 'a thousand times' as a repeat, and 'much obliged' asked about."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [task]
+
+
+def test_advance_as_an_order_after_thanks_is_still_a_step(scene: SceneSummary) -> None:
+    g = goal_of("go to the wreck, thanks, then advance 20 m", scene)
+    assert task_dicts(g) == [go_to("wreck_1"), {"action": "move_forward", "distance_m": 20.0}]

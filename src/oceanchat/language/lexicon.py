@@ -253,7 +253,8 @@ FILLER_WORDS: Final = frozenset({
     "crew", "y'all", "yall", "mates", "pal", "madam", "captain", "cap'n", "capn", "chief", "dude",
 })
 # thanks: with the words that only strengthen them ("thanks heaps", "cheers for that")
-GRATITUDE_WORDS: Final = frozenset({"thanks", "thank", "thx", "ty", "cheers", "ta", "appreciated", "appreciate"})
+GRATITUDE_WORDS: Final = frozenset({"thanks", "thank", "thx", "ty", "cheers", "ta", "appreciated", "appreciate",
+                                    "obliged", "grateful"})
 # words that strengthen thanks from in front ("many thanks", "much appreciated", "big thanks")
 GRATITUDE_INTENSIFIERS: Final = frozenset({"many", "much", "big", "huge", "massive", "special", "very", "greatly",
                                            "super"})

@@ -534,6 +534,8 @@ def _drop_discourse(toks: list[Tok]) -> list[Tok]:
 
 
 _THANKS_STOP = lx.DOMAIN_HINTS | lx.HOME_WORDS | frozenset(lx.VERBS) | frozenset(lx.OBJECT_NOUNS) | _SEQ_WORDS
+# "thanks a million", "cheers a thousand times": the count thanks are said with (it had been a distance or a repeat)
+_THANKS_COUNTS = frozenset({1000.0, 1e6, 1e9})
 _PROWORD_TAILS = frozenset({("over",), ("out",), ("over", "and", "out"), ("over", "out")})
 
 
@@ -551,8 +553,16 @@ def _drop_thanks(toks: list[Tok]) -> list[Tok]:
             if out and out[-1].text in {"a", "an"} and (len(out) == 1 or out[-2].is_punct):
                 out.pop()
             j = i + 1
-            while j < len(toks) and not toks[j].is_punct and toks[j].num is None and toks[j].text not in _THANKS_STOP:
-                j += 1
+            while j < len(toks) and not toks[j].is_punct:
+                if tuple(x.text for x in toks[j:j + 2]) == ("in", "advance"):
+                    j += 2  # "thanks in advance": not a step forward
+                elif toks[j].num in _THANKS_COUNTS and j == i + 1 and (
+                        j + 1 == len(toks) or toks[j + 1].is_punct or toks[j + 1].text in {"times", "over"}):
+                    j += 2 if j + 1 < len(toks) and toks[j + 1].text in {"times", "over"} else 1  # "thanks a million"
+                elif toks[j].num is None and toks[j].text not in _THANKS_STOP:
+                    j += 1
+                else:
+                    break
             i = j
             continue
         out.append(t)
