@@ -56,3 +56,24 @@ def test_thanks_idioms_are_padding(scene: SceneSummary, command: str, task: dict
 def test_advance_as_an_order_after_thanks_is_still_a_step(scene: SceneSummary) -> None:
     g = goal_of("go to the wreck, thanks, then advance 20 m", scene)
     assert task_dicts(g) == [go_to("wreck_1"), {"action": "move_forward", "distance_m": 20.0}]
+
+
+# --- bare_reference: 'before' with nothing after it is a time earlier, a place only memory holds ---------
+
+
+@pytest.mark.parametrize("command", [
+    "go to the place we visited before",
+    "head to the spot from before, then surface",
+    "go back to the location from before and take a photo",
+    "inspect the wreck, then the place we surveyed before",
+])
+def test_a_place_from_before_is_asked_about(scene: SceneSummary, command: str) -> None:
+    """It had been 'X before Y' with no Y: a default step forward, or 'go back' alone, flown home."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert g.question is not None and "before" in g.question
+
+
+def test_before_with_an_order_after_it_still_orders_the_steps(scene: SceneSummary) -> None:
+    g = goal_of("inspect the pipeline before you come home", scene)
+    assert task_dicts(g) == [{"action": "inspect_object", "landmark_id": "pipeline_1"}, {"action": "return_home"}]

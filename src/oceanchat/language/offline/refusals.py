@@ -62,9 +62,21 @@ def _has_phrase(words: Sequence[str], index: dict[str, tuple[tuple[str, ...], ..
     return any(tuple(words[i:i + len(p)]) == p for i, w in enumerate(words) for p in index.get(w, ()))
 
 
+# what may follow an adverb of time at the end of its clause ("the place we visited before, and ...")
+_CLAUSE_END = frozenset({",", ".", ";", "!", "?", "and", "then", "please", "now"})
+
+
+def _before_as_earlier(words: Sequence[str]) -> bool:
+    """'the place from before', 'the spot we visited before': 'before' with nothing after it in its clause is a
+    time earlier, a place only the speaker's memory holds (it had been read as 'X before Y' with no Y: a step
+    forward, or 'go back' alone: home)."""
+    return any(w == "before" and i > 0 and (i + 1 == len(words) or words[i + 1] in _CLAUSE_END)
+               and words[i - 1] not in _CLAUSE_END for i, w in enumerate(words))
+
+
 def _is_vague(words: Sequence[str]) -> bool:
     """'the usual', 'same as last time', 'you know what to do': a reference to an unspoken mission."""
-    if set(words) & lx.VAGUE_WORDS:
+    if set(words) & lx.VAGUE_WORDS or _before_as_earlier(words):
         return True
     if set(words) & _HANDOVER_YOU and set(words) & _HANDOVER_WORDS:
         return True
@@ -78,10 +90,10 @@ def _asks_to_repeat(words: Sequence[str]) -> bool:
 
 
 def _vague_question(words: Sequence[str]) -> str:
-    if not set(words) & lx.VAGUE_WORDS and not _has_phrase(words, _VAGUE_INDEX):
+    if not set(words) & lx.VAGUE_WORDS and not _has_phrase(words, _VAGUE_INDEX) and not _before_as_earlier(words):
         return ("What should the vehicle do? Say the task, e.g. 'navigate through the canyon' or 'inspect the "
                 "wreck'. " + _capabilities())
-    w = next((w for w in words if w in lx.VAGUE_WORDS), "that")
+    w = next((w for w in words if w in lx.VAGUE_WORDS), "before" if _before_as_earlier(words) else "that")
     return (f"I keep no record of earlier missions, so I cannot tell what '{w}' means. Say what the vehicle "
             "should do, e.g. 'navigate through the canyon' or 'inspect the wreck'.")
 
