@@ -77,3 +77,29 @@ def test_a_place_from_before_is_asked_about(scene: SceneSummary, command: str) -
 def test_before_with_an_order_after_it_still_orders_the_steps(scene: SceneSummary) -> None:
     g = goal_of("inspect the pipeline before you come home", scene)
     assert task_dicts(g) == [{"action": "inspect_object", "landmark_id": "pipeline_1"}, {"action": "return_home"}]
+
+
+# --- unit_consumed: a number with a unit of a quantity no task takes is asked about, naming it -----------
+
+
+@pytest.mark.parametrize(("command", "said"), [
+    ("inspect the pinnacle at 2 bar", "2 bar"),
+    ("dive to 5 bar", "5 bar"),
+    ("head to the buoy at 80 percent power", "80 percent"),
+    ("survey the wreck at 1200 rpm", "1200 rpm"),
+    ("go to the small reef carrying 3 kg", "3 kg"),
+    ("circle the rock where the water is 14 degrees celsius", "14 degrees celsius"),
+    ("go forward 20 m, then hold 24 volts", "24 volts"),
+])
+def test_a_number_with_a_unit_no_task_takes_is_asked_about(scene: SceneSummary, command: str, said: str) -> None:
+    """'go to the wreck at 4 bar' had flown to the wreck with the pressure dropped, 'dive to 3 bar' to 3 m, and
+    'percent' had been spelt into 'perfect'."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert g.question is not None and f"'{said}'" in g.question
+
+
+def test_a_depth_beyond_the_rating_is_still_refused_beside_such_a_unit(scene: SceneSummary) -> None:
+    g = goal_of("dive to 140 m at 4 bar", scene)
+    assert g.kind.value == "refusal"
+    assert g.reason is not None and g.reason.startswith("impossible")

@@ -51,6 +51,23 @@ TIME_UNITS: Final = MappingProxyType({
     "minute": 60.0, "minutes": 60.0, "h": 3600.0, "hr": 3600.0, "hrs": 3600.0, "hour": 3600.0, "hours": 3600.0,
 })
 
+# units of quantities no task takes (pressure, mass, power, temperature, a share, a rate ...): a number said with
+# one is asked about, never dropped ("go to the wreck at 4 bar" had flown to the wreck; "dive to 3 bar", to 3 m)
+FOREIGN_UNITS: Final = MappingProxyType({
+    **dict.fromkeys(("bar", "bars", "mbar", "millibar", "millibars", "psi", "kpa", "hpa", "mpa", "pa", "pascal",
+                     "pascals", "atm", "atms"), "a pressure"),
+    **dict.fromkeys(("kg", "kgs", "kilos", "kilogram", "kilograms", "gram", "grams", "lb", "lbs", "pound",
+                     "pounds", "tonne", "tonnes", "newton", "newtons"), "a mass or a force"),
+    **dict.fromkeys(("volt", "volts", "amp", "amps", "ampere", "amperes", "milliamps", "mah", "watt", "watts", "kw",
+                     "kilowatt", "kilowatts", "kwh", "wh"), "an electrical quantity"),
+    **dict.fromkeys(("celsius", "centigrade", "fahrenheit", "kelvin"), "a temperature"),
+    **dict.fromkeys(("percent", "pct"), "a percentage"),
+    **dict.fromkeys(("rpm", "hz", "khz", "mhz", "fps"), "a rate"),
+    **dict.fromkeys(("litre", "litres", "liter", "liters", "ml", "gallon", "gallons"), "a volume"),
+    **dict.fromkeys(("decibel", "decibels", "db", "lux", "ppm", "psu", "megapixel", "megapixels", "mb", "gb"),
+                    "a quantity no task takes"),
+})
+
 # --- compass (degrees clockwise from north) --------------------------------------------------------
 COMPASS: Final = MappingProxyType({
     "north": 0.0, "n": 0.0, "northeast": 45.0, "ne": 45.0, "east": 90.0, "e": 90.0,

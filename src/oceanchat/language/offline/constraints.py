@@ -194,6 +194,26 @@ def _check_all_used(toks: Sequence[Tok], ctx: _Ctx) -> None:
                        "that way. Say it differently, or leave it out. " + _capabilities())
 
 
+def _check_foreign_units(toks: Sequence[Tok]) -> None:
+    """A number said with a unit of a quantity no task takes ('at 4 bar', 'with 2 litres', 'at 300 rpm', '20
+    degrees celsius') is asked about, naming that part: it had been dropped, or its number read as metres ('dive
+    to 3 bar': 3 m)."""
+    words = [t.text for t in toks]
+    for i, t in enumerate(toks):
+        if not t.is_num:
+            continue
+        k = i + 2 if i + 2 < len(words) and words[i + 1] in lx.ANGLE_UNITS else i + 1  # "20 degrees celsius"
+        if k >= len(words) or words[k] not in lx.FOREIGN_UNITS:
+            continue
+        lo = i
+        while lo > 0 and i - lo < 3 and not toks[lo - 1].is_punct and words[lo - 1] not in _SEQ_WORDS:
+            lo -= 1
+        part = " ".join(words[lo:k + 1])
+        said = " ".join(words[i:k + 1])
+        raise _Clarify(f"I did not understand the part '{part}': no task uses '{said}' ({lx.FOREIGN_UNITS[words[k]]}). "
+                       "Say it differently, or leave it out. " + _capabilities())
+
+
 # --- helpers ---------------------------------------------------------------------------------------
 
 

@@ -39,6 +39,7 @@ from oceanchat.language.offline.constraints import (
     _MANNER_WORDS,
     _ORBIT_WORDS,
     _check_all_used,
+    _check_foreign_units,
     _depth_task,
     _extract_depth_phrase,
     _has_home,
@@ -190,7 +191,8 @@ class OfflineInterpreter(_VerbHandlers):
     def __init__(self) -> None:
         vocab = base_vocabulary()
         # the abbreviations are kept as written (then expanded): 'foto' had become the unit 'foot'
-        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV) | _DESTROY_VERBS,
+        self._speller = Speller(vocab, keep=lx.COMMON_WORDS | lx.ENGLISH_WORDS | frozenset(_ABBREV) | _DESTROY_VERBS
+                                | frozenset(lx.FOREIGN_UNITS),
                                 short_targets=lx.SHORT_ORDER_WORDS, sound_targets=lx.OBJECT_NOUNS)
         # every word the interpreter has a meaning for: a word outside it (and the scene) names an unknown thing
         self._known = self._speller.vocabulary | lx.COMMON_WORDS | lx.DOMAIN_HINTS | frozenset(_ABBREV)
@@ -281,6 +283,7 @@ class OfflineInterpreter(_VerbHandlers):
             if ctx.topic is not None and not any(ctx.topic in (getattr(t, "landmark_id", None),
                                                                getattr(t, "target_id", None)) for t in steps):
                 raise _Clarify(f"What should the vehicle do at the {ctx.topic}? " + _capabilities())
+            _check_foreign_units(toks)  # after the tasks: a depth beyond the rating in them is refused first
             _check_all_used(toks, ctx)
             tasks = _collapse_repeats(_resolve_relative(steps, scene))
             _check_orbit_turns(tasks)
