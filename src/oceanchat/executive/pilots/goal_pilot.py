@@ -29,10 +29,14 @@ from oceanchat.core.frames import FloatArray
 from oceanchat.executive.context import MissionContext, TaskRecord
 from oceanchat.executive.pilots.geometry import standoff_point
 from oceanchat.executive.pilots.manoeuvres import (
+    CLIMB_GRADIENT,
+    CLIMB_SPARE_M,
+    RISE_LOOKAHEAD_M,
     SAID_ALTITUDE_SPARE_M,
     DepthChange,
     Forward,
     Realign,
+    SeabedRise,
     Surface,
     Turn,
 )
@@ -75,6 +79,9 @@ class GoalPilot:
         self._fix_checked_s = -math.inf
         self._fix_started_s = 0.0
         self._fix_deferred = False
+        self._rise = SeabedRise()
+        self._climb: SkillSequence | None = None  # a climb in place over a steep rise, interrupting a run forward
+        self._climb_from_m = 0.0
 
     # ---------------------------------------------------------------- shared pieces
     def navigator(self) -> LTMPilot | LMPilot:
@@ -182,6 +189,9 @@ class GoalPilot:
             fix_sp = self._navigation_fix(ctx)
             if fix_sp is not None:
                 return self._keep_altitude(ctx, fix_sp)
+            climb_sp = self._climb_over_rise(ctx)
+            if climb_sp is not None:
+                return self._keep_altitude(ctx, climb_sp)
             sp = self.skill.step(ctx)
             if sp is not None and self.skill.status == "active":
                 return self._keep_altitude(ctx, sp)
@@ -319,16 +329,19 @@ class GoalPilot:
         said = getattr(getattr(self.goal, "constraints", None), "min_altitude_m", None)
         return None if said is None else float(said)
 
-    def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
-        """Terrain following's floor: where the DVL sees the seabed closer than ``ALTITUDE_FLOOR_M`` above
-        the safety envelope's minimum (or than the goal's ``min_altitude_m`` and a metre), the depth setpoint
-        is raised by the shortfall (a rising floor
-        under the vehicle is invisible to the horizontal lasers until it reaches their plane)."""
-        alt = ctx.nav.altitude_m
+    def _floor_altitude_m(self, ctx: MissionContext) -> float:
+        """The altitude terrain following keeps: ``ALTITUDE_FLOOR_M`` above the safety envelope's minimum, or the
+        goal's ``min_altitude_m`` and ``SAID_ALTITUDE_SPARE_M`` if that is more."""
         want = ctx.safety.min_altitude_m + ALTITUDE_FLOOR_M
         said = self.said_min_altitude_m()
-        if said is not None:
-            want = max(want, said + SAID_ALTITUDE_SPARE_M)
+        return want if said is None else max(want, said + SAID_ALTITUDE_SPARE_M)
+
+    def _keep_altitude(self, ctx: MissionContext, sp: AutopilotSetpoint) -> AutopilotSetpoint:
+        """Terrain following's floor: where the DVL sees the seabed closer than :meth:`_floor_altitude_m`, the
+        depth setpoint is raised by the shortfall (a rising floor under the vehicle is invisible to the
+        horizontal lasers until it reaches their plane)."""
+        alt = ctx.nav.altitude_m
+        want = self._floor_altitude_m(ctx)
         if not math.isfinite(alt) or alt >= want:
             return sp
         z = float(ctx.nav.position_ned_m[2])
@@ -339,6 +352,53 @@ class GoalPilot:
             ctx.log.event(ctx.time_s, "terrain_floor", altitude_m=round(alt, 2), depth_limit_m=round(limit, 2))
         self._rising = True
         return AutopilotSetpoint(heading_rad=sp.heading_rad, depth_m=limit, speed_m_s=sp.speed_m_s)
+
+    def _literal_forward(self) -> Forward | None:
+        """The operator's literal run forward now flying (alone, or after the dive to the cruise depth), if any."""
+        sk: Skill | None = self.skill
+        if isinstance(sk, SkillSequence) and sk.i < len(sk.parts):
+            sk = sk.parts[sk.i]
+        return sk if isinstance(sk, Forward) and sk.start_m is not None and sk.status == "active" else None
+
+    def _climb_over_rise(self, ctx: MissionContext) -> AutopilotSetpoint | None:
+        """A literal run forward has no planner to go round a bank: where the seabed rises faster than the depth
+        autopilot can climb flying on (``CLIMB_GRADIENT``) and, projected ``RISE_LOOKAHEAD_M`` ahead, would come
+        closer than the terrain floor's altitude, stop and climb in place by the shortfall twice as far ahead (and
+        ``CLIMB_SPARE_M``), circling; then come round to the run's heading at that depth and fly on (the circles
+        are not counted as the run). The setpoint while it climbs, else None. Navigation legs plan round the
+        walls they see instead; the floor (:meth:`_keep_altitude`) keeps watch under both."""
+        fwd = self._literal_forward()
+        if self._climb is None:
+            if fwd is None:
+                self._rise.clear()
+                return None
+            self._rise.note(ctx)
+            rise, alt = self._rise.rise(), ctx.nav.altitude_m
+            if rise is None or rise <= CLIMB_GRADIENT or not math.isfinite(alt):
+                return None
+            ahead, want = alt - rise * RISE_LOOKAHEAD_M, self._floor_altitude_m(ctx)
+            if ahead >= want:
+                return None
+            z = float(ctx.nav.position_ned_m[2])
+            top = max(1.0, float(getattr(getattr(self.goal, "constraints", None), "min_depth_m", None) or 0.0))
+            target = max(top, z - (want - (alt - 2.0 * rise * RISE_LOOKAHEAD_M)) - CLIMB_SPARE_M)
+            if z - target < 1.0:
+                return None  # no room to climb: the floor and the safety envelope keep watch
+            ctx.log.decision(ctx.time_s, "climb_in_place", rise_m_per_m=round(rise, 3), altitude_m=round(alt, 2),
+                             from_depth_m=round(z, 2), to_depth_m=round(target, 2))
+            self._climb = SkillSequence([DepthChange(self, target, hold_s=0.0, tolerance_m=1.0),
+                                         Realign(self, fwd.heading, depth_m=target)])
+            self._climb_from_m = float(ctx.nav.distance_m)
+        sp = self._climb.step(ctx)
+        if sp is not None and self._climb.status == "active":
+            return sp
+        climb, self._climb = self._climb, None
+        self._rise.clear()
+        if fwd is not None and fwd.start_m is not None:
+            fwd.start_m += float(ctx.nav.distance_m) - self._climb_from_m
+            if climb.status != "done":
+                fwd.end("failed", f"could not climb over the rising seabed ahead: {climb.reason}")
+        return None
 
     def _task_depth(self, ctx: MissionContext, step: Any) -> None:
         """A task said "at 12 m" (its ``depth_m``; ``change_depth``'s is its target instead) is flown at

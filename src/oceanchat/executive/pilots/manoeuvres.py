@@ -103,6 +103,11 @@ class DepthChange(Loiter):
                          f"reach {said:g} m off the bottom, as the operator asked", depth_m=round(z, 2))
             return None
         if deeper and math.isfinite(alt) and alt < ctx.safety.min_altitude_m + 3.0:
+            if self.floor_ends_it:  # the pilot's own dive back to the cruise depth: it goes on at this depth
+                if self.sets_operating_depth:
+                    ctx.operating_depth_m = z
+                self.end("done", None, depth_m=round(z, 2), held_off_the_bottom_m=round(alt, 2))
+                return None
             self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of reach",
                      depth_m=round(z, 2))
             return None
@@ -208,6 +213,56 @@ class Turn(Skill):
             return None
         step = math.copysign(min(remaining, math.radians(45.0)), self.angle)
         return self.hold(ctx, float(wrap_to_pi(yaw + step)))
+
+
+#: The seabed's rise (m per m flown) beyond which the depth autopilot cannot climb with it while flying on (its
+#: pitch limit less the response: it climbs about 0.15 m per m), so a literal run forward stops and climbs in place.
+CLIMB_GRADIENT = 0.15
+#: The rise is measured over the last this many metres flown (at least half of it), by the DVL's seabed depth.
+RISE_WINDOW_M = 15.0
+#: ... and projected this far ahead (m): where the floor would come closer than the terrain floor's altitude there,
+#: the vehicle climbs now, by the shortfall twice as far ahead (a climb costs a circle: one should clear the bank)
+#: and ``CLIMB_SPARE_M`` more.
+RISE_LOOKAHEAD_M = 20.0
+CLIMB_SPARE_M = 3.0
+#: The rise is read only while the vehicle holds its operating depth (within this, m): in a climb or a dive the
+#: DVL's altitude lags the depth sensor and the seabed would seem to move with the vehicle.
+LEVEL_TOLERANCE_M = 0.5
+
+
+class SeabedRise:
+    """The seabed's rise under the vehicle per metre flown, from the DVL (seabed depth = depth + altitude) over
+    the last ``RISE_WINDOW_M`` flown at a steady depth: a least-squares slope, None until half the window is
+    covered."""
+
+    def __init__(self) -> None:
+        self.s_m: list[float] = []
+        self.seabed_m: list[float] = []
+
+    def note(self, ctx: MissionContext) -> None:
+        s, z = float(ctx.nav.distance_m), float(ctx.nav.position_ned_m[2])
+        alt = ctx.nav.altitude_m
+        if abs(z - ctx.operating_depth_m) > LEVEL_TOLERANCE_M or not math.isfinite(alt):
+            self.clear()
+            return
+        if self.s_m and s - self.s_m[-1] < 0.5:
+            return
+        self.s_m.append(s)
+        self.seabed_m.append(z + float(alt))
+        while self.s_m[-1] - self.s_m[0] > RISE_WINDOW_M:
+            self.s_m.pop(0)
+            self.seabed_m.pop(0)
+
+    def rise(self) -> float | None:
+        if len(self.s_m) < 4 or self.s_m[-1] - self.s_m[0] < 0.5 * RISE_WINDOW_M:
+            return None
+        slope = float(np.polyfit(np.asarray(self.s_m), np.asarray(self.seabed_m), 1)[0])
+        return -slope  # the seabed's depth falls where it rises
+
+    def clear(self) -> None:
+        """Forget the samples (the next look starts a new window)."""
+        self.s_m.clear()
+        self.seabed_m.clear()
 
 
 class Forward(Skill):
