@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from oceanchat.harness.mission import MissionConfig, run_mission
-from oceanchat.harness.verify import NO_GO_MARGIN_M, verify_constraints
+from oceanchat.harness.verify import NO_GO_MARGIN_M, SPEED_TOLERANCE_M_S, verify_constraints
 from oceanchat.language.backends import interpret
 from oceanchat.language.goal import Constraints
 from oceanchat.language.scene import scene_from_scenario
@@ -77,6 +77,45 @@ def test_min_altitude_is_read_from_the_true_seabed(reef_world) -> None:
     assert c["constraint"] == "min_altitude_m" and not c["verified"], c
     (c,) = verify_constraints(reef_world, _Goal(min_altitude_m=3.0), low)
     assert c["verified"], c
+
+
+def test_a_speed_is_judged_through_the_water_and_neither_exceeded_nor_ignored(reef_world) -> None:
+    track = _track((0, 0, 10), (300, 0, 10), n=301)
+    goal = _Goal(speed_m_s=0.8)
+
+    def judge(speeds: object) -> dict:
+        (c,) = verify_constraints(reef_world, goal, track, true_speed_m_s=None if speeds is None else np.asarray(speeds))
+        assert c["constraint"] == "speed_m_s" and c["limit"] == 0.8
+        return c
+
+    at_it = np.r_[np.linspace(0.0, 0.8, 20), np.full(250, 0.8), np.full(31, 0.5)]  # slowing for a replan is allowed
+    assert judge(at_it)["verified"]
+    assert judge(at_it + 0.05)["verified"]  # within the controller's tolerance
+    c = judge(np.r_[np.linspace(0.0, 1.3, 20), np.full(281, 1.3)])  # flown at the cruise speed: too fast
+    assert not c["verified"] and "over it" in c["verification"] and c["true_p98_speed_m_s"] > 0.8 + SPEED_TOLERANCE_M_S
+    c = judge(np.r_[np.linspace(0.0, 1.3, 20), np.full(281, 0.4)])  # asked 0.8, dawdled at 0.4
+    assert not c["verified"] and "under it" in c["verification"], c
+    assert not judge(None)["verified"]  # nothing recorded: not verified, never assumed
+    assert not judge(np.zeros(301))["verified"]
+
+
+def test_the_time_limit_is_fitted_to_the_speed_said() -> None:
+    from oceanchat.executive.describe import estimate_mission_s
+
+    scene = scene_from_scenario("reef-survey-v0")
+    fast, slow = (interpret(c, scene).goal for c in ("go to the glider", "go to the glider at one knot"))
+    assert slow.constraints.speed_m_s == pytest.approx(0.514, abs=1e-3)
+    ratio = estimate_mission_s(slow, scene) / estimate_mission_s(fast, scene)
+    assert ratio == pytest.approx(scene.envelope.cruise_speed_m_s / 0.514, rel=0.05)
+
+
+def test_a_speed_said_is_flown_and_verified() -> None:
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=3, pipeline="ltm",
+                                  command="go to the glider at one knot")).summary
+    assert s["success"], s["reason"]
+    (c,) = s["constraints"]
+    assert c["constraint"] == "speed_m_s" and c["verified"], c
+    assert c["true_median_speed_m_s"] == pytest.approx(0.514, abs=0.05), c
 
 
 def test_keep_out_discs_read_occupied_for_good() -> None:

@@ -171,6 +171,36 @@ def test_photos_appear_in_the_chat_and_the_operators_tasks_in_the_panel(page: An
     page.screenshot(path=str(_artifact("photo-in-chat.png")))
 
 
+def test_the_outcome_lists_the_operators_limits_with_their_verdicts(page: Any) -> None:
+    page.select_option("#scenario-select", "reef-survey-v0")
+    page.fill("#seed-input", "0")
+    page.select_option("#pipeline-select", "ltm")
+    page.select_option("#speed-select", "0")
+    _send_command(page, "move forward 30 m at one knot, no deeper than 20 m")
+    page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
+    page.click("#confirm-btn")
+    page.wait_for_selector("#outcome[data-outcome]", timeout=300_000)
+    assert page.get_attribute("#outcome", "data-outcome") == "success"
+    limits = page.locator("#outcome .outcome-limits li.limit")
+    assert limits.count() == 2
+    got = {limits.nth(k).get_attribute("data-constraint"): limits.nth(k) for k in range(2)}
+    assert set(got) == {"max_depth_m", "speed_m_s"}
+    assert all(li.get_attribute("data-verified") == "1" for li in got.values())
+    assert "No deeper than 20 m" in got["max_depth_m"].inner_text()
+    assert "kept" in got["speed_m_s"].inner_text() and "true speed through the water" in got["speed_m_s"].inner_text()
+    # the same summary with the depth limit broken, as the evaluator would report it: the page says so
+    page.evaluate("""() => { const h = window.__oceanchat;
+        const s = structuredClone(h.messages.filter(m => m.type === 'outcome').at(-1).summary);
+        s.outcome = 'constraint_violated'; s.success = false;
+        const c = s.constraints.find(c => c.constraint === 'max_depth_m'); c.verified = false;
+        c.verification = 'deepest true depth 23.0 m against the limit 20 m';
+        h.handle({type: 'outcome', summary: s}); }""")
+    assert page.get_attribute("#outcome", "data-outcome") == "constraint_violated"
+    assert "Limit broken" in page.inner_text("#outcome")
+    broken = page.locator('#outcome li.limit[data-verified="0"]')
+    assert broken.count() == 1 and "NOT kept" in broken.inner_text() and "23.0 m" in broken.inner_text()
+
+
 # ------------------------------------------------------------------------------------ issue 14
 
 def _labels(page: Any) -> list[str]:

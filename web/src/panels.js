@@ -20,7 +20,23 @@ const OUTCOME_WORDS = {
   timeout: "Out of time",
   aborted: "Aborted",
   infeasible: "Not possible",
+  task_failed: "Task failed",
+  constraint_violated: "Limit broken",
 };
+
+/** One of the operator's limits (a summary's `constraints` entry) in plain words. */
+function limitWords(c) {
+  const v = c.limit;
+  switch (c.constraint) {
+    case "max_depth_m": return `No deeper than ${v} m`;
+    case "min_depth_m": return `No shallower than ${v} m`;
+    case "min_altitude_m": return `At least ${v} m off the bottom`;
+    case "speed_m_s": return `At ${v} m/s`;
+    case "no_go": return `Keep away from the ${words(v)}`;
+    case "no_go_area": return Array.isArray(v) ? `Keep out of ${v[2]} m around (${v[0]}, ${v[1]})` : "Keep out of an area";
+    default: return words(c.constraint);
+  }
+}
 const MAX_EVENTS = 300;
 
 /** An action as the planner names it ("move_forward(p0, p1)") in plain words ("move forward"). */
@@ -366,6 +382,21 @@ export function createOutcome() {
       row(dl, "Replans", isNum(s.replans) ? String(s.replans) : "-");
       row(dl, "Collisions", isNum(s.collisions) ? String(s.collisions) : "-");
       body.appendChild(dl);
+      // the operator's limits, each as the evaluator judged it on the true track
+      if (Array.isArray(s.constraints) && s.constraints.length) {
+        const ul = el("ul", "outcome-limits");
+        for (const c of s.constraints) {
+          const li = el("li", "limit");
+          li.dataset.constraint = String(c.constraint ?? "");
+          li.dataset.verified = c.verified ? "1" : "0";
+          li.appendChild(el("span", "limit-label", limitWords(c)));
+          li.appendChild(el("span", "limit-verdict", c.verified ? "kept" : "NOT kept"));
+          if (c.verification) li.title = String(c.verification);
+          li.appendChild(el("div", "limit-why", String(c.verification ?? "")));
+          ul.appendChild(li);
+        }
+        body.appendChild(ul);
+      }
     },
     running(text) {
       delete box.dataset.outcome;

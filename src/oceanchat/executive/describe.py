@@ -181,7 +181,8 @@ def estimate_mission_s(goal: Any, scene: Any, *, fix_drift_fraction: float | Non
                        fix_sigma_m: float = 10.0) -> float:
     """A rough duration (s) of ``goal``'s tasks from the scene summary alone (no map, no truth): the legs
     between the tasks' places at ``DETOUR_FACTOR`` times their straight length, plus each task's own
-    flying (photo passes, orbits, survey lanes, depth changes), at the vehicle's cruise speed.
+    flying (photo passes, orbits, survey lanes, depth changes), at the speed the operator said (else the
+    vehicle's cruise speed).
 
     ``fix_drift_fraction`` (aided navigation: the datasheet's drift rate): add the GPS fixes, one each time
     the bound grows by ``fix_sigma_m`` and one before each photo pass, orbit or survey, each a climb from
@@ -191,7 +192,8 @@ def estimate_mission_s(goal: Any, scene: Any, *, fix_drift_fraction: float | Non
     from oceanchat.executive.pilots.tracks import orbit_radius_m
 
     env = scene.envelope
-    speed = float(env.cruise_speed_m_s)
+    said = getattr(getattr(goal, "constraints", None), "speed_m_s", None)  # the operator's speed, as it is flown
+    speed = min(float(said), float(env.max_speed_m_s)) if said else float(env.cruise_speed_m_s)
     here = np.asarray(scene.position_ned_m, float)[:2]
     home = here.copy()
     depth = float(scene.position_ned_m[2])

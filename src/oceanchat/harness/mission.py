@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from oceanchat.core.errors import ConfigError, check_range
-from oceanchat.core.frames import FloatArray
+from oceanchat.core.frames import FloatArray, rotation_body_to_ned
 from oceanchat.executive.context import (
     MissionContext,
     SafetyEnvelope,
@@ -468,6 +468,8 @@ class Mission:
         self.true_traj = [sim.vehicle.eta[:3].copy()]
         self.nav_traj = [nav.position_ned_m.copy()]
         self.times = [0.0]
+        # the true speed through the water at each step, kept only when the operator said a speed (it is judged)
+        self.true_speed_m_s: list[float] | None = [] if goal.constraints.speed_m_s is not None else None
         self.frames: list[Frame] = []
         self.collisions = 0
         self.min_clear = sim.clearance_m()
@@ -537,6 +539,8 @@ class Mission:
         self.true_traj.append(pos)
         self.nav_traj.append(nav.position_ned_m.copy())
         self.times.append(ctx.time_s)
+        if self.true_speed_m_s is not None:
+            self.true_speed_m_s.append(self._speed_through_water_m_s())
         clear = sim.clearance_m()
         self.min_clear = min(self.min_clear, clear)
         if self._traj_w is not None and self._steps % 10 == 0:
@@ -553,6 +557,12 @@ class Mission:
                       f"simulator ended the episode: {', '.join(kinds) or 'terminated'}")
             return False
         return True
+
+    def _speed_through_water_m_s(self) -> float:
+        """The vehicle's true speed through the water (m/s): its velocity over ground less the true current."""
+        v = self.sim.vehicle
+        over_ground = rotation_body_to_ned(*(float(x) for x in v.eta[3:6])) @ v.nu[:3]
+        return float(np.linalg.norm(over_ground - self.sim.current_at_vehicle()))
 
     def _verify(self, ctx: MissionContext, true_ned_m: np.ndarray, times_s: np.ndarray) -> list[dict[str, Any]]:
         """Every goal task's claim (``ctx.tasks``) checked against truth (:mod:`oceanchat.harness.verify`)."""
@@ -742,7 +752,8 @@ class Mission:
         failed = next((k for k, t in enumerate(tasks) if not (t["status"] == "done" and t["verified"])), None)
         from oceanchat.harness.verify import verify_constraints
 
-        constraints = verify_constraints(world, self.goal, tt)
+        speeds = np.asarray(self.true_speed_m_s) if self.true_speed_m_s is not None else None
+        constraints = verify_constraints(world, self.goal, tt, true_speed_m_s=speeds)
         broken = next((c for c in constraints if not c["verified"]), None)
         if self.collisions:
             outcome = "collision"

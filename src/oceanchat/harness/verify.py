@@ -210,7 +210,17 @@ def _worst_after_entry(values: np.ndarray, limit: float, upper: bool) -> tuple[f
     return float(tail.max() if upper else tail.min()), held_to
 
 
-def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[dict[str, Any]]:
+#: A speed the operator said is kept when the true speed through the water stays within this of it (m/s), at its
+#: 98th percentile (the speed controller's overshoot after a turn is brief) ...
+SPEED_TOLERANCE_M_S = 0.15
+#: ... and, while the vehicle is under way (faster than this, m/s), its median speed through the water is no
+#: more than ``SPEED_SHORTFALL_M_S`` under it (slowing for a replan or a turn is allowed; ignoring the speed is not)
+UNDER_WAY_M_S = 0.2
+SPEED_SHORTFALL_M_S = 0.25
+
+
+def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray,
+                       true_speed_m_s: np.ndarray | None = None) -> list[dict[str, Any]]:
     """The goal's constraints (``goal.constraints``) checked on the true trajectory, one entry per limit the
     operator set: ``constraint``, ``limit``, ``verified``, ``verification`` (why) and the true value.
 
@@ -222,7 +232,9 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
       (its bounding radius in the horizontal plane); ``no_go_areas``: outside each disc; both from the first
       moment outside (a vehicle deployed inside a zone must first leave it).
 
-    A speed said by the operator is not judged here (the speed over ground includes the current)."""
+    * ``speed_m_s``: the true speed through the water (``true_speed_m_s``, one per sample; not over ground, which
+      includes the current) stays within ``SPEED_TOLERANCE_M_S`` of the speed said at its 98th percentile, and
+      its median while under way is at most ``SPEED_SHORTFALL_M_S`` under it; without the speeds it is unverified."""
     c = getattr(goal, "constraints", None)
     if c is None or len(true_ned_m) == 0:
         return []
@@ -254,6 +266,23 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray) -> list[di
         ok = worst >= held - tol
         add("min_altitude_m", lim, ok, f"lowest true altitude {worst:.1f} m against the limit {lim:g} m"
             + ("" if ok else f" (more than {tol:g} m below it)"), true_min_altitude_m=round(worst, 2))
+    if c.speed_m_s is not None:
+        lim = float(c.speed_m_s)
+        v = np.asarray(true_speed_m_s if true_speed_m_s is not None else [], dtype=float)
+        moving = v[v > UNDER_WAY_M_S]
+        if not len(moving):
+            add("speed_m_s", lim, False, "no true speed through the water was recorded while under way")
+        else:
+            high, typical = float(np.percentile(v, 98)), float(np.median(moving))
+            fast, slow = high > lim + SPEED_TOLERANCE_M_S, typical < lim - SPEED_SHORTFALL_M_S
+            why = f"true speed through the water: median {typical:.2f} m/s under way, 98th percentile {high:.2f} m/s, " \
+                  f"against {lim:g} m/s"
+            if fast:
+                why += f" (more than {SPEED_TOLERANCE_M_S:g} m/s over it)"
+            elif slow:
+                why += f" (more than {SPEED_SHORTFALL_M_S:g} m/s under it)"
+            add("speed_m_s", lim, not (fast or slow), why, true_median_speed_m_s=round(typical, 3),
+                true_p98_speed_m_s=round(high, 3))
     ne = true_ned_m[:, :2]
     for lid in c.no_go_ids:
         try:
