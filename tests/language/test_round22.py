@@ -103,3 +103,27 @@ def test_a_depth_beyond_the_rating_is_still_refused_beside_such_a_unit(scene: Sc
     g = goal_of("dive to 140 m at 4 bar", scene)
     assert g.kind.value == "refusal"
     assert g.reason is not None and g.reason.startswith("impossible")
+
+
+# --- unit_consumed: 'going' as a journey in a clause of its own ('while going forward 50 m') ---------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("snap photos while going forward 30 m",
+     [{"action": "take_photo"}, {"action": "move_forward", "distance_m": 30.0}]),
+    ("circle the buoy, then going to the wreck",
+     [{"action": "circle", "landmark_id": "buoy_1", "turns": 1}, {"action": "go_to_landmark", "landmark_id": "wreck_1"}]),
+])
+def test_going_is_the_gerund_of_go(scene: SceneSummary, command: str, tasks: list[dict[str, object]]) -> None:
+    """'going' is kept as written (an ordinary word), and a clause that began with it had been asked about
+    ('what should 'going' mean here?')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks
+
+
+def test_an_interval_beside_going_is_the_part_asked_about(scene: SceneSummary) -> None:
+    """The question names the quantity no task takes, not the journey beside it."""
+    g = goal_of("snap a photo every 15 m while going forward 60 m", scene)
+    assert g.kind.value == "clarification"
+    assert g.question is not None and "15 m" in g.question

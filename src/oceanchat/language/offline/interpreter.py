@@ -144,6 +144,9 @@ def _check_orbit_turns(tasks: list[Any]) -> None:
 
 
 # a motion said only with its speed after a task ("..., moving at 1 knot"): lemmas, as the tokenizer gives them
+# what 'going' as a journey goes on with ("going forward 50 m", "going to the buoy", "going back home")
+_GOING_ON = frozenset({"to", "towards", "toward", "through", "across", "along", "back", "home", "round", "around",
+                       "over", "past", "left", "right", "north", "south", "east", "west"})
 _MOTION_VERBS = frozenset({"move", "travel", "go", "run", "proceed", "swim", "cruise", "transit", "going", "moving",
                            "travelling", "traveling", "running", "proceeding", "swimming"})
 _HOLD_VERBS = frozenset({"hold", "stay", "remain", "maintain", "keep"})
@@ -397,6 +400,11 @@ class OfflineInterpreter(_VerbHandlers):
             return [_depth_task(held, ctx.scene.envelope.depth_rating_m)] * reps
         negated = any(w in lx.NEGATIONS for w in words) or (words[0] in {"avoid", "stay", "keep", "remain"} and (
             "away" in words or "clear" in words or "out" in words))
+        if len(words) > 1 and words[0] == "going" and (words[1] in lx.FORWARD_WORDS or words[1] in _GOING_ON):
+            # "take photos while going forward 50 m", "..., going to the wreck": the gerund of 'go' (kept as
+            # written, since 'going' is an ordinary word), a journey (it had been asked about)
+            toks = [Tok("go"), *toks[1:]]
+            words = ["go", *words[1:]]
         verb = _verb_class(words)
         limit_clause = words[0] in {"keep", "stay", "remain", "hold", "maintain"} and bool(
             set(words) & {"above", "below", "under", "deeper", "shallower", "beneath", "over", "between", "off", "clear",
