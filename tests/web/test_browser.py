@@ -72,6 +72,17 @@ def _send_command(page: Any, text: str) -> None:
     page.press("#command-input", "Enter")
 
 
+def _confirm_on_reef(page: Any, command: str) -> None:
+    """Say ``command`` on reef-survey-v0 seed 0 (ltm, as fast as it goes) and confirm it."""
+    page.select_option("#scenario-select", "reef-survey-v0")
+    page.fill("#seed-input", "0")
+    page.select_option("#pipeline-select", "ltm")
+    page.select_option("#speed-select", "0")
+    _send_command(page, command)
+    page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
+    page.click("#confirm-btn")
+
+
 @pytest.mark.slow
 def test_pilot_through_the_canyon_from_the_page(page: Any) -> None:
     page.select_option("#scenario-select", "canyon-short-v0")
@@ -152,13 +163,7 @@ def _artifact(name: str) -> Path:
 
 @pytest.mark.slow
 def test_photos_appear_in_the_chat_and_the_operators_tasks_in_the_panel(page: Any) -> None:
-    page.select_option("#scenario-select", "reef-survey-v0")
-    page.fill("#seed-input", "0")
-    page.select_option("#pipeline-select", "ltm")
-    page.select_option("#speed-select", "0")
-    _send_command(page, "take a photo, then turn right 90 degrees")
-    page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
-    page.click("#confirm-btn")
+    _confirm_on_reef(page, "take a photo, then turn right 90 degrees")
     page.wait_for_selector("#chat-log .msg.photo img.chat-photo", timeout=120_000)
     ok = page.evaluate("""() => { const i = document.querySelector('#chat-log img.chat-photo');
         return i.complete && i.naturalWidth > 0 ? i.naturalWidth : 0; }""")
@@ -172,13 +177,7 @@ def test_photos_appear_in_the_chat_and_the_operators_tasks_in_the_panel(page: An
 
 
 def test_the_outcome_lists_the_operators_limits_with_their_verdicts(page: Any) -> None:
-    page.select_option("#scenario-select", "reef-survey-v0")
-    page.fill("#seed-input", "0")
-    page.select_option("#pipeline-select", "ltm")
-    page.select_option("#speed-select", "0")
-    _send_command(page, "move forward 30 m at one knot, no deeper than 20 m")
-    page.wait_for_selector("#confirm-btn:enabled", timeout=60_000)
-    page.click("#confirm-btn")
+    _confirm_on_reef(page, "move forward 30 m at one knot, no deeper than 20 m")
     page.wait_for_selector("#outcome[data-outcome]", timeout=300_000)
     assert page.get_attribute("#outcome", "data-outcome") == "success"
     limits = page.locator("#outcome .outcome-limits li.limit")
