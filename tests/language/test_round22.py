@@ -127,3 +127,19 @@ def test_an_interval_beside_going_is_the_part_asked_about(scene: SceneSummary) -
     g = goal_of("snap a photo every 15 m while going forward 60 m", scene)
     assert g.kind.value == "clarification"
     assert g.question is not None and "15 m" in g.question
+
+
+# --- unit_consumed: 'lanes every 5 m' is the survey's track spacing (found probing the class) -------------
+
+
+@pytest.mark.parametrize(("command", "target", "width", "spacing"), [
+    ("survey the pinnacle with lines every 4 m", "rock_1", 50.0, 4.0),
+    ("survey a 90 m square around the buoy, tracks every 15 m", "buoy_1", 90.0, 15.0),
+    ("survey the small reef, a line every 6 m", "reef_2", 50.0, 6.0),
+])
+def test_lanes_every_n_metres_is_the_track_spacing(scene: SceneSummary, command: str, target: str, width: float,
+                                                   spacing: float) -> None:
+    """It had silently become the survey's size (a 5 x 5 m survey at the default spacing)."""
+    g = goal_of(command, scene)
+    assert task_dicts(g) == [{"action": "survey_area", "target_id": target, "width_m": width, "length_m": width,
+                              "track_spacing_m": spacing}]

@@ -203,6 +203,12 @@ def _survey_dims_values(toks: Sequence[Tok], count: tuple[int, int] | None) -> d
             near = [v for j, v in nums if abs(j - i) <= 3]
             if near:
                 dims["track_spacing_m"] = near[-1] if w != "spacing" else near[0]
+        elif w == "every" and any(x in _SPACED_LANE_WORDS or x in {"lane", "line", "track", "transect"}
+                                  for x in words[max(0, i - 3):i]):
+            # 'with lanes every 5 m', 'a line every 8 m': the lanes' spacing (it had been the survey's size)
+            near = [v for j, v in nums if j == i + 1]
+            if near:
+                dims["track_spacing_m"] = near[0]
         elif w in _SPACED_LANE_WORDS and i >= 2 and words[i - 1] in lx.LENGTH_UNITS:
             # 'with 20 m lanes': the lanes' spacing (a bare count, 'with 4 lanes', has no unit)
             near = [v for j, v in nums if j == i - 2]

@@ -279,9 +279,11 @@ def _is_box(clause: Sequence[Tok]) -> bool:
         and toks[k + 2].text in lx.LENGTH_UNITS and len(toks) == k + 3
 # the words of a survey's size said on its own ('40 m wide', 'a 100 m square', 'lanes 5 m apart', '5 m spacing')
 _SIZE_WORDS = frozenset({"wide", "across", "broad", "long", "square", "by", "x", "apart", "spacing", "spaced",
-                         "lanes", "lines", "tracks", "transects"})
+                         "lanes", "lines", "tracks", "transects", "lane", "line", "track", "transect"})
 _SIZE_PLACE_PREPS = frozenset({"around", "round", "over", "at", "near", "centred", "centered", "about"})
-_SIZE_PADDING = frozenset({"a", "an", "with", "and", "of", "box", "area", "grid", "patch", "between", "the"})
+_SIZE_PADDING = frozenset({"a", "an", "with", "and", "of", "box", "area", "grid", "patch", "between", "the",
+                           "every"})  # 'lanes every 5 m'
+
 
 
 def _is_survey_size(clause: Sequence[Tok]) -> bool:
