@@ -3,11 +3,27 @@ scored before these fixes) found, tested with phrasings that are not in split 22
 
 from __future__ import annotations
 
+from importlib import resources
+from pathlib import Path
+
 import pytest
 
+from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
-from .conftest import go_to, goal_of, task_dicts
+from .conftest import ISSUE12_CLASSES, go_to, goal_of, task_dicts
+
+DATA = Path(str(resources.files("oceanchat.language") / "data"))
+
+
+def test_split_22_stays_above_its_floor() -> None:
+    """Split 22 (184 commands in issue 12's own classes, written blind): first look 97.3 % (179 of 184), with its
+    blind labels and after review alike (no label was wrong); 100 % after these fixes; the floor sits just under
+    that (one failure), so that a regression shows."""
+    report = run_language_eval(DATA / "robust_heldout22.jsonl")
+    assert report["n"] == 184
+    assert set(report["per_category"]) == ISSUE12_CLASSES
+    assert report["exact_match"] >= 0.99, report["failures"]
 
 # --- refusal_reason: a request for verse, prose or a song is off-topic, even about the sea -----------------
 
