@@ -248,6 +248,8 @@ _RADIO_CALLEES = frozenset({"oceanchat", "auv", "vehicle", "rov", "sub", "drone"
 _RADIO_CALLERS = frozenset({"ops", "operations", "control", "surface", "base", "topside", "bridge", "ship",
                             "mothership", "hq", "command", "station", "tender", "support", "dispatch", "boat", "mission",
                             "the", "dive", "deck", "pilot"})
+_CALL_GREETINGS = frozenset({"hey", "hi", "hello", "hiya", "howdy", "heya", "hullo", "hallo", "yo", "oi", "ahoy",
+                             "morning", "afternoon", "evening", "good", "ok", "okay", "alright", "so", "well"})
 _RADIO_PROWORDS = frozenset({("roger", "your", "last"), ("roger", "that"), ("roger",), ("copy", "that"), ("copy",),
                              ("wilco",), ("affirmative",), ("say", "again"), ("i", "say", "again"), ("how", "copy"),
                              ("how", "do", "you", "copy"), ("do", "you", "copy"), ("break", "break"), ("break",),
@@ -262,6 +264,11 @@ def _radio_call_len(words: Sequence[str]) -> int:
     'ops to oceanchat', 'oceanchat ops' (a segment of call names only); 0 when none."""
     if not words:
         return 0
+    g = 0  # a greeting before the name ("hey oceanchat, ...", "yo there auv"): part of the call
+    while g < min(len(words) - 1, 3) and (words[g] in _CALL_GREETINGS or (g and words[g] == "there")):
+        g += 1
+    if g and words[g] in _RADIO_CALLEES:
+        return g + _radio_call_len(words[g:])
     if words[0] in _RADIO_CALLEES:
         n = 1
         if words[1:3] == ["this", "is"] or words[1:2] == ["from"]:
@@ -310,7 +317,8 @@ def _drop_radio(toks: list[Tok]) -> list[Tok]:
         rest = seg[n:]
         rest_words = words[n:]
         caller_only = 0 < len(words) <= 4 and all(w in _RADIO_CALLERS | {"this", "is"} for w in words) and (
-            words[:2] == ["this", "is"] or len(words) <= 2)
+            words[:2] == ["this", "is"] or len(words) <= 2) and not (
+            k + 1 == len(segs) and len(words) == 1 and words[0] in lx.VERBS)  # "oceanchat, surface": the order
         if (n and rest_words[:1] == ["this"]) or (not n and after_call and caller_only):
             rest, rest_words = [], []  # "oceanchat, ops." / "oceanchat, this is surface control,"
             n = max(n, 1)
