@@ -47,3 +47,34 @@ def test_a_one_word_order_after_the_call_is_the_order(scene: SceneSummary, comma
 def test_the_caller_named_surface_control_is_still_dropped(scene: SceneSummary) -> None:
     g = goal_of("oceanchat, surface control, proceed to the wreck", scene)
     assert task_dicts(g) == [go_to("wreck_1")]
+
+
+# --- unit_consumed: a number said with a word the interpreter does not know is asked about -----------------
+
+
+@pytest.mark.parametrize(("command", "said"), [
+    ("advance 15 furlongs", "15 furlongs"),
+    ("descend to 12 leagues", "12 leagues"),
+    ("go to the rock at 30 smoots", "30 smoots"),
+    ("move ahead two boat lengths then surface", "2 boat lengths"),
+    ("survey reef 1 with lanes 4 spans apart", "4 spans"),
+])
+def test_a_number_with_an_unknown_unit_is_asked_about(scene: SceneSummary, command: str, said: str) -> None:
+    """The unknown word had been dropped and the number read as metres ('descend to 12 leagues': 12 m) or
+    lost ('at 30 smoots'); the question names the part."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert g.question is not None and said in g.question
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("circle the wreck 3x", [{"action": "circle", "landmark_id": "wreck_1", "turns": 3}]),
+    ("go to reef 2 please", [go_to("reef_2")]),
+    ("go ahead 20 m, then turn left 30 degrees",
+     [{"action": "move_forward", "distance_m": 20.0}, {"action": "turn_left", "angle_deg": 30.0}]),
+])
+def test_known_words_after_a_number_still_parse(scene: SceneSummary, command: str,
+                                                tasks: list[dict[str, object]]) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks

@@ -214,6 +214,32 @@ def _check_foreign_units(toks: Sequence[Tok]) -> None:
                        "Say it differently, or leave it out. " + _capabilities())
 
 
+_LENGTH_OF = frozenset({"length", "lengths"})
+
+
+def _check_unknown_units(toks: Sequence[Tok], ctx: _Ctx) -> None:
+    """A number said with a word the interpreter does not know ('20 cubits', 'to 10 leagues', 'at 20 zorks'),
+    or measured in lengths of something ('3 boat lengths'), is asked about, naming that part: the word had been
+    dropped, and the number read as metres ('dive to 10 leagues': 10 m) or lost."""
+    words = [t.text for t in toks]
+    for i, t in enumerate(toks):
+        if not t.is_num or i + 1 >= len(toks):
+            continue
+        w = words[i + 1]
+        k = i + 1
+        if not (len(w) >= 3 and w.isalpha() and w not in ctx.keep and w not in ctx.scene_words and w not in _UNIT_WORDS):
+            k = next((j for j in range(i + 1, min(i + 4, len(words))) if words[j] in _LENGTH_OF), 0)
+            if not k or any(toks[m].is_punct or toks[m].is_num or words[m] in _UNIT_WORDS for m in range(i + 1, k)):
+                continue
+        lo = i
+        while lo > 0 and i - lo < 3 and not toks[lo - 1].is_punct and words[lo - 1] not in _SEQ_WORDS:
+            lo -= 1
+        part = " ".join(words[lo:k + 1])
+        said = " ".join(words[i:k + 1])
+        raise _Clarify(f"I did not understand the part '{part}': what unit is '{said}'? Say it in metres, feet, "
+                       "yards or nautical miles (knots for a speed). " + _capabilities())
+
+
 # --- helpers ---------------------------------------------------------------------------------------
 
 

@@ -40,6 +40,7 @@ from oceanchat.language.offline.constraints import (
     _ORBIT_WORDS,
     _check_all_used,
     _check_foreign_units,
+    _check_unknown_units,
     _depth_task,
     _extract_depth_phrase,
     _has_home,
@@ -287,6 +288,7 @@ class OfflineInterpreter(_VerbHandlers):
                                                                getattr(t, "target_id", None)) for t in steps):
                 raise _Clarify(f"What should the vehicle do at the {ctx.topic}? " + _capabilities())
             _check_foreign_units(toks)  # after the tasks: a depth beyond the rating in them is refused first
+            _check_unknown_units(toks, ctx)
             _check_all_used(toks, ctx)
             tasks = _collapse_repeats(_resolve_relative(steps, scene))
             _check_orbit_turns(tasks)
