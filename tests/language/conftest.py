@@ -37,7 +37,7 @@ def parser() -> OfflineInterpreter:
     return OfflineInterpreter()
 
 
-#: The classes of issue 12 that splits 19-22 were written in (each split's categories are exactly these).
+#: The classes of issue 12 that splits 19-23 were written in (each split's categories are exactly these).
 ISSUE12_CLASSES = frozenset({"depth_speed_constraint", "unit_consumed", "envelope_refusal", "filler_politeness",
                              "refusal_reason", "known_word_spelling", "region_synonym", "constraint_clause", "manoeuvre",
                              "reference", "bare_reference", "units", "long_mission"})

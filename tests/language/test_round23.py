@@ -8,12 +8,23 @@ from pathlib import Path
 
 import pytest
 
+from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
-from .conftest import go_to, goal_of, task_dicts
+from .conftest import ISSUE12_CLASSES, go_to, goal_of, task_dicts
 
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
 
+
+
+def test_split_23_stays_above_its_floor() -> None:
+    """Split 23 (178 commands in issue 12's own classes, written blind): first look 98.3 % (175 of 178) with its
+    blind labels, 98.9 % after review (one label was wrong: 'head north-east' is a turn and a leg forward); 100 %
+    after these fixes; the floor sits just under that (one failure), so that a regression shows."""
+    report = run_language_eval(DATA / "robust_heldout23.jsonl")
+    assert report["n"] == 178
+    assert set(report["per_category"]) == ISSUE12_CLASSES
+    assert report["exact_match"] >= 0.99, report["failures"]
 
 # --- filler_politeness: a greeting before the vehicle's name ('hey oceanchat, ...') is part of the call ----
 
