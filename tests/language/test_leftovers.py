@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from oceanchat.language.scene import Landmark, SceneSummary
+from oceanchat.language.scene import Landmark, SceneSummary, scene_from_scenario
 
 from .conftest import goal_of, task_dicts
 
@@ -222,3 +222,45 @@ def test_place_then_photo_of_it(survey_scene: SceneSummary) -> None:
 def test_place_still_inherits_the_verb_with_nothing_after(scene: SceneSummary) -> None:
     g = goal_of("survey the wreck, then the pinnacle", scene)
     assert task_dicts(g) == [_survey("wreck_1"), _survey("rock_1")]
+
+
+# --- 'come back / return to the entrance' is the region's entry, not a bare step forward or the start -------
+
+
+@pytest.mark.parametrize("command", [
+    "cross the canyon, then come back to the entrance",
+    "go through the canyon and come back to the entry",
+    "transit the canyon then return to the entrance",
+    "run the canyon, then go back to the mouth",
+    "navigate the canyon and return to the canyon entry",
+])
+def test_back_to_the_entrance_after_a_transit_is_the_entry(command: str) -> None:
+    """'come back to the entrance' had become a bare move_forward (flown as a default leg and claimed done), and
+    'return to the entrance' the start (right only when the vehicle starts at the entry)."""
+    scene = scene_from_scenario("canyon-easy-v0")
+    entry = scene.canyons()[0].entry_ned_m
+    assert entry is not None
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [{"action": "transit_canyon", "region_id": "canyon"},
+                             {"action": "go_to_position", "position_ned_m": [round(float(x), 3) for x in entry]}]
+    assert g.end_state is not None and g.end_state.kind == "canyon_entry"
+
+
+@pytest.mark.parametrize("command", ["return to the entrance", "come back to the entrance"])
+def test_return_to_the_entrance_alone_is_the_entry(command: str) -> None:
+    scene = scene_from_scenario("canyon-easy-v0")
+    g = goal_of(command, scene)
+    assert [t.action for t in g.tasks] == ["go_to_position"]
+
+
+@pytest.mark.parametrize("command", ["return to the exit", "come back to the exit"])
+def test_back_to_the_exit_is_a_transit(command: str) -> None:
+    g = goal_of(command, scene_from_scenario("canyon-easy-v0"))
+    assert task_dicts(g) == [{"action": "transit_canyon", "region_id": "canyon"}]
+
+
+@pytest.mark.parametrize("command", ["transit the canyon then return home", "transit the canyon, then back to the start"])
+def test_home_and_the_start_are_still_the_start(command: str) -> None:
+    g = goal_of(command, scene_from_scenario("canyon-easy-v0"))
+    assert [t.action for t in g.tasks] == ["transit_canyon", "return_home"]

@@ -200,7 +200,9 @@ class _VerbHandlers:
             target = _resolve_target(toks, ctx, required=False)
             if target.kind == "landmark" and target.landmark is not None:
                 return self._goto_landmark(target.landmark, ctx)
-            return [ReturnHome()]
+            if not (target.kind == "canyon" and target.part in {"entry", "exit"}):
+                return [ReturnHome()]
+            # "go back to the entrance": that end of the region (below), not the start
         if ctx.prev_steps and any(w == "within" and k + 2 < len(toks) and toks[k + 1].is_num
                                   and words[k + 2] in lx.LENGTH_UNITS for k, w in enumerate(words)):
             # "..., approach to within 2 m": a standoff from the object, which no task takes; the number stays
@@ -483,6 +485,10 @@ class _VerbHandlers:
         target = _resolve_target(toks, ctx, required=False)
         if target.kind == "landmark" and target.landmark is not None:
             return self._goto_landmark(target.landmark, ctx)
+        if target.kind == "canyon" and target.part in {"entry", "exit"}:
+            # "return to the entrance", "return to the canyon mouth": that end of the region, not the start
+            # (the start is the entry only when the vehicle starts there)
+            return self._v_go(toks, words, ctx)
         return [ReturnHome()]
 
     def _v_avoid(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:

@@ -102,6 +102,9 @@ def _is_number_text(w: str) -> bool:
     return True
 
 
+_BARE_ENTRY = frozenset({"entry", "entrance", "mouth", "inlet"})
+
+
 def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bool = False) -> _Target:
     """Find what a clause refers to, against the scene. A far-off place by name is refused for range (unless
     it is only to be avoided); a thing the scene does not have is asked about, by name."""
@@ -138,6 +141,10 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
     if not wset & lx.CANYON_NOUNS and bare_exit and len(scene.canyons()) == 1:
         # "head to the exit", "get to the far side": the scene's one canyon
         return _Target("canyon", region=scene.canyons()[0], part="exit")
+    if not wset & lx.CANYON_NOUNS and wset & _BARE_ENTRY and len(scene.canyons()) == 1 and not bare_exit:
+        # "come back to the entrance", "return to the entry": the scene's one canyon's entry (it had been a bare
+        # step forward, or the start, which is the entry only when the vehicle starts there)
+        return _Target("canyon", region=scene.canyons()[0], part="entry")
     by_name = [c for c in scene.canyons() if _region_name_words(c.names) & wset]
     if by_name:
         # "cross the plateau", "transit the Strait of Juan de Fuca": the region by a name the scene gives it
