@@ -264,3 +264,19 @@ def test_back_to_the_exit_is_a_transit(command: str) -> None:
 def test_home_and_the_start_are_still_the_start(command: str) -> None:
     g = goal_of(command, scene_from_scenario("canyon-easy-v0"))
     assert [t.action for t in g.tasks] == ["transit_canyon", "return_home"]
+
+
+# --- a percentage said with '%' is asked about, as 'percent' already was ----------------------------------
+
+
+@pytest.mark.parametrize(("command", "said"), [
+    ("go to the wreck at 50%", "50 percent"),
+    ("survey reef 2 with 30% overlap", "30 percent"),
+    ("move forward 20 m at 75 % power", "75 percent"),
+])
+def test_a_percent_sign_is_a_percentage(scene: SceneSummary, command: str, said: str) -> None:
+    """The tokenizer had dropped the '%', so the number was lost silently ('go to the wreck at 50%' flew to the
+    wreck)."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert g.question is not None and said in g.question

@@ -51,6 +51,8 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     (re.compile(r"\bcm\s*/\s*s(?:ec)?\b|\bcentimet(?:er|re)s? per second\b"), " cmps "),
     # "@ 20m" is "at 20 m"
     (re.compile(r"@"), " at "),
+    # "at 50%": a percentage, which no task takes (the '%' had been dropped and the number lost silently)
+    (re.compile(r"%"), " percent "),
     # a box said with a times sign ("a 100 x 100 m survey", "100 m x 60 m"): its two sides, as 'by' (the 'x'
     # had been read as a repetition: a hundred surveys); only between two numbers, the second with a length
     (re.compile(r"(?<![a-z0-9.])(\d+(?:\.\d+)?)(\s*(?:m|metres?|meters?|ft|feet|yds?|yards?))?\s*[x\u00d7*]\s*"
