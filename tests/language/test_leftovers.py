@@ -280,3 +280,22 @@ def test_a_percent_sign_is_a_percentage(scene: SceneSummary, command: str, said:
     g = goal_of(command, scene)
     assert g.kind.value == "clarification", g
     assert g.question is not None and said in g.question
+
+
+# --- a pressure said in atmospheres is asked about, not refused as leaving the water ------------------------
+
+
+@pytest.mark.parametrize("command", ["go to the wreck at 4 atmospheres", "descend to three atmospheres",
+                                     "inspect the rock at 2 atmospheres, then surface"])
+def test_atmospheres_after_a_number_are_a_pressure(scene: SceneSummary, command: str) -> None:
+    """'at 4 atmospheres' had been refused as a journey into the air ('it cannot go to the atmosphere')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert g.question is not None and "a pressure" in g.question
+
+
+@pytest.mark.parametrize("command", ["go up into the atmosphere", "fly to the atmosphere"])
+def test_the_atmosphere_as_a_place_is_still_impossible(scene: SceneSummary, command: str) -> None:
+    g = goal_of(command, scene)
+    assert g.kind.value == "refusal", g
+    assert g.reason is not None and g.reason.startswith("impossible")

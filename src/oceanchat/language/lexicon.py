@@ -55,7 +55,7 @@ TIME_UNITS: Final = MappingProxyType({
 # one is asked about, never dropped ("go to the wreck at 4 bar" had flown to the wreck; "dive to 3 bar", to 3 m)
 FOREIGN_UNITS: Final = MappingProxyType({
     **dict.fromkeys(("bar", "bars", "mbar", "millibar", "millibars", "psi", "kpa", "hpa", "mpa", "pa", "pascal",
-                     "pascals", "atm", "atms"), "a pressure"),
+                     "pascals", "atm", "atms", "atmosphere", "atmospheres"), "a pressure"),
     **dict.fromkeys(("kg", "kgs", "kilos", "kilogram", "kilograms", "gram", "grams", "lb", "lbs", "pound",
                      "pounds", "tonne", "tonnes", "newton", "newtons"), "a mass or a force"),
     **dict.fromkeys(("volt", "volts", "amp", "amps", "ampere", "amperes", "milliamps", "mah", "watt", "watts", "kw",

@@ -120,7 +120,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
     for w in words:
         if w in lx.DEEP_PLACES:
             return _Target("deep", word=w if w != "challenger" else "challenger deep", depth_m=lx.DEEP_PLACES[w])
-    for w in words:
+    for i, w in enumerate(words):
+        if i and toks[i - 1].is_num and w in lx.FOREIGN_UNITS:
+            continue  # "at 4 atmospheres": a pressure (asked about), not a journey into the air
         if w in lx.IMPOSSIBLE_PLACES and not (w == "land" and "on" not in wset and "to" not in wset):
             return _Target("impossible", word=w)
     other = _other_target(toks, ctx)
