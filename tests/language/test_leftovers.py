@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import pytest
 
+from oceanchat.language.offline import OfflineInterpreter
 from oceanchat.language.scene import Landmark, SceneSummary, scene_from_scenario
+from oceanchat.language.tokens import tokenize
 
 from .conftest import goal_of, task_dicts
 
@@ -299,3 +301,26 @@ def test_the_atmosphere_as_a_place_is_still_impossible(scene: SceneSummary, comm
     g = goal_of(command, scene)
     assert g.kind.value == "refusal", g
     assert g.reason is not None and g.reason.startswith("impossible")
+
+
+# --- the -ing form of a known word is not 'corrected' into another word ('helping' is not 'heading') -------
+
+
+@pytest.mark.parametrize(("command", "task"), [
+    ("survey reef 1, and thanks for helping", {"action": "survey_area", "target_id": "reef_1", "width_m": 50.0,
+                                               "length_m": 50.0, "track_spacing_m": 10.0}),
+    ("inspect the rock, many thanks for helping out", {"action": "inspect_object", "landmark_id": "rock_1"}),
+    ("head to the buoy. thanks a lot for helping!", {"action": "go_to_landmark", "landmark_id": "buoy_1"}),
+])
+def test_helping_is_not_heading(scene: SceneSummary, command: str, task: dict[str, object]) -> None:
+    """'helping' (not in the vocabulary, but 'help' is) had been spelt into 'heading', and the thanks asked about
+    ('I did not understand 'heading'')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [task]
+
+
+def test_a_misspelt_ing_word_is_still_corrected() -> None:
+    speller = OfflineInterpreter.shared()._speller
+    assert [t.text for t in tokenize("heafing north, circleing the buoy", speller)] == [
+        "heading", "north", ",", "circle", "the", "buoy"]

@@ -328,6 +328,13 @@ def _lemma_ing(word: str, known: frozenset[str]) -> str:
     return word
 
 
+def _ing_of_known(word: str, known: frozenset[str]) -> bool:
+    """Whether ``word`` is the -ing form of a known word of 4+ letters ('helping': help, 'fixing' is not: 'fix'
+    has 3, but 'sorting': sort)."""
+    stem = word[:-3]
+    return any(len(c) >= 4 and c in known for c in (stem, stem + "e", stem[:-1] if len(stem) > 2 and stem[-1] == stem[-2] else ""))
+
+
 def base_vocabulary() -> set[str]:
     """Every word the interpreter knows (mission vocabulary, units, numbers)."""
     words: set[str] = set()
@@ -543,7 +550,11 @@ def tokenize(text: str, speller: Speller | None = None, protected: Iterable[str]
             raw.append(Tok(piece, value))
             continue
         if speller and piece.endswith("ing") and piece not in speller.keep and piece not in protected_set:
-            piece = _lemma_ing(piece, speller.keep)
+            lemma = _lemma_ing(piece, speller.keep)
+            if lemma == piece and _ing_of_known(piece, speller.keep):
+                raw.append(Tok(piece))  # "helping", "fixing": a known word's -ing form, not a typo of 'heading'
+                continue
+            piece = lemma
         if piece in protected_set or not speller:
             raw.append(Tok(piece))
             continue
