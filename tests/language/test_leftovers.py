@@ -324,3 +324,32 @@ def test_a_misspelt_ing_word_is_still_corrected() -> None:
     speller = OfflineInterpreter.shared()._speller
     assert [t.text for t in tokenize("heafing north, circleing the buoy", speller)] == [
         "heading", "north", ",", "circle", "the", "buoy"]
+
+
+# --- a limit said before its task with no comma ('without going deeper than 40 m go to the wreck') ---------
+
+
+@pytest.mark.parametrize(("command", "task", "limit"), [
+    ("without going deeper than 35 m head to the rock", {"action": "go_to_landmark", "landmark_id": "rock_1"},
+     {"max_depth_m": 35.0}),
+    ("never deeper than 30 m inspect the wreck", {"action": "inspect_object", "landmark_id": "wreck_1"},
+     {"max_depth_m": 30.0}),
+    ("keeping above 20 m transit the canyon", {"action": "transit_canyon", "region_id": "canyon"},
+     {"max_depth_m": 20.0}),
+    ("staying shallower than 15 m circle the buoy", {"action": "circle", "landmark_id": "buoy_1", "turns": 1},
+     {"max_depth_m": 15.0}),
+])
+def test_a_limit_before_its_task_without_a_comma(scene: SceneSummary, command: str, task: dict[str, object],
+                                                 limit: dict[str, float]) -> None:
+    """The task had stayed inside the limit's clause, which was then asked about ('I understood only
+    constraints, not an action'); with a comma it already worked."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [task]
+    assert {k: v for k, v in g.constraints.model_dump().items() if k in limit} == limit
+
+
+def test_a_limit_said_with_depth_after_the_number_still_reads(scene: SceneSummary) -> None:
+    g = goal_of("go to the buoy without exceeding 12 m depth", scene)
+    assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]
+    assert g.constraints.max_depth_m == 12.0

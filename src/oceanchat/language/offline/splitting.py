@@ -151,6 +151,10 @@ def _split_sequence(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> lis
     return out
 
 
+# the first words of a limit said before its task ("without going deeper than 40 m go to the wreck")
+_LIMIT_FIRST = _LIMIT_OPENERS | {"without", "never", "no", "not"}
+
+
 def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> list[list[Tok]]:
     """The clauses of ``toks``; ``nouns``: the scene's words for its things ('warship'), which end a noun phrase."""
     clauses: list[list[Tok]] = [[]]
@@ -185,6 +189,13 @@ def _split_connectives(toks: list[Tok], nouns: frozenset[str] = frozenset()) -> 
         if clauses[-1] and w in _SHORTHAND and i > 0 and (toks[i - 1].is_num or toks[i - 1].text in _UNIT_WORDS) \
                 and i + 1 < len(toks) and toks[i + 1].is_num:
             clauses.append([t])  # "fwd 15m rt 45 fwd 15m": a new quantity after a finished one
+            seps.append("")
+            i += 1
+            continue
+        if clauses[-1] and clauses[-1][0].text in _LIMIT_FIRST and w in lx.VERBS and w not in _LIMIT_OPENERS \
+                and i >= 2 and toks[i - 1].text in _UNIT_WORDS and toks[i - 2].is_num \
+                and _verb_class([w]) not in {None, "stay", "avoid", "depth"}:
+            clauses.append([t])  # "without going deeper than 40 m go to the wreck": the limit, then its task
             seps.append("")
             i += 1
             continue
