@@ -323,6 +323,16 @@ class PathTracker:
         d = np.linalg.norm(self.path_ne_m - np.asarray(position_ne_m)[None, :2], axis=1)
         return float(self._cum[int(np.argmin(d))])
 
+    def progress_near_m(self, position_ne_m: FloatArray, from_m: float, ahead_m: float) -> float:
+        """Arc length (m) of the path point nearest ``position_ne_m`` among those from ``from_m`` to ``ahead_m``
+        further along: progress that cannot jump to a later part of a path that passes close to itself (a
+        lawnmower's bulb turns reach round to the lanes beyond)."""
+        lo = int(np.searchsorted(self._cum, from_m, side="left"))
+        hi = max(int(np.searchsorted(self._cum, from_m + ahead_m, side="right")), lo + 1)
+        lo = min(lo, len(self._cum) - 1)
+        d = np.linalg.norm(self.path_ne_m[lo:hi] - np.asarray(position_ne_m)[None, :2], axis=1)
+        return float(self._cum[lo + int(np.argmin(d))])
+
     def remaining(self, position_ne_m: FloatArray, ahead_m: float) -> FloatArray:
         """Path points from the nearest one to ``ahead_m`` further along."""
         d = np.linalg.norm(self.path_ne_m - np.asarray(position_ne_m)[None, :2], axis=1)

@@ -141,6 +141,10 @@ class Orbit(Track):
         return False
 
 
+#: A survey's progress is read this far (m of path) ahead of what was flown so far, at most.
+SURVEY_PROGRESS_AHEAD_M = 25.0
+
+
 class Survey(Track):
     """A lawnmower over the area, lanes spaced by the survey sensor's swath at the believed altitude."""
 
@@ -148,6 +152,7 @@ class Survey(Track):
         self.task, self.centre = task, np.asarray(centre_ne_m, float)[:2]
         self.ends: FloatArray | None = None
         self.path: FloatArray | None = None
+        self.done_m = 0.0  # arc length of the lawnmower flown so far
         approach = Navigate(owner, self._first_end, owner.cfg.arrive_m, legs)
         super().__init__(owner, approach)
 
@@ -178,8 +183,12 @@ class Survey(Track):
         return self.path
 
     def progress(self, ctx: MissionContext) -> bool:
+        """The lanes are flown in order: progress is read near what was flown so far (``SURVEY_PROGRESS_AHEAD_M``
+        on), never off a later lane a bulb turn passes close to (a nearest point anywhere on the path had ended a
+        100 x 60 m survey two lanes early, claiming it all flown)."""
         assert self.tracker is not None
-        done_m = self.tracker.progress_m(ctx.position_ne_m)
+        done_m = self.done_m = max(self.done_m, self.tracker.progress_near_m(ctx.position_ne_m, self.done_m,
+                                                                            SURVEY_PROGRESS_AHEAD_M))
         self.evidence["flown_fraction"] = round(done_m / max(self.tracker.length_m, 1e-6), 3)
         if done_m >= self.tracker.length_m - 3.0 or self.tracker.los.done:
             self.end("done", None)
