@@ -118,6 +118,22 @@ def test_a_speed_said_is_flown_and_verified() -> None:
     assert c["true_median_speed_m_s"] == pytest.approx(0.514, abs=0.05), c
 
 
+@pytest.mark.parametrize(("command", "task", "why"), [
+    ("dive to 30 m, keeping above 10 m", 0, "30 m is outside the depths the operator allowed (1-10 m)"),
+    ("inspect the wreck keeping above 10 m", 0, "beyond the camera's reach"),
+    ("take a photo of the wreck without going deeper than 12 m", 1, "from 12 m, the deepest the operator allowed"),
+])
+def test_a_task_that_needs_a_depth_past_the_limit_fails_with_the_reason_and_the_limit_holds(
+        command: str, task: int, why: str) -> None:
+    s = run_mission(MissionConfig(scenario="reef-survey-v0", seed=52, pipeline="ltm", command=command)).summary
+    # they had dived on past the limit until the safety envelope aborted them, 5 m beyond it
+    assert s["outcome"] == "task_failed", (s["outcome"], s["reason"])
+    t = s["tasks"][task]
+    assert t["status"] == "failed" and why in t["reason"], t
+    (c,) = s["constraints"]
+    assert c["constraint"] == "max_depth_m" and c["verified"], c
+
+
 def test_keep_out_discs_read_occupied_for_good() -> None:
     g = OccupancyGrid(GridSpec.covering(0.0, 100.0, 0.0, 100.0, 2.0))
     g.set_keep_out([(25.0, 25.0, 5.0)])  # centre (50 m, 50 m), radius 10 m

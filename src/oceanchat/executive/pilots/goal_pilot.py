@@ -400,6 +400,16 @@ class GoalPilot:
                 fwd.end("failed", f"could not climb over the rising seabed ahead: {climb.reason}")
         return None
 
+    def depth_band_m(self, ctx: MissionContext) -> tuple[float, float]:
+        """(shallowest, deepest) depth (m) any skill may fly at: the goal's ``min_depth_m`` (at least 1 m) and its
+        ``max_depth_m`` (within the safety envelope's limit, less a metre)."""
+        limits = getattr(self.goal, "constraints", None)
+        deep = ctx.safety.max_depth_m - 1.0
+        max_depth = getattr(limits, "max_depth_m", None)
+        if max_depth is not None:
+            deep = min(deep, float(max_depth))
+        return max(1.0, float(getattr(limits, "min_depth_m", None) or 0.0)), deep
+
     def _task_depth(self, ctx: MissionContext, step: Any) -> None:
         """A task said "at 12 m" (its ``depth_m``; ``change_depth``'s is its target instead) is flown at
         that depth, and so are the tasks after it, until another depth is said: the cruise depth, the
@@ -410,12 +420,7 @@ class GoalPilot:
         want = said_depth_m(step.task)
         if want is None:
             return
-        lim = ctx.safety.max_depth_m - 1.0
-        limits = getattr(self.goal, "constraints", None)
-        max_depth = getattr(limits, "max_depth_m", None)
-        if max_depth is not None:
-            lim = min(lim, float(max_depth))
-        low = max(1.0, float(getattr(limits, "min_depth_m", None) or 0.0))
+        low, lim = self.depth_band_m(ctx)
         depth = min(max(want, low), lim)
         ctx.operating_depth_m = depth
         ctx.mapper.operating_depth_m = depth

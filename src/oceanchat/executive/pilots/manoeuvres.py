@@ -86,6 +86,11 @@ class DepthChange(Loiter):
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         if self.heading is None:
             self.heading = float(ctx.nav.yaw_rad)
+            low, high = self.owner.depth_band_m(ctx)
+            if not low - DEPTH_TOLERANCE_M <= self.depth_m <= high + DEPTH_TOLERANCE_M:
+                self.end("failed", f"refused before motion: {self.depth_m:g} m is outside the depths the operator "
+                         f"allowed ({low:g}-{high:g} m)")
+                return None
         if not self.owner.clearance_ok(ctx):
             self.end("failed", ctx.reason)
             return None

@@ -158,8 +158,29 @@ class PhotoPass(Skill):
         self.phase, self.best_h = "approach", math.inf
         return True
 
+    def _within_limits(self, ctx: MissionContext) -> str | None:
+        """Keep the photo depth within the depths the operator allowed; why the pass cannot be flown there (the
+        object's top out of the camera's reach from the shallowest allowed, or no room above it), else None."""
+        low, high = self.owner.depth_band_m(ctx)
+        want = self.photo_depth_m
+        self.photo_depth_m = min(max(want, low), high)
+        if self.photo_depth_m == want:
+            return None
+        if self.photo_depth_m > self.top_m - 1.0:
+            return (f"cannot be flown: a pass over {self.lm.id} flies above its top ({self.top_m:.0f} m), "
+                    f"shallower than the operator allowed ({low:g} m)")
+        if self.vis is not None and self.top_m - self.photo_depth_m > 0.6 * self.vis:
+            return (f"cannot be flown: {self.lm.id}'s top is at {self.top_m:.0f} m, beyond the camera's reach "
+                    f"in this water ({0.6 * self.vis:.0f} m) from {self.photo_depth_m:g} m, the deepest the operator "
+                    "allowed")
+        return None
+
     def step(self, ctx: MissionContext) -> AutopilotSetpoint | None:
         if self.phase == "start":
+            why = self._within_limits(ctx)
+            if why is not None:
+                self.end("failed", why)
+                return None
             if self.from_bearing is not None:
                 near_run_in = float(np.hypot(*(ctx.position_ne_m - self._run_in_point(ctx)))) < self.owner.cfg.arrive_m
                 self.phase = "settle" if near_run_in else "approach"
