@@ -197,9 +197,9 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
                            "Which one do you mean?")
         lm = _disambiguate(cands, toks, ctx)
         return _Target("landmark", landmark=lm)
-    if wset & lx.AREA_NOUNS:
+    if wset & lx.AREA_NOUNS and not _area_on_pronoun(words):
         return _Target("area")
-    if wset & lx.PRONOUNS and (wset & _PREPS_TO or words[0] in {"inspect", "photograph", "examine", "survey"}
+    if wset & lx.PRONOUNS and (wset & _PREPS_TO or _area_on_pronoun(words) or words[0] in {"inspect", "photograph", "examine", "survey"}
                                or required or {"at", "of"} & wset):
         if ctx.last_landmark is not None:
             lm2 = scene.landmark(ctx.last_landmark)
@@ -223,6 +223,18 @@ def _resolve_target(toks: Sequence[Tok], ctx: _Ctx, required: bool, avoiding: bo
                            "Which one do you mean?")
         raise _Clarify("Which object do you mean? Known objects: " + _object_list(scene))
     return _Target("none")
+
+
+# what centres an area on a place: "a 100 m square around it", "a box centred on it", "the area over it"
+_AREA_CENTRES = frozenset({"around", "round", "about", "on", "over", "surrounding", "encompassing", "covering",
+                           "including", "above", "of"})
+
+
+def _area_on_pronoun(words: Sequence[str]) -> bool:
+    """'survey a 100 m square around it', 'a box centred on it': the area is centred on the place the pronoun
+    stands for (it had been an area centred on the vehicle's start, the place dropped)."""
+    return any(w in _AREA_CENTRES and words[k + 1] in {"it", "that", "this"}
+               for k, w in enumerate(words[:-1]))
 
 
 _VESSEL_WORDS = frozenset({"boat", "vessel", "ship"})

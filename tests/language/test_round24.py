@@ -1,0 +1,50 @@
+"""Round 24 of issue #12: the classes that robust_heldout24.jsonl (written blind in the issue's own classes,
+scored before these fixes) found, tested with phrasings that are not in split 24."""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from oceanchat.language.bench import run_language_eval
+from oceanchat.language.scene import SceneSummary
+
+from .conftest import goal_of, task_dicts
+
+DATA = Path(str(resources.files("oceanchat.language") / "data"))
+
+
+def _survey(target: str, width: float, length: float) -> dict[str, object]:
+    return {"action": "survey_area", "target_id": target, "width_m": width, "length_m": length,
+            "track_spacing_m": 10.0}
+
+
+# --- reference: an area said with its size and centred on a pronoun ('a 100 m square around it') ----------
+
+
+@pytest.mark.parametrize(("command", "survey"), [
+    ("go to the pinnacle, then survey an 80 m box around it", _survey("rock_1", 80.0, 80.0)),
+    ("head to the buoy and survey a 40 by 30 m area around it", _survey("buoy_1", 40.0, 30.0)),
+    ("go to reef two then survey a 70 m square centred on it", _survey("reef_2", 70.0, 70.0)),
+    ("go to the pipeline, survey a 120 m grid over it", _survey("pipeline_1", 120.0, 120.0)),
+])
+def test_a_sized_area_around_a_pronoun_is_centred_on_its_place(scene: SceneSummary, command: str,
+                                                             survey: dict[str, object]) -> None:
+    """'survey a 1e2 m square around it' after 'circle the reef' had been an area centred on the vehicle's start:
+    the area noun ('square', 'box') was read before the pronoun, and the place was dropped."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g)[-1] == survey
+
+
+def test_a_sized_area_around_a_pronoun_with_nothing_named_is_asked_about(scene: SceneSummary) -> None:
+    g = goal_of("survey a 60 m box around it", scene)
+    assert g.kind.value == "clarification", g
+    assert "'it'" in (g.question or "")
+
+
+def test_an_area_with_no_place_is_still_centred_on_the_start(scene: SceneSummary) -> None:
+    g = goal_of("survey a 60 m box", scene)
+    assert task_dicts(g) == [{"action": "survey_area", "width_m": 60.0, "length_m": 60.0, "track_spacing_m": 10.0}]
