@@ -48,3 +48,26 @@ def test_a_sized_area_around_a_pronoun_with_nothing_named_is_asked_about(scene: 
 def test_an_area_with_no_place_is_still_centred_on_the_start(scene: SceneSummary) -> None:
     g = goal_of("survey a 60 m box", scene)
     assert task_dicts(g) == [{"action": "survey_area", "width_m": 60.0, "length_m": 60.0, "track_spacing_m": 10.0}]
+
+
+# --- filler_politeness: "(just) a quick one" announcing a request ------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "task"), [
+    ("ok, quick one: surface", {"action": "surface"}),
+    ("okay, just a quick one - inspect the rock", {"action": "inspect_object", "landmark_id": "rock_1"}),
+    ("hey there, a quick one. circle the buoy twice", {"action": "circle", "landmark_id": "buoy_1", "turns": 2}),
+    ("quick one, climb to 5 m please", {"action": "change_depth", "depth_m": 5.0}),
+])
+def test_a_quick_one_before_the_request_is_dropped(scene: SceneSummary, command: str,
+                                                  task: dict[str, object]) -> None:
+    """'yo, quick one, dive to 30' had been asked about ('I did not understand the part quick 1')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [task]
+
+
+def test_a_quick_one_after_a_step_word_is_not_dropped_as_filler(scene: SceneSummary) -> None:
+    """'then a quick one' names a step (a short orbit? a short leg?): it stays, and is asked about."""
+    g = goal_of("circle the buoy, then a quick one", scene)
+    assert g.kind.value == "clarification", g

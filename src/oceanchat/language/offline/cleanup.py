@@ -16,6 +16,32 @@ from oceanchat.language.offline.verbs import _verb_class
 from oceanchat.language.tokens import Tok
 
 
+# what may stand before a "quick one" that announces a request ("ok, quick one: ...", "yo, just a quick one, ...")
+_QUICK_ONE_BEFORE = frozenset({"ok", "okay", "so", "right", "alright", "yo", "hey", "hi", "oi", "now", "well", "there"})
+
+
+def _drop_quick_one(toks: list[Tok]) -> list[Tok]:
+    """'yo, quick one, dive to 30', 'ok just a quick one: surface': "(just) (a) quick one" at the start of a
+    sentence, before a stop, only announces a short request (it had been read as 'quick 1' and asked about).
+    'then a quick one' (a short orbit, a short leg) is left alone: a step word stands before it."""
+    i = 0
+    while i + 1 < len(toks):
+        if toks[i].text == "quick" and toks[i + 1].text in {"one", "1"} and (
+                i + 2 == len(toks) or toks[i + 2].is_punct):
+            k = i
+            while k > 0 and toks[k - 1].text in {"a", "just"}:
+                k -= 1
+            j = k
+            while j > 0 and (toks[j - 1].text in _QUICK_ONE_BEFORE or toks[j - 1].is_punct):
+                j -= 1
+            if j == 0 or toks[j - 1].text in {".", "!", "?", ";", ":"}:
+                toks = toks[:k] + toks[i + 3:]
+                i = k
+                continue
+        i += 1
+    return toks
+
+
 def _drop_fillers(toks: list[Tok]) -> list[Tok]:
     """Drop padding ("umm", "thanks a lot", "could you maybe ... for me") wherever it is."""
     toks = _drop_thanks(_drop_radio(toks))
@@ -34,6 +60,7 @@ def _drop_fillers(toks: list[Tok]) -> list[Tok]:
                 continue
             out.append(t)
             i += 1
+    out = _drop_quick_one(out)
     # radio procedure at the end of a message: "..., over", "..., over and out", "..., out"
     while len(out) >= 2:
         tail = next((n for n in (3, 2, 1) if len(out) > n and tuple(t.text for t in out[-n:]) in _PROWORD_TAILS
