@@ -71,3 +71,29 @@ def test_a_quick_one_after_a_step_word_is_not_dropped_as_filler(scene: SceneSumm
     """'then a quick one' names a step (a short orbit? a short leg?): it stays, and is asked about."""
     g = goal_of("circle the buoy, then a quick one", scene)
     assert g.kind.value == "clarification", g
+
+
+# --- unit_consumed: a slow move said by its manner ('creep forward 25 m') is a move, its distance used -----
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("inch ahead 4 m", [{"action": "move_forward", "distance_m": 4.0}]),
+    ("edge forwards 12 metres then surface", [{"action": "move_forward", "distance_m": 12.0}, {"action": "surface"}]),
+    ("ease forward 20 ft", [{"action": "move_forward", "distance_m": 6.096}]),
+    ("crawl forward 10 m and take a photo", [{"action": "move_forward", "distance_m": 10.0}, {"action": "take_photo"}]),
+    ("nose ahead fifteen metres", [{"action": "move_forward", "distance_m": 15.0}]),
+])
+def test_a_slow_move_said_by_its_manner_is_a_move(scene: SceneSummary, command: str,
+                                                 tasks: list[dict[str, object]]) -> None:
+    """'drop 5 metres then creep forward 25 metres' had been asked about ('what should creep mean here?')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks
+
+
+@pytest.mark.parametrize("command", ["move 10 inches forward", "move forward 10 inches"])
+def test_inches_stay_a_length_asked_about(scene: SceneSummary, command: str) -> None:
+    """'inches forward' after a number is a length in inches (asked about), not the verb 'inch'."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert "inch" in (g.question or "")

@@ -109,6 +109,10 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # "bugger off home", "shoot through home", "nick off home", "clear off home": go home
     (re.compile(r"\b(?:bugger|shoot|nick|clear|piss|head|push|bog)\s+(?:off|through)\s+(?=home\b|back\b)"), "go "),
     (re.compile(r"\bscoot(?:s|ing)?\b"), "move"),
+    # a slow move said by its manner: "creep forward 25 m", "inch ahead 5 m", "ease forwards", "nose ahead 10 m"
+    # ("10 inches forward" is a length: 'inch' is a verb only as 'inch' or 'inching', and not after a number)
+    (re.compile(r"(?<!\d)(?<!\d\s)\b(?:(?:creep|edge|crawl|ease|nose|sneak|tiptoe|mosey)(?:s|es|ed|ing)?|inch(?:ing)?)"
+                r"\s+(?=(?:forwards?|ahead|onwards?|fwd)\b)"), "move "),
     # "crack on and survey the wreck", "there's a good lad", "ta": urging and thanks, not orders
     (re.compile(r"\bcrack\s+on\s+(?:and|with)\b|\bcrack\s+on\s*,"), " "),
     (re.compile(r",?\s*there'?s\s+a\s+good\s+(?:lad|girl|boy|chap|fellow|sport|mate)\b"), " "),
