@@ -97,3 +97,26 @@ def test_inches_stay_a_length_asked_about(scene: SceneSummary, command: str) -> 
     g = goal_of(command, scene)
     assert g.kind.value == "clarification", g
     assert "inch" in (g.question or "")
+
+
+# --- bare_reference: 'the left one' with nothing named to pick from is asked about --------------------------
+
+
+@pytest.mark.parametrize(("command", "pick"), [
+    ("head to the right one", "the right one"),
+    ("go over to the second one please", "the second one"),
+    ("circle the northern one twice", "the northern one"),
+    ("take a picture of the left one", "the left one"),
+])
+def test_a_pick_with_nothing_named_is_asked_about(scene: SceneSummary, command: str, pick: str) -> None:
+    """'drive to the left one' had been 'go left 1': a turn to port and a 1 m leg, flown without a word."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "clarification", g
+    assert pick in (g.question or "")
+
+
+def test_a_pick_after_its_noun_is_still_resolved(scene: SceneSummary) -> None:
+    """With the noun said ('the reef, the right one'), the resolver picks as before (the web answer path)."""
+    g = goal_of("go to the reef, the right one", scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "reef_2"}]

@@ -117,6 +117,28 @@ _MAX_TURNS = int(next(m.le for m in Circle.model_fields["turns"].metadata if has
 _RELATIVE_DEPTH_WORDS = frozenset({"deeper", "shallower", "higher", "lower"})
 
 
+_PICK_WORDS = (lx.LEFT_WORDS | lx.RIGHT_WORDS | frozenset(lx.ORDINALS) | frozenset(lx.SPATIAL_ADJECTIVES)
+               | frozenset(lx.DISTANCE_ADJECTIVES))
+
+
+def _bare_pick(toks: list[Tok], scene_words: frozenset[str]) -> str | None:
+    """'go to the left one', 'head to the second one' in a command that names no object: a pick among
+    candidates that were never given (the answer to a question, said without it), so a question; it had been
+    'go left 1' (a turn to port and a 1 m leg). Where a noun is said ('the reef, the left one') the resolver
+    picks."""
+    if any(t.text in lx.OBJECT_NOUNS or (t.text in scene_words and t.text not in _DESCRIPTION_GLUE) for t in toks):
+        return None
+    for i, t in enumerate(toks):
+        if not (t.is_num and t.num == 1.0) or i < 2 or toks[i - 1].text not in _PICK_WORDS \
+                or toks[i - 2].text not in {"the", "that"}:
+            continue
+        nxt = toks[i + 1].text if i + 1 < len(toks) else ""
+        if nxt in _UNIT_WORDS or nxt in {"times", "time", "x"}:
+            continue
+        return f"{toks[i - 2].text} {toks[i - 1].text} one"
+    return None
+
+
 def _relative_depth_only(toks: list[Tok]) -> bool:
     """'ten metres deeper', '5 m shallower' on their own (no 'than', no 'max'): a change of depth by that much,
     not a limit (it had been a silent minimum depth)."""
@@ -253,6 +275,10 @@ class OfflineInterpreter(_VerbHandlers):
             _check_envelope_anywhere(toks, scene)
             if _is_vague(words):
                 raise _Clarify(_vague_question(words))
+            pick = _bare_pick(toks, scene_words)
+            if pick is not None:
+                raise _Clarify(f"Which object do you mean by '{pick}'? Nothing has been named for it to pick from. "
+                               f"Known objects: {_object_list(scene)}")
             steps: list[Any] = []
             nouns = _scene_nouns(scene)
             for reps, block in _repeat_blocks(toks):
