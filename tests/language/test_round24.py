@@ -11,9 +11,20 @@ import pytest
 from oceanchat.language.bench import run_language_eval
 from oceanchat.language.scene import SceneSummary
 
-from .conftest import goal_of, task_dicts
+from .conftest import ISSUE12_CLASSES, goal_of, task_dicts
 
 DATA = Path(str(resources.files("oceanchat.language") / "data"))
+
+
+def test_split_24_stays_above_its_floor() -> None:
+    """Split 24 (184 commands in issue 12's own classes, written blind): first look 90.8 % (167 of 184) with its
+    blind labels, 97.8 % after review (13 labels were wrong by the project's conventions: a survey of a landmark,
+    and a depth change after one, end at that landmark); 100 % after these fixes; the floor sits just under that
+    (one failure), so that a regression shows."""
+    report = run_language_eval(DATA / "robust_heldout24.jsonl")
+    assert report["n"] == 184
+    assert set(report["per_category"]) == ISSUE12_CLASSES
+    assert report["exact_match"] >= 0.99, report["failures"]
 
 
 def _survey(target: str, width: float, length: float) -> dict[str, object]:
