@@ -15,7 +15,6 @@ from oceanchat.language.offline.refusals import _FILLER_BY_FIRST
 from oceanchat.language.offline.verbs import _verb_class
 from oceanchat.language.tokens import Tok
 
-
 # what may stand before a "quick one" that announces a request ("ok, quick one: ...", "yo, just a quick one, ...")
 _QUICK_ONE_BEFORE = frozenset({"ok", "okay", "so", "right", "alright", "yo", "hey", "hi", "oi", "now", "well", "there"})
 
