@@ -353,3 +353,27 @@ def test_a_limit_said_with_depth_after_the_number_still_reads(scene: SceneSummar
     g = goal_of("go to the buoy without exceeding 12 m depth", scene)
     assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]
     assert g.constraints.max_depth_m == 12.0
+
+
+# --- one cable as a length: 'advance one cable' is 185.2 m (as '2 cables' already was) ----------------------
+
+
+@pytest.mark.parametrize(("command", "distance"), [
+    ("advance one cable", 185.2),
+    ("push forward 1 cable", 185.2),
+    ("go ahead a cable then stop", 185.2),
+    ("half a cable ahead", 92.6),
+    ("move forward 0.5 cable", 92.6),
+])
+def test_one_cable_is_a_length(scene: SceneSummary, command: str, distance: float) -> None:
+    """'advance one cable' had been asked about ('There is no cable in the scene'): the singular 'cable' after a
+    count is the nautical unit, not a subsea cable to go to."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g)[0] == {"action": "move_forward", "distance_m": distance}
+
+
+def test_the_cable_as_an_object_is_still_asked_about(scene: SceneSummary) -> None:
+    g = goal_of("inspect the cable", scene)
+    assert g.kind.value == "clarification", g
+    assert "cable" in (g.question or "")

@@ -127,6 +127,12 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # "carry on for 40 m" is to go on (not to carry an object); "carry on, ..." / "carry on then" stay discourse
     (re.compile(r"\bcarry(?:ing)?\s+on\b(?!\s*(?:then\b|,|$))"), "continue"),
     (re.compile(r"\bcables?(?:'s)?\s+lengths?\b"), "cables"),
+    # one cable as a length ("advance one cable", "go forward a cable", "half a cable ahead"): the nautical unit,
+    # not a subsea cable to go to (a bare 'the cable' stays an object)
+    (re.compile(r"\b(forwards?|ahead|advance[sd]?|fwd|onwards?|astern|further|another|more|go|move|run)\s+"
+                r"(\d+(?:\.\d+)?|one|a|an|half\s+a)\s+cable\b"), r"\1 \2 cables"),
+    (re.compile(r"\b(\d+(?:\.\d+)?|one|a|an|half\s+a)\s+cable\s+(?=(?:forwards?|ahead|onwards?|astern|fwd)\b)"),
+     r"\1 cables "),
     # helm orders: "come about", "reverse course" are U-turns (not a move astern)
     (re.compile(r"\b(?:come|go|put)\s+about\b|\breverse\s+(?:course|direction)\b"), " turn around "),
     # "min depth 15 m", "min. altitude": the limit, not minutes
