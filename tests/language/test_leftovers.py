@@ -377,3 +377,34 @@ def test_the_cable_as_an_object_is_still_asked_about(scene: SceneSummary) -> Non
     g = goal_of("inspect the cable", scene)
     assert g.kind.value == "clarification", g
     assert "cable" in (g.question or "")
+
+
+# --- a mid-sentence correction of a count or a number: 'twice, sorry, three times' --------------------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("circle the buoy twice, sorry, three times", [{"action": "circle", "landmark_id": "buoy_1", "turns": 3}]),
+    ("orbit the wreck 2 times, no wait, 4 times", [{"action": "circle", "landmark_id": "wreck_1", "turns": 4}]),
+    ("circle the rock 3 times, my bad, once, then surface",
+     [{"action": "circle", "landmark_id": "rock_1", "turns": 1}, {"action": "surface"}]),
+    ("go forward 20 m, oops, 35 m", [{"action": "move_forward", "distance_m": 35.0}]),
+    ("head to the pipeline, sorry, the pinnacle", [{"action": "go_to_landmark", "landmark_id": "rock_1"}]),
+])
+def test_a_mid_sentence_correction_replaces_what_was_just_said(scene: SceneSummary, command: str,
+                                                               tasks: list[dict[str, object]]) -> None:
+    """'twice, sorry, three times' had been 4 turns (the two counts added); 'sorry' mid-sentence before a
+    number, a count or a noun phrase is the speaker correcting it, as 'no wait' is."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks
+
+
+def test_a_repeat_count_is_corrected(scene: SceneSummary) -> None:
+    g = goal_of("repeat twice, sorry, three times: fwd 10 m then turn right", scene)
+    assert task_dicts(g) == [{"action": "move_forward", "distance_m": 10.0},
+                             {"action": "turn_right", "angle_deg": 90.0}] * 3
+
+
+def test_sorry_at_the_start_is_still_politeness(scene: SceneSummary) -> None:
+    g = goal_of("sorry, could you circle the buoy twice", scene)
+    assert task_dicts(g) == [{"action": "circle", "landmark_id": "buoy_1", "turns": 2}]

@@ -185,6 +185,12 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
                 r"|(?:actually[\s,]+)?make\s+(?:that|it)(?=,?\s+(?:\d|the\b|a\b|reef|\w+\s+\d))"
                 r")\b\s*,?"), " , scratchthat , "),
     (re.compile(r":\s*no\s*,"), " , scratchthat , "),
+    # an apology mid-sentence before a number or a count: "circle it twice, sorry, three times", "go forward 20 m,
+    # oops, 30 m", "go to the wreck, sorry, the rock": the speaker correcting what was just said ("sorry, could
+    # you ..." at the start stays politeness)
+    (re.compile(r",\s*(?:sorry|oops|whoops|my\s+bad)\s*,?\s*(?=(?:\d|(?:one|two|three|four|five|six|seven|eight|nine|"
+                r"ten|eleven|twelve|fifteen|twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety|hundred|once|twice|"
+                r"thrice|the)\b))"), " , scratchthat , "),
     (re.compile(r"(?<=[a-z])-(?=[a-z])"), " "),  # twenty-five, left-hand
     (re.compile(r"(?<=\d)(?=[a-z])(?!e[+-]?\d)"), " "),  # 20m, 90deg (but not the exponent of 1e3)
 )

@@ -210,6 +210,26 @@ _CORRECTION = "scratchthat"  # the tokenizer's mark of a self-correction ("no wa
 _NP_STOP = frozenset(lx.VERBS) | _PREPS_TO | _PREPS_THROUGH | _SEQ_WORDS | {"of", "from", "with", "around", "round"}
 
 
+_COUNT_WORDS = frozenset({"once", "twice", "thrice"})
+_TIMES_WORDS = frozenset({"times", "time", "x"})
+
+
+def _is_count(ts: Sequence[Tok]) -> bool:
+    """'twice', '3 times': a count, all of the span."""
+    return (len(ts) == 1 and ts[0].text in _COUNT_WORDS) or (
+        len(ts) == 2 and ts[0].is_num and ts[1].text in _TIMES_WORDS)
+
+
+def _count_span(ts: Sequence[Tok]) -> tuple[int, int] | None:
+    """Where the last count ('twice', '2 times') of ``ts`` is, or None."""
+    for i in range(len(ts) - 1, -1, -1):
+        if ts[i].text in _COUNT_WORDS:
+            return i, i + 1
+        if ts[i].is_num and i + 1 < len(ts) and ts[i + 1].text in _TIMES_WORDS:
+            return i, i + 2
+    return None
+
+
 def _apply_corrections(toks: list[Tok]) -> list[Tok]:
     """The speaker correcting themselves ('go to the wreck, no wait, the rock'; 'turn left 40, make that 60';
     'survey reef 2 - no, reef 1 - and surface'): what follows the mark replaces what was just said. A whole
@@ -243,6 +263,10 @@ def _apply_corrections(toks: list[Tok]) -> list[Tok]:
             toks = pre[:b] + repl[:-1] + [Tok(","), Tok("then")] + clause + rest
         elif _verb_class([t.text for t in repl]) is not None or not clause:
             toks = pre[:b] + repl + rest  # a whole new order: the one before it is taken back
+        elif _is_count(repl) and _count_span(clause) is not None:
+            # "circle the buoy twice, sorry, three times", "repeat 2 times, no wait, 3 times": the count said last
+            c0, c1 = _count_span(clause) or (0, 0)
+            toks = pre[:b] + clause[:c0] + repl + clause[c1:] + rest
         elif repl[0].is_num and nums and all(t.is_num or t.text in _UNIT_WORDS for t in repl):
             k = nums[-1]
             unit = 1 if k + 1 < len(clause) and clause[k + 1].text in _UNIT_WORDS and len(repl) > 1 else 0
