@@ -408,3 +408,30 @@ def test_a_repeat_count_is_corrected(scene: SceneSummary) -> None:
 def test_sorry_at_the_start_is_still_politeness(scene: SceneSummary) -> None:
     g = goal_of("sorry, could you circle the buoy twice", scene)
     assert task_dicts(g) == [{"action": "circle", "landmark_id": "buoy_1", "turns": 2}]
+
+
+# --- a bare landmark after an order with no place ('..., surface, then the glider') is a visit ----------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("go to reef 1, surface, then the pinnacle",
+     [{"action": "go_to_landmark", "landmark_id": "reef_1"}, {"action": "surface"},
+      {"action": "go_to_landmark", "landmark_id": "rock_1"}]),
+    ("dive to 20 m, then the pipeline",
+     [{"action": "change_depth", "depth_m": 20.0}, {"action": "go_to_landmark", "landmark_id": "pipeline_1"}]),
+    ("turn left 90, then the buoy, then surface",
+     [{"action": "turn_left", "angle_deg": 90.0}, {"action": "go_to_landmark", "landmark_id": "buoy_1"},
+      {"action": "surface"}]),
+])
+def test_a_bare_landmark_after_an_order_with_no_place_is_a_visit(scene: SceneSummary, command: str,
+                                                                tasks: list[dict[str, object]]) -> None:
+    """'go to the wreck, surface, then the glider' had asked about 'the glider' (I did not understand)."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks
+
+
+def test_the_glider_after_a_surface_is_a_visit(survey_scene: SceneSummary) -> None:
+    g = goal_of("go to the wreck, surface, then the glider", survey_scene)
+    assert g.kind.value == "goal", g
+    assert [t["action"] for t in task_dicts(g)] == ["go_to_landmark", "surface", "go_to_landmark"]

@@ -505,6 +505,11 @@ class OfflineInterpreter(_VerbHandlers):
             elif ctx.prev_verb in {"go", "reach", "inspect", "survey", "photo"} and any(
                     w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words):
                 verb = ctx.prev_verb
+            elif ctx.prev_verb in {"surface", "dive", "rise", "turn", "check", "look", "stop"} and any(
+                    w in lx.OBJECT_NOUNS or w in ctx.scene.ids() for w in words):
+                # "go to the wreck, surface, then the rock": after an order with no place, a bare landmark is a
+                # visit (it had been asked about: 'I did not understand the rock')
+                verb = "go"
             elif any(w in lx.CAMERA_NOUNS for w in words):
                 verb = "photo"
             else:
