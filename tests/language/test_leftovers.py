@@ -435,3 +435,19 @@ def test_the_glider_after_a_surface_is_a_visit(survey_scene: SceneSummary) -> No
     g = goal_of("go to the wreck, surface, then the glider", survey_scene)
     assert g.kind.value == "goal", g
     assert [t["action"] for t in task_dicts(g)] == ["go_to_landmark", "surface", "go_to_landmark"]
+
+
+# --- the vehicle as the object of 'send': 'send it to the wreck' -------------------------------------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("send it over to the buoy", [{"action": "go_to_landmark", "landmark_id": "buoy_1"}]),
+    ("send her through the gorge", [{"action": "transit_canyon", "region_id": "canyon"}]),
+    ("send the auv back home", [{"action": "return_home"}]),
+    ("send the vehicle down to 30 m", [{"action": "change_depth", "depth_m": 30.0}]),
+])
+def test_send_the_vehicle_is_go(scene: SceneSummary, command: str, tasks: list[dict[str, object]]) -> None:
+    """'send it to the wreck' had been asked about ('I did not understand send it to the wreck')."""
+    g = goal_of(command, scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks

@@ -109,6 +109,9 @@ _SUBS: tuple[tuple[re.Pattern[str], Any], ...] = (
     # "bugger off home", "shoot through home", "nick off home", "clear off home": go home
     (re.compile(r"\b(?:bugger|shoot|nick|clear|piss|head|push|bog)\s+(?:off|through)\s+(?=home\b|back\b)"), "go "),
     (re.compile(r"\bscoot(?:s|ing)?\b"), "move"),
+    # the vehicle as the object of 'send': "send it to the wreck", "send her through the canyon", "send the auv home"
+    (re.compile(r"\bsend\s+(?:it|her|him|the\s+(?:vehicle|auv|sub|robot|drone))\s+(?=(?:to|over|back|down|up|through|"
+                r"home|into|across|along|towards?)\b)"), "go "),
     # a slow move said by its manner: "creep forward 25 m", "inch ahead 5 m", "ease forwards", "nose ahead 10 m"
     # ("10 inches forward" is a length: 'inch' is a verb only as 'inch' or 'inching', and not after a number)
     (re.compile(r"(?<!\d)(?<!\d\s)\b(?:(?:creep|edge|crawl|ease|nose|sneak|tiptoe|mosey)(?:s|es|ed|ing)?|inch(?:ing)?)"
