@@ -198,6 +198,7 @@ def test_the_outcome_lists_the_operators_limits_with_their_verdicts(page: Any) -
     assert "Limit broken" in page.inner_text("#outcome")
     broken = page.locator('#outcome li.limit[data-verified="0"]')
     assert broken.count() == 1 and "NOT kept" in broken.inner_text() and "23.0 m" in broken.inner_text()
+    page.locator("#outcome").screenshot(path=str(_artifact("outcome-limits.png")))
 
 
 # ------------------------------------------------------------------------------------ issue 14

@@ -31,7 +31,7 @@ function limitWords(c) {
     case "max_depth_m": return `No deeper than ${v} m`;
     case "min_depth_m": return `No shallower than ${v} m`;
     case "min_altitude_m": return `At least ${v} m off the bottom`;
-    case "speed_m_s": return `At ${v} m/s`;
+    case "speed_m_s": return `At ${isNum(v) ? v.toFixed(2) : v} m/s`;
     case "no_go": return `Keep away from the ${words(v)}`;
     case "no_go_area": return Array.isArray(v) ? `Keep out of ${v[2]} m around (${v[0]}, ${v[1]})` : "Keep out of an area";
     default: return words(c.constraint);
