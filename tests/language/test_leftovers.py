@@ -451,3 +451,47 @@ def test_send_the_vehicle_is_go(scene: SceneSummary, command: str, tasks: list[d
     g = goal_of(command, scene)
     assert g.kind.value == "goal", g
     assert task_dicts(g) == tasks
+
+
+# --- 'then the eastern one': the previous task's action again, on the object the relation names --------------
+
+
+def _survey_of(reef: str) -> dict[str, object]:
+    return {"action": "survey_area", "target_id": reef, "width_m": 50.0, "length_m": 50.0, "track_spacing_m": 10.0}
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("circle the eastern reef twice, then the northern one",
+     [{"action": "circle", "landmark_id": "reef-east", "turns": 2},
+      {"action": "circle", "landmark_id": "reef-north", "turns": 1}]),
+    ("head to the northern reef and then the eastern one",
+     [{"action": "go_to_landmark", "landmark_id": "reef-north"},
+      {"action": "go_to_landmark", "landmark_id": "reef-east"}]),
+    ("take a look at the northern reef, next the eastern one",
+     [{"action": "inspect_object", "landmark_id": "reef-north"},
+      {"action": "inspect_object", "landmark_id": "reef-east"}]),
+    ("photograph the eastern reef, then the northern one",
+     [{"action": "go_to_landmark", "landmark_id": "reef-east"}, {"action": "take_photo", "landmark_id": "reef-east"},
+      {"action": "go_to_landmark", "landmark_id": "reef-north"}, {"action": "take_photo", "landmark_id": "reef-north"}]),
+    ("survey the eastern reef, and then the northern one", [_survey_of("reef-east"), _survey_of("reef-north")]),
+    ("do a survey of the northern reef then the eastern one, then come home",
+     [_survey_of("reef-north"), _survey_of("reef-east"), {"action": "return_home"}]),
+])
+def test_then_the_described_one_repeats_the_action(survey_scene: SceneSummary, command: str,
+                                                   tasks: list[dict[str, object]]) -> None:
+    """'inspect the northern reef, then the eastern one' had dropped the eastern reef (glued on as an apposition),
+    and 'survey the northern reef and then the eastern one' had been one survey of 1 m."""
+    g = goal_of(command, survey_scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks
+
+
+def test_an_apposition_still_picks(survey_scene: SceneSummary) -> None:
+    g = goal_of("head to the reef, the eastern one", survey_scene)
+    assert task_dicts(g) == [{"action": "go_to_landmark", "landmark_id": "reef-east"}]
+
+
+@pytest.mark.parametrize("command", ["visit the glider, then the western one", "inspect the wreck and then the deeper one"])
+def test_then_the_described_one_that_is_the_same_object_is_asked(survey_scene: SceneSummary, command: str) -> None:
+    g = goal_of(command, survey_scene)
+    assert g.kind.value == "clarification", g

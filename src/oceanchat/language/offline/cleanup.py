@@ -456,6 +456,8 @@ def _drop_list_numbers(toks: list[Tok]) -> list[Tok]:
 
 _ONE_DETERMINERS = frozenset({"the", "that", "this"})
 _ONE_NOT_ADJECTIVES = frozenset({"other", "same", "next", "only", "very", "last"}) | _UNIT_WORDS
+# the picks by a relation to the scene ('the eastern one', 'the deeper one', 'the far one')
+_RELATION_PICKS = frozenset(lx.SPATIAL_ADJECTIVES) | frozenset(lx.DISTANCE_ADJECTIVES)
 
 
 def _one_as_noun(toks: list[Tok]) -> list[Tok]:
@@ -471,6 +473,15 @@ def _one_as_noun(toks: list[Tok]) -> list[Tok]:
             continue
         nxt = toks[i + 1].text if i + 1 < len(toks) else ""
         if nxt in _UNIT_WORDS or nxt in {"times", "x", "time"} or nxt in lx.OBJECT_NOUNS:
+            continue
+        if i >= 3 and toks[i - 1].text in _RELATION_PICKS and toks[i - 2].text in _ONE_DETERMINERS and (
+                toks[i - 3].text in _SEQ_WORDS or toks[i - 3].text in lx.VERBS):
+            # "inspect the northern reef, then the eastern one": after 'then' (or a verb) a relation with 'one' is
+            # the next object of that kind ('the eastern reef'), not a pick among the reefs just named (it had
+            # been glued onto the clause before as an apposition, and dropped)
+            noun = next((x.text for x in reversed(toks[:i - 3]) if x.num is None and x.text in lx.OBJECT_NOUNS), None)
+            if noun is not None:
+                out[i] = Tok(noun)
             continue
         k = i - 1
         while k >= 0 and i - k <= 2 and toks[k].num is None and toks[k].text.isalpha() and toks[k].text not in \

@@ -463,6 +463,7 @@ class OfflineInterpreter(_VerbHandlers):
                 _next_acts_on_it(ctx) and _noun_phrase_only(toks, ctx)):
             # ("then the pinnacle, survey that too": the next order acts on it, so this is the journey there)
             verb = ctx.prev_verb  # "survey reef one, then reef two", "..., then the east reef": the same action
+            inherited = True
             if verb == "photo":  # "photograph the warship, then the glider": a photo of the glider
                 toks = [Tok("photograph"), *toks]
                 words = ["photograph", *words]
@@ -470,6 +471,8 @@ class OfflineInterpreter(_VerbHandlers):
                 # "circle reef 1 three times, then reef 2 once": an orbit again (it had been a survey of reef 2)
                 toks = [Tok("circle"), *toks]
                 words = ["circle", *words]
+        else:
+            inherited = False
         bare = verb is None and _noun_phrase_only(toks, ctx)
         if bare:
             steps_np = self._bare_noun_phrase(toks, ctx)
@@ -534,6 +537,14 @@ class OfflineInterpreter(_VerbHandlers):
                 steps.extend(handler(one, [t.text for t in one], ctx))
         else:
             steps = handler(toks, words, ctx)
+        if inherited and len(words) == 3 and words[0] in {"the", "that", "this"} and words[1] in _PICK_WORDS:
+            before = {getattr(s, "landmark_id", None) or getattr(s, "target_id", None) for s in ctx.prev_steps}
+            now = {getattr(s, "landmark_id", None) or getattr(s, "target_id", None) for s in steps} - {None}
+            if now and now <= before:
+                # "go to the wreck, then the northern one" with one wreck: the same object again is not what a
+                # second, described one says (it had been dropped as a repeat)
+                raise _Clarify(f"Which {words[2]} do you mean by '{text}'? It names the same one as before "
+                               f"({', '.join(sorted(str(x) for x in now))}). Known objects: {_object_list(ctx.scene)}")
         ctx.prev_verb = verb
         ctx.prev_steps = list(steps)
         out = list(steps) * reps
