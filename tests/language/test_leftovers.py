@@ -495,3 +495,32 @@ def test_an_apposition_still_picks(survey_scene: SceneSummary) -> None:
 def test_then_the_described_one_that_is_the_same_object_is_asked(survey_scene: SceneSummary, command: str) -> None:
     g = goal_of(command, survey_scene)
     assert g.kind.value == "clarification", g
+
+
+# --- a bare 'the area' / 'around there' after a place is the area round the place named last ------------------
+
+
+@pytest.mark.parametrize(("command", "centre"), [
+    ("head over to the glider and then survey the surrounding area", "glider"),
+    ("photograph the warship, then do a survey of the area there", "warship"),
+    ("go to reef-east, turn right, then survey around there", "reef-east"),
+    ("inspect the wreck; afterwards survey the vicinity, 80 m by 40 m", "wreck"),
+])
+def test_the_area_after_a_place_is_round_that_place(survey_scene: SceneSummary, command: str, centre: str) -> None:
+    """'go to the wreck, then survey the area' had surveyed an area round the start."""
+    g = goal_of(command, survey_scene)
+    assert g.kind.value == "goal", g
+    surveys = [t for t in task_dicts(g) if t["action"] == "survey_area"]
+    assert len(surveys) == 1 and surveys[0].get("target_id") == centre, task_dicts(g)
+
+
+@pytest.mark.parametrize("command", ["dive to 15 m, then survey the area", "go to the wreck, come home, then survey the area"])
+def test_the_area_after_no_place_stays_round_the_vehicle(survey_scene: SceneSummary, command: str) -> None:
+    g = goal_of(command, survey_scene)
+    assert g.kind.value == "goal", g
+    assert "target_id" not in task_dicts(g)[-1], task_dicts(g)
+
+
+def test_the_area_there_with_no_place_is_asked(survey_scene: SceneSummary) -> None:
+    g = goal_of("please survey the area over there", survey_scene)
+    assert g.kind.value == "clarification", g

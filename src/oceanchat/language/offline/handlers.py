@@ -106,6 +106,28 @@ def _place_just_reached(ctx: _Ctx) -> str | None:
     return lm if isinstance(lm, str) and ctx.scene.landmark(lm) is not None else None
 
 
+# the words of 'the area' said of a place named before ('survey the area there', 'the surrounding area', 'around
+# there'), and those that put the area somewhere else ('the area here', 'the area ahead', 'the area to the north')
+_AREA_DEIXIS = frozenset({"area", "there", "vicinity", "surroundings", "thereabouts"})
+_AREA_ELSEWHERE = frozenset({"here", "ahead", "forward", "behind", "left", "right", "start", "home", "current",
+                             "you", "me", "us", "canyon"}) | frozenset(lx.COMPASS)
+
+
+def _last_place(ctx: _Ctx) -> str | None:
+    """The landmark the vehicle was last sent to, looked at or circled in the orders so far; None when a later
+    step took it somewhere else (home, a canyon, a run forward) or nothing went to a landmark."""
+    for step in reversed(list(ctx.block_so_far) or list(ctx.prev_steps)):
+        lm = getattr(step, "landmark_id", None) or getattr(step, "target_id", None)
+        if isinstance(lm, str) and ctx.scene.landmark(lm) is not None:
+            return lm
+        if getattr(step, "action", "") in _MOVING_ACTIONS:
+            return None
+    return None
+
+
+_MOVING_ACTIONS = frozenset({"return_home", "transit_canyon", "move_forward", "go_to_position", "survey_area"})
+
+
 def _same_place_task(a: Any, b: Any) -> bool:
     """The same task to the same place, the depth held on the way aside."""
     return bool(a.model_copy(update={"depth_m": None}) == b.model_copy(update={"depth_m": None})) if (
@@ -477,6 +499,17 @@ class _VerbHandlers:
             # "survey the submarine": a thing the scene does not have, not an area around wherever the vehicle is
             raise _Clarify(f"There is no {named} in this scene. Known objects: {_object_list(ctx.scene)}. "
                            "What should the vehicle survey?")
+        if (target.kind == "area" or (target.kind == "none" and set(words) & _AREA_DEIXIS)) and not (
+                set(words) & _AREA_ELSEWHERE):
+            # "go to the wreck, then survey the area (there)", "..., survey around there": the area round the place
+            # the vehicle was last sent to (it had been an area round the start); 'there' with no place is asked
+            anchor = _last_place(ctx)
+            if anchor is not None:
+                ctx.last_landmark = anchor
+                return [SurveyArea.model_validate({"target_id": anchor, **dims})]
+            if "there" in words:
+                raise _Clarify(f"Where do you mean by 'there' in '{' '.join(words)}'? No place has been named yet. "
+                               f"Known objects: {_object_list(ctx.scene)}")
         return [SurveyArea.model_validate(dims)]
 
     def _v_return(self, toks: list[Tok], words: list[str], ctx: _Ctx) -> list[Any]:
