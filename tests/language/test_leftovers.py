@@ -524,3 +524,27 @@ def test_the_area_after_no_place_stays_round_the_vehicle(survey_scene: SceneSumm
 def test_the_area_there_with_no_place_is_asked(survey_scene: SceneSummary) -> None:
     g = goal_of("please survey the area over there", survey_scene)
     assert g.kind.value == "clarification", g
+
+
+# --- 'one time' / 'two times' after a manoeuvre is a repeat count, not an angle ------------------------------
+
+
+@pytest.mark.parametrize(("command", "tasks"), [
+    ("bear right one time and then ahead 20 m",
+     [{"action": "turn_right", "angle_deg": 90.0}, {"action": "move_forward", "distance_m": 20.0}]),
+    ("come left 1 time", [{"action": "turn_left", "angle_deg": 90.0}]),
+    ("come left two times", [{"action": "turn_left", "angle_deg": 90.0}] * 2),
+    ("veer to port one time", [{"action": "turn_left", "angle_deg": 90.0}]),
+    ("turn to starboard once", [{"action": "turn_right", "angle_deg": 90.0}]),
+])
+def test_one_time_after_a_turn_is_a_count(survey_scene: SceneSummary, command: str,
+                                          tasks: list[dict[str, object]]) -> None:
+    """'turn left one time' had turned 1 degree."""
+    g = goal_of(command, survey_scene)
+    assert g.kind.value == "goal", g
+    assert task_dicts(g) == tasks
+
+
+def test_one_time_with_degrees_keeps_the_angle(survey_scene: SceneSummary) -> None:
+    g = goal_of("turn right 30 degrees one time", survey_scene)
+    assert task_dicts(g) == [{"action": "turn_right", "angle_deg": 30.0}]

@@ -56,7 +56,7 @@ def _angle(toks: Sequence[Tok], used: set[int] | None = None) -> float | None:
                 if used is not None:
                     used.add(id(t))
                 return float(t.num or 0.0) * lx.ANGLE_UNITS[nxt]
-            if nxt in lx.LENGTH_UNITS or nxt in lx.SPEED_UNITS or nxt in lx.TIME_UNITS or nxt in {"times", "x"}:
+            if nxt in lx.LENGTH_UNITS or nxt in lx.SPEED_UNITS or nxt in lx.TIME_UNITS or nxt in {"times", "time", "x"}:
                 continue
             if used is not None:
                 used.add(id(t))

@@ -215,7 +215,7 @@ def _extract_repetition(toks: list[Tok]) -> tuple[int, list[Tok]]:
             i += 1
             continue
         if t.is_num and i + 1 < len(toks) and (toks[i + 1].text in {"times", "x"} or (
-                toks[i + 1].text == "time" and (t.num or 0) > 1 and (i == 0 or toks[i - 1].text not in {
+                toks[i + 1].text == "time" and (t.num or 0) >= 1 and (i == 0 or toks[i - 1].text not in {
                     "for", "at", "by", "in", "within"}))):
             # "two time" (a learner's singular) counts too; "for 2 time(s)" is a duration, left to be asked about
             reps *= _repeat_count(t)
