@@ -548,3 +548,28 @@ def test_one_time_after_a_turn_is_a_count(survey_scene: SceneSummary, command: s
 def test_one_time_with_degrees_keeps_the_angle(survey_scene: SceneSummary) -> None:
     g = goal_of("turn right 30 degrees one time", survey_scene)
     assert task_dicts(g) == [{"action": "turn_right", "angle_deg": 30.0}]
+
+
+# --- a survey of the canyon's exit / far end / entrance is centred on that point of the region ---------------
+
+
+@pytest.mark.parametrize(("command", "part"), [
+    ("run a survey over the far end of the canyon", "exit"),
+    ("survey the canyon's outlet and then come up", "exit"),
+    ("do a survey at the mouth of the canyon, 40 m by 40 m", "entry"),
+])
+def test_a_survey_of_a_canyon_end_is_centred_there(command: str, part: str) -> None:
+    """'survey the canyon exit then surface' had surveyed round the canyon's middle (target canyon)."""
+    sc = scene_from_scenario("canyon-easy-v0")
+    canyon = sc.canyons()[0]
+    point = canyon.exit_ned_m if part == "exit" else canyon.entry_ned_m
+    g = goal_of(command, sc)
+    assert g.kind.value == "goal", g
+    survey = task_dicts(g)[0]
+    assert survey["action"] == "survey_area" and "target_id" not in survey, survey
+    assert survey["center_ned_m"] == pytest.approx([float(x) for x in point])
+
+
+def test_a_survey_of_the_whole_canyon_stays_on_the_region() -> None:
+    g = goal_of("survey the canyon", scene_from_scenario("canyon-easy-v0"))
+    assert task_dicts(g)[0].get("target_id") == "canyon"

@@ -487,6 +487,11 @@ class _VerbHandlers:
             ctx.last_landmark = target.landmark.id
             return [SurveyArea.model_validate({"target_id": target.landmark.id, **dims})]
         if target.kind == "canyon" and target.region is not None:
+            point = {"entry": target.region.entry_ned_m, "exit": target.region.exit_ned_m}.get(target.part or "")
+            if point is not None:
+                # "survey the canyon exit", "survey the far end of the canyon": an area centred on that point of the
+                # region, as 'go to the canyon exit' goes there (it had been an area round the region's middle)
+                return [SurveyArea.model_validate({"center_ned_m": [float(x) for x in point], **dims})]
             return [SurveyArea.model_validate({"target_id": target.region.id, **dims})]
         if target.kind in {"impossible", "deep"}:
             raise _Refuse(f"the vehicle cannot survey the {target.word}")
