@@ -205,13 +205,19 @@ def _check_foreign_units(toks: Sequence[Tok]) -> None:
         k = i + 2 if i + 2 < len(words) and words[i + 1] in lx.ANGLE_UNITS else i + 1  # "20 degrees celsius"
         if k >= len(words) or words[k] not in lx.FOREIGN_UNITS:
             continue
-        lo = i
-        while lo > 0 and i - lo < 3 and not toks[lo - 1].is_punct and words[lo - 1] not in _SEQ_WORDS:
-            lo -= 1
-        part = " ".join(words[lo:k + 1])
-        said = " ".join(words[i:k + 1])
+        part, said = _number_part(toks, i, k)
         raise _Clarify(f"I did not understand the part '{part}': no task uses '{said}' ({lx.FOREIGN_UNITS[words[k]]}). "
                        "Say it differently, or leave it out. " + _capabilities())
+
+
+def _number_part(toks: Sequence[Tok], i: int, k: int) -> tuple[str, str]:
+    """The part of the command to name when the number at ``i`` with its unit word at ``k`` is asked about: up to
+    three words before it within its clause, and the number with its unit alone."""
+    words = [t.text for t in toks]
+    lo = i
+    while lo > 0 and i - lo < 3 and not toks[lo - 1].is_punct and words[lo - 1] not in _SEQ_WORDS:
+        lo -= 1
+    return " ".join(words[lo:k + 1]), " ".join(words[i:k + 1])
 
 
 _LENGTH_OF = frozenset({"length", "lengths"})
@@ -231,11 +237,7 @@ def _check_unknown_units(toks: Sequence[Tok], ctx: _Ctx) -> None:
             k = next((j for j in range(i + 1, min(i + 4, len(words))) if words[j] in _LENGTH_OF), 0)
             if not k or any(toks[m].is_punct or toks[m].is_num or words[m] in _UNIT_WORDS for m in range(i + 1, k)):
                 continue
-        lo = i
-        while lo > 0 and i - lo < 3 and not toks[lo - 1].is_punct and words[lo - 1] not in _SEQ_WORDS:
-            lo -= 1
-        part = " ".join(words[lo:k + 1])
-        said = " ".join(words[i:k + 1])
+        part, said = _number_part(toks, i, k)
         raise _Clarify(f"I did not understand the part '{part}': what unit is '{said}'? Say it in metres, feet, "
                        "yards or nautical miles (knots for a speed). " + _capabilities())
 
