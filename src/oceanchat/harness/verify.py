@@ -245,27 +245,23 @@ def verify_constraints(world: Any, goal: Any, true_ned_m: np.ndarray,
     def add(name: str, limit: Any, ok: bool, why: str, **ev: Any) -> None:
         out.append({"constraint": name, "limit": limit, "verified": bool(ok), "verification": why, **ev})
 
+    def judge(name: str, values: np.ndarray, lim: float, upper: bool, what: str, beyond: str, key: str) -> None:
+        """A depth or altitude limit: the worst true value from the first moment inside, within ``tol``."""
+        worst, held = _worst_after_entry(values, lim, upper=upper)
+        ok = worst <= held + tol if upper else worst >= held - tol
+        add(name, lim, ok, f"{what} {worst:.1f} m against the limit {lim:g} m"
+            + ("" if ok else f" (more than {tol:g} m {beyond})"), **{key: round(worst, 2)})
+
     if c.max_depth_m is not None:
-        lim = float(c.max_depth_m)
-        worst, held = _worst_after_entry(z, lim, upper=True)
-        ok = worst <= held + tol
-        add("max_depth_m", lim, ok, f"deepest true depth {worst:.1f} m against the limit {lim:g} m"
-            + ("" if ok else f" (more than {tol:g} m past it)"), true_max_depth_m=round(worst, 2))
+        judge("max_depth_m", z, float(c.max_depth_m), True, "deepest true depth", "past it", "true_max_depth_m")
     if c.min_depth_m is not None:
-        lim = float(c.min_depth_m)
-        worst, held = _worst_after_entry(z, lim, upper=False)
-        ok = worst >= held - tol
-        add("min_depth_m", lim, ok, f"shallowest true depth {worst:.1f} m against the limit {lim:g} m"
-            + ("" if ok else f" (more than {tol:g} m above it)"), true_min_depth_m=round(worst, 2))
+        judge("min_depth_m", z, float(c.min_depth_m), False, "shallowest true depth", "above it", "true_min_depth_m")
     if c.min_altitude_m is not None:
-        lim = float(c.min_altitude_m)
         seabed = np.asarray(world.bathymetry.seabed_depth_at(true_ned_m[:, 0], true_ned_m[:, 1], outside="nan"),
                             dtype=float)
         alt = np.where(np.isfinite(seabed), seabed - z, np.inf)  # off the map: no seabed below
-        worst, held = _worst_after_entry(alt, lim, upper=False)
-        ok = worst >= held - tol
-        add("min_altitude_m", lim, ok, f"lowest true altitude {worst:.1f} m against the limit {lim:g} m"
-            + ("" if ok else f" (more than {tol:g} m below it)"), true_min_altitude_m=round(worst, 2))
+        judge("min_altitude_m", alt, float(c.min_altitude_m), False, "lowest true altitude", "below it",
+              "true_min_altitude_m")
     if c.speed_m_s is not None:
         lim = float(c.speed_m_s)
         v = np.asarray(true_speed_m_s if true_speed_m_s is not None else [], dtype=float)

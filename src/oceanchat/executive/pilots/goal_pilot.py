@@ -380,7 +380,7 @@ class GoalPilot:
             if ahead >= want:
                 return None
             z = float(ctx.nav.position_ned_m[2])
-            top = max(1.0, float(getattr(getattr(self.goal, "constraints", None), "min_depth_m", None) or 0.0))
+            top = self.depth_band_m(ctx)[0]
             target = max(top, z - (want - (alt - 2.0 * rise * RISE_LOOKAHEAD_M)) - CLIMB_SPARE_M)
             if z - target < 1.0:
                 return None  # no room to climb: the floor and the safety envelope keep watch

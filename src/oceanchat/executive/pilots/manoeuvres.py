@@ -98,23 +98,16 @@ class DepthChange(Loiter):
         alt = ctx.nav.altitude_m
         deeper = self.depth_m > z + DEPTH_TOLERANCE_M
         said = self.owner.said_min_altitude_m()
-        if deeper and said is not None and math.isfinite(alt) and alt < said + SAID_ALTITUDE_SPARE_M + 0.5:
-            if self.floor_ends_it:
-                if self.sets_operating_depth:
-                    ctx.operating_depth_m = z
-                self.end("done", None, depth_m=round(z, 2), held_off_the_bottom_m=said)
-            else:
-                self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of "
-                         f"reach {said:g} m off the bottom, as the operator asked", depth_m=round(z, 2))
-            return None
-        if deeper and math.isfinite(alt) and alt < ctx.safety.min_altitude_m + 3.0:
+        at_said = said is not None and alt < said + SAID_ALTITUDE_SPARE_M + 0.5  # the operator's floor
+        if deeper and math.isfinite(alt) and (at_said or alt < ctx.safety.min_altitude_m + 3.0):
             if self.floor_ends_it:  # the pilot's own dive back to the cruise depth: it goes on at this depth
                 if self.sets_operating_depth:
                     ctx.operating_depth_m = z
-                self.end("done", None, depth_m=round(z, 2), held_off_the_bottom_m=round(alt, 2))
-                return None
-            self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of reach",
-                     depth_m=round(z, 2))
+                self.end("done", None, depth_m=round(z, 2), held_off_the_bottom_m=said if at_said else round(alt, 2))
+            else:
+                asked = f" {said:g} m off the bottom, as the operator asked" if at_said else ""
+                self.end("failed", f"the seabed is {alt:.1f} m below at {z:.1f} m: {self.depth_m:g} m is out of "
+                         f"reach{asked}", depth_m=round(z, 2))
             return None
         if abs(z - self.depth_m) <= self.tolerance_m:
             self.held_since = ctx.time_s if self.held_since is None else self.held_since
