@@ -510,6 +510,11 @@ def test_a_move_forward_not_flown_is_refused(world):
     short = _verify(world, MoveForward(distance_m=30.0), _line([0.0, 0.0], [10.0, 0.0], 15.0))
     full = _verify(world, MoveForward(distance_m=30.0), _line([0.0, 0.0], [30.5, 0.0], 15.0))
     assert short["verified"] is False and full["verified"] is True, (short, full)
+    # 60 m flown, but two circles in place: it got 10 m from where it began
+    theta = np.linspace(0.0, 4.0 * np.pi, 200)
+    circles = np.column_stack([4.0 * np.sin(theta), 4.0 * (1.0 - np.cos(theta)), np.full(200, 15.0)])
+    looped = _verify(world, MoveForward(distance_m=30.0), np.vstack([circles, _line([0.0, 0.0], [10.0, 0.0], 15.0)]))
+    assert looped["verified"] is False and looped["evidence"]["true_distance_flown_m"] > 30.0, looped
 
 
 def test_a_turn_to_the_wrong_side_is_refused(world):

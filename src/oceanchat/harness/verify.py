@@ -167,10 +167,14 @@ def _verify_one(world: Any, task: Any, rec: dict[str, Any], photos: list[Any], t
         return err <= 20.0, f"the track turned {math.degrees(turned):.0f} deg ({math.degrees(want):.0f} asked)", {
             "true_turn_deg": round(math.degrees(turned), 1)}
     if a == "move_forward":
+        # judged on how far it truly got from where it began, not the length flown: circles (a climb in place
+        # over a bank) add to the length without taking the vehicle any further
         seg = true_ned_m[win, :2]
         d = float(np.linalg.norm(np.diff(seg, axis=0), axis=1).sum()) if len(seg) > 1 else 0.0
-        want = float(task.distance_m) if task.distance_m is not None else d
-        return d >= 0.9 * want, f"flew {d:.1f} m ({want:g} m asked)", {"true_distance_flown_m": round(d, 2)}
+        net = float(np.hypot(*(seg[-1] - seg[0]))) if len(seg) > 1 else 0.0
+        want = float(task.distance_m) if task.distance_m is not None else net
+        return net >= 0.9 * want, f"truly {net:.1f} m from where it began ({want:g} m asked; {d:.1f} m flown)", {
+            "true_distance_flown_m": round(d, 2), "true_displacement_m": round(net, 2)}
     return True, "nothing in the world to verify (sensing)", {}
 
 
